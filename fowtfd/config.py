@@ -18,7 +18,7 @@ from pathlib import Path
 from .errors import ConfigError, InputError
 
 __all__ = ["Environment", "MooringConfig", "RotorConfig", "DrivetrainConfig", "ControllerConfig",
-           "PlatformConfig", "Config", "load_config", "default_config_path"]
+           "PlatformConfig", "PlantConfig", "Config", "load_config", "default_config_path"]
 
 
 def _check(name: str, value: float, lo: float | None = None, hi: float | None = None,
@@ -242,6 +242,27 @@ class PlatformConfig:
 
 
 @dataclass(frozen=True, kw_only=True)
+class PlantConfig:
+    """Hydrodynamic options of the nonlinear model and the numerics of the time-domain plant."""
+
+    drag_coefficient: float = 0.6
+    drag_strips_per_column: int = 8
+    radiation_memory_s: float = 90.0
+    output_step_s: float = 0.1
+    substeps: int = 2
+
+    def __post_init__(self):
+        _check("plant.drag_coefficient", self.drag_coefficient, 0.0, 5.0)
+        if not isinstance(self.drag_strips_per_column, int) or not 1 <= self.drag_strips_per_column <= 100:
+            raise InputError("plant.drag_strips_per_column", self.drag_strips_per_column,
+                             "an integer in [1, 100]")
+        _check("plant.radiation_memory_s", self.radiation_memory_s, 0.0, 200.0, lo_open=True)
+        _check("plant.output_step_s", self.output_step_s, 0.0, 1.0, lo_open=True)
+        if not isinstance(self.substeps, int) or not 1 <= self.substeps <= 64:
+            raise InputError("plant.substeps", self.substeps, "an integer in [1, 64]")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Config:
     """The whole configuration: one object handed down to every builder."""
 
@@ -251,6 +272,7 @@ class Config:
     drivetrain: DrivetrainConfig = field(default_factory=DrivetrainConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     platform: PlatformConfig = field(default_factory=PlatformConfig)
+    plant: PlantConfig = field(default_factory=PlantConfig)
     source: str = "built-in default"
 
     def __post_init__(self):
@@ -272,7 +294,7 @@ class Config:
 
 _SECTIONS = {"environment": Environment, "mooring": MooringConfig, "rotor": RotorConfig,
              "drivetrain": DrivetrainConfig, "controller": ControllerConfig,
-             "platform": PlatformConfig}
+             "platform": PlatformConfig, "plant": PlantConfig}
 
 
 def default_config_path() -> Path:

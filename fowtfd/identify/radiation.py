@@ -48,11 +48,20 @@ def retardation_frf(db) -> np.ndarray:
     return db.radiation_damping + 1j * w * (db.added_mass - db.added_mass_inf[None])
 
 
-def retardation_kernel(db, t: np.ndarray) -> np.ndarray:
+def retardation_kernel(db, t: np.ndarray, taper_fraction: float = 0.0) -> np.ndarray:
     """``K(t) = 2/pi int_0^inf B(w) cos(w t) dw`` (trapezoidal rule on the grid, B(0) = 0 added),
-    shape (len(t), 6, 6)."""
+    shape (len(t), 6, 6).
+
+    ``taper_fraction`` > 0 multiplies ``B`` by a raised cosine falling from 1 to 0 over the top
+    ``taper_fraction`` of the band.  Without it the cut at the last frequency, where ``B`` is not
+    yet small (yaw: 12 % of its peak at 2.3 rad/s), rings in ``K(t)`` as ``B(w_max) sin(w_max t)/t``,
+    and truncating that slow ``1/t`` tail adds low-frequency damping errors of either sign."""
     w = np.concatenate([[0.0], db.omega])
     B = np.concatenate([np.zeros((1, 6, 6)), db.radiation_damping])
+    if taper_fraction > 0:
+        w0 = w[-1] * (1 - taper_fraction)
+        x = np.clip((w - w0) / (w[-1] - w0), 0.0, 1.0)
+        B = B * (0.5 * (1 + np.cos(np.pi * x)))[:, None, None]
     c = np.cos(np.outer(t, w))                                  # (T, N+1)
     return 2 / np.pi * np.trapezoid(c[:, :, None, None] * B[None], w, axis=1)
 

@@ -197,12 +197,24 @@ def gravity_load(budget: MassBudget, g: float, pose):
 
 
 def buoyancy_load(db, pose):
-    """Hydrostatic load as HydroDyn applies it: the buoyancy of the neutral pose (force
-    ``rho g V`` up at the centre of buoyancy) minus the linear restoring ``C_hst pose``."""
+    """Hydrostatic load, linear as HydroDyn applies it, but about the platform's own yaw.
+
+    The buoyancy of the neutral pose (force ``rho g V`` up at the centre of buoyancy) minus the
+    linear restoring ``C_hst xi'``, where ``xi' = [0, 0, heave, roll, pitch, 0]`` are the heave and
+    tilt in the yawed frame (the Tait-Bryan roll and pitch are exactly that) and the load is rotated
+    by the yaw into inertial axes.  Buoyancy does not depend on where the platform points: applying
+    ``C_hst xi`` in inertial axes (HydroDyn's form) at a mean yaw ``psi`` adds an antisymmetric
+    roll-pitch stiffness ``~ m g z_G psi`` against the exactly rotated gravity (320 MN m/rad at the
+    TripleSpar's 2 deg mean yaw at 16 m/s), a circulatory load that made the near-equal roll and
+    pitch modes flutter.  At zero yaw the two forms are identical."""
     f0 = db.rho * db.g * db.displaced_volume_m3
     xb, yb, _ = db.center_of_buoyancy
-    neutral = ca.DM([0.0, 0.0, f0, f0 * yb, -f0 * xb, 0.0])
-    return neutral - ca.mtimes(ca.DM(db.hydrostatic_stiffness), pose)
+    local = ca.vertcat(0.0, 0.0, pose[2], pose[3], pose[4], 0.0)
+    load = ca.DM([0.0, 0.0, f0, f0 * yb, -f0 * xb, 0.0]) - ca.mtimes(ca.DM(db.hydrostatic_stiffness),
+                                                                    local)
+    c, s = ca.cos(pose[5]), ca.sin(pose[5])
+    Rz = ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+    return ca.vertcat(ca.mtimes(Rz, load[0:3]), ca.mtimes(Rz, load[3:6]))
 
 
 def gravity_stiffness(budget: MassBudget, g: float, pose=None) -> np.ndarray:

@@ -1,0 +1,262 @@
+r"""The nonlinear FOWT model assembled in CasADi: ``dx/dt = f(x, u, d, p)``.
+
+One builder, :func:`fowt_model`, gives both the **open-loop** model (blade pitch and generator
+torque are inputs: what :mod:`fowtfd.linearize` differentiates) and the **closed-loop** plant (the
+baseline controller's four states appended: what :mod:`fowtfd.models.simulate` integrates).
+
+States (the paper's order, eq. ssmodel): ``x = [Omega, xi' (6), xi (6)]`` plus, closed loop, the
+controller's ``[Omega_f, Omega_f', x_i, x_q]``.  ``xi = [surge, sway, heave, roll, pitch, yaw]``
+(OpenFAST frame; angles are Tait-Bryan, :mod:`.kinematics`).
+
+Inputs ``u``: open loop ``[blade_pitch (rad), wind_speed (m/s), generator_torque (N m, high-speed
+shaft)]`` (the paper's ``theta, v, Q_G``); closed loop ``[wind_speed]``.  Hydrodynamic inputs
+``d = [F_wave (6), mu (6)]``: the wave-excitation load and the radiation memory load, in the DOF
+coordinates; the plant computes them from the database (superposition, convolution), the linear
+model from the identified state-space models.  Parameters ``p``: the mooring fault vector
+(:meth:`fowtfd.models.mooring.MooringSystem.fault_vector`).
+
+Equations.  The rotor: ``(J_R + tau^2 J_G) Omega' = Q_aero - tau Q_G`` (the paper's).  The
+platform and everything on it is one rigid body; its kinetic energy
+``T = 1/2 nu^T R6 M_b R6^T nu`` with ``nu = [r'; omega] = G(xi) xi'`` (``omega = E(xi) xi'_ang``,
+``R6 = diag(R, R)``, ``M_b`` the 6x6 mass matrix about the reference point in platform axes) gives
+Lagrange's equations, differentiated by CasADi:
+
+.. math::  (M(\xi) + A_\infty)\,\ddot\xi = G^T F - \Big(\frac{\partial (M\dot\xi)}{\partial\xi}
+    \dot\xi - \frac{\partial T}{\partial \xi}\Big),\qquad M = G^T R_6 M_b R_6^T G,
+
+exact at large angles (Coriolis and centripetal terms included).  ``F`` is the sum of the loads on
+the platform as a force at, and moment about, the reference point in inertial axes (virtual work
+``f.dr + m.dtheta`` with ``dtheta = E dxi_ang`` gives ``G^T F``):
+
+* gravity of the whole mass at its rotated CoG (:func:`.platform.gravity_load`);
+* buoyancy linear about the neutral waterline, as HydroDyn applies it (:func:`.platform.buoyancy_load`);
+* mooring: the implicit catenary of every line at the fairleads' actual positions, with faults;
+* aerodynamics: thrust along the tilted shaft at the hub, with the hub-relative wind; the
+  drivetrain's reaction ``tau Q_G`` about the shaft; the rotor's gyroscopic moment
+  ``-omega x h``, ``h = (J_R + tau J_G) Omega e_shaft``;
+* hydrodynamics linear in the DOF coordinates as HydroDyn's potential-flow loads:
+  ``-A_inf xi''`` (left-hand side), ``F_wave - mu``;
+* Morison quadratic drag on the columns, strip theory, on the horizontal velocity of each strip's
+  centre (``Cd``: ``[plant] drag_coefficient``, 0 turns it off).  The wave particle velocity is not
+  in the drag term (drag damps the platform; it does not excite it here): the paper's linear model
+  has no drag at all, and linearized about zero velocity this drag is zero.
+
+Outputs ``y`` (:data:`OUTPUTS`): rotor speed, the six DOFs, the fairlead tensions, the blade pitch
+and generator torque in use, thrust and aerodynamic torque, the hub-relative wind.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..config import Config
+from .hydro.database import HydroDatabase, load_database
+from .kinematics import angular_velocity, point_velocity, rotation_matrix
+from .mooring.system import line_set, mooring_loads
+from .platform import MassBudget, buoyancy_load, gravity_load, mass_budget
+from .rotor.aero import aero_loads, hub_relative_wind
+from .rotor.controller import controller_ode
+from .rotor.operating import rotor_model
+
+__all__ = ["DOFS", "STRUCTURAL_STATES", "CONTROLLER_STATES", "OPEN_LOOP_INPUTS", "FowtModel",
+           "fowt_model", "rigid_body_function"]
+
+DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+STRUCTURAL_STATES = ("rotor_speed",) + tuple(f"{d}_rate" for d in DOFS) + DOFS
+CONTROLLER_STATES = ("speed_filtered", "speed_filtered_rate", "pitch_integrator",
+                     "torque_integrator")
+OPEN_LOOP_INPUTS = ("blade_pitch", "wind_speed", "generator_torque")
+HYDRO_INPUTS = tuple(f"wave_force_{d}" for d in DOFS) + tuple(f"radiation_memory_{d}" for d in DOFS)
+
+
+def _outputs(n_lines: int) -> tuple[str, ...]:
+    return (("rotor_speed",) + DOFS + tuple(f"fairlead_tension_{i + 1}" for i in range(n_lines))
+            + ("blade_pitch", "generator_torque", "thrust", "aero_torque", "wind_relative"))
+
+
+UNITS = {"rotor_speed": "rad/s", "surge": "m", "sway": "m", "heave": "m", "roll": "rad",
+         "pitch": "rad", "yaw": "rad", "blade_pitch": "rad", "generator_torque": "N m",
+         "thrust": "N", "aero_torque": "N m", "wind_relative": "m/s", "wind_speed": "m/s",
+         "wave_elevation": "m"}
+
+
+def unit_of(name: str) -> str:
+    if name.startswith("fairlead_tension"):
+        return "N"
+    return UNITS.get(name, "")
+
+
+def rigid_body_function(M_body: np.ndarray, A_inf: np.ndarray) -> ca.Function:
+    """``xi'' = (M(xi) + A_inf)^-1 (G^T F - c(xi, xi'))`` of the rigid platform (SX, exact).
+
+    Also returns ``G^T F`` alone as ``Q`` (the generalized force) for checks."""
+    xi, dxi, F = ca.SX.sym("xi", 6), ca.SX.sym("dxi", 6), ca.SX.sym("F", 6)
+    R = rotation_matrix(xi[3], xi[4], xi[5])
+    Z = ca.SX.zeros(3, 3)
+    R6 = ca.vertcat(ca.horzcat(R, Z), ca.horzcat(Z, R))
+    cp, sp, cy, sy = ca.cos(xi[4]), ca.sin(xi[4]), ca.cos(xi[5]), ca.sin(xi[5])
+    E = ca.vertcat(ca.horzcat(cy * cp, -sy, 0), ca.horzcat(sy * cp, cy, 0), ca.horzcat(-sp, 0, 1))
+    G = ca.vertcat(ca.horzcat(ca.SX.eye(3), Z), ca.horzcat(Z, E))
+    Mx = ca.mtimes([G.T, R6, ca.DM(M_body), R6.T, G])
+    T = 0.5 * ca.mtimes([dxi.T, Mx, dxi])
+    p = ca.gradient(T, dxi)
+    c = ca.mtimes(ca.jacobian(p, xi), dxi) - ca.gradient(T, xi)
+    Q = ca.mtimes(G.T, F)
+    acc = ca.solve(Mx + ca.DM(A_inf), Q - c)
+    return ca.Function("rigid_body", [xi, dxi, F], [acc, Q], ["xi", "dxi", "F"], ["acc", "Q"])
+
+
+def _drag_load(config: Config, pose, rate, cd: float):
+    """Morison drag of the columns (strip theory, horizontal velocity), force+moment at the
+    reference point, inertial axes."""
+    p, env = config.platform, config.environment
+    n = config.plant.drag_strips_per_column
+    dz = p.draft_m / n
+    coef = 0.5 * env.water_density_kg_m3 * cd * 2 * p.column_radius_m * dz
+    R = rotation_matrix(pose[3], pose[4], pose[5])
+    total = ca.SX.zeros(6)
+    for h in config.mooring.headings_rad():
+        cx, cy = p.column_distance_m * math.cos(h), p.column_distance_m * math.sin(h)
+        for k in range(n):
+            node = ca.DM([cx, cy, -(k + 0.5) * dz])
+            v = point_velocity(pose, rate, node)
+            speed = ca.sqrt(v[0] ** 2 + v[1] ** 2 + 1e-12)
+            f = ca.vertcat(-coef * speed * v[0], -coef * speed * v[1], 0.0)
+            total += ca.vertcat(f, ca.cross(ca.mtimes(R, node), f))
+    return total
+
+
+@dataclass(frozen=True)
+class FowtModel:
+    """The assembled model: ``f(x, u, d, p) -> (xdot, y)`` and everything it was built from."""
+
+    config: Config
+    closed_loop: bool
+    f: ca.Function
+    rigid: ca.Function        # (x, u, d, mooring force (6), tensions (n)) -> (xdot, y): all but mooring
+    mooring: ca.Function      # (pose, p) -> (force (6), tensions (n), d force / d pose (6x6))
+    state_names: tuple[str, ...]
+    input_names: tuple[str, ...]
+    hydro_input_names: tuple[str, ...]
+    output_names: tuple[str, ...]
+    n_fault: int
+    budget: MassBudget
+    added_mass_inf: np.ndarray
+    aerodynamics: bool
+    drag_coefficient: float
+
+    @property
+    def nx(self) -> int:
+        return len(self.state_names)
+
+    def output_index(self, name: str) -> int:
+        return self.output_names.index(name)
+
+
+def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: bool,
+           drag_coefficient: float, a_inf_correction: tuple | None) -> FowtModel:
+    rm = rotor_model(config)
+    dtr, design = rm.drivetrain, rm.design
+    lines = line_set(config)
+    budget = mass_budget(config, _neutral_mooring_vertical(config))
+    A_inf = np.array(db.added_mass_inf, float)
+    if a_inf_correction is not None:
+        A_inf = A_inf + np.asarray(a_inf_correction, float).reshape(6, 6)
+    rb = rigid_body_function(budget.rigid_body_mass_matrix(), A_inf)
+    g = config.environment.gravity_m_s2
+    tau = config.drivetrain.gearbox_ratio
+
+    nxs = len(STRUCTURAL_STATES)
+    nx = nxs + (len(CONTROLLER_STATES) if closed_loop else 0)
+    # everything but the mooring is SX (tight generated code); the mooring's implicit catenary is
+    # an MX Function, composed below
+    x = ca.SX.sym("x", nx)
+    u = ca.SX.sym("u", 1 if closed_loop else 3)
+    d = ca.SX.sym("d", 12)
+    f_moor = ca.SX.sym("f_moor", 6)
+    tension = ca.SX.sym("tension", lines.n_lines)
+    omega, rate, pose = x[0], x[1:7], x[7:13]
+    if closed_loop:
+        dxc, pitch, q_gen = controller_ode(design, x[13:17], omega)
+        wind = u[0]
+    else:
+        pitch, wind, q_gen = u[0], u[1], u[2]
+
+    R = rotation_matrix(pose[3], pose[4], pose[5])
+    tilt = math.radians(config.rotor.tilt_deg)
+    e_shaft = ca.mtimes(R, ca.DM([math.cos(tilt), 0.0, -math.sin(tilt)]))   # downwind along shaft
+    hub = ca.mtimes(R, ca.DM(config.rotor.hub_position_body_m()))
+    if aerodynamics:
+        u_rel = hub_relative_wind(config, wind, pose, rate)
+        aero = aero_loads(rm.aero, u_rel, omega, pitch)
+        thrust, q_aero = aero["thrust"], aero["torque"]
+    else:
+        u_rel, thrust, q_aero = wind, ca.SX(0.0), ca.SX(0.0)
+    f_thrust = thrust * e_shaft
+    h = (dtr.rotor_inertia_kg_m2 + tau * dtr.generator_inertia_hss_kg_m2) * omega * e_shaft
+    m_rotor = (ca.cross(hub, f_thrust) + tau * q_gen * e_shaft
+               - ca.cross(angular_velocity(pose, rate), h))
+    F = (gravity_load(budget, g, pose) + buoyancy_load(db, pose) + f_moor
+         + ca.vertcat(f_thrust, m_rotor) + d[0:6] - d[6:12])
+    if drag_coefficient > 0:
+        F += _drag_load(config, pose, rate, drag_coefficient)
+    acc = rb(pose, rate, F)[0]
+    domega = (q_aero - tau * q_gen) / dtr.total_inertia_kg_m2
+    xdot = ca.vertcat(domega, acc, rate)
+    if closed_loop:
+        xdot = ca.vertcat(xdot, dxc)
+    y = ca.vertcat(omega, pose, tension, pitch, q_gen, thrust, q_aero, u_rel)
+    rest = ca.Function("fowt_rigid", [x, u, d, f_moor, tension], [xdot, y])
+    xm, um, dm = ca.MX.sym("x", nx), ca.MX.sym("u", u.numel()), ca.MX.sym("d", 12)
+    p = ca.MX.sym("p", 2 * lines.n_lines)
+    moor = mooring_loads(lines, xm[7:13], p)
+    xdot, y = rest(xm, um, dm, moor["force_6dof"], moor["fairlead_tension"])
+    x, u, d = xm, um, dm
+    pose_m = ca.MX.sym("pose", 6)
+    mo = mooring_loads(lines, pose_m, p)
+    mooring_fn = ca.Function("fowt_mooring", [pose_m, p],
+                             [mo["force_6dof"], mo["fairlead_tension"],
+                              ca.jacobian(mo["force_6dof"], pose_m)],
+                             ["pose", "p"], ["force", "tension", "dforce_dpose"])
+    f = ca.Function("fowt", [x, u, d, p], [xdot, y], ["x", "u", "d", "p"], ["xdot", "y"])
+    states = STRUCTURAL_STATES + (CONTROLLER_STATES if closed_loop else ())
+    return FowtModel(config=config, closed_loop=closed_loop, f=f, state_names=states,
+                     input_names=("wind_speed",) if closed_loop else OPEN_LOOP_INPUTS,
+                     hydro_input_names=HYDRO_INPUTS, output_names=_outputs(lines.n_lines),
+                     n_fault=2 * lines.n_lines, budget=budget, added_mass_inf=A_inf,
+                     rigid=rest, mooring=mooring_fn,
+                     aerodynamics=aerodynamics, drag_coefficient=drag_coefficient)
+
+
+def _neutral_mooring_vertical(config: Config) -> float:
+    from .mooring import MooringSystem
+    return -float(MooringSystem(config).evaluate().force_6dof[2])
+
+
+@lru_cache(maxsize=16)
+def _cached(config, closed_loop, db_key, aerodynamics, drag, corr):
+    db = load_database(db_key)
+    return _build(config, closed_loop, db, aerodynamics, drag, corr)
+
+
+def fowt_model(config: Config, *, closed_loop: bool = False, db: HydroDatabase | None = None,
+               aerodynamics: bool = True, drag: bool = True,
+               added_mass_inf_correction: np.ndarray | None = None) -> FowtModel:
+    """Build (or fetch from the cache) the nonlinear model of ``config``.
+
+    ``db``: the hydrodynamic database (default: the shipped TripleSpar one).
+    ``aerodynamics=False``: a parked rotor in still air (no aerodynamic load).
+    ``drag=False``: no Morison drag (else ``config.plant.drag_coefficient``).
+    ``added_mass_inf_correction``: added to ``A_inf`` (the identification's correction, which the
+    identified radiation model needs; the plant's convolution does not)."""
+    cd = config.plant.drag_coefficient if drag else 0.0
+    corr = None if added_mass_inf_correction is None else tuple(
+        np.asarray(added_mass_inf_correction, float).ravel())
+    if db is None:
+        return _cached(config, closed_loop, None, aerodynamics, cd, corr)
+    return _build(config, closed_loop, db, aerodynamics, cd, corr)

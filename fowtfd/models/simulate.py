@@ -1,0 +1,345 @@
+r"""The time-domain plant: the closed-loop nonlinear FOWT model (:mod:`.fowt`) integrated in C.
+
+What the plant computes, and how:
+
+* **Integration**: classical RK4, ``[plant] substeps`` steps per output step (default 2 of 0.05 s
+  for the paper's 0.1 s output; ``tests/test_simulate.py`` shows the convergence), fixed step.
+* **Radiation memory** by direct convolution, as HydroDyn does, of the platform-velocity history
+  with the retardation kernel ``K(t) = 2/pi int B(w) cos(w t) dw`` of the database (not through the
+  identified model the observer uses): ``mu_n = dt sum_j w_j K(t_j) xi'(t_n - t_j)``, trapezoidal
+  weights, ``t_j = j dt`` at the output step, over ``[plant] radiation_memory_s`` (90 s) with a
+  Tukey window on its second half (:func:`retardation_taps` says why).  ``mu`` is held over the output
+  step (a damping-like load sampled at 10 Hz, 60 times faster than the fastest wave period of
+  interest).
+* **Mooring** per output step: the implicit catenary's exact force and stiffness at the step's
+  start, the force linearized about that pose within the step (``F0 + K0 (xi - xi0)``; the error
+  is second order in the 0.1 s motion, below 1e-4 of the tension change, ``tests/test_simulate.py``
+  compares it with the catenary at every RK4 stage, ``mooring_per_stage=True``, 2.4x slower).
+* **Wave excitation** by superposition of the JONSWAP components with ``X(w)`` (:mod:`.waves`),
+  sampled at the RK4 stages' half steps.
+* **Faults**: the mooring fault vector switches at the fault time (:mod:`.mooring.faults`); a
+  broken line's load is zero from that output step on, an anchor drag moves the anchor.  The
+  catenary handles slack lines and large offsets; a run where the model leaves its range
+  (non-finite state) is stopped and reported, not crashed.
+* **Speed**: one output step (substeps, stages, three implicit catenaries per stage, the
+  convolution as one constant matrix-vector product, the velocity history as a shift register) is a
+  CasADi ``Function``; ``mapaccum`` chains it over a chunk of steps and the chunk is generated as C,
+  compiled once (cached by a hash of its source, :mod:`fowtfd.codegen`) and called once per chunk.
+  The Python loop runs per chunk (for progress on stderr), never per stage.
+
+The run starts from the steady operating point of the mean wind (:mod:`.steady`): rotor speed,
+pitch, torque, controller states and the platform's mean offset, at rest, with an empty memory.
+
+HDF5 layout of :meth:`SimulationResult.to_hdf5` (every dataset has a ``units`` attribute)::
+
+    /time                         (N,)  s
+    /outputs/<name>               (N,)  every model output (rotor_speed, surge .. yaw,
+                                        fairlead_tension_i, blade_pitch, generator_torque, thrust,
+                                        aero_torque, wind_relative)
+    /inputs/blade_pitch, /inputs/generator_torque, /inputs/wind_speed, /inputs/wave_elevation
+    /waves/omega, /waves/amplitude, /waves/phase   the components: eta(t) at any (shifted) t is
+                                        sum a cos(omega t + phase) (fowtfd.models.waves.elevation_at)
+    /states                       (N, nx) the plant's state at each output time
+    attributes: config (JSON), faults (list of strings), wind_speed_m_s, seed, hs_m, tp_s, gamma,
+                dt_s, substeps, radiation_memory_s, status, provenance
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from ..codegen import compile_function
+from ..config import Config
+from ..errors import InputError
+from ..io import atomic_path, provenance
+from .fowt import FowtModel, fowt_model, unit_of
+from .hydro.database import HydroDatabase, load_database
+from .mooring.faults import Fault
+from .mooring.system import MooringSystem
+from .steady import steady_state
+from .waves import WaveComponents, elevation_at, excitation_record, wave_components
+
+__all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps"]
+
+
+def retardation_taps(db: HydroDatabase, dt: float, memory_s: float) -> np.ndarray:
+    """Convolution taps ``dt w_j W(t_j) K(t_j)``, shape (n+1, 6, 6): trapezoidal weights ``w_j``,
+    a Tukey window ``W`` (flat over the first half of the memory, raised-cosine to zero over the
+    second), pairs that are numerically zero (below 1e-6 of their diagonals' geometric mean) set
+    to exact zeros so that the generated convolution skips them.
+
+    Why the window: ``K(t)`` from ``B`` on a finite grid has a slowly decaying tail (the cut at the
+    band's top, the grid's gaps), and cutting it abruptly at ``memory_s`` leaves low-frequency
+    damping errors of either sign, ~2e7 N m s/rad in yaw for the shipped database: far above the
+    true yaw damping at the 343 s yaw period (~1e3), enough to destabilise the slow modes.  With the
+    window the low-frequency errors are below 2e4 (surge ~1e2 N s/m, pitch ~1e3 N m s/rad) while
+    the damping in the wave band is kept within 1 % (``tests/test_simulate.py``)."""
+    from ..identify.radiation import retardation_kernel
+    n = int(round(memory_s / dt))
+    t = np.arange(n + 1) * dt
+    K = retardation_kernel(db, t)
+    w = np.ones(n + 1)
+    w[0] = w[-1] = 0.5
+    x = np.clip((t - 0.5 * memory_s) / (0.5 * memory_s), 0.0, 1.0)
+    w *= 0.5 * (1 + np.cos(np.pi * x))
+    taps = dt * w[:, None, None] * K
+    peak = np.abs(taps).max(axis=0)
+    scale = np.sqrt(np.outer(np.diag(peak), np.diag(peak)))
+    taps[:, peak < 1e-6 * scale] = 0.0
+    return taps
+
+
+class Plant:
+    """The compiled closed-loop plant of one configuration (build once, run many seeds)."""
+
+    def __init__(self, config: Config, *, db: HydroDatabase | None = None, drag: bool = True,
+                 aerodynamics: bool = True, chunk: int = 100, closed_loop: bool = True,
+                 mooring_per_stage: bool = False):
+        self.config = config
+        self.db = db if db is not None else load_database()
+        self.model: FowtModel = fowt_model(config, closed_loop=closed_loop, db=db,
+                                           aerodynamics=aerodynamics, drag=drag)
+        pc = config.plant
+        self.mooring_per_stage = mooring_per_stage
+        self.dt, self.ns, self.chunk = pc.output_step_s, pc.substeps, chunk
+        self.taps = retardation_taps(self.db, self.dt, pc.radiation_memory_s)
+        self.n_hist = self.taps.shape[0] - 1
+        t0 = time.perf_counter()
+        self._step = self._step_function()
+        compiled = compile_function(self._chunk_function(chunk),
+                                    name="plant_chunk" + ("_stage" if mooring_per_stage else ""))
+        self.chunk_function = compiled.function
+        self.compile_seconds = time.perf_counter() - t0
+        self.compiled_now = compiled.compiled_now
+
+    def _step_function(self) -> ca.Function:
+        m, ns, dt = self.model, self.ns, self.dt
+        nu = len(m.input_names)
+        x = ca.MX.sym("x", m.nx)
+        hist = ca.MX.sym("hist", 6, self.n_hist)            # xi'(t_{n-1}) ... xi'(t_{n-N})
+        u = ca.MX.sym("u", nu, 2 * ns + 1)                   # inputs at the half substeps
+        fw = ca.MX.sym("fw", 6, 2 * ns + 1)                  # wave loads at the half substeps
+        p = ca.MX.sym("p", m.n_fault)
+        rate = x[1:7]
+        taps = self.taps
+        mu = ca.mtimes(ca.sparsify(ca.DM(taps[0])), rate)
+        mu += ca.mtimes(ca.sparsify(ca.DM(np.hstack(list(taps[1:])))), ca.vec(hist))
+        h = dt / ns
+        pose0 = x[7:13]
+        f0, tens0, K0 = m.mooring(pose0, p)
+        y0 = m.rigid(x, u[:, 0], ca.vertcat(fw[:, 0], mu), f0, tens0)[1]
+        xk = x
+        for k in range(ns):
+            a, b, c = 2 * k, 2 * k + 1, 2 * k + 2
+            def rhs(xs, j):
+                if self.mooring_per_stage:
+                    fm, tm = m.mooring(xs[7:13], p)[0:2]
+                else:       # linearized about the step's start (exact force and stiffness there)
+                    fm, tm = f0 + ca.mtimes(K0, xs[7:13] - pose0), tens0
+                return m.rigid(xs, u[:, j], ca.vertcat(fw[:, j], mu), fm, tm)[0]
+            k1 = rhs(xk, a)
+            k2 = rhs(xk + h / 2 * k1, b)
+            k3 = rhs(xk + h / 2 * k2, b)
+            k4 = rhs(xk + h * k3, c)
+            xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        hist_next = ca.horzcat(rate, hist[:, 0:self.n_hist - 1])
+        return ca.Function("plant_step", [x, hist, u, fw, p], [xk, hist_next, ca.vertcat(y0, mu)],
+                           ["x", "hist", "u", "fw", "p"], ["x_next", "hist_next", "y"])
+
+    def _chunk_function(self, chunk: int) -> ca.Function:
+        """``chunk`` steps chained by ``mapaccum``; only the last velocity history leaves it (the
+        accumulated history of every step would be 6 x n_hist x chunk numbers to copy out)."""
+        acc = self._step.mapaccum("plant_acc", chunk, [0, 1], [0, 1])
+        ins = [ca.MX.sym(n, acc.size_in(i)) for i, n in enumerate(("x", "hist", "u", "fw", "p"))]
+        xs, hs, ys = acc(*ins)
+        nh = self.n_hist
+        return ca.Function("plant_chunk", ins, [xs, hs[:, (chunk - 1) * nh:], ys],
+                           ["x0", "hist", "u", "fw", "p"], ["x", "hist_last", "y"])
+
+    # ------------------------------------------------------------------ running
+    def run(self, *, wind: float | np.ndarray, duration_s: float, hs: float = 0.0,
+            tp: float = 10.0, gamma: float = 3.3, seed: int = 0, faults: tuple[Fault, ...] = (),
+            progress: bool = False, x0: np.ndarray | None = None,
+            wave_force: np.ndarray | None = None,
+            preview_s: float = 300.0) -> "SimulationResult":
+        """Simulate ``duration_s`` from the steady state of the mean wind.
+
+        ``wind``: a constant [m/s], or a series at the output step of length ``samples``
+        (``duration_s / dt``) or, for the RK4 stages, ``2 substeps samples + 1`` at half substeps.
+        ``wave_force`` (optional, (2 ns N + 1, 6)): replaces the JONSWAP loads (e.g. a regular
+        wave for checks).  ``x0``: start from this state instead of the steady state."""
+        t_start = time.perf_counter()
+        dt, ns, m = self.dt, self.ns, self.model
+        n = int(round(duration_s / dt))
+        if not (math.isfinite(duration_s) and n >= 1 and abs(n * dt - duration_s) < 1e-6 * dt
+                and duration_s <= 1e6):
+            raise InputError("duration", duration_s, f"a positive multiple of the output step "
+                             f"{dt} s, at most 1e6 s")
+        for flt in faults:
+            if not 0 <= flt.time_s <= duration_s:
+                raise InputError("fault time", flt.time_s, f"within the run [0, {duration_s}] s")
+            if flt.line > m.n_fault // 2:
+                raise InputError("fault line", flt.line, f"1..{m.n_fault // 2}")
+        n_fine = 2 * ns * n + 1
+        wind_arr = np.asarray(wind, float)
+        if wind_arr.ndim == 0:
+            wind_fine = np.full(n_fine, float(wind_arr))
+            u_mean = float(wind_arr)
+        elif wind_arr.shape == (n,):
+            tt = np.arange(n) * dt
+            wind_fine = np.interp(np.arange(n_fine) * dt / (2 * ns), tt, wind_arr)
+            u_mean = float(wind_arr.mean())
+        elif wind_arr.shape == (n_fine,):
+            wind_fine, u_mean = wind_arr, float(wind_arr.mean())
+        else:
+            raise InputError("wind", f"array of shape {wind_arr.shape}",
+                             f"a number or a series of {n} (output step) or {n_fine} samples")
+        if not np.all(np.isfinite(wind_fine)):
+            raise InputError("wind", "non-finite samples", "finite wind speeds")
+        waves = None
+        if wave_force is None:
+            record = math.ceil((duration_s + preview_s) / 100.0) * 100.0
+            band = (float(self.db.omega[0]), float(self.db.omega[-1]))
+            waves = wave_components(hs, tp, seed=seed, record_s=record, omega_band=band,
+                                    gamma=gamma)
+            eta_fine, F_fine = excitation_record(waves, self.db, dt / (2 * ns))
+            eta_fine, F_fine = eta_fine[:n_fine], F_fine[:n_fine]
+        else:
+            F_fine = np.asarray(wave_force, float)
+            if F_fine.shape != (n_fine, 6):
+                raise InputError("wave_force", f"shape {F_fine.shape}", f"({n_fine}, 6)")
+            eta_fine = np.zeros(n_fine)
+        steady = steady_state(m, u_mean if self.model.aerodynamics else None) \
+            if m.closed_loop else None
+        x = np.array(x0, float) if x0 is not None else steady.x.copy()
+        moor = MooringSystem(self.config)
+        t_out = np.arange(n) * dt
+        P = np.stack([moor.fault_vector(faults, t) for t in t_out], axis=1)
+        ny = len(m.output_names) + 6
+        Y = np.full((n, ny), np.nan)
+        X = np.full((n, m.nx), np.nan)
+        hist = np.zeros((6, self.n_hist))
+        status = "ok"
+        c = self.chunk
+        idx = np.arange(2 * ns + 1)
+        for start in range(0, n, c):
+            stop = min(start + c, n)
+            cols = np.arange(start, start + c)
+            cols_c = np.minimum(cols, n - 1)
+            fine = np.minimum(cols[:, None] * 2 * ns + idx[None], n_fine - 1)   # (c, 2ns+1)
+            U = wind_fine[fine].reshape(c, 1, -1).transpose(1, 0, 2).reshape(1, -1)
+            FW = F_fine[fine].transpose(2, 0, 1).reshape(6, -1)
+            out = self.chunk_function(x, hist, U, FW, P[:, cols_c])
+            xs, hs_, ys = (np.asarray(v) for v in out)
+            k = stop - start
+            Y[start:stop] = ys[:, :k].T
+            # the state at the start of each step: x itself, then the accumulated ones
+            X[start] = x
+            # re-run exactly the steps that belong to this run: mapaccum returns the state after
+            # every step; take the one after step k-1 as the next chunk's start
+            X[start + 1:stop] = xs[:, :k - 1].T
+            x = xs[:, k - 1].copy()
+            hist = hs_.copy()
+            if not np.all(np.isfinite(x)):
+                status = f"stopped: non-finite state at t = {t_out[stop - 1]:.1f} s"
+                break
+            if progress:
+                print(f"  simulate: {t_out[stop - 1] + dt:7.1f} / {duration_s:.0f} s",
+                      file=sys.stderr, flush=True)
+        names = m.output_names + tuple(f"radiation_memory_{d}" for d in
+                                       ("surge", "sway", "heave", "roll", "pitch", "yaw"))
+        wall = time.perf_counter() - t_start
+        return SimulationResult(
+            time=t_out, outputs={nm: Y[:, j] for j, nm in enumerate(names)}, states=X,
+            state_names=m.state_names, wind=wind_fine[::2 * ns][:n],
+            wave_elevation=eta_fine[::2 * ns][:n], waves=waves, faults=tuple(faults),
+            status=status, seconds=wall, config=self.config, dt=dt, substeps=ns)
+
+
+@dataclass
+class SimulationResult:
+    time: np.ndarray
+    outputs: dict
+    states: np.ndarray
+    state_names: tuple
+    wind: np.ndarray
+    wave_elevation: np.ndarray
+    waves: WaveComponents | None
+    faults: tuple
+    status: str
+    seconds: float
+    config: Config
+    dt: float
+    substeps: int
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def samples(self) -> int:
+        return len(self.time)
+
+    def summary(self) -> dict:
+        keys = ("rotor_speed", "surge", "sway", "heave", "roll", "pitch", "yaw", "blade_pitch",
+                "generator_torque") + tuple(k for k in self.outputs if k.startswith("fairlead"))
+        ok = np.isfinite(self.outputs["surge"])
+        duration = self.samples * self.dt
+        return {"seconds": self.seconds, "realtime_factor": duration / max(self.seconds, 1e-12),
+                "samples": self.samples, "status": self.status,
+                "mean": {k: float(np.mean(self.outputs[k][ok])) for k in keys},
+                "std": {k: float(np.std(self.outputs[k][ok])) for k in keys}}
+
+    def elevation_at(self, t: np.ndarray) -> np.ndarray:
+        """Wave elevation at the platform at any times (e.g. ``time + delay`` for a preview)."""
+        if self.waves is None:
+            raise InputError("waves", None, "a run with JONSWAP waves (this one had given loads)")
+        return elevation_at(self.waves, t)
+
+    def to_hdf5(self, path: str | Path) -> Path:
+        import h5py
+        with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
+            h.create_dataset("time", data=self.time).attrs["units"] = "s"
+            g = h.create_group("outputs")
+            for k, v in self.outputs.items():
+                g.create_dataset(k, data=v).attrs["units"] = unit_of(k) or (
+                    "N" if k.startswith("radiation_memory_") and k[-1] in "eyv" else "N or N m")
+            gi = h.create_group("inputs")
+            for k, v in (("blade_pitch", self.outputs["blade_pitch"]),
+                         ("generator_torque", self.outputs["generator_torque"]),
+                         ("wind_speed", self.wind), ("wave_elevation", self.wave_elevation)):
+                gi.create_dataset(k, data=v).attrs["units"] = unit_of(k)
+            if self.waves is not None:
+                gw = h.create_group("waves")
+                for k, v, un in (("omega", self.waves.omega, "rad/s"),
+                                 ("amplitude", self.waves.amplitude, "m"),
+                                 ("phase", self.waves.phase, "rad")):
+                    gw.create_dataset(k, data=v).attrs["units"] = un
+                gw.attrs.update(self.waves.to_attrs())
+                h.attrs.update({k: v for k, v in self.waves.to_attrs().items()})
+            ds = h.create_dataset("states", data=self.states)
+            ds.attrs["names"] = json.dumps(list(self.state_names))
+            ds.attrs["units"] = "SI (see names)"
+            h.attrs["config"] = json.dumps(self.config.to_dict())
+            h.attrs["faults"] = json.dumps([str(f) for f in self.faults])
+            h.attrs["dt_s"] = self.dt
+            h.attrs["substeps"] = self.substeps
+            h.attrs["radiation_memory_s"] = self.config.plant.radiation_memory_s
+            h.attrs["status"] = self.status
+            h.attrs["wind_speed_m_s"] = float(np.mean(self.wind))
+            h.attrs["provenance"] = json.dumps(provenance())
+        return Path(path)
+
+
+def simulate(config: Config, *, wind: float, duration_s: float, hs: float, tp: float,
+             gamma: float = 3.3, seed: int = 0, faults=(), progress: bool = False,
+             **plant_options) -> SimulationResult:
+    """Build (compile, cached) the plant and run one simulation."""
+    return Plant(config, **plant_options).run(wind=wind, duration_s=duration_s, hs=hs, tp=tp,
+                                              gamma=gamma, seed=seed, faults=tuple(faults),
+                                              progress=progress)

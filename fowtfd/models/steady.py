@@ -1,0 +1,107 @@
+"""Steady state of the whole FOWT at a mean wind speed: rotor operating point and platform offset.
+
+The rotor's operating point (speed, pitch, generator torque) comes from
+:mod:`.rotor.operating` (at rest the hub-relative wind is the free wind, so the two are the same
+problem).  The platform's mean pose then solves ``G^T F(xi) = 0``: thrust, drivetrain reaction,
+mooring (the implicit catenary), gravity and buoyancy in balance, with zero velocities.  It is
+solved by Newton's method on the model's exact Jacobian (CasADi), with the step limited to 20 m and
+0.05 rad so that the soft mooring's large surge offset (tens of metres) is reached from the
+neutral pose without overshooting onto the taut branch.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..errors import ConvergenceError
+from .fowt import DOFS, FowtModel
+from .rotor.controller import controller_steady_state
+from .rotor.operating import operating_point, rotor_model
+
+__all__ = ["SteadyState", "steady_state"]
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    wind_speed_m_s: float
+    x: np.ndarray            # the model's state (closed loop: controller states included)
+    u: np.ndarray            # the model's input (open loop: pitch, wind, torque; closed: wind)
+    u_open: np.ndarray       # [blade pitch, wind, generator torque (hss)] in either case
+    y: np.ndarray
+    p: np.ndarray
+    residual: float          # max |xdot| left (m/s^2, rad/s^2 scale)
+    iterations: int
+
+    def pose(self) -> np.ndarray:
+        return self.x[7:13]
+
+    def to_dict(self, model: FowtModel) -> dict:
+        out = {"wind_speed_m_s": self.wind_speed_m_s,
+               "rotor_speed_rpm": float(self.x[0] * 30 / np.pi),
+               "blade_pitch_deg": float(np.degrees(self.u_open[0])),
+               "generator_torque_Nm": float(self.u_open[2])}
+        for k, d in enumerate(DOFS):
+            v = self.x[7 + k]
+            out[f"{d}_{'m' if k < 3 else 'deg'}"] = float(v if k < 3 else np.degrees(v))
+        n = model.n_fault // 2
+        out["fairlead_tension_N"] = [float(self.y[7 + i]) for i in range(n)]
+        out["residual"] = self.residual
+        return out
+
+
+def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None = None,
+                 max_iter: int = 60, tol: float = 1e-9) -> SteadyState:
+    """Steady state of ``model`` at mean wind ``wind_m_s`` (``None``: parked, no wind, which needs a
+    model built with ``aerodynamics=False``) and fault vector ``p`` (default intact)."""
+    cfg = model.config
+    n = model.n_fault // 2
+    p = np.concatenate([np.ones(n), np.zeros(n)]) if p is None else np.asarray(p, float)
+    if wind_m_s is None:
+        omega, pitch, q_hss, wind = 0.0, 0.0, 0.0, 0.0
+    else:
+        op = operating_point(cfg, wind_m_s)
+        omega, pitch, wind = op.rotor_speed_rad_s, op.blade_pitch_rad, op.wind_speed_m_s
+        q_hss = op.generator_torque_Nm
+    x = np.zeros(model.nx)
+    x[0] = omega
+    if model.closed_loop:
+        if wind_m_s is None:
+            raise ConvergenceError("a parked steady state needs the open-loop model")
+        d = rotor_model(cfg).design
+        x[13:17] = controller_steady_state(d, omega, pitch, q_hss * d.gearbox_ratio)
+        u = np.array([wind])
+    else:
+        u = np.array([pitch, wind, q_hss])
+    xs = ca.MX.sym("xs", 6)
+    xfull = ca.vertcat(ca.DM(x[:7]), xs, ca.DM(x[13:]))
+    xdot = model.f(xfull, ca.DM(u), ca.DM.zeros(12), ca.DM(p))[0]
+    r = xdot[1:7]
+    fun = ca.Function("r", [xs], [r, ca.jacobian(r, xs)])
+    pose = np.zeros(6)
+    limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05])
+    res = np.inf
+    for it in range(1, max_iter + 1):
+        rv, J = (np.asarray(v) for v in fun(pose))
+        rv = rv.ravel()
+        res = float(np.max(np.abs(rv)))
+        if not np.isfinite(res):
+            break
+        if res < tol:
+            break
+        step = -np.linalg.solve(J, rv)
+        scale = float(np.max(np.abs(step) / limit))
+        pose = pose + (step / scale if scale > 1 else step)
+    if not res < tol:
+        worst = DOFS[int(np.nanargmax(np.abs(rv)))] if np.isfinite(res) else "(non-finite)"
+        raise ConvergenceError(f"platform equilibrium at wind {wind_m_s} m/s did not converge: "
+                               f"max |acceleration| {res:.3g} left in {worst} after {it} "
+                               f"Newton steps")
+    x[7:13] = pose
+    y = np.asarray(model.f(x, u, np.zeros(12), p)[1]).ravel()
+    xd = np.asarray(model.f(x, u, np.zeros(12), p)[0]).ravel()
+    return SteadyState(wind_speed_m_s=float(wind), x=x, u=u,
+                       u_open=np.array([pitch, wind, q_hss]), y=y, p=p,
+                       residual=float(np.max(np.abs(xd))), iterations=it)

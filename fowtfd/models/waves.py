@@ -1,0 +1,132 @@
+r"""Irregular long-crested waves: JONSWAP spectrum, random-phase components, elevation and loads.
+
+Spectrum (IEC 61400-3 / DNV-RP-C205 eq. 3.5.5, the form HydroDyn uses):
+
+.. math::  S(\omega) = (1 - 0.287\ln\gamma)\,\frac{5}{16} H_s^2\,\omega_p^4\,\omega^{-5}
+    \exp\!\Big(-\frac54\big(\tfrac{\omega_p}{\omega}\big)^4\Big)\,
+    \gamma^{\exp(-(\omega-\omega_p)^2 / (2\sigma^2\omega_p^2))},\quad
+    \sigma = 0.07\ (\omega \le \omega_p),\ 0.09\ (\omega > \omega_p).
+
+Components on the grid ``omega_k = k 2 pi / T_rec`` of a record ``T_rec`` longer than the run plus
+the preview any observer needs (so that nothing repeats within it), amplitudes
+``a_k = sqrt(2 S(omega_k) d omega)``, phases uniform in ``[0, 2 pi)`` from ``numpy``'s
+``default_rng(seed)`` (the same seed gives the same sea, bit for bit).  Only components inside the
+hydrodynamic database's band are kept (its upper end, 2.3 rad/s for the shipped one, holds 99 % of
+the default sea's variance; :func:`band_energy_fraction` reports it), so that the elevation and the
+loads describe the same sea.
+
+The elevation at the platform's reference point and the excitation load are
+``eta(t) = Re sum a_k e^{i(omega_k t + phi_k)}``, ``F(t) = Re sum X(omega_k) a_k e^{i(...)}``
+(WAMIT's ``e^{+i omega t}`` convention, :mod:`.hydro.database`), evaluated by one inverse FFT on
+the record's grid.  ``X`` is interpolated in magnitude and unwrapped phase (its phase turns by
+~0.4 rad between database frequencies, too fast for linear interpolation of real and imaginary
+parts).  :func:`elevation_at` evaluates ``eta`` at any times, e.g. ``t + t_d`` for the preview of the
+identified excitation model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.fft
+
+from ..errors import InputError
+
+__all__ = ["jonswap", "WaveComponents", "wave_components", "elevation_at", "excitation_record",
+           "band_energy_fraction"]
+
+
+def jonswap(omega: np.ndarray, hs: float, tp: float, gamma: float = 3.3) -> np.ndarray:
+    """One-sided JONSWAP spectral density [m^2 s/rad] at ``omega`` [rad/s]."""
+    w = np.asarray(omega, float)
+    wp = 2 * math.pi / tp
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        sigma = np.where(w <= wp, 0.07, 0.09)
+        r = np.exp(-((w - wp) ** 2) / (2 * sigma**2 * wp**2))
+        s = ((1 - 0.287 * math.log(gamma)) * 5 / 16 * hs**2 * wp**4 * w**-5.0
+             * np.exp(-1.25 * (wp / w) ** 4) * gamma**r)
+    return np.where(w > 0, s, 0.0)
+
+
+@dataclass(frozen=True)
+class WaveComponents:
+    omega: np.ndarray        # rad/s
+    amplitude: np.ndarray    # m
+    phase: np.ndarray        # rad
+    record_s: float
+    hs_m: float
+    tp_s: float
+    gamma: float
+    seed: int
+
+    def to_attrs(self) -> dict:
+        return {"hs_m": self.hs_m, "tp_s": self.tp_s, "gamma": self.gamma, "seed": self.seed,
+                "record_s": self.record_s}
+
+
+def _check_sea(hs: float, tp: float, gamma: float) -> None:
+    if not (math.isfinite(hs) and 0 <= hs <= 30):
+        raise InputError("hs", hs, "significant wave height in [0, 30] m")
+    if not (math.isfinite(tp) and 1 <= tp <= 40):
+        raise InputError("tp", tp, "peak period in [1, 40] s")
+    if not (math.isfinite(gamma) and 1 <= gamma <= 7):
+        raise InputError("gamma", gamma, "peak enhancement factor in [1, 7] (DNV-RP-C205)")
+
+
+def wave_components(hs: float, tp: float, *, seed: int, record_s: float,
+                    omega_band: tuple[float, float], gamma: float = 3.3) -> WaveComponents:
+    """Random-phase JONSWAP components on the grid of a ``record_s`` record, inside ``omega_band``."""
+    _check_sea(hs, tp, gamma)
+    dw = 2 * math.pi / record_s
+    k = np.arange(1, int(omega_band[1] / dw) + 1)
+    w = k * dw
+    rng = np.random.default_rng(seed)
+    phase = rng.uniform(0.0, 2 * math.pi, size=len(w))       # drawn for every k: band-independent
+    keep = w >= omega_band[0]
+    amp = np.sqrt(2 * jonswap(w, hs, tp, gamma) * dw)
+    return WaveComponents(omega=w[keep], amplitude=amp[keep], phase=phase[keep],
+                          record_s=record_s, hs_m=hs, tp_s=tp, gamma=gamma, seed=int(seed))
+
+
+def band_energy_fraction(hs: float, tp: float, gamma: float, omega_band) -> float:
+    """Fraction of the spectrum's variance inside ``omega_band``."""
+    w = np.linspace(1e-3, 20.0, 200001)
+    s = jonswap(w, hs, tp, gamma)
+    inside = (w >= omega_band[0]) & (w <= omega_band[1])
+    return float(np.trapezoid(s * inside, w) / np.trapezoid(s, w))
+
+
+def elevation_at(waves: WaveComponents, t: np.ndarray) -> np.ndarray:
+    """``eta`` [m] at the platform's reference point at times ``t`` (any, e.g. shifted)."""
+    t = np.asarray(t, float)
+    out = np.zeros(t.shape)
+    for lo in range(0, len(waves.omega), 256):                   # bounded memory
+        sl = slice(lo, lo + 256)
+        out += np.cos(np.multiply.outer(t, waves.omega[sl]) + waves.phase[sl]) @ waves.amplitude[sl]
+    return out
+
+
+def _interp_complex(w: np.ndarray, omega: np.ndarray, X: np.ndarray) -> np.ndarray:
+    mag = np.interp(w, omega, np.abs(X))
+    ph = np.interp(w, omega, np.unwrap(np.angle(X)))
+    return mag * np.exp(1j * ph)
+
+
+def excitation_record(waves: WaveComponents, db, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Elevation (N,) and excitation load (N, 6) on ``t_n = n dt`` over the whole record, by one
+    inverse FFT each (``record_s / dt`` must be an integer)."""
+    n = int(round(waves.record_s / dt))
+    if abs(n * dt - waves.record_s) > 1e-9 * waves.record_s:
+        raise InputError("dt", dt, f"a divisor of the wave record length {waves.record_s} s")
+    k = np.rint(waves.omega * waves.record_s / (2 * math.pi)).astype(int)
+    c = np.zeros(n, complex)
+    c[k] = waves.amplitude * np.exp(1j * waves.phase)
+    eta = scipy.fft.ifft(c).real * n
+    F = np.empty((n, 6))
+    for j in range(6):
+        cj = np.zeros(n, complex)
+        cj[k] = _interp_complex(waves.omega, db.omega, db.excitation[:, j]) * c[k]
+        F[:, j] = scipy.fft.ifft(cj).real * n
+    return eta, F
