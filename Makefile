@@ -30,6 +30,7 @@ bench: $(STAMP_STUDY)
 	$(PY) benchmarks/bench_mooring.py
 	$(PY) benchmarks/bench_rotor.py
 	$(PY) benchmarks/bench_identify.py
+	$(PY) benchmarks/bench_plant.py
 
 clean:
 	rm -rf $(VENV) results build *.egg-info

@@ -209,6 +209,31 @@ def _cmd_identify(args) -> dict:
     return out
 
 
+def _cmd_simulate(args) -> dict:
+    from .models.mooring import parse_fault
+    from .models.simulate import Plant, plot_simulation
+
+    cfg = load_config(args.config)
+    faults = tuple(parse_fault(f) for f in args.fault)
+    print("[simulate] building the compiled plant (cached after the first time)", file=sys.stderr)
+    plant = Plant(cfg)
+    print(f"[simulate] plant ready in {plant.compile_seconds:.1f} s "
+          f"({'compiled' if plant.compiled_now else 'from the cache'}); running "
+          f"{args.duration:g} s", file=sys.stderr)
+    res = plant.run(wind=args.wind, duration_s=args.duration, hs=args.hs, tp=args.tp,
+                    gamma=args.gamma, seed=args.seed, faults=faults, progress=True)
+    res.to_hdf5(args.out)
+    out = res.summary()
+    out.update({"compile_seconds": plant.compile_seconds, "file": args.out,
+                "faults": [str(f) for f in faults], "wind_speed_m_s": args.wind, "seed": args.seed,
+                "hs_m": args.hs, "tp_s": args.tp, "gamma": args.gamma})
+    if not args.no_plot:
+        png = str(Path(args.out).with_suffix(".png"))
+        plot_simulation(res, png)
+        out["figure"] = png
+    return out
+
+
 def _cmd_config(args) -> dict:
     return load_config(args.config).to_dict()
 
@@ -317,6 +342,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     _common(p)
     p.set_defaults(func=_cmd_identify)
+
+    p = sub.add_parser("simulate", help="time-domain plant run (closed loop, waves, faults)",
+                       description="Simulate the closed-loop nonlinear FOWT (rotor, 6-DOF platform, "
+                       "implicit catenary mooring, radiation by convolution, JONSWAP wave loads by "
+                       "superposition, baseline controller) from the steady state of the mean wind. "
+                       "Output every 0.1 s to OUT (HDF5, layout in fowtfd.models.simulate) and a PNG "
+                       "next to it. The step is generated C, compiled once and cached.")
+    p.add_argument("--wind", type=float, default=16.0, help="mean wind speed [m/s] (default 16)")
+    p.add_argument("--hs", type=float, default=2.66, help="significant wave height [m] (2.66)")
+    p.add_argument("--tp", type=float, default=7.42, help="peak period [s] (7.42)")
+    p.add_argument("--gamma", type=float, default=3.3, help="JONSWAP peak enhancement (3.3)")
+    p.add_argument("--duration", type=float, default=1600.0, help="run length [s] (1600)")
+    p.add_argument("--seed", type=int, default=0, help="wave phase seed (bit-reproducible)")
+    p.add_argument("--fault", action="append", default=[], metavar="SPEC",
+                   help="LINE:fairlead@T (line parts at the fairlead at T s) or "
+                   "LINE:anchor:THETA@T (anchor slides THETA m towards the platform); repeatable")
+    p.add_argument("--out", default="sim.h5", help="output HDF5 file (default sim.h5)")
+    p.add_argument("--no-plot", action="store_true", help="skip the PNG")
+    _common(p)
+    p.set_defaults(func=_cmd_simulate)
 
     p = sub.add_parser("config", help="print the configuration in use",
                        description="Print the configuration (built-in default or --config FILE).")

@@ -19,7 +19,8 @@ Equations.  The rotor: ``(J_R + tau^2 J_G) Omega' = Q_aero - tau Q_G`` (the pape
 platform and everything on it is one rigid body; its kinetic energy
 ``T = 1/2 nu^T R6 M_b R6^T nu`` with ``nu = [r'; omega] = G(xi) xi'`` (``omega = E(xi) xi'_ang``,
 ``R6 = diag(R, R)``, ``M_b`` the 6x6 mass matrix about the reference point in platform axes) gives
-Lagrange's equations, differentiated by CasADi:
+Lagrange's equations (:func:`rigid_body_lagrange`; the code uses the equivalent Newton-Euler
+form, :func:`rigid_body_function`):
 
 .. math::  (M(\xi) + A_\infty)\,\ddot\xi = G^T F - \Big(\frac{\partial (M\dot\xi)}{\partial\xi}
     \dot\xi - \frac{\partial T}{\partial \xi}\Big),\qquad M = G^T R_6 M_b R_6^T G,
@@ -64,7 +65,7 @@ from .rotor.controller import controller_ode
 from .rotor.operating import rotor_model
 
 __all__ = ["DOFS", "STRUCTURAL_STATES", "CONTROLLER_STATES", "OPEN_LOOP_INPUTS", "FowtModel",
-           "fowt_model", "rigid_body_function"]
+           "fowt_model", "rigid_body_function", "rigid_body_lagrange"]
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 STRUCTURAL_STATES = ("rotor_speed",) + tuple(f"{d}_rate" for d in DOFS) + DOFS
@@ -91,24 +92,111 @@ def unit_of(name: str) -> str:
     return UNITS.get(name, "")
 
 
-def rigid_body_function(M_body: np.ndarray, A_inf: np.ndarray) -> ca.Function:
-    """``xi'' = (M(xi) + A_inf)^-1 (G^T F - c(xi, xi'))`` of the rigid platform (SX, exact).
-
-    Also returns ``G^T F`` alone as ``Q`` (the generalized force) for checks."""
-    xi, dxi, F = ca.SX.sym("xi", 6), ca.SX.sym("dxi", 6), ca.SX.sym("F", 6)
+def _frames(xi):
     R = rotation_matrix(xi[3], xi[4], xi[5])
-    Z = ca.SX.zeros(3, 3)
-    R6 = ca.vertcat(ca.horzcat(R, Z), ca.horzcat(Z, R))
     cp, sp, cy, sy = ca.cos(xi[4]), ca.sin(xi[4]), ca.cos(xi[5]), ca.sin(xi[5])
     E = ca.vertcat(ca.horzcat(cy * cp, -sy, 0), ca.horzcat(sy * cp, cy, 0), ca.horzcat(-sp, 0, 1))
+    Z = ca.SX.zeros(3, 3)
     G = ca.vertcat(ca.horzcat(ca.SX.eye(3), Z), ca.horzcat(Z, E))
+    R6 = ca.vertcat(ca.horzcat(R, Z), ca.horzcat(Z, R))
+    return R, E, G, R6
+
+
+def rigid_body_function(M_body: np.ndarray, A_inf: np.ndarray) -> ca.Function:
+    """``xi'' = (G^T M6 G + A_inf)^-1 G^T (F - b - M6 G' xi')`` of the rigid platform (SX, exact).
+
+    Newton-Euler about the moving reference point O: with ``nu = [v_O; omega] = G xi'``, the
+    inertial spatial inertia ``M6 = R6 M_b R6^T`` and ``c = R c_b`` the CoG offset,
+    ``M6 nu' + b = F``, ``b = [m omega x (omega x c); omega x (I_O omega)]``.  Projected on the
+    coordinates by ``G^T`` (virtual work) these are Lagrange's equations of
+    :func:`rigid_body_lagrange`, which the tests use as the independent derivation; this form
+    has 6x fewer operations.  Also returns ``Q = G^T F``."""
+    xi, dxi, F = ca.SX.sym("xi", 6), ca.SX.sym("dxi", 6), ca.SX.sym("F", 6)
+    R, E, G, R6 = _frames(xi)
+    Mb = np.asarray(M_body, float)
+    m = Mb[0, 0]
+    S = Mb[3:6, 0:3] / m                                    # [c_b]x in platform axes
+    c = ca.mtimes(R, ca.DM([S[2, 1], S[0, 2], S[1, 0]]))
+    I_O = ca.mtimes([R, ca.DM(Mb[3:6, 3:6]), R.T])
+    M6 = ca.mtimes([R6, ca.DM(Mb), R6.T])
+    omega = ca.mtimes(E, dxi[3:6])
+    # G' xi' = [0; E' xi'_ang], E' xi'_ang by a directional derivative of E(xi) xi'_ang
+    w_const = ca.SX.sym("w", 3)
+    Edot_w = ca.substitute(ca.jtimes(ca.mtimes(E, w_const), xi, dxi), w_const, dxi[3:6])
+    b = ca.vertcat(m * ca.cross(omega, ca.cross(omega, c)), ca.cross(omega, ca.mtimes(I_O, omega)))
+    rhs = F - b - ca.mtimes(M6, ca.vertcat(ca.SX.zeros(3), Edot_w))
+    Q = ca.mtimes(G.T, F)
+    Mq = ca.mtimes([G.T, M6, G]) + ca.DM(A_inf)
+    acc = ca.solve(Mq, ca.mtimes(G.T, rhs))
+    return ca.Function("rigid_body", [xi, dxi, F], [acc, Q], ["xi", "dxi", "F"], ["acc", "Q"],
+                       {"cse": True})
+
+
+def rigid_body_lagrange(M_body: np.ndarray, A_inf: np.ndarray) -> ca.Function:
+    """The same dynamics from Lagrange's equations, ``T = 1/2 xi'^T G^T R6 M_b R6^T G xi'``
+    differentiated by CasADi: ``(M + A_inf) xi'' = G^T F - (d(M xi')/dxi xi' - dT/dxi)``
+    (the reference the tests compare :func:`rigid_body_function` with)."""
+    xi, dxi, F = ca.SX.sym("xi", 6), ca.SX.sym("dxi", 6), ca.SX.sym("F", 6)
+    R, E, G, R6 = _frames(xi)
     Mx = ca.mtimes([G.T, R6, ca.DM(M_body), R6.T, G])
     T = 0.5 * ca.mtimes([dxi.T, Mx, dxi])
     p = ca.gradient(T, dxi)
     c = ca.mtimes(ca.jacobian(p, xi), dxi) - ca.gradient(T, xi)
     Q = ca.mtimes(G.T, F)
     acc = ca.solve(Mx + ca.DM(A_inf), Q - c)
-    return ca.Function("rigid_body", [xi, dxi, F], [acc, Q], ["xi", "dxi", "F"], ["acc", "Q"])
+    return ca.Function("rigid_body_lagrange", [xi, dxi, F], [acc, Q], ["xi", "dxi", "F"],
+                       ["acc", "Q"])
+
+
+def mooring_with_stiffness(lines) -> ca.Function:
+    """``(pose, p) -> (force (6), tensions (n), d force / d pose (6x6))`` of the mooring, exact.
+
+    The same loads as :func:`.mooring.system.mooring_loads`; the stiffness by the chain rule: the
+    catenary's 2x2 Jacobian of ``(H, V)`` with respect to its spans (implicit function theorem,
+    CasADi) times the geometry's derivatives (SX).  1.5x cheaper than differentiating the whole
+    MX graph in six directions, and equal to it to rounding (``tests/test_fowt.py``)."""
+    from .mooring.catenary import catenary_function
+    from .mooring.system import _line_geometry
+
+    n = lines.n_lines
+    cat = catenary_function()
+    xz, rest = ca.MX.sym("xz", 2), ca.MX.sym("rest", 7)
+    out = cat(ca.vertcat(xz, rest))
+    cat_j = ca.Function("catenary_hv", [xz, rest], [out[0:2], ca.jacobian(out[0:2], xz)])
+    # geometry and load assembly in SX, with H, V and their span derivatives as inputs
+    q, f = ca.SX.sym("pose", 6), ca.SX.sym("fault", 2 * n)
+    HV, J = ca.SX.sym("HV", 2, n), ca.SX.sym("J", 2, 2 * n)
+    spans, force, tension, dHV = [], ca.SX.zeros(6), [], []
+    for i in range(n):
+        F, A, u, x_span, z_span = _line_geometry(lines, i, q, f)
+        s_i = ca.vertcat(x_span, z_span)
+        spans.append(s_i)
+        intact = f[i]
+        H, V = intact * HV[0, i], intact * HV[1, i]
+        load = ca.vertcat(-H * u[0], -H * u[1], -V)
+        force += ca.vertcat(load, ca.cross(F - q[0:3], load))
+        tension.append(ca.hypot(H, V))
+        dHV.append(intact * ca.mtimes(J[:, 2 * i:2 * i + 2], ca.jacobian(s_i, q)))   # 2x6
+    # total derivative: explicit geometry part + (dforce/dHV)(dHV/dpose)
+    K = ca.jacobian(force, q) + sum(
+        ca.mtimes(ca.jacobian(force, HV[:, i]), dHV[i]) for i in range(n))
+    geom = ca.Function("mooring_spans", [q, f], [ca.horzcat(*spans)])
+    assemble = ca.Function("mooring_assemble", [q, f, HV, J], [force, ca.vertcat(*tension), K],
+                           {"cse": True})
+    pose, fault = ca.MX.sym("pose", 6), ca.MX.sym("p", 2 * n)
+    S = geom(pose, fault)
+    hv, jac = [], []
+    for i in range(n):
+        p_i = ca.vertcat(lines.unstretched_length_m[i], lines.wet_weight_N_m[i],
+                         lines.dry_weight_N_m[i], lines.axial_stiffness_N[i],
+                         lines.seabed_friction[i], lines.anchors_m[i][2] * -1.0,
+                         lines.anchor_on_seabed[i])
+        a, b = cat_j(S[:, i], p_i)
+        hv.append(a)
+        jac.append(b)
+    force_, tension_, K_ = assemble(pose, fault, ca.horzcat(*hv), ca.horzcat(*jac))
+    return ca.Function("fowt_mooring", [pose, fault], [force_, tension_, K_],
+                       ["pose", "p"], ["force", "tension", "dforce_dpose"])
 
 
 def _drag_load(config: Config, pose, rate, cd: float):
@@ -211,18 +299,13 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     if closed_loop:
         xdot = ca.vertcat(xdot, dxc)
     y = ca.vertcat(omega, pose, tension, pitch, q_gen, thrust, q_aero, u_rel)
-    rest = ca.Function("fowt_rigid", [x, u, d, f_moor, tension], [xdot, y])
+    rest = ca.Function("fowt_rigid", [x, u, d, f_moor, tension], [xdot, y], {"cse": True})
     xm, um, dm = ca.MX.sym("x", nx), ca.MX.sym("u", u.numel()), ca.MX.sym("d", 12)
     p = ca.MX.sym("p", 2 * lines.n_lines)
     moor = mooring_loads(lines, xm[7:13], p)
     xdot, y = rest(xm, um, dm, moor["force_6dof"], moor["fairlead_tension"])
     x, u, d = xm, um, dm
-    pose_m = ca.MX.sym("pose", 6)
-    mo = mooring_loads(lines, pose_m, p)
-    mooring_fn = ca.Function("fowt_mooring", [pose_m, p],
-                             [mo["force_6dof"], mo["fairlead_tension"],
-                              ca.jacobian(mo["force_6dof"], pose_m)],
-                             ["pose", "p"], ["force", "tension", "dforce_dpose"])
+    mooring_fn = mooring_with_stiffness(lines)
     f = ca.Function("fowt", [x, u, d, p], [xdot, y], ["x", "u", "d", "p"], ["xdot", "y"])
     states = STRUCTURAL_STATES + (CONTROLLER_STATES if closed_loop else ())
     return FowtModel(config=config, closed_loop=closed_loop, f=f, state_names=states,

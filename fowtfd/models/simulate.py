@@ -67,7 +67,7 @@ from .mooring.system import MooringSystem
 from .steady import steady_state
 from .waves import WaveComponents, elevation_at, excitation_record, wave_components
 
-__all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps"]
+__all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps", "plot_simulation"]
 
 
 def retardation_taps(db: HydroDatabase, dt: float, memory_s: float) -> np.ndarray:
@@ -217,9 +217,13 @@ class Plant:
             if F_fine.shape != (n_fine, 6):
                 raise InputError("wave_force", f"shape {F_fine.shape}", f"({n_fine}, 6)")
             eta_fine = np.zeros(n_fine)
-        steady = steady_state(m, u_mean if self.model.aerodynamics else None) \
-            if m.closed_loop else None
+        steady = steady_state(m, u_mean if m.aerodynamics else None)
         x = np.array(x0, float) if x0 is not None else steady.x.copy()
+        if m.closed_loop:
+            u_fine = wind_fine[None, :]
+        else:       # open loop: blade pitch and generator torque held at their steady values
+            u_fine = np.vstack([np.full(n_fine, steady.u[0]), wind_fine,
+                                np.full(n_fine, steady.u[2])])
         moor = MooringSystem(self.config)
         t_out = np.arange(n) * dt
         P = np.stack([moor.fault_vector(faults, t) for t in t_out], axis=1)
@@ -235,7 +239,7 @@ class Plant:
             cols = np.arange(start, start + c)
             cols_c = np.minimum(cols, n - 1)
             fine = np.minimum(cols[:, None] * 2 * ns + idx[None], n_fine - 1)   # (c, 2ns+1)
-            U = wind_fine[fine].reshape(c, 1, -1).transpose(1, 0, 2).reshape(1, -1)
+            U = u_fine[:, fine].reshape(len(u_fine), -1)
             FW = F_fine[fine].transpose(2, 0, 1).reshape(6, -1)
             out = self.chunk_function(x, hist, U, FW, P[:, cols_c])
             xs, hs_, ys = (np.asarray(v) for v in out)
@@ -251,7 +255,7 @@ class Plant:
             if not np.all(np.isfinite(x)):
                 status = f"stopped: non-finite state at t = {t_out[stop - 1]:.1f} s"
                 break
-            if progress:
+            if progress and (stop == n or (stop // c) % max(1, n // c // 10) == 0):
                 print(f"  simulate: {t_out[stop - 1] + dt:7.1f} / {duration_s:.0f} s",
                       file=sys.stderr, flush=True)
         names = m.output_names + tuple(f"radiation_memory_{d}" for d in
@@ -343,3 +347,38 @@ def simulate(config: Config, *, wind: float, duration_s: float, hs: float, tp: f
     return Plant(config, **plant_options).run(wind=wind, duration_s=duration_s, hs=hs, tp=tp,
                                               gamma=gamma, seed=seed, faults=tuple(faults),
                                               progress=progress)
+
+
+def plot_simulation(res: SimulationResult, path: str | Path) -> Path:
+    """Rotor speed, surge, pitch, fairlead tensions and wave elevation against time (PNG)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t, o = res.time, res.outputs
+    tens = [k for k in o if k.startswith("fairlead_tension")]
+    panels = [("rotor speed [rpm]", [o["rotor_speed"] * 30 / np.pi], None),
+              ("surge [m]", [o["surge"]], None), ("pitch [deg]", [np.degrees(o["pitch"])], None),
+              ("fairlead tension [kN]", [o[k] / 1e3 for k in tens], [k[-1] for k in tens]),
+              ("wave elevation [m]", [res.wave_elevation], None)]
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 10), sharex=True)
+    for ax, (label, series, legend) in zip(axes, panels):
+        for k, v in enumerate(series):
+            ax.plot(t, v, lw=0.7, label=None if legend is None else f"line {legend[k]}")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        for f in res.faults:
+            ax.axvline(f.time_s, color="r", ls="--", lw=0.8)
+        if legend:
+            ax.legend(fontsize=7, loc="upper left")
+    axes[-1].set_xlabel("time [s]")
+    axes[0].set_title(f"fowtfd plant: {np.mean(res.wind):.1f} m/s"
+                      + (f", Hs {res.waves.hs_m} m, Tp {res.waves.tp_s} s, seed {res.waves.seed}"
+                         if res.waves is not None else "")
+                      + (", faults: " + ", ".join(str(f) for f in res.faults) if res.faults else ""),
+                      fontsize=9)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+    return Path(path)

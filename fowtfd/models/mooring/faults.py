@@ -54,6 +54,11 @@ class Fault:
         if not math.isfinite(self.time_s):
             raise InputError("fault.time_s", self.time_s, "a finite time in s")
 
+    def __str__(self) -> str:
+        """The ``--fault`` spelling: ``1:fairlead@1500``, ``2:anchor:250@1500``."""
+        mag = f":{self.magnitude_m:g}" if self.kind is FaultKind.ANCHOR else ""
+        return f"{self.line}:{self.kind.value}{mag}@{self.time_s:g}"
+
     def to_dict(self) -> dict:
         return {"line": self.line, "kind": self.kind.value, "magnitude_m": self.magnitude_m,
                 "time_s": self.time_s}
