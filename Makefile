@@ -31,6 +31,7 @@ bench: $(STAMP_STUDY)
 	$(PY) benchmarks/bench_rotor.py
 	$(PY) benchmarks/bench_identify.py
 	$(PY) benchmarks/bench_plant.py
+	$(PY) benchmarks/bench_linearize.py
 
 clean:
 	rm -rf $(VENV) results build *.egg-info

@@ -234,6 +234,67 @@ def _cmd_simulate(args) -> dict:
     return out
 
 
+def _load_ident_db(args):
+    from .models.hydro.database import load_database
+    return load_database(args.hydro)
+
+
+def _cmd_linearize(args) -> dict:
+    import time
+
+    from .linearize import linearize
+
+    t0 = time.perf_counter()
+    cfg = load_config(args.config)
+    db = _load_ident_db(args)
+    lin = linearize(cfg, args.wind, ident=args.ident, db=db, closed_loop=args.closed_loop)
+    lin.to_hdf5(args.out)
+    out = lin.summary()
+    op = out["operating_point"]
+    out["operating_point"] = {k: op[k] for k in ("rotor_speed_rpm", "blade_pitch_deg", "surge_m",
+                                                 "heave_m", "pitch_deg", "fairlead_tension_N")}
+    out["operating_point_full"] = op
+    out["modes"] = [{"name": m["name"], "frequency_hz": m["frequency_hz"],
+                     "damping_ratio": m["damping_ratio"]} for m in out["modes"]]
+    out["file"] = args.out
+    if args.mat:
+        lin.to_mat(args.mat)
+        out["mat_file"] = args.mat
+    out["seconds"] = time.perf_counter() - t0
+    if not args.json:
+        rows = [f"{m['name']:>12s} {m['frequency_hz']:10.5f} Hz  damping {100 * m['damping_ratio']:7.3f} %"
+                for m in out["modes"]]
+        out["_text"] = (f"linear model at {args.wind} m/s: {lin.n_states} states, inputs "
+                        f"{', '.join(lin.input_names)}; outputs {', '.join(lin.output_names)}\n"
+                        f"operating point: {json.dumps(out['operating_point'])}\n"
+                        + "\n".join(rows) + f"\nwritten {args.out}")
+    return out
+
+
+def _cmd_sweep(args) -> dict:
+    from .linearize import sweep
+    from .linearize.sweep import plot_bode, plot_campbell
+
+    cfg = load_config(args.config)
+    db = _load_ident_db(args)
+    res = sweep(cfg, args.wind, ident=None if args.ident is None else
+                __import__("fowtfd.identify", fromlist=["load_identification"])
+                .load_identification(args.ident, db), db=db, closed_loop=args.closed_loop,
+                progress=True)
+    out = res.to_dict()
+    if res.models:
+        res.to_hdf5(args.out)
+        out["file"] = args.out
+        if not args.no_plot:
+            stem = Path(args.out).with_suffix("")
+            out["figures"] = [str(plot_campbell(res, f"{stem}_campbell.png")),
+                              str(plot_bode(res, f"{stem}_bode.png"))]
+    elif res.failures:
+        raise InputError("--wind", [f["wind_speed_m_s"] for f in res.failures],
+                         "wind speeds whose operating point exists", res.failures[0]["error"])
+    return out
+
+
 def _cmd_config(args) -> dict:
     return load_config(args.config).to_dict()
 
@@ -338,7 +399,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--hydro", help="hydrodynamic database (default: the shipped TripleSpar one)")
     p.add_argument("--out", required=True, help="output HDF5 file, e.g. ident.h5")
     p.add_argument("--radiation-r2", type=float, default=0.99, help="target fit per pair")
-    p.add_argument("--excitation-r2", type=float, default=0.97, help="target fit per DOF")
+    p.add_argument("--excitation-r2", type=float, default=0.995, help="target fit per DOF "
+                   "(0.995: the wave band within ~2 %% of the peak)")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     _common(p)
     p.set_defaults(func=_cmd_identify)
@@ -362,6 +424,40 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     _common(p)
     p.set_defaults(func=_cmd_simulate)
+
+    p = sub.add_parser("linearize", help="the wave-excited linear model (A_c, B_c) at a wind speed",
+                       description="Exact linearization (CasADi) of the nonlinear FOWT at the steady "
+                       "operating point of a mean wind speed, with the identified radiation and "
+                       "wave-excitation models appended (the paper's eq. ssmodel). States: rotor "
+                       "speed, platform velocities and positions, radiation, excitation; inputs: "
+                       "blade pitch, wind speed, generator torque, the wave elevation delay_s "
+                       "ahead; outputs: rotor speed, surge, pitch. All deviations from the "
+                       "operating point. Writes OUT (HDF5) and optionally a MATLAB file.")
+    p.add_argument("--wind", type=float, default=16.0, help="mean wind speed [m/s] (default 16)")
+    p.add_argument("--ident", help="ident.h5 of fowtfd identify (default: identify the database, "
+                   "cached)")
+    p.add_argument("--hydro", help="hydrodynamic database (default: the shipped TripleSpar one)")
+    p.add_argument("--out", default="lin.h5", help="output HDF5 (default lin.h5)")
+    p.add_argument("--mat", help="also write this MATLAB .mat file")
+    p.add_argument("--closed-loop", action="store_true",
+                   help="linearize with the baseline controller's states (inputs: wind, wave)")
+    _common(p)
+    p.set_defaults(func=_cmd_linearize)
+
+    p = sub.add_parser("sweep", help="linearize over wind speeds; tracked modes, Campbell plot",
+                       description="Linearize at every wind speed of --wind, track the modes from "
+                       "point to point (eigenvector MAC), write OUT (HDF5) and PNGs of natural "
+                       "frequency and damping against wind speed and of Bode magnitudes at a few "
+                       "wind speeds. A point that fails is reported and the others are kept.")
+    p.add_argument("--wind", type=_values, default=_values("4:25:0.5"), metavar="SPEC",
+                   help="START:STOP:STEP (STOP included) or a,b,c (default 4:25:0.5)")
+    p.add_argument("--ident", help="ident.h5 (default: identify the database, cached)")
+    p.add_argument("--hydro", help="hydrodynamic database (default: the shipped TripleSpar one)")
+    p.add_argument("--out", default="sweep.h5", help="output HDF5 (default sweep.h5)")
+    p.add_argument("--closed-loop", action="store_true", help="with the controller's states")
+    p.add_argument("--no-plot", action="store_true", help="skip the PNGs")
+    _common(p)
+    p.set_defaults(func=_cmd_sweep)
 
     p = sub.add_parser("config", help="print the configuration in use",
                        description="Print the configuration (built-in default or --config FILE).")

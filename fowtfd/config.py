@@ -250,6 +250,7 @@ class PlantConfig:
     radiation_memory_s: float = 90.0
     output_step_s: float = 0.1
     substeps: int = 2
+    wave_ramp_s: float = 60.0
 
     def __post_init__(self):
         _check("plant.drag_coefficient", self.drag_coefficient, 0.0, 5.0)
@@ -258,6 +259,7 @@ class PlantConfig:
                              "an integer in [1, 100]")
         _check("plant.radiation_memory_s", self.radiation_memory_s, 0.0, 200.0, lo_open=True)
         _check("plant.output_step_s", self.output_step_s, 0.0, 1.0, lo_open=True)
+        _check("plant.wave_ramp_s", self.wave_ramp_s, 0.0, 1000.0)
         if not isinstance(self.substeps, int) or not 1 <= self.substeps <= 64:
             raise InputError("plant.substeps", self.substeps, "an integer in [1, 64]")
 

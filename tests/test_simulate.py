@@ -261,6 +261,7 @@ def test_simulate_cli_json_and_layout(tmp_path, capsys, monkeypatch):
         # the wave components reproduce the stored elevation
         w, a, ph = (h["waves"][k][()] for k in ("omega", "amplitude", "phase"))
         t = h["time"][()]
-        eta = np.cos(np.outer(t, w) + ph) @ a
+        from fowtfd.models.simulate import wave_ramp
+        eta = (np.cos(np.outer(t, w) + ph) @ a) * wave_ramp(t, h.attrs["wave_ramp_s"])
         assert np.allclose(eta, h["inputs"]["wave_elevation"][()], atol=1e-9)
     assert (tmp_path / "sim.png").exists()

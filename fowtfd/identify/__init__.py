@@ -6,7 +6,12 @@ four-step time-domain procedure (:mod:`.excitation`).
 forces ``mu``, ``F_rad = -A_inf xi'' - mu``), ``/excitation/A, B, C, D`` (input: wave elevation
 ``delay_s`` ahead [m], outputs: six forces per metre) with attribute ``delay_s``;
 ``/radiation/added_mass_inf_correction`` (6x6) to add to the database's ``A_inf`` with this memory
-model; the fit quality as JSON in the file's attribute ``summary``.
+model; the fit quality as JSON in the file's attribute ``summary``; the fingerprint of the
+hydrodynamic database it was fitted to in the attribute ``hydro_fingerprint``
+(:meth:`fowtfd.models.hydro.database.HydroDatabase.fingerprint`).
+
+:func:`identification_for` returns the identification of a database from a cache keyed by that
+fingerprint and the identification code's own hash (3 s the first time, milliseconds after).
 """
 
 from __future__ import annotations
@@ -19,12 +24,13 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..errors import ConfigError
 from ..io import atomic_path, provenance
 from .excitation import ExcitationModel, fit_excitation
 from .radiation import RadiationModel, fit_radiation, retardation_frf
 
 __all__ = ["Identification", "identify", "fit_radiation", "fit_excitation", "RadiationModel",
-           "ExcitationModel"]
+           "ExcitationModel", "load_identification", "identification_for"]
 
 
 @dataclass(frozen=True)
@@ -32,8 +38,12 @@ class Identification:
     radiation: RadiationModel
     excitation: ExcitationModel
     seconds: float
+    hydro_fingerprint: str = ""
+    stored_summary: dict | None = None      # the summary of a loaded file (fits are not stored)
 
     def summary(self) -> dict:
+        if self.stored_summary is not None:
+            return self.stored_summary
         r, e = self.radiation, self.excitation
         return {"radiation": {"states": r.states,
                               "pairs": {f"{i + 1}{j + 1}": {"order": f.order, "fit_r2": f.r2,
@@ -50,7 +60,8 @@ class Identification:
     def to_hdf5(self, path: str | Path) -> Path:
         path = Path(path)
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
-            f.attrs.update({**provenance(), "summary": json.dumps(self.summary())})
+            f.attrs.update({**provenance(), "summary": json.dumps(self.summary()),
+                            "hydro_fingerprint": self.hydro_fingerprint})
             g = f.create_group("radiation")
             for k in ("A", "B", "C"):
                 g.create_dataset(k, data=getattr(self.radiation, k))
@@ -114,8 +125,62 @@ class Identification:
         return Path(path)
 
 
-def identify(db, *, radiation_r2: float = 0.99, excitation_r2: float = 0.97) -> Identification:
+def identify(db, *, radiation_r2: float = 0.99, excitation_r2: float = 0.995) -> Identification:
+    """Radiation and excitation models of ``db``.  The excitation target is 0.995, above the
+    issue's 0.97: at 0.97 the surge and pitch fits are off by up to 7 % of their peak in the wave
+    band (the linear model's wave response by up to 25 % at single frequencies); at 0.995 by
+    2.4 %, for 9 more states (39)."""
     t0 = time.perf_counter()
     rad = fit_radiation(db, target_r2=radiation_r2)
     exc = fit_excitation(db, target_r2=excitation_r2)
-    return Identification(radiation=rad, excitation=exc, seconds=time.perf_counter() - t0)
+    return Identification(radiation=rad, excitation=exc, seconds=time.perf_counter() - t0,
+                          hydro_fingerprint=db.fingerprint())
+
+
+def load_identification(path: str | Path, db=None) -> Identification:
+    """Read ``ident.h5``; with ``db``, check that it was fitted to that database."""
+    path = Path(path)
+    try:
+        with h5py.File(path, "r") as f:
+            r, e = f["radiation"], f["excitation"]
+            rad = RadiationModel(A=r["A"][()], B=r["B"][()], C=r["C"][()],
+                                 added_mass_inf_correction=r["added_mass_inf_correction"][()])
+            summary = json.loads(f.attrs.get("summary", "{}"))
+            fit = {int(k): v["fit_r2"] for k, v in summary.get("excitation", {}).get("dofs",
+                                                                                  {}).items()}
+            exc = ExcitationModel(A=e["A"][()], B=e["B"][()], C=e["C"][()], D=e["D"][()],
+                                  delay_s=float(e.attrs["delay_s"]), fit_r2=fit)
+            fp = str(f.attrs.get("hydro_fingerprint", ""))
+    except FileNotFoundError:
+        raise ConfigError(f"identification file not found: {path}") from None
+    except (OSError, KeyError) as exc:
+        raise ConfigError(f"{path}: not an identification file of fowtfd identify ({exc})") from None
+    if db is not None and fp != db.fingerprint():
+        raise ConfigError(f"{path} was identified from another hydrodynamic database (fingerprint "
+                          f"{fp or 'missing'}, this database {db.fingerprint()}): run fowtfd "
+                          "identify --hydro on this database")
+    return Identification(radiation=rad, excitation=exc, seconds=0.0, hydro_fingerprint=fp,
+                          stored_summary=summary)
+
+
+def _code_hash() -> str:
+    import hashlib
+    h = hashlib.sha256()
+    for name in sorted(Path(__file__).parent.glob("*.py")):
+        h.update(name.read_bytes())
+    return h.hexdigest()[:12]
+
+
+def identification_for(db) -> Identification:
+    """The identification of ``db``, from the cache if this code fitted it before."""
+    from ..codegen import cache_dir
+    path = cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}.h5"
+    if path.exists():
+        try:
+            return load_identification(path, db)
+        except ConfigError:
+            path.unlink(missing_ok=True)
+    result = identify(db)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    result.to_hdf5(path)
+    return result

@@ -30,7 +30,7 @@ from scipy.linalg import logm
 from scipy.optimize import least_squares
 
 from ..errors import FowtfdError, InputError
-from .vectfit import r2_complex
+from .vectfit import r2_complex, vector_fit
 
 __all__ = ["impulse_response", "causal_delay", "integrate", "era", "refine", "ExcitationModel",
            "fit_excitation"]
@@ -136,8 +136,17 @@ class ExcitationModel:
         return H * np.exp(1j * omega * self.delay_s)[:, None] if with_delay else H
 
 
+def _project_out(C: np.ndarray, A: np.ndarray, B: np.ndarray, degree: int) -> np.ndarray:
+    """``C`` with ``C A^k B = 0`` for ``k < degree``: the integrated response starts with that many
+    zero derivatives, so the differentiated model ``s G(s)`` has no feedthrough (degree >= 1) and
+    falls off as ``1/w^(degree-1)`` above its poles (it would otherwise keep a floor ``|C B|``)."""
+    K = np.hstack([np.linalg.matrix_power(A, k) @ B for k in range(degree)])
+    Q, _ = np.linalg.qr(K)
+    return C - (C @ Q) @ Q.T
+
+
 def refine(t: np.ndarray, y: np.ndarray, A: np.ndarray, B: np.ndarray, C: np.ndarray,
-           max_nfev: int = 40) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+           max_nfev: int = 40, degree: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Output-error refinement of a continuous model's impulse response ``C e^{At} B`` to ``y``.
 
     Parameters: for each modal block its log-decay ``log(-a)`` (stability by construction) and
@@ -164,7 +173,7 @@ def refine(t: np.ndarray, y: np.ndarray, A: np.ndarray, B: np.ndarray, C: np.nda
                 A[k + 1, k + 1] = a
                 A[k, k + 1], A[k + 1, k] = p[i], -p[i]
                 i += 1
-        return A, p[i:].reshape(m, n)
+        return A, _project_out(p[i:].reshape(m, n), A, Bm, degree)
 
     def resid(p):
         A, Cp = build(p)
@@ -187,13 +196,94 @@ def refine(t: np.ndarray, y: np.ndarray, A: np.ndarray, B: np.ndarray, C: np.nda
     return A, Bm, Cp
 
 
+def _fit_dof(db, d, ts, ys, dt, td, target_r2, orders, degree=1, integrated=True):
+    """One DOF: ERA screening over ``orders``, output-error refinement, lowest order reaching
+    ``target_r2`` (else the best).  ``integrated``: ``ys`` is the integrated response and the
+    model gets the differentiator.  Returns (A, B, C (1 x n) in force units, R^2)."""
+    scale = float(np.abs(ys).max())
+    y = (ys / scale)[:, None]
+
+    def r2_of(A, B, C):
+        # the differentiator s G(s) = C A (sI - A)^-1 B (C B = 0), or G itself
+        Cw = (C * scale) @ A if integrated else C * scale
+        H = np.array([(Cw @ np.linalg.solve(1j * w * np.eye(len(A)) - A, B))[0, 0]
+                      for w in db.omega]) * np.exp(1j * db.omega * td)
+        return r2_complex(db.excitation[:, d], H), Cw
+
+    best = None
+    for order in orders:
+        try:
+            Ad, Bd, Cd = era(y, order, rows=min(300, len(y) // 2))
+        except FowtfdError:
+            continue
+        lam = np.linalg.eigvals(Ad)
+        if np.any(np.abs(lam) >= 1) or np.any((np.abs(lam.imag) < 1e-12) & (lam.real <= 0)):
+            continue                                       # unstable, or no real logarithm
+        Ac = logm(Ad).real / dt
+        if order <= degree:
+            continue
+        Cd = _project_out(Cd, Ac, Bd, degree)
+        r2, Cw = r2_of(Ac, Bd, Cd)
+        cand = (Ac, Bd, Cw, r2)
+        if r2 >= target_r2 - 0.05:
+            A2, B2, C2 = refine(ts, y, Ac, Bd, Cd, degree=degree)
+            r2b, Cw2 = r2_of(A2, B2, C2)
+            if r2b > r2 and np.all(np.linalg.eigvals(A2).real < 0):
+                cand = (A2, B2, Cw2, r2b)
+        if best is None or cand[3] > best[3]:
+            best = cand
+        if cand[3] >= target_r2 and np.all(np.linalg.eigvals(cand[0]).real < 0):
+            return cand
+    if best is None:
+        raise FowtfdError(f"excitation identification of DOF {d + 1} found no stable model")
+    return best
+
+
+def _fit_dof_frequency(db, d, td, target_r2, orders, floor=0.01):
+    """A DOF whose ``X`` does not vanish at ``w = 0`` (heave: ``X3(0) = rho g A_wp``): vector
+    fitting of the causal ``X(w) e^{-i w t_d}`` with relative weights ``1/max(|X|, floor max|X|)``,
+    so that the wave band, where ``|X3|`` is 1e-3 of its static value, is fitted as closely as the
+    low frequencies.  The lowest order whose stable fit reaches ``target_r2`` both unweighted (the
+    reported R^2) and weighted."""
+    w, Xd = db.omega, db.excitation[:, d]
+    h = Xd * np.exp(-1j * w * td)
+    wts = 1.0 / np.maximum(np.abs(Xd), floor * np.abs(Xd).max())
+    best = None
+    for order in orders:
+        if order < 2:
+            continue
+        m = vector_fit(w, h, order, weights=wts)
+        if np.any(m.poles.real >= 0):
+            continue
+        H = m(1j * w)
+        r2, r2w = r2_complex(h, H), r2_complex(wts * h, wts * H)
+        A, B, C = m.state_space()
+        cand = (A, B, C, r2, r2w)
+        if best is None or min(r2, r2w) > min(best[3], best[4]):
+            best = cand
+        if r2 >= target_r2 and r2w >= target_r2:
+            break
+    if best is None:
+        raise FowtfdError(f"excitation identification of DOF {d + 1} found no stable model")
+    return best[:4]
+
+
 def fit_excitation(db, *, target_r2: float = 0.97, orders=range(1, 21), eps: float = 0.01,
                    dofs=(0, 2, 4), t_fit: float = 120.0,
-                   delay_s: float | None = None) -> ExcitationModel:
+                   delay_s: float | None = None, degree=None) -> ExcitationModel:
     """The four steps of the module docstring for the DOFs ``dofs`` (others modelled as zero).
 
-    The order is the lowest in ``orders`` whose stable model reaches ``target_r2`` on every DOF;
-    ``delay_s`` overrides the automatic causalising delay."""
+    One common delay; then each DOF its own model (ERA + refinement, the lowest order in
+    ``orders`` whose stable model reaches ``target_r2``), assembled block-diagonally.  Step 3
+    assumes ``X(0) = 0``, true for surge and pitch, not for heave (``X3(0) = rho g A_wp``); a DOF
+    with ``|X(w_min)| >= 5 %`` of its peak is fitted in the frequency domain instead
+    (:func:`_fit_dof_frequency`).  A model
+    with poles shared by all DOFs (one SIMO realization) was tried first: it reached the R^2
+    targets with 14 states, but heave, whose ``|X3|`` falls from 5e6 N/m at low frequency to
+    ~1e3 in the wave band, inherited the surge and pitch poles at 1-1.7 rad/s and kept a floor of
+    ~1e5 N/m there: 100x too much heave force in the paper's sea (time-domain VAF -195 %) while
+    its grid R^2 (dominated by the low frequencies) read 0.987.  ``delay_s`` overrides the
+    automatic causalising delay."""
     if db.n_frequencies < 20:
         raise InputError("hydrodynamic database", db.n_frequencies, ">= 20 frequencies")
     X = db.excitation[:, list(dofs)]
@@ -207,39 +297,23 @@ def fit_excitation(db, *, target_r2: float = 0.97, orders=range(1, 21), eps: flo
     keep = (t >= -td - 1e-9) & (t <= -td + t_fit)
     ts, xs = t[keep] + td, x[keep]                        # shifted: starts at t = 0
     ys = integrate(dt, xs)
-    scale = np.abs(ys).max(axis=0)
-    def model_of(A, B, C):
-        C = C * scale[:, None]
-        Cw, Dw = C @ A, C @ B                               # append the differentiator
-        Cfull, Dfull = np.zeros((6, A.shape[0])), np.zeros((6, 1))
-        Cfull[list(dofs)], Dfull[list(dofs)] = Cw, Dw
-        m = ExcitationModel(A=A, B=B, C=Cfull, D=Dfull, delay_s=td, fit_r2={})
-        H = m.frequency_response(db.omega)
-        r2 = {d + 1: r2_complex(db.excitation[:, d], H[:, d]) for d in dofs}
-        return ExcitationModel(A=A, B=B, C=Cfull, D=Dfull, delay_s=td, fit_r2=r2)
-
-    # ERA screens every order cheaply; the prediction-error refinement (the costly step) runs on
-    # the orders whose ERA model is within 0.05 of the target, lowest first
-    best = None
-    for order in orders:
-        try:
-            Ad, Bd, Cd = era(ys / scale, order, rows=min(300, len(ys) // 2))
-        except FowtfdError:
-            continue
-        lam = np.linalg.eigvals(Ad)
-        if np.any(np.abs(lam) >= 1) or np.any((np.abs(lam.imag) < 1e-12) & (lam.real <= 0)):
-            continue                                       # unstable, or no real logarithm
-        Ac = logm(Ad).real / dt
-        screened = model_of(Ac, Bd, Cd)
-        if min(screened.fit_r2.values()) < target_r2 - 0.05:
-            if best is None or min(screened.fit_r2.values()) > min(best.fit_r2.values()):
-                best = screened
-            continue
-        model = model_of(*refine(ts, ys / scale, Ac, Bd, Cd))
-        if best is None or min(model.fit_r2.values()) > min(best.fit_r2.values()):
-            best = model
-        if min(model.fit_r2.values()) >= target_r2 and np.all(np.linalg.eigvals(model.A).real < 0):
-            return model
-    if best is None:
-        raise FowtfdError("excitation identification found no stable model")
-    return best
+    blocks, r2 = [], {}
+    for k, d in enumerate(dofs):
+        deg = (degree.get(d + 1, 1) if isinstance(degree, dict) else degree) or 1
+        # step 3 applies where X vanishes at w = 0 (surge, pitch); heave's X3(0) = rho g A_wp
+        # does not, and there the shifted response is fitted as it is
+        vanishes = abs(X[0, k]) < 0.05 * np.abs(X[:, k]).max()
+        if vanishes:
+            A, B, Cw, fit = _fit_dof(db, d, ts, ys[:, k], dt, td, target_r2, orders, deg)
+        else:
+            A, B, Cw, fit = _fit_dof_frequency(db, d, td, target_r2, orders)
+        blocks.append((d, A, B, Cw))
+        r2[d + 1] = fit
+    n = sum(len(b[1]) for b in blocks)
+    A, B, C = np.zeros((n, n)), np.zeros((n, 1)), np.zeros((6, n))
+    i = 0
+    for d, Ab, Bb, Cb in blocks:
+        k = len(Ab)
+        A[i:i + k, i:i + k], B[i:i + k], C[d, i:i + k] = Ab, Bb, Cb
+        i += k
+    return ExcitationModel(A=A, B=B, C=C, D=np.zeros((6, 1)), delay_s=td, fit_r2=r2)

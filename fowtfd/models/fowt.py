@@ -49,7 +49,7 @@ and generator torque in use, thrust and aerodynamic torque, the hub-relative win
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import casadi as ca
@@ -237,6 +237,7 @@ class FowtModel:
     added_mass_inf: np.ndarray
     aerodynamics: bool
     drag_coefficient: float
+    cache: dict = field(default_factory=dict, compare=False, repr=False)   # derived Functions
 
     @property
     def nx(self) -> int:
@@ -321,10 +322,16 @@ def _neutral_mooring_vertical(config: Config) -> float:
     return -float(MooringSystem(config).evaluate().force_6dof[2])
 
 
-@lru_cache(maxsize=16)
-def _cached(config, closed_loop, db_key, aerodynamics, drag, corr):
-    db = load_database(db_key)
-    return _build(config, closed_loop, db, aerodynamics, drag, corr)
+_MODELS: dict = {}
+
+
+def _cached(config, closed_loop, db, aerodynamics, drag, corr):
+    key = (config, closed_loop, db.fingerprint(), aerodynamics, drag, corr)
+    if key not in _MODELS:
+        if len(_MODELS) >= 32:
+            _MODELS.pop(next(iter(_MODELS)))
+        _MODELS[key] = _build(config, closed_loop, db, aerodynamics, drag, corr)
+    return _MODELS[key]
 
 
 def fowt_model(config: Config, *, closed_loop: bool = False, db: HydroDatabase | None = None,
@@ -340,6 +347,10 @@ def fowt_model(config: Config, *, closed_loop: bool = False, db: HydroDatabase |
     cd = config.plant.drag_coefficient if drag else 0.0
     corr = None if added_mass_inf_correction is None else tuple(
         np.asarray(added_mass_inf_correction, float).ravel())
-    if db is None:
-        return _cached(config, closed_loop, None, aerodynamics, cd, corr)
-    return _build(config, closed_loop, db, aerodynamics, cd, corr)
+    return _cached(config, closed_loop, db if db is not None else _shipped(), aerodynamics, cd,
+                   corr)
+
+
+@lru_cache(maxsize=1)
+def _shipped() -> HydroDatabase:
+    return load_database()

@@ -16,7 +16,11 @@ What the plant computes, and how:
   is second order in the 0.1 s motion, below 1e-4 of the tension change, ``tests/test_simulate.py``
   compares it with the catenary at every RK4 stage, ``mooring_per_stage=True``, 2.4x slower).
 * **Wave excitation** by superposition of the JONSWAP components with ``X(w)`` (:mod:`.waves`),
-  sampled at the RK4 stages' half steps.
+  sampled at the RK4 stages' half steps.  The sea starts calm and builds up over
+  ``[plant] wave_ramp_s`` (60 s, raised cosine, on the elevation and the loads alike): switching a
+  full sea on at once is a step in the wave load that rings the 300-600 s surge and sway modes for
+  the whole run (0.6 m at Hs 0.5 m), which the sea itself does not do.  The stored elevation and
+  :meth:`SimulationResult.elevation_at` (the preview for an observer) carry the same ramp.
 * **Faults**: the mooring fault vector switches at the fault time (:mod:`.mooring.faults`); a
   broken line's load is zero from that output step on, an anchor drag moves the anchor.  The
   catenary handles slack lines and large offsets; a run where the model leaves its range
@@ -38,10 +42,11 @@ HDF5 layout of :meth:`SimulationResult.to_hdf5` (every dataset has a ``units`` a
                                         aero_torque, wind_relative)
     /inputs/blade_pitch, /inputs/generator_torque, /inputs/wind_speed, /inputs/wave_elevation
     /waves/omega, /waves/amplitude, /waves/phase   the components: eta(t) at any (shifted) t is
-                                        sum a cos(omega t + phase) (fowtfd.models.waves.elevation_at)
+                                        r(t) sum a cos(omega t + phase), r the start-up ramp
+                                        (wave_ramp; SimulationResult.elevation_at)
     /states                       (N, nx) the plant's state at each output time
     attributes: config (JSON), faults (list of strings), wind_speed_m_s, seed, hs_m, tp_s, gamma,
-                dt_s, substeps, radiation_memory_s, status, provenance
+                dt_s, substeps, radiation_memory_s, wave_ramp_s, status, provenance
 """
 
 from __future__ import annotations
@@ -67,7 +72,16 @@ from .mooring.system import MooringSystem
 from .steady import steady_state
 from .waves import WaveComponents, elevation_at, excitation_record, wave_components
 
-__all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps", "plot_simulation"]
+__all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps", "plot_simulation",
+           "wave_ramp"]
+
+
+def wave_ramp(t: np.ndarray, ramp_s: float) -> np.ndarray:
+    """Raised-cosine start of the sea, 0 at t <= 0 to 1 at ``ramp_s`` (1 everywhere if 0)."""
+    if ramp_s <= 0:
+        return np.ones_like(np.asarray(t, float))
+    x = np.clip(np.asarray(t, float) / ramp_s, 0.0, 1.0)
+    return 0.5 * (1 - np.cos(np.pi * x))
 
 
 def retardation_taps(db: HydroDatabase, dt: float, memory_s: float) -> np.ndarray:
@@ -168,14 +182,16 @@ class Plant:
     def run(self, *, wind: float | np.ndarray, duration_s: float, hs: float = 0.0,
             tp: float = 10.0, gamma: float = 3.3, seed: int = 0, faults: tuple[Fault, ...] = (),
             progress: bool = False, x0: np.ndarray | None = None,
-            wave_force: np.ndarray | None = None,
+            wave_force: np.ndarray | None = None, open_loop_inputs: dict | None = None,
             preview_s: float = 300.0) -> "SimulationResult":
         """Simulate ``duration_s`` from the steady state of the mean wind.
 
         ``wind``: a constant [m/s], or a series at the output step of length ``samples``
         (``duration_s / dt``) or, for the RK4 stages, ``2 substeps samples + 1`` at half substeps.
         ``wave_force`` (optional, (2 ns N + 1, 6)): replaces the JONSWAP loads (e.g. a regular
-        wave for checks).  ``x0``: start from this state instead of the steady state."""
+        wave for checks).  ``x0``: start from this state instead of the steady state.
+        ``open_loop_inputs`` (open-loop plants only): ``{"blade_pitch": series, "generator_torque":
+        series}`` at the output step (held between samples), replacing the steady values."""
         t_start = time.perf_counter()
         dt, ns, m = self.dt, self.ns, self.model
         n = int(round(duration_s / dt))
@@ -211,7 +227,8 @@ class Plant:
             waves = wave_components(hs, tp, seed=seed, record_s=record, omega_band=band,
                                     gamma=gamma)
             eta_fine, F_fine = excitation_record(waves, self.db, dt / (2 * ns))
-            eta_fine, F_fine = eta_fine[:n_fine], F_fine[:n_fine]
+            ramp = wave_ramp(np.arange(n_fine) * dt / (2 * ns), self.config.plant.wave_ramp_s)
+            eta_fine, F_fine = eta_fine[:n_fine] * ramp, F_fine[:n_fine] * ramp[:, None]
         else:
             F_fine = np.asarray(wave_force, float)
             if F_fine.shape != (n_fine, 6):
@@ -220,10 +237,22 @@ class Plant:
         steady = steady_state(m, u_mean if m.aerodynamics else None)
         x = np.array(x0, float) if x0 is not None else steady.x.copy()
         if m.closed_loop:
+            if open_loop_inputs:
+                raise InputError("open_loop_inputs", list(open_loop_inputs),
+                                 "none for a closed-loop plant (the controller sets them)")
             u_fine = wind_fine[None, :]
         else:       # open loop: blade pitch and generator torque held at their steady values
             u_fine = np.vstack([np.full(n_fine, steady.u[0]), wind_fine,
                                 np.full(n_fine, steady.u[2])])
+            for row, key in ((0, "blade_pitch"), (2, "generator_torque")):
+                series = (open_loop_inputs or {}).get(key)
+                if series is None:
+                    continue
+                series = np.asarray(series, float)
+                if series.shape != (n,) or not np.all(np.isfinite(series)):
+                    raise InputError(f"open_loop_inputs[{key!r}]", f"shape {series.shape}",
+                                     f"{n} finite samples at the output step")
+                u_fine[row] = series[np.minimum(np.arange(n_fine) // (2 * ns), n - 1)]
         moor = MooringSystem(self.config)
         t_out = np.arange(n) * dt
         P = np.stack([moor.fault_vector(faults, t) for t in t_out], axis=1)
@@ -303,7 +332,8 @@ class SimulationResult:
         """Wave elevation at the platform at any times (e.g. ``time + delay`` for a preview)."""
         if self.waves is None:
             raise InputError("waves", None, "a run with JONSWAP waves (this one had given loads)")
-        return elevation_at(self.waves, t)
+        t = np.asarray(t, float)
+        return elevation_at(self.waves, t) * wave_ramp(t, self.config.plant.wave_ramp_s)
 
     def to_hdf5(self, path: str | Path) -> Path:
         import h5py
@@ -334,6 +364,7 @@ class SimulationResult:
             h.attrs["dt_s"] = self.dt
             h.attrs["substeps"] = self.substeps
             h.attrs["radiation_memory_s"] = self.config.plant.radiation_memory_s
+            h.attrs["wave_ramp_s"] = self.config.plant.wave_ramp_s
             h.attrs["status"] = self.status
             h.attrs["wind_speed_m_s"] = float(np.mean(self.wind))
             h.attrs["provenance"] = json.dumps(provenance())

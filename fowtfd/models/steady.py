@@ -52,6 +52,19 @@ class SteadyState:
         return out
 
 
+def _residual_function(model: FowtModel) -> ca.Function:
+    """Platform accelerations at rest and their Jacobian w.r.t. the pose (built once per model)."""
+    if "steady_residual" not in model.cache:
+        xs, fixed = ca.MX.sym("pose", 6), ca.MX.sym("x", model.nx)
+        u = ca.MX.sym("u", len(model.input_names))
+        p = ca.MX.sym("p", model.n_fault)
+        xfull = ca.vertcat(fixed[:7], xs, fixed[13:])
+        r = model.f(xfull, u, ca.DM.zeros(12), p)[0][1:7]
+        model.cache["steady_residual"] = ca.Function("steady_residual", [xs, fixed, u, p],
+                                                     [r, ca.jacobian(r, xs)])
+    return model.cache["steady_residual"]
+
+
 def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None = None,
                  max_iter: int = 60, tol: float = 1e-9) -> SteadyState:
     """Steady state of ``model`` at mean wind ``wind_m_s`` (``None``: parked, no wind, which needs a
@@ -75,16 +88,13 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
         u = np.array([wind])
     else:
         u = np.array([pitch, wind, q_hss])
-    xs = ca.MX.sym("xs", 6)
-    xfull = ca.vertcat(ca.DM(x[:7]), xs, ca.DM(x[13:]))
-    xdot = model.f(xfull, ca.DM(u), ca.DM.zeros(12), ca.DM(p))[0]
-    r = xdot[1:7]
-    fun = ca.Function("r", [xs], [r, ca.jacobian(r, xs)])
+    fun = _residual_function(model)
+    fixed, uu, pp = ca.DM(x), ca.DM(u), ca.DM(p)
     pose = np.zeros(6)
     limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05])
     res = np.inf
     for it in range(1, max_iter + 1):
-        rv, J = (np.asarray(v) for v in fun(pose))
+        rv, J = (np.asarray(v) for v in fun(pose, fixed, uu, pp))
         rv = rv.ravel()
         res = float(np.max(np.abs(rv)))
         if not np.isfinite(res):

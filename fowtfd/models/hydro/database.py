@@ -148,6 +148,16 @@ class HydroDatabase:
         except ConfigError as exc:
             raise ConfigError(str(exc).replace("HydroDatabase", str(path))) from None
 
+    def fingerprint(self) -> str:
+        """A short hash of the numbers (grid, coefficients, stiffness, environment): identified
+        models carry it so that they are never used with another database."""
+        import hashlib
+        h = hashlib.sha256()
+        for key in _UNITS:
+            h.update(np.ascontiguousarray(getattr(self, key)).tobytes())
+        h.update(np.array([self.rho, self.g, self.water_depth, self.wave_heading_deg]).tobytes())
+        return h.hexdigest()[:16]
+
     def summary(self, at_omega=(0.05, 0.3, 0.6, 1.0, 2.0)) -> dict:
         """A JSON-able summary: grid, diagonal A, B, |X| at a few frequencies, A_inf, stiffness."""
         rows = []

@@ -1,0 +1,12 @@
+"""Automatic linearization: the wave-excited linear model at any wind speed (:mod:`.model`) and
+sweeps over the wind range with tracked modes (:mod:`.sweep`).
+
+    >>> from fowtfd.linearize import linearize, sweep
+    >>> lin = linearize(wind_speed=16.0)          # the paper's A_c, B_c (default configuration)
+    >>> sys = lin.to_statespace()                 # python-control
+"""
+
+from .model import PAPER_OUTPUTS, LinearModel, linearize, mode_table
+from .sweep import SweepResult, sweep
+
+__all__ = ["LinearModel", "linearize", "mode_table", "PAPER_OUTPUTS", "SweepResult", "sweep"]

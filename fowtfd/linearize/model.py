@@ -1,0 +1,280 @@
+r"""The wave-excited linear model (the paper's eq. ssmodel) by exact linearization.
+
+At the steady operating point of a mean wind speed (:mod:`fowtfd.models.steady`) the nonlinear
+model ``x' = f(x, u, d, p)`` (:mod:`fowtfd.models.fowt`) is differentiated by CasADi, through the
+mooring's implicit catenary, into
+
+* ``A_1 = df/dx``, ``B_1 = df/du`` (structural states ``[Omega, xi' (6), xi (6)]``; open loop
+  ``u = [blade pitch, wind speed, generator torque]``),
+* ``B_2 = df/dmu`` and ``B_3 = df/dF_wave``, the columns of the radiation-memory and wave loads,
+
+and the identified hydrodynamics (:mod:`fowtfd.identify`) are appended as in the paper:
+
+.. math::  \begin{bmatrix}\dot x_s\\ \dot x_r\\ \dot x_w\end{bmatrix} =
+    \begin{bmatrix}A_1 & B_2 C_r & B_3 C_w\\ [0\ B_r\ 0] & A_r & 0\\ 0 & 0 & A_w\end{bmatrix}
+    \begin{bmatrix}x_s\\ x_r\\ x_w\end{bmatrix} +
+    \begin{bmatrix}B_1 & B_3 D_w\\ 0 & 0\\ 0 & B_w\end{bmatrix}
+    \begin{bmatrix}u\\ \eta(t + t_d)\end{bmatrix}
+
+``B_r`` acts on the platform velocities.  The model uses the infinite-frequency added mass *plus*
+the identification's ``added_mass_inf_correction`` (the radiation fit's high-frequency term).  The
+wave input is the elevation at the platform ``t_d = delay_s`` seconds **ahead** (the excitation
+model is causal only with that preview, :mod:`fowtfd.identify.excitation`), named
+``wave_elevation_preview``.  Every state, input and output is a deviation from the operating
+point (``x_op``, ``u_op``, ``y_op``).  Outputs by default the paper's: rotor speed, surge, pitch
+(``C`` selects them, ``D = 0``); any output of the nonlinear model can be asked for.
+
+``closed_loop=True`` linearizes the model with the baseline controller's four states instead
+(inputs: wind speed and the wave preview), for studies of the controller's effect on the modes.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from ..config import Config, load_config
+from ..errors import InputError
+from ..io import atomic_path, provenance
+from ..models.fowt import DOFS, FowtModel, fowt_model
+from ..models.steady import steady_state
+
+__all__ = ["LinearModel", "linearize", "PAPER_OUTPUTS", "mode_table"]
+
+PAPER_OUTPUTS = ("rotor_speed", "surge", "pitch")
+WAVE_INPUT = "wave_elevation_preview"
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """``dx/dt = A x + B u``, ``y = C x + D u`` about an operating point; named signals."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    state_names: tuple[str, ...]
+    input_names: tuple[str, ...]
+    output_names: tuple[str, ...]
+    x_op: np.ndarray
+    u_op: np.ndarray
+    y_op: np.ndarray
+    wind_speed_m_s: float
+    delay_s: float
+    operating_point: dict
+    closed_loop: bool = False
+    blocks: dict = field(default_factory=dict)     # name -> slice of the state vector
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def n_states(self) -> int:
+        return self.A.shape[0]
+
+    def to_statespace(self):
+        """A python-control ``StateSpace`` with the signal names."""
+        import control
+        return control.ss(self.A, self.B, self.C, self.D, states=list(self.state_names),
+                          inputs=list(self.input_names), outputs=list(self.output_names),
+                          name=f"fowtfd_{self.wind_speed_m_s:g}mps")
+
+    def discretize(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """Zero-order-hold ``(A_d, B_d)`` at sample time ``dt`` (matrix exponential of the
+        augmented ``[[A, B], [0, 0]]``): exact for inputs held over each sample."""
+        import scipy.linalg
+        n, m = self.B.shape
+        M = np.zeros((n + m, n + m))
+        M[:n, :n], M[:n, n:] = self.A, self.B
+        E = scipy.linalg.expm(M * dt)
+        return E[:n, :n], E[:n, n:]
+
+    def simulate(self, u: np.ndarray, dt: float, x0: np.ndarray | None = None) -> np.ndarray:
+        """Outputs (N, p) for input deviations ``u`` (N, m) held over samples of ``dt``
+        (ZOH), from ``x0`` (default the operating point: zero deviation)."""
+        Ad, Bd = self.discretize(dt)
+        u = np.asarray(u, float)
+        x = np.zeros(self.n_states) if x0 is None else np.array(x0, float)
+        y = np.empty((len(u), self.C.shape[0]))
+        for k in range(len(u)):
+            y[k] = self.C @ x + self.D @ u[k]
+            x = Ad @ x + Bd @ u[k]
+        return y
+
+    def modes(self) -> list[dict]:
+        return mode_table(self.A, self.state_names, self.blocks)
+
+    def summary(self) -> dict:
+        return {"wind_speed_m_s": self.wind_speed_m_s, "states": list(self.state_names),
+                "inputs": list(self.input_names), "outputs": list(self.output_names),
+                "n_states": self.n_states, "delay_s": self.delay_s,
+                "closed_loop": self.closed_loop, "operating_point": self.operating_point,
+                "modes": [m for m in self.modes() if m["name"] not in ("excitation", "radiation")],
+                "radiation_states": self.blocks["radiation"].stop - self.blocks["radiation"].start,
+                "excitation_states": self.blocks["excitation"].stop
+                - self.blocks["excitation"].start,
+                "stable": bool(np.all(np.linalg.eigvals(self.A).real < 0))}
+
+    # ---------------------------------------------------------------- files
+    def to_hdf5(self, path: str | Path) -> Path:
+        import h5py
+        with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
+            for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op"):
+                h.create_dataset(k, data=getattr(self, k))
+            for k, names in (("state_names", self.state_names), ("input_names", self.input_names),
+                             ("output_names", self.output_names)):
+                h.create_dataset(k, data=np.array(names, dtype=h5py.string_dtype()))
+            h.attrs.update({"wind_speed_m_s": self.wind_speed_m_s, "delay_s": self.delay_s,
+                            "closed_loop": self.closed_loop,
+                            "operating_point": json.dumps(self.operating_point),
+                            "blocks": json.dumps({k: [v.start, v.stop]
+                                                  for k, v in self.blocks.items()}),
+                            "meta": json.dumps(self.meta),
+                            "units": "SI: rad, rad/s, m, m/s, N, N m; deviations from the "
+                                     "operating point", **provenance()})
+        return Path(path)
+
+    @classmethod
+    def from_hdf5(cls, path: str | Path) -> "LinearModel":
+        import h5py
+        with h5py.File(path, "r") as h:
+            arr = {k: h[k][()] for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op")}
+            names = {k: tuple(v.decode() if isinstance(v, bytes) else str(v) for v in h[k][()])
+                     for k in ("state_names", "input_names", "output_names")}
+            a = dict(h.attrs)
+        return cls(**arr, **names, wind_speed_m_s=float(a["wind_speed_m_s"]),
+                   delay_s=float(a["delay_s"]), closed_loop=bool(a["closed_loop"]),
+                   operating_point=json.loads(a["operating_point"]),
+                   blocks={k: slice(*v) for k, v in json.loads(a["blocks"]).items()},
+                   meta=json.loads(a.get("meta", "{}")))
+
+    def to_mat(self, path: str | Path) -> Path:
+        """MATLAB file with A, B, C, D, x_op, u_op, y_op and the names as cell arrays."""
+        import scipy.io
+        data = {k: getattr(self, k) for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op")}
+        for k in ("state_names", "input_names", "output_names"):
+            data[k] = np.array(getattr(self, k), dtype=object)
+        data["wind_speed_m_s"] = self.wind_speed_m_s
+        data["delay_s"] = self.delay_s
+        with atomic_path(path) as tmp:
+            with open(tmp, "wb") as fh:
+                scipy.io.savemat(fh, data)
+        return Path(path)
+
+
+def mode_table(A: np.ndarray, state_names, blocks: dict) -> list[dict]:
+    """Eigenvalues of ``A`` as modes, each named after the group of states with the largest
+    participation factor ``|v_i w_i|`` (right and left eigenvectors): ``rotor``, a DOF
+    (its velocity and position), ``controller``, ``radiation`` or ``excitation``.  One entry per
+    complex pair; sorted by natural frequency."""
+    lam, V = np.linalg.eig(A)
+    W = np.linalg.inv(V)
+    P = np.abs(V * W.T)                       # participation of state i in mode k: P[i, k]
+    groups = {"rotor": [0]}
+    for k, d in enumerate(DOFS):
+        groups[d] = [1 + k, 7 + k]
+    for name, sl in blocks.items():
+        if name not in ("structural",):
+            groups[name] = list(range(sl.start, sl.stop))
+    out = []
+    for k, l in enumerate(lam):
+        if l.imag < -1e-12:
+            continue
+        part = {g: float(P[idx, k].sum()) for g, idx in groups.items()}
+        name = max(part, key=part.get)
+        wn = abs(l)
+        out.append({"name": name, "eigenvalue": [float(l.real), float(l.imag)],
+                    "frequency_hz": float(wn / (2 * np.pi)),
+                    "damped_frequency_hz": float(abs(l.imag) / (2 * np.pi)),
+                    "damping_ratio": float(-l.real / wn) if wn > 0 else 1.0,
+                    "participation": round(part[name] / sum(part.values()), 4)})
+    return sorted(out, key=lambda m: m["frequency_hz"])
+
+
+def _jacobian_function(model: FowtModel, outputs: tuple[str, ...]) -> ca.Function:
+    key = ("linearize", outputs)
+    if key not in model.cache:
+        x, u = ca.MX.sym("x", model.nx), ca.MX.sym("u", len(model.input_names))
+        d, p = ca.MX.sym("d", 12), ca.MX.sym("p", model.n_fault)
+        xdot, y = model.f(x, u, d, p)
+        idx = [model.output_index(n) for n in outputs]
+        ysel = ca.vertcat(*[y[i] for i in idx])
+        model.cache[key] = ca.Function(
+            "linearize", [x, u, d, p],
+            [ca.jacobian(xdot, x), ca.jacobian(xdot, u), ca.jacobian(xdot, d),
+             ca.jacobian(ysel, x), ca.jacobian(ysel, u), ysel])
+    return model.cache[key]
+
+
+def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=None, db=None,
+              closed_loop: bool = False, outputs: tuple[str, ...] = PAPER_OUTPUTS,
+              faults=()) -> LinearModel:
+    """The wave-excited linear model at mean ``wind_speed`` [m/s] (module docstring).
+
+    ``ident``: an :class:`fowtfd.identify.Identification` or an ``ident.h5`` path (default: the
+    identification of ``db``, cached); ``db``: the hydrodynamic database (default: shipped).
+    ``faults``: mooring faults applied (a faulted linear model, e.g. to study detectability)."""
+    from ..identify import identification_for, load_identification
+    from ..models.hydro.database import load_database
+    from ..models.mooring.faults import fault_parameters
+
+    t0 = time.perf_counter()
+    config = config if config is not None else load_config()
+    db = db if db is not None else load_database()
+    if ident is None:
+        ident = identification_for(db)
+    elif isinstance(ident, (str, Path)):
+        ident = load_identification(ident, db)
+    elif ident.hydro_fingerprint and ident.hydro_fingerprint != db.fingerprint():
+        raise InputError("ident", "an identification of another hydrodynamic database",
+                         f"one fitted to this database (fingerprint {db.fingerprint()})")
+    model = fowt_model(config, closed_loop=closed_loop, db=db if db is not None else None,
+                       added_mass_inf_correction=ident.radiation.added_mass_inf_correction)
+    bad = [n for n in outputs if n not in model.output_names]
+    if bad:
+        raise InputError("outputs", bad, f"names from {list(model.output_names)}")
+    p = fault_parameters(faults, config.mooring.n_lines)
+    steady = steady_state(model, wind_speed, p=p)
+    A1, B1, Bd, Cx, Du, y0 = (np.asarray(v) for v in _jacobian_function(model, tuple(outputs))(
+        steady.x, steady.u, np.zeros(12), p))
+    rad, exc = ident.radiation, ident.excitation
+    ns, nr, nw = model.nx, rad.states, exc.states
+    n = ns + nr + nw
+    B3, B2 = Bd[:, 0:6], Bd[:, 6:12]
+    A = np.zeros((n, n))
+    A[:ns, :ns] = A1
+    A[:ns, ns:ns + nr] = B2 @ rad.C
+    A[:ns, ns + nr:] = B3 @ exc.C
+    A[ns:ns + nr, 1:7] = rad.B
+    A[ns:ns + nr, ns:ns + nr] = rad.A
+    A[ns + nr:, ns + nr:] = exc.A
+    nu = B1.shape[1]
+    B = np.zeros((n, nu + 1))
+    B[:ns, :nu] = B1
+    B[:ns, nu] = (B3 @ exc.D).ravel()
+    B[ns + nr:, nu] = exc.B.ravel()
+    C = np.zeros((len(outputs), n))
+    C[:, :ns] = Cx
+    D = np.zeros((len(outputs), nu + 1))
+    D[:, :nu] = Du
+    names = (model.state_names + tuple(f"radiation_{k + 1}" for k in range(nr))
+             + tuple(f"excitation_{k + 1}" for k in range(nw)))
+    blocks = {"structural": slice(0, 13), "radiation": slice(ns, ns + nr),
+              "excitation": slice(ns + nr, n)}
+    if closed_loop:
+        blocks["controller"] = slice(13, ns)
+    x_op = np.concatenate([steady.x, np.zeros(nr + nw)])
+    u_op = np.concatenate([steady.u, [0.0]])
+    op = steady.to_dict(model)
+    return LinearModel(A=A, B=B, C=C, D=D, state_names=names,
+                       input_names=tuple(model.input_names) + (WAVE_INPUT,),
+                       output_names=tuple(outputs), x_op=x_op, u_op=u_op, y_op=y0.ravel(),
+                       wind_speed_m_s=float(wind_speed), delay_s=float(exc.delay_s),
+                       operating_point=op, closed_loop=closed_loop, blocks=blocks,
+                       meta={"config": config.source, "hydro_fingerprint": db.fingerprint(),
+                             "radiation_states": nr, "excitation_states": nw,
+                             "faults": [str(f) for f in faults],
+                             "seconds": time.perf_counter() - t0})

@@ -1,0 +1,218 @@
+"""Linearization sweeps over wind speeds: modes tracked from point to point, Campbell-style plots.
+
+Tracking: the modes of neighbouring wind speeds are paired by the Hungarian assignment
+(``scipy.optimize.linear_sum_assignment``) on ``1 - MAC`` of their eigenvectors restricted to the
+structural (and controller) states, plus a small penalty on the relative frequency change, so that
+crossing modes keep their identity.  Each tracked mode is named by the group that dominates it most
+often along the sweep (participation factors, :func:`.model.mode_table`).  The identified
+radiation and excitation modes do not depend on the wind and are not tracked.
+
+A point that fails (e.g. an operating point that does not converge) is recorded with its error and
+the sweep goes on; the finished points are kept.
+
+Serial on purpose: one point costs ~15 ms (steady state and exact Jacobians of a cached CasADi
+Function), less than starting a worker process (``benchmarks/bench_linearize.py``).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from ..config import Config, load_config
+from ..errors import FowtfdError
+from ..io import atomic_path, provenance
+from .model import PAPER_OUTPUTS, LinearModel, linearize
+
+__all__ = ["SweepResult", "sweep", "plot_campbell", "plot_bode"]
+
+
+@dataclass
+class SweepResult:
+    wind_speeds: np.ndarray                 # the points that succeeded
+    models: list[LinearModel]
+    mode_names: list[str]
+    frequency_hz: np.ndarray                # (points, modes)
+    damping_ratio: np.ndarray               # (points, modes)
+    failures: list[dict] = field(default_factory=list)
+    seconds: float = 0.0
+
+    def to_dict(self) -> dict:
+        return {"wind_speeds_m_s": self.wind_speeds.tolist(), "points": len(self.models),
+                "modes": [{"name": n, "frequency_hz": self.frequency_hz[:, k].tolist(),
+                           "damping_ratio": self.damping_ratio[:, k].tolist()}
+                          for k, n in enumerate(self.mode_names)],
+                "failures": self.failures, "seconds": self.seconds}
+
+    def to_hdf5(self, path: str | Path) -> Path:
+        import h5py
+        with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
+            h.create_dataset("wind_speed", data=self.wind_speeds).attrs["units"] = "m/s"
+            g = h.create_group("modes")
+            g.create_dataset("names", data=np.array(self.mode_names, dtype=h5py.string_dtype()))
+            g.create_dataset("frequency_hz", data=self.frequency_hz).attrs["units"] = "Hz"
+            g.create_dataset("damping_ratio", data=self.damping_ratio).attrs["units"] = "-"
+            pts = h.create_group("points")
+            for k, m in enumerate(self.models):
+                p = pts.create_group(f"{k:03d}")
+                p.attrs["wind_speed_m_s"] = m.wind_speed_m_s
+                for key in ("A", "B", "C", "D", "x_op", "u_op", "y_op"):
+                    p.create_dataset(key, data=getattr(m, key))
+                p.attrs["operating_point"] = json.dumps(m.operating_point)
+            if self.models:
+                m = self.models[0]
+                for key, names in (("state_names", m.state_names), ("input_names", m.input_names),
+                                   ("output_names", m.output_names)):
+                    h.create_dataset(key, data=np.array(names, dtype=h5py.string_dtype()))
+            h.attrs["failures"] = json.dumps(self.failures)
+            h.attrs.update(provenance())
+        return Path(path)
+
+
+def _tracked_vectors(model: LinearModel):
+    """Eigenvalues (upper half plane) and eigenvectors on the structural/controller states."""
+    lam, V = np.linalg.eig(model.A)
+    keep = [k for k in range(len(lam)) if lam[k].imag >= -1e-12]
+    nmech = model.blocks["radiation"].start
+    modes = model.modes()
+    names = {}
+    for m in modes:
+        names[complex(*m["eigenvalue"])] = m["name"]
+    sel = [k for k in keep if names.get(complex(lam[k].real, lam[k].imag), "") not in
+           ("radiation", "excitation")]
+    vecs = V[:nmech, sel]
+    vecs = vecs / np.linalg.norm(vecs, axis=0)
+    return lam[sel], vecs, [names.get(complex(lam[k].real, lam[k].imag), "?") for k in sel]
+
+
+def sweep(config: Config | None = None, wind_speeds=(), *, ident=None, db=None,
+          closed_loop: bool = False, outputs=PAPER_OUTPUTS, progress: bool = False) -> SweepResult:
+    """Linearize at each of ``wind_speeds`` and track the modes (module docstring)."""
+    from ..identify import identification_for
+    from ..models.hydro.database import load_database
+
+    t0 = time.perf_counter()
+    config = config if config is not None else load_config()
+    db = db if db is not None else load_database()
+    ident = ident if ident is not None else identification_for(db)
+    winds, models, failures = [], [], []
+    for k, u in enumerate(np.atleast_1d(np.asarray(wind_speeds, float))):
+        try:
+            models.append(linearize(config, float(u), ident=ident, db=db,
+                                    closed_loop=closed_loop, outputs=tuple(outputs)))
+            winds.append(float(u))
+        except FowtfdError as exc:
+            failures.append({"wind_speed_m_s": float(u), "error": str(exc),
+                             "error_type": type(exc).__name__})
+        if progress and (k % 10 == 9):
+            print(f"  sweep: {k + 1} points", file=sys.stderr, flush=True)
+    if not models:
+        return SweepResult(np.array([]), [], [], np.zeros((0, 0)), np.zeros((0, 0)), failures,
+                           time.perf_counter() - t0)
+    lam0, V0, names0 = _tracked_vectors(models[0])
+    n = len(lam0)
+    freq = np.full((len(models), n), np.nan)
+    damp = np.full((len(models), n), np.nan)
+    votes = [[nm] for nm in names0]
+    prev_lam, prev_V = lam0, V0
+    order = np.arange(n)
+    for i, m in enumerate(models):
+        lam, V, nm = _tracked_vectors(m)
+        if i > 0:
+            mac = np.abs(prev_V.conj().T @ V) ** 2          # (n_prev, n_new)
+            df = np.abs(np.abs(lam)[None] - np.abs(prev_lam)[:, None]) / np.maximum(
+                np.abs(prev_lam)[:, None], 1e-6)
+            rows, cols = linear_sum_assignment(1 - mac + 0.1 * np.minimum(df, 1.0))
+            order = np.full(n, -1)
+            order[rows] = cols
+        for j in range(n):
+            c = order[j]
+            if c < 0 or c >= len(lam):
+                continue
+            wn = abs(lam[c])
+            freq[i, j] = wn / (2 * np.pi)
+            damp[i, j] = -lam[c].real / wn if wn > 0 else 1.0
+            if i > 0:
+                votes[j].append(nm[c])
+        if i > 0:
+            valid = order >= 0
+            prev_lam = np.where(valid, lam[np.clip(order, 0, len(lam) - 1)], prev_lam)
+            prev_V = np.where(valid[None], V[:, np.clip(order, 0, len(lam) - 1)], prev_V)
+    names = []
+    for v in votes:
+        best = max(set(v), key=v.count)
+        k = 2
+        base = best
+        while best in names:
+            best = f"{base}_{k}"
+            k += 1
+        names.append(best)
+    srt = np.argsort(np.nanmedian(freq, axis=0))
+    return SweepResult(np.array(winds), models, [names[k] for k in srt], freq[:, srt],
+                       damp[:, srt], failures, time.perf_counter() - t0)
+
+
+def plot_campbell(res: SweepResult, path: str | Path) -> Path:
+    """Natural frequency and damping ratio of each tracked mode against wind speed (PNG)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a, b) = plt.subplots(2, 1, figsize=(8, 8), sharex=True)
+    for k, name in enumerate(res.mode_names):
+        a.semilogy(res.wind_speeds, res.frequency_hz[:, k], ".-", ms=3, label=name)
+        b.plot(res.wind_speeds, 100 * res.damping_ratio[:, k], ".-", ms=3, label=name)
+    a.set_ylabel("natural frequency [Hz]")
+    b.set_ylabel("damping ratio [%]")
+    b.set_xlabel("mean wind speed [m/s]")
+    b.axhline(0, color="k", lw=0.6)
+    a.legend(fontsize=7, ncol=3)
+    for ax in (a, b):
+        ax.grid(alpha=0.3, which="both")
+    a.set_title("fowtfd linearization sweep: modes of the wave-excited linear model", fontsize=9)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+    return Path(path)
+
+
+def plot_bode(res: SweepResult, path: str | Path, winds=(8.0, 12.0, 16.0, 24.0),
+              pairs=(("blade_pitch", "rotor_speed"), ("blade_pitch", "pitch"),
+                     ("wind_speed", "surge"), ("wave_elevation_preview", "surge"),
+                     ("wave_elevation_preview", "pitch"),
+                     ("generator_torque", "rotor_speed"))) -> Path:
+    """Bode magnitude of the main input-output pairs at a few of the sweep's wind speeds."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    w = np.logspace(-3, np.log10(3.0), 400)
+    pairs = [p for p in pairs if res.models and p[0] in res.models[0].input_names
+             and p[1] in res.models[0].output_names]
+    fig, axes = plt.subplots((len(pairs) + 1) // 2, 2, figsize=(10, 3 * ((len(pairs) + 1) // 2)),
+                             squeeze=False)
+    for ax, (inp, out) in zip(axes.flat, pairs):
+        for u in winds:
+            k = int(np.argmin(np.abs(res.wind_speeds - u)))
+            m = res.models[k]
+            i, o = m.input_names.index(inp), m.output_names.index(out)
+            n = m.n_states
+            H = np.array([m.C[o] @ np.linalg.solve(1j * ww * np.eye(n) - m.A, m.B[:, i])
+                          + m.D[o, i] for ww in w])
+            ax.loglog(w / (2 * np.pi), np.abs(H), lw=0.9, label=f"{m.wind_speed_m_s:g} m/s")
+        ax.set_title(f"{inp} -> {out}", fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+        ax.set_xlabel("frequency [Hz]", fontsize=8)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100, format="png")
+    plt.close(fig)
+    return Path(path)
