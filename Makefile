@@ -21,7 +21,7 @@ $(STAMP_TEST): pyproject.toml | $(PY)
 
 # The main job: until the paper's case study exists, the mooring and rotor reports.
 study: $(STAMP_STUDY)
-	$(VENV)/bin/fowtfd study all --out results
+	$(VENV)/bin/fowtfd study paper --out results/paper
 
 test: $(STAMP_TEST)
 	$(PY) -m pytest -q

@@ -88,10 +88,14 @@ def _cmd_study(args) -> dict:
 
     cfg = load_config(args.config)
     runs = {"mooring": run_mooring_report, "rotor": run_rotor_report}
+    if args.name == "paper":
+        args.out = args.out or "results/paper"
+        return _cmd_study_paper(args)
+    args.out = args.out or "results"
     if args.name == "all":
         return {"studies": {k: f(cfg, args.out, plot=not args.no_plot) for k, f in runs.items()}}
     if args.name not in runs:
-        raise InputError("study", args.name, "one of: all, mooring, rotor")
+        raise InputError("study", args.name, "one of: paper, all, mooring, rotor")
     return runs[args.name](cfg, args.out, plot=not args.no_plot)
 
 
@@ -295,6 +299,59 @@ def _cmd_sweep(args) -> dict:
     return out
 
 
+def _cmd_study_paper(args) -> dict:
+    from .studies.paper import run_paper_study
+
+    try:
+        lines = tuple(int(v) for v in args.lines.split(","))
+    except ValueError:
+        raise InputError("--lines", args.lines, "comma-separated line numbers, e.g. 1,2") from None
+    return run_paper_study(load_config(args.config), args.out, wind=args.wind, seed=args.seed,
+                           lines=lines, far=args.far, theta=args.theta,
+                           healthy_runs=args.healthy_runs, calibration_runs=args.calibration_runs,
+                           method=args.method, persistence=args.persistence,
+                           sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check)
+
+
+def _cmd_codegen(args) -> dict:
+    import time
+
+    from .linearize import linearize
+    from .observer import design_observer
+    from .observer.codegen import generate
+
+    t0 = time.perf_counter()
+    cfg = load_config(args.config)
+    obs = design_observer(linearize(cfg, args.wind))
+    t_cal = 0.0
+    if not args.no_detector:
+        from . import fd
+        from .studies.paper import calibration_residuals
+        print("[codegen] calibrating the detector on 2 healthy plant runs", file=sys.stderr)
+        t1 = time.perf_counter()
+        stats = fd.calibrate(calibration_residuals(cfg, obs, args.wind, seed=args.seed))
+        obs = obs.with_detector(fd.detector_params(stats, args.far))
+        t_cal = time.perf_counter() - t1
+    t1 = time.perf_counter()
+    files = generate(obs, args.out, float32=args.float32)
+    out = {"out_dir": args.out, "files": files, "states": obs.n, "inputs": list(obs.input_names),
+           "outputs": list(obs.output_names), "wind_speed_m_s": args.wind,
+           "preview_s": obs.delay_s, "float32": args.float32,
+           "detector": None if obs.detector is None else
+           {"threshold": obs.detector.threshold, "far": args.far}}
+    if args.compile:
+        import subprocess
+        proc = subprocess.run(["make", "-C", args.out], capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise InputError("generated C", "a compile error", "code that compiles",
+                             proc.stderr[-1500:])
+        out["compiled"] = True
+    out["calibration_seconds"] = t_cal
+    out["codegen_compile_seconds"] = time.perf_counter() - t1
+    out["seconds"] = time.perf_counter() - t0
+    return out
+
+
 def _cmd_config(args) -> dict:
     return load_config(args.config).to_dict()
 
@@ -322,10 +379,33 @@ def build_parser() -> argparse.ArgumentParser:
                        "tensions, stiffness, offset-force curves healthy and with the paper's four "
                        "faults) in OUT/mooring_report.h5 and .png. 'rotor': steady operating "
                        "points over the wind range, gain schedule and Cp surface in "
-                       "OUT/rotor_report.h5 and .png. 'all': both.")
-    p.add_argument("name", choices=["all", "mooring", "rotor"], help="which study")
-    p.add_argument("--out", default="results", help="output directory (default: results)")
+                       "OUT/rotor_report.h5 and .png. 'all': both. 'paper': the paper's case "
+                       "study end to end (identification, linearization, observer, healthy "
+                       "calibration runs, the healthy test run and the fault runs of the paper's "
+                       "Table 2, detection) into OUT (default results/paper): results.h5, "
+                       "fig3_linear_vs_plant.png, fig4_detection.png, summary.md.")
+    p.add_argument("name", choices=["paper", "all", "mooring", "rotor"], help="which study")
+    p.add_argument("--out", default=None, help="output directory (default: results, or "
+                   "results/paper for 'paper')")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG figure")
+    g = p.add_argument_group("paper study")
+    g.add_argument("--wind", type=float, default=16.0, help="mean wind speed [m/s] (16)")
+    g.add_argument("--seed", type=int, default=1, help="wave seed of the test runs (1)")
+    g.add_argument("--lines", default="1,2", help="lines whose two faults are run (1,2: the "
+                   "paper's four load cases)")
+    g.add_argument("--far", type=float, default=0.01, help="design false-alarm rate (0.01)")
+    g.add_argument("--theta", type=float, default=150.0,
+                   help="anchor slide [m] for lines other than 1 and 2 (150)")
+    g.add_argument("--healthy-runs", type=int, default=0,
+                   help="Monte Carlo: healthy runs for the empirical false-alarm rate")
+    g.add_argument("--calibration-runs", type=int, default=2, help="healthy calibration runs (2)")
+    g.add_argument("--method", choices=["chebyshev", "chi2"], default="chebyshev",
+                   help="threshold: Chebyshev (the paper's) or chi-square")
+    g.add_argument("--persistence", type=int, default=1, help="consecutive samples above the "
+                   "threshold to raise an alarm (1)")
+    g.add_argument("--no-sensor-noise", action="store_true", help="noise-free measurements")
+    g.add_argument("--no-c-check", action="store_true",
+                   help="skip comparing the generated C observer with the Python one")
     _common(p)
     p.set_defaults(func=_cmd_study)
 
@@ -458,6 +538,25 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plot", action="store_true", help="skip the PNGs")
     _common(p)
     p.set_defaults(func=_cmd_sweep)
+
+    p = sub.add_parser("codegen", help="generate the observer (+ fault detector) as C99",
+                       description="Write a self-contained C99 library of the Kalman observer step "
+                       "with the Mahalanobis fault detector (fowtfd_observer.c/.h), a Makefile, an "
+                       "example main.c and a replay program (stdin rows 'u1..um y1..yp' -> stdout "
+                       "rows 'y_hat z d alarm'). Inputs in physical units: blade pitch [rad], "
+                       "wind speed [m/s], generator torque [N m], wave elevation previewed by "
+                       "delay_s [m]; measurements rotor speed [rad/s], surge [m], pitch [rad].")
+    p.add_argument("--wind", type=float, default=16.0, help="mean wind speed [m/s] (16)")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--far", type=float, default=0.01, help="design false-alarm rate (0.01)")
+    p.add_argument("--seed", type=int, default=1, help="seed of the calibration runs")
+    p.add_argument("--no-detector", action="store_true",
+                   help="skip the detector's calibration (d is then the plain residual norm and "
+                   "alarm is never raised)")
+    p.add_argument("--float32", action="store_true", help="single-precision build")
+    p.add_argument("--compile", action="store_true", help="also run make in OUT")
+    _common(p)
+    p.set_defaults(func=_cmd_codegen)
 
     p = sub.add_parser("config", help="print the configuration in use",
                        description="Print the configuration (built-in default or --config FILE).")

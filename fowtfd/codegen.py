@@ -22,7 +22,7 @@ import casadi as ca
 
 from .errors import FowtfdError
 
-__all__ = ["cache_dir", "generate_c", "compile_function", "CompiledFunction"]
+__all__ = ["cache_dir", "generate_c", "compile_function", "CompiledFunction", "compile_library"]
 
 
 def cache_dir() -> Path:
@@ -87,3 +87,24 @@ def compile_function(f: ca.Function, *, name: str | None = None,
             compiled_now = True
     return CompiledFunction(function=ca.external(f.name(), str(lib)), library=lib,
                             source=cached_src, source_hash=digest, compiled_now=compiled_now)
+
+
+def compile_library(source: Path, *, name: str, flags: tuple[str, ...] = ("-O2",)) -> tuple[Path, bool]:
+    """Compile one C file into a shared library in the cache, keyed by a hash of its text, the
+    flags and the compiler; returns ``(library, compiled_now)``."""
+    cc = os.environ.get("CC", "gcc")
+    if shutil.which(cc) is None:
+        raise FowtfdError(f"C compiler {cc!r} not found: install gcc or set CC")
+    text = Path(source).read_bytes()
+    digest = hashlib.sha256(text + " ".join(flags).encode() + cc.encode()).hexdigest()[:16]
+    lib = cache_dir() / f"{name}_{digest}.so"
+    if lib.exists():
+        return lib, False
+    part = cache_dir() / f".{lib.name}.{os.getpid()}.part"
+    proc = subprocess.run([cc, *flags, "-fPIC", "-shared", str(source), "-o", str(part), "-lm"],
+                          capture_output=True, text=True)
+    if proc.returncode != 0:
+        part.unlink(missing_ok=True)
+        raise FowtfdError(f"compiling {source} failed:\n{proc.stderr[-2000:]}")
+    os.replace(part, lib)
+    return lib, True

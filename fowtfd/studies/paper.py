@@ -1,0 +1,331 @@
+"""The paper's case study (its section 4), end to end from the package's own data.
+
+Chain: shipped hydrodynamic database -> identification (cached) -> linearization at the wind
+speed -> Kalman observer -> healthy calibration runs of the plant (their own wave seeds) ->
+residual statistics and threshold -> the healthy test run and the fault runs -> detection.
+
+Runs: constant wind (16 m/s), JONSWAP Hs 2.66 m, Tp 7.42 s, 1600 s at 0.1 s, faults at 1500 s.
+Load cases (the paper's Table 2): 1 fairlead fault of line 1, 2 anchor fault of line 1
+(theta 150 m), 3 fairlead fault of line 2, 4 anchor fault of line 2 (theta 250 m); other lines
+(``lines``) get cases numbered on from 5, anchor slide ``theta`` (150 m).
+
+Measurements are the plant's outputs plus seeded Gaussian sensor noise of the observer's
+measurement standard deviations (``sensor_noise=True``; the paper's FAST outputs had none, and a
+detector that only works on noise-free signals is of no use on a turbine).  The observer and the
+statistics skip the first ``settle_s`` (200 s: the sea's 60 s ramp and the observer's start).
+
+Seeds: the test runs (healthy and faulty) use ``seed``; calibration runs ``seed + 1000 + i``;
+the Monte Carlo healthy runs ``seed + 2000 + i``; sensor noise ``seed``-derived per run.  The same
+arguments give bit-identical results.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .. import fd
+from ..config import Config, load_config
+from ..errors import InputError
+from ..io import atomic_path, provenance
+from ..models.mooring.faults import Fault, FaultKind
+
+__all__ = ["PAPER_CASES", "run_paper_study", "load_cases", "calibration_residuals", "measured"]
+
+SEA = dict(hs=2.66, tp=7.42)        # the paper's JONSWAP sea
+
+#: case -> (line, kind, theta_m, the paper's detection time [s])
+PAPER_CASES = {1: (1, "fairlead", None, 6.0), 2: (1, "anchor", 150.0, 2.6),
+               3: (2, "fairlead", None, 1.4), 4: (2, "anchor", 250.0, 2.3)}
+
+
+def load_cases(lines, theta: float, n_lines: int) -> list[dict]:
+    """The load cases for ``lines`` (1-based): the paper's numbering for lines 1 and 2."""
+    cases, nxt = [], 5
+    for line in lines:
+        if not (isinstance(line, int) and 1 <= line <= n_lines):
+            raise InputError("--lines", line, f"line numbers in 1..{n_lines}")
+        for kind in ("fairlead", "anchor"):
+            paper = [(c, v) for c, v in PAPER_CASES.items() if v[0] == line and v[1] == kind]
+            if paper:
+                c, (_, _, th, t_paper) = paper[0]
+            else:
+                c, th, t_paper = nxt, (theta if kind == "anchor" else None), None
+                nxt += 1
+            cases.append({"case": c, "line": line, "fault": kind, "theta_m": th,
+                          "paper_detection_time_s": t_paper})
+    return sorted(cases, key=lambda c: c["case"])
+
+
+def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True):
+    """Observer inputs U (blade pitch, wind, generator torque, previewed elevation) and
+    measurements Y (the plant's outputs, plus seeded sensor noise) of a plant run."""
+    U = np.column_stack([run.outputs["blade_pitch"], run.wind, run.outputs["generator_torque"],
+                         run.elevation_at(run.time + obs.delay_s)])
+    Y = np.column_stack([run.outputs[n] for n in obs.output_names])
+    if sensor_noise:
+        rng = np.random.default_rng([seed, run_id])
+        Y = Y + rng.normal(size=Y.shape) * obs.tuning.measurement_std(obs.output_names)
+    return U, Y
+
+
+def calibration_residuals(config: Config, obs, wind: float, *, seed: int = 1, runs: int = 2,
+                          plant=None, duration_s: float = 1600.0, settle_s: float = 200.0,
+                          sensor_noise: bool = True, progress: bool = False) -> list:
+    """Observer residuals of ``runs`` healthy plant runs (seeds ``seed + 1000 + i``)."""
+    from ..models.simulate import Plant
+    plant = plant if plant is not None else Plant(config)
+    k = int(round(settle_s / plant.dt))
+    out = []
+    for i in range(runs):
+        _log(f"healthy calibration run {i + 1}/{runs} (seed {seed + 1000 + i})", progress)
+        run = plant.run(wind=wind, duration_s=duration_s, seed=seed + 1000 + i, **SEA)
+        out.append(obs.run(*measured(run, obs, seed, 1000 + i, sensor_noise))["z"][k:])
+    return out
+
+
+def _log(msg: str, progress: bool) -> None:
+    if progress:
+        print(f"[study paper] {msg}", file=sys.stderr, flush=True)
+
+
+def run_paper_study(config: Config | None = None, out_dir: str | Path = "results/paper", *,
+                    wind: float = 16.0, seed: int = 1, lines=(1, 2), far: float = 0.01,
+                    theta: float = 150.0, healthy_runs: int = 0, calibration_runs: int = 2,
+                    duration_s: float = 1600.0, fault_time_s: float = 1500.0,
+                    settle_s: float = 200.0, method: str = "chebyshev", persistence: int = 1,
+                    sensor_noise: bool = True, check_c: bool = True,
+                    progress: bool = True) -> dict:
+    from ..identify import identification_for
+    from ..linearize import linearize
+    from ..models.hydro.database import load_database
+    from ..models.simulate import Plant
+    from ..observer import design_observer
+
+    t0 = time.perf_counter()
+    config = config if config is not None else load_config()
+    fd._check_far(far)
+    if not (math.isfinite(fault_time_s) and settle_s < fault_time_s < duration_s):
+        raise InputError("fault time", fault_time_s,
+                         f"after the settling time {settle_s} s and before the end {duration_s} s")
+    if not (isinstance(healthy_runs, int) and 0 <= healthy_runs <= 1000):
+        raise InputError("--healthy-runs", healthy_runs, "an integer in [0, 1000]")
+    if not (isinstance(calibration_runs, int) and 1 <= calibration_runs <= 100):
+        raise InputError("calibration runs", calibration_runs, "an integer in [1, 100]")
+    cases = load_cases(list(lines), theta, config.mooring.n_lines)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+
+    db = load_database()
+    _log("identification (cached after the first run)", progress)
+    ident = identification_for(db)
+    _log(f"linearizing at {wind} m/s", progress)
+    lin = linearize(config, wind, ident=ident, db=db)
+    obs = design_observer(lin, dt=config.plant.output_step_s)
+    _log("building the plant (compiled once, cached)", progress)
+    plant = Plant(config, db=db)
+    dt = plant.dt
+    k_settle, k_fault = int(round(settle_s / dt)), int(round(fault_time_s / dt))
+
+    def simulate(s, faults=(), run_id=0):
+        run = plant.run(wind=wind, duration_s=duration_s, seed=s, faults=tuple(faults), **SEA)
+        U, Y = measured(run, obs, seed, run_id, sensor_noise)
+        return run, U, Y, obs.run(U, Y)
+
+    # --- calibration
+    stats = fd.calibrate(calibration_residuals(config, obs, wind, seed=seed, runs=calibration_runs,
+                                               plant=plant, duration_s=duration_s,
+                                               settle_s=settle_s, sensor_noise=sensor_noise,
+                                               progress=progress))
+    det = fd.detector_params(stats, far, method)
+    obs = obs.with_detector(det)
+    thr = det.threshold
+
+    # --- healthy test run and fault runs
+    runs = {}
+    _log(f"healthy test run (seed {seed})", progress)
+    run, U, Y, o = simulate(seed, run_id=0)
+    runs["healthy"] = (run, U, Y, o, None)
+    for c in cases:
+        kind = FaultKind.FAIRLEAD if c["fault"] == "fairlead" else FaultKind.ANCHOR
+        flt = Fault(line=c["line"], kind=kind, magnitude_m=c["theta_m"] or 0.0,
+                    time_s=fault_time_s)
+        _log(f"load case {c['case']}: {flt}", progress)
+        run, U, Y, o = simulate(seed, (flt,), run_id=c["case"])
+        runs[f"case_{c['case']}"] = (run, U, Y, o, flt)
+
+    healthy_d = runs["healthy"][3]["d"]
+    healthy_fa = fd.false_alarms(healthy_d, thr, start_index=k_settle)
+    for c in cases:
+        o = runs[f"case_{c['case']}"][3]
+        c["detection_time_s"] = fd.detect(o["d"], thr, k_fault, dt, persistence)
+        c["false_alarms_before_fault"] = fd.false_alarms(o["d"], thr, stop_index=k_fault,
+                                                        start_index=k_settle)
+        c["d_max_after_fault"] = float(np.max(o["d"][k_fault:]))
+
+    # --- linear model vs plant (the paper's Fig. 3)
+    run, U, Y, o, _ = runs["healthy"]
+    du = U - lin.u_op
+    y_lin = lin.simulate(du, dt)
+    vaf = {}
+    for k, name in enumerate(lin.output_names):
+        ref = run.outputs[name][k_settle:] - lin.y_op[k]
+        vaf[name] = float(100 * (1 - np.var(y_lin[k_settle:, k] - ref) / np.var(ref)))
+
+    # --- Monte Carlo false-alarm rate
+    mc = None
+    if healthy_runs:
+        exceed, total, per_run = 0, 0, []
+        for i in range(healthy_runs):
+            _log(f"Monte Carlo healthy run {i + 1}/{healthy_runs}", progress)
+            dd = simulate(seed + 2000 + i, run_id=2000 + i)[3]["d"][k_settle:]
+            exceed += int(np.sum(dd > thr))
+            total += len(dd)
+            per_run.append(fd.false_alarms(dd, thr))
+        mc = {"runs": healthy_runs, "samples": total, "exceedances": exceed,
+              "empirical_rate": exceed / total, "design_rate": far,
+              "chebyshev_bound": far, "false_alarms_per_run": per_run,
+              "note": "the Chebyshev bound is the design rate: P(d - mu_d >= alpha S_d) <= far"}
+
+    # --- generated C agrees with the Python detector
+    c_check = None
+    if check_c:
+        from ..observer.codegen import build
+        _log("compiling the generated C observer (cached)", progress)
+        comp = build(obs)
+        worst, same = 0.0, True
+        for key in runs:
+            _, U, Y, o, _ = runs[key]
+            comp.reset()
+            oc = comp.run(U, Y)
+            worst = max(worst, float(np.max(np.abs(oc["d"] - o["d"]))),
+                        float(np.max(np.abs(oc["z"] - o["z"]))))
+            same &= bool(np.array_equal(oc["alarm"], o["alarm"]))
+        c_check = {"max_abs_difference": worst, "alarms_identical": same}
+
+    seconds = time.perf_counter() - t0
+    summary = {
+        "wind_speed_m_s": wind, "seed": seed, "far": far, "threshold": thr, "method": method,
+        "persistence": persistence, "sensor_noise": sensor_noise,
+        "healthy": {"samples": int(len(healthy_d) - k_settle), "false_alarms": healthy_fa,
+                    "false_alarms_per_hour": healthy_fa / ((duration_s - settle_s) / 3600)},
+        "vaf_percent": vaf, "load_cases": cases, "calibration": {**stats.to_dict(),
+                                                                "runs": calibration_runs},
+        "monte_carlo": mc, "c_observer": c_check, "observer_states": obs.n,
+        "observer_spectral_radius": obs.spectral_radius, "delay_s": lin.delay_s,
+        "operating_point": lin.operating_point, "seconds": seconds, "out_dir": str(out)}
+    _write_results(out / "results.h5", runs, thr, summary, dt, lin, y_lin)
+    _figures(out, runs, thr, lin, y_lin, dt, k_settle, fault_time_s, cases)
+    _summary_md(out / "summary.md", summary)
+    summary["files"] = [str(out / n) for n in ("results.h5", "fig3_linear_vs_plant.png",
+                                                "fig4_detection.png", "summary.md")]
+    with atomic_path(out / "summary.json") as tmp:
+        tmp.write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+def _write_results(path, runs, thr, summary, dt, lin, y_lin):
+    import h5py
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
+        h.attrs["summary"] = json.dumps(summary)
+        h.attrs.update(provenance())
+        h.attrs["threshold"] = thr
+        for name, (run, U, Y, o, flt) in runs.items():
+            g = h.create_group(f"runs/{name}")
+            g.attrs["fault"] = str(flt) if flt else ""
+            g.create_dataset("time", data=run.time).attrs["units"] = "s"
+            for k in ("rotor_speed", "surge", "pitch", "blade_pitch", "generator_torque") + tuple(
+                    k for k in run.outputs if k.startswith("fairlead")):
+                g.create_dataset(f"plant/{k}", data=run.outputs[k])
+            g.create_dataset("measured_y", data=Y).attrs["columns"] = json.dumps(
+                list(lin.output_names))
+            g.create_dataset("inputs_u", data=U).attrs["columns"] = json.dumps(
+                list(lin.input_names))
+            for k in ("y_hat", "z", "d", "alarm", "status"):
+                g.create_dataset(k, data=o[k])
+        h.create_dataset("runs/healthy/linear_model_y", data=y_lin + lin.y_op)
+
+
+def _figures(out, runs, thr, lin, y_lin, dt, k_settle, t_fault, cases):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    run = runs["healthy"][0]
+    t = run.time
+    labels = {"rotor_speed": ("rotor speed [rpm]", 30 / np.pi), "surge": ("surge [m]", 1.0),
+              "pitch": ("pitch [deg]", 180 / np.pi)}
+    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    for k, name in enumerate(lin.output_names):
+        lab, sc = labels[name]
+        axes[k].plot(t, (run.outputs[name] - lin.y_op[k]) * sc, lw=0.8, label="nonlinear plant")
+        axes[k].plot(t, y_lin[:, k] * sc, lw=0.8, ls="--", label="wave-excited linear model")
+        axes[k].set_ylabel(f"variation of {lab}")
+        axes[k].grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("time [s]")
+    axes[0].set_title(f"Fig. 3: plant vs linear model, {lin.wind_speed_m_s:g} m/s, "
+                      "Hs 2.66 m, Tp 7.42 s", fontsize=9)
+    fig.tight_layout()
+    with atomic_path(out / "fig3_linear_vs_plant.png") as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+
+    n = len(cases)
+    fig, axes = plt.subplots(n, 1, figsize=(9, 2.2 * n + 1), sharex=True, squeeze=False)
+    for ax, c in zip(axes[:, 0], cases):
+        o = runs[f"case_{c['case']}"][3]
+        ax.semilogy(t, np.maximum(o["d"], 1e-3), lw=0.7, label="d (Mahalanobis distance)")
+        ax.axhline(thr, color="r", lw=1, label=f"threshold {thr:.2f}")
+        ax.axvline(t_fault, color="k", ls="--", lw=0.8)
+        det = c["detection_time_s"]
+        ax.set_title(f"load case {c['case']}: line {c['line']} {c['fault']}"
+                     + (f" ({c['theta_m']:g} m)" if c["theta_m"] else "")
+                     + f", detected after {det:.1f} s" if det is not None else ", not detected",
+                     fontsize=9)
+        ax.set_xlim(t_fault - 150, t[-1])
+        ax.grid(alpha=0.3, which="both")
+    axes[0, 0].legend(fontsize=7, loc="upper left")
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.tight_layout()
+    with atomic_path(out / "fig4_detection.png") as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+
+
+def _summary_md(path, s):
+    rows = ["| case | line | fault | theta [m] | detection time [s] | paper [s] |",
+            "| --- | --- | --- | --- | --- | --- |"]
+    for c in s["load_cases"]:
+        det = "not detected" if c["detection_time_s"] is None else f"{c['detection_time_s']:.1f}"
+        paper = "-" if c["paper_detection_time_s"] is None else f"{c['paper_detection_time_s']:g}"
+        rows.append(f"| {c['case']} | {c['line']} | {c['fault']} | {c['theta_m'] or '-'} | "
+                    f"{det} | {paper} |")
+    vaf = ", ".join(f"{k} {v:.1f} %" for k, v in s["vaf_percent"].items())
+    mc = s["monte_carlo"]
+    text = f"""# fowtfd: the paper's case study
+
+Wind {s['wind_speed_m_s']} m/s, JONSWAP Hs 2.66 m, Tp 7.42 s, 1600 s at 0.1 s, faults at 1500 s;
+wave seed {s['seed']}; sensor noise {'on' if s['sensor_noise'] else 'off'}.
+Threshold ({s['method']}, design false-alarm rate {s['far']}): d > {s['threshold']:.3f}
+(healthy d: mean {s['calibration']['d_mean']:.3f}, std {s['calibration']['d_std']:.3f},
+{s['calibration']['samples']} samples from {s['calibration']['runs']} calibration runs).
+
+## Detection times
+
+{chr(10).join(rows)}
+
+False alarms in the healthy test run (after the first 200 s): {s['healthy']['false_alarms']}.
+Linear model vs plant, variance accounted for: {vaf}.
+{'' if mc is None else f"Monte Carlo: {mc['runs']} healthy runs, empirical rate {mc['empirical_rate']:.2e} per sample (design {mc['design_rate']})."}
+{'' if s['c_observer'] is None else f"Generated C observer vs Python: max |difference| {s['c_observer']['max_abs_difference']:.2e}, alarms identical: {s['c_observer']['alarms_identical']}."}
+
+Total time {s['seconds']:.1f} s.
+"""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)
