@@ -19,7 +19,7 @@ $(STAMP_TEST): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e ".[test,hydro]"
 	touch $@ $(STAMP_STUDY)
 
-# The main job: until the paper's case study exists, the mooring and rotor reports.
+# The main job: the paper's case study on the built-in default (results/paper).
 study: $(STAMP_STUDY)
 	$(VENV)/bin/fowtfd study paper --out results/paper
 
@@ -32,6 +32,7 @@ bench: $(STAMP_STUDY)
 	$(PY) benchmarks/bench_identify.py
 	$(PY) benchmarks/bench_plant.py
 	$(PY) benchmarks/bench_linearize.py
+	$(PY) benchmarks/bench_observer.py
 
 clean:
 	rm -rf $(VENV) results build *.egg-info

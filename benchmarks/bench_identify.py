@@ -16,7 +16,7 @@ def main():
     t0 = time.perf_counter()
     rad = fit_radiation(db)
     t1 = time.perf_counter()
-    exc = fit_excitation(db)
+    exc = fit_excitation(db, target_r2=0.995)        # the default of fowtfd.identify.identify
     t2 = time.perf_counter()
     print(json.dumps({
         "benchmark": "identification", "n_frequencies": db.n_frequencies,

@@ -41,7 +41,7 @@ def test_newton_euler_equals_lagrange(open_model):
 
 def test_free_rigid_body_conserves_energy_and_momentum(open_model):
     """No loads, no added mass, a tumbling body: kinetic energy and linear momentum are invariants
-    of the exact equations (RK4, 20 s at 1 ms: conserved to 1e-7)."""
+    of the exact equations (RK4, 20 s at 2 ms: conserved to 1e-7)."""
     Mb = open_model.budget.rigid_body_mass_matrix()
     rb = rigid_body_function(Mb, np.zeros((6, 6)))
     xi, dxi = ca.SX.sym("xi", 6), ca.SX.sym("dxi", 6)
@@ -61,8 +61,8 @@ def test_free_rigid_body_conserves_energy_and_momentum(open_model):
 
     s = np.concatenate([np.zeros(6), [0.2, -0.1, 0.05, 0.15, -0.1, 0.3]])
     T0, p0 = invariants(s)
-    h = 1e-3
-    for _ in range(20000):
+    h = 2e-3
+    for _ in range(10000):
         k1 = np.asarray(f(s[:6], s[6:])).ravel()
         k2 = np.asarray(f(*np.split(s + h / 2 * k1, 2))).ravel()
         k3 = np.asarray(f(*np.split(s + h / 2 * k2, 2))).ravel()

@@ -147,12 +147,15 @@ class Observer:
         return out
 
     # ------------------------------------------------------------------ CasADi step
-    def step_function(self) -> ca.Function:
+    def step_function(self, symbolic: str = "SX") -> ca.Function:
         """``(x_hat[n], u[m], y[p], valid) -> (x_hat_next, y_hat, z, d, alarm)``, physical units;
-        ``valid = 0`` skips the measurement update (prediction only)."""
+        ``valid = 0`` skips the measurement update (prediction only).  ``symbolic="MX"`` keeps
+        the matrices as constant arrays multiplied in loops (compact code) instead of SX's
+        straight-line scalar code."""
         n, m, p = self.n, self.B.shape[1], self.C.shape[0]
         det = self.detector or DetectorParams.none(p)
-        x, u, y, v = ca.SX.sym("x_hat", n), ca.SX.sym("u", m), ca.SX.sym("y", p), ca.SX.sym("valid")
+        S = getattr(ca, symbolic)
+        x, u, y, v = S.sym("x_hat", n), S.sym("u", m), S.sym("y", p), S.sym("valid")
         du = u - ca.DM(self.u_op)
         yh = ca.mtimes(ca.DM(self.C), x)
         z = y - ca.DM(self.y_op) - yh
@@ -165,7 +168,7 @@ class Observer:
         return ca.Function("observer_step", [x, u, y, v],
                            [x_next, yh + ca.DM(self.y_op), v * z, v * d, alarm],
                            ["x_hat", "u", "y", "valid"], ["x_hat_next", "y_hat", "z", "d", "alarm"],
-                           {"cse": True})
+                           {"cse": True} if symbolic == "SX" else {})
 
 
 def design_observer(lin, dt: float = 0.1, tuning: ObserverTuning = DEFAULT_TUNING) -> Observer:

@@ -1,0 +1,57 @@
+"""The paper's study pipeline end to end, on a shortened configuration."""
+
+import json
+
+import h5py
+import pytest
+
+from fowtfd.errors import InputError
+from fowtfd.studies.paper import load_cases, run_paper_study
+
+
+def test_short_study_end_to_end(config, tmp_path):
+    """400 s runs, fault at 300 s, one calibration run, line 1's two faults: every file written,
+    the JSON contract kept, the fairlead fault detected within the paper's 6 s, no false alarm
+    in the healthy run, the generated C agreeing with Python."""
+    s = run_paper_study(config, tmp_path, lines=(1,), duration_s=400.0, fault_time_s=300.0,
+                        settle_s=100.0, calibration_runs=1, progress=False)
+    for key in ("wind_speed_m_s", "seed", "far", "threshold", "healthy", "vaf_percent",
+                "load_cases", "seconds"):
+        assert key in s
+    assert [c["case"] for c in s["load_cases"]] == [1, 2]
+    c1 = s["load_cases"][0]
+    assert c1["fault"] == "fairlead" and c1["theta_m"] is None
+    assert c1["paper_detection_time_s"] == 6.0
+    assert c1["detection_time_s"] is not None and c1["detection_time_s"] <= 6.0
+    assert s["healthy"]["false_alarms"] == 0
+    assert all(v > 90 for v in s["vaf_percent"].values())
+    assert s["c_observer"]["alarms_identical"] and s["c_observer"]["max_abs_difference"] < 1e-9
+    for name in ("results.h5", "fig3_linear_vs_plant.png", "fig4_detection.png", "summary.md"):
+        assert (tmp_path / name).exists()
+    with h5py.File(tmp_path / "results.h5") as h:
+        assert set(h["runs"]) == {"healthy", "case_1", "case_2"}
+        assert len(h["runs/case_1/d"]) == 4000
+        assert json.loads(h.attrs["summary"])["threshold"] == pytest.approx(s["threshold"])
+    assert "| 1 | 1 | fairlead |" in (tmp_path / "summary.md").read_text()
+
+
+def test_load_case_numbering():
+    cases = load_cases([1, 2, 3], 150.0, 3)
+    assert [(c["case"], c["line"], c["fault"], c["theta_m"]) for c in cases] == [
+        (1, 1, "fairlead", None), (2, 1, "anchor", 150.0), (3, 2, "fairlead", None),
+        (4, 2, "anchor", 250.0), (5, 3, "fairlead", None), (6, 3, "anchor", 150.0)]
+
+
+def test_bad_study_input(config, tmp_path):
+    with pytest.raises(InputError, match="lines"):
+        run_paper_study(config, tmp_path, lines=(4,), progress=False)
+    with pytest.raises(InputError, match="far"):
+        run_paper_study(config, tmp_path, far=1.5, progress=False)
+    with pytest.raises(InputError, match="fault time"):
+        run_paper_study(config, tmp_path, fault_time_s=1700.0, progress=False)
+
+
+def test_study_cli_error_json(capsys):
+    from fowtfd.cli import main
+    assert main(["study", "paper", "--lines", "9", "--json"]) == 2
+    assert json.loads(capsys.readouterr().out)["error_type"] == "InputError"
