@@ -286,7 +286,7 @@ def _figures(out, runs, thr, lin, y_lin, dt, k_settle, t_fault, cases):
         det = c["detection_time_s"]
         ax.set_title(f"load case {c['case']}: line {c['line']} {c['fault']}"
                      + (f" ({c['theta_m']:g} m)" if c["theta_m"] else "")
-                     + f", detected after {det:.1f} s" if det is not None else ", not detected",
+                     + (f", detected after {det:.1f} s" if det is not None else ", not detected"),
                      fontsize=9)
         ax.set_xlim(t_fault - 150, t[-1])
         ax.grid(alpha=0.3, which="both")
