@@ -22,7 +22,9 @@ def main():
         "benchmark": "identification", "n_frequencies": db.n_frequencies,
         "radiation_s": t1 - t0, "excitation_s": t2 - t1, "total_s": t2 - t0,
         "radiation_states": rad.states, "radiation_passive": rad.passive,
-        "radiation_r2": {f"{i + 1}{j + 1}": f.r2 for (i, j), f in rad.fits.items()},
+        "radiation_r2": {f"{i + 1}{j + 1}": rad.pair_r2.get((i, j), f.r2)
+                         for (i, j), f in rad.fits.items()},
+        "radiation_states_before_reduction": rad.fitted_states,
         "excitation_states": exc.states, "excitation_delay_s": exc.delay_s,
         "excitation_r2": exc.fit_r2}, indent=2))
 

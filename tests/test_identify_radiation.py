@@ -70,9 +70,18 @@ def test_fit_radiation_recovers_known_kernels():
     model = fit_radiation(db, target_r2=0.9999)
     assert set(model.fits) == {(i, i) for i in range(6)} | {(0, 4), (4, 0)}
     assert all(f.order == 4 and f.r2 > 0.9999 for f in model.fits.values())
-    assert model.states == 8 * 4 and model.stable and model.passive
+    assert model.fitted_states == 8 * 4 and model.stable and model.passive
+    # the group's balanced truncation: K15 = K51 share K11's poles (a rank-2 residue: 8 states),
+    # K55 has its own 4: the minimal realization has 4 x 4 + 12 = 28 states
+    assert model.states <= 28
+    assert all(v >= 0.9999 for v in model.pair_r2.values())
+    assert np.abs(model.C @ np.linalg.solve(model.A, model.B)).max() < 1e-9 * np.abs(K).max()
     H = model.frequency_response(db.omega)
-    np.testing.assert_allclose(H[:, 0, 4], K[:, 0, 4], atol=1e-6 * np.abs(K[:, 0, 4]).max())
+    np.testing.assert_allclose(H[:, 0, 4], K[:, 0, 4], atol=1e-2 * np.abs(K[:, 0, 4]).max())
+    full = fit_radiation(db, target_r2=0.9999, reduce=False)
+    assert full.states == 32
+    np.testing.assert_allclose(full.frequency_response(db.omega)[:, 0, 4], K[:, 0, 4],
+                               atol=1e-6 * np.abs(K[:, 0, 4]).max())
 
 
 def test_fit_radiation_bad_input():

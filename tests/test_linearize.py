@@ -54,9 +54,11 @@ def test_structure_and_names(lin16):
 def test_wave_response_matches_the_frequency_domain(config, lin16):
     """End-to-end check of the assembly and the identification: the linear model's response to
     the previewed elevation equals the frequency-domain solution of the same structural
-    Jacobians with the database's exact K(w) and X(w), within 5 % over 0.4-1.2 rad/s (the
-    paper's sea, Tp 7.42 s; measured <= 4 %).  Outside it the identified excitation is looser
-    (up to 10 % at 0.2 rad/s and 7 % at 1.5 rad/s, where the sea has little energy)."""
+    Jacobians with the database's exact K(w) and X(w): within 5 % over 0.5-1.2 rad/s (the
+    paper's sea, Tp 7.42 s), 8 % at 0.4 rad/s.  At 0.4 rad/s the pitch response is off by
+    6.7 %: the cost of making the radiation model passive (the non-passive 60-state model was
+    within 3.8 % there); the identified excitation is looser still at 0.2-0.3 rad/s (10-13 %)
+    and 1.5 rad/s (7 %), where the sea has little energy."""
     lin = lin16
     db = load_database()
     ident = identification_for(db)
@@ -67,7 +69,8 @@ def test_wave_response_matches_the_frequency_domain(config, lin16):
     B2 = lin.A[:ns, r] @ np.linalg.pinv(ident.radiation.C)
     B3 = lin.A[:ns, w] @ np.linalg.pinv(ident.excitation.C)
     corr = ident.radiation.added_mass_inf_correction
-    for om in (0.4, 0.6, 0.8, 1.0, 1.2):
+    for om, tol in ((0.4, 0.08), (0.5, 0.05), (0.6, 0.05), (0.8, 0.05), (1.0, 0.05),
+                    (1.2, 0.05)):
         k = lambda arr: np.array([[np.interp(om, db.omega, arr[:, i, j]) for j in range(6)]
                                   for i in range(6)])
         K = k(db.radiation_damping) + 1j * om * (k(db.added_mass) - db.added_mass_inf - corr)
@@ -81,7 +84,7 @@ def test_wave_response_matches_the_frequency_domain(config, lin16):
         exact = x[[0, 7, 11]] * np.exp(-1j * om * lin.delay_s)     # input is eta(t + t_d)
         H = lin.C @ np.linalg.solve(1j * om * np.eye(lin.n_states) - lin.A, lin.B[:, 3])
         for j, name in enumerate(lin.output_names):
-            assert abs(H[j] - exact[j]) < 0.05 * abs(exact[j]), (om, name)
+            assert abs(H[j] - exact[j]) < tol * abs(exact[j]), (om, name)
 
 
 def test_bad_inputs(config):

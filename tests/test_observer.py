@@ -72,7 +72,8 @@ def test_casadi_step_equals_numpy(obs):
     x = np.zeros(o.n)
     for k in range(200):
         xn, yh, z, d, al = (np.asarray(v).ravel() for v in f(x, U[k], Y[k], 1.0))
-        np.testing.assert_allclose(x, ref["x_hat"][k], rtol=1e-11, atol=1e-13)
+        # summation order differs (straight-line SX vs BLAS): rounding at the 1e-10 level
+        np.testing.assert_allclose(x, ref["x_hat"][k], rtol=1e-10, atol=1e-12)
         np.testing.assert_allclose(yh, ref["y_hat"][k], rtol=1e-12)
         assert d[0] == pytest.approx(ref["d"][k], rel=1e-10)
         assert int(al[0]) == ref["alarm"][k]

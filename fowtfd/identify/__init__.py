@@ -45,10 +45,11 @@ class Identification:
         if self.stored_summary is not None:
             return self.stored_summary
         r, e = self.radiation, self.excitation
-        return {"radiation": {"states": r.states,
-                              "pairs": {f"{i + 1}{j + 1}": {"order": f.order, "fit_r2": f.r2,
-                                                            "passive": f.passive}
-                                        for (i, j), f in r.fits.items()},
+        return {"radiation": {"states": r.states, "states_before_reduction": r.fitted_states,
+                              "pairs": {f"{i + 1}{j + 1}": {
+                                  "order": f.order, "fit_r2": r.pair_r2.get((i, j), f.r2),
+                                  "pair_fit_r2": f.r2, "passive": f.passive}
+                                  for (i, j), f in r.fits.items()},
                               "stable": r.stable, "passive": r.passive,
                               "added_mass_inf_correction_diag": np.diag(
                                   r.added_mass_inf_correction).tolist()},
