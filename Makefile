@@ -16,7 +16,7 @@ $(STAMP_STUDY): pyproject.toml | $(PY)
 	touch $@
 
 $(STAMP_TEST): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e ".[test,hydro]"
+	$(PY) -m pip install --quiet -e ".[test,hydro,moordyn]"
 	touch $@ $(STAMP_STUDY)
 
 # The main job: the paper's case study on the built-in default (results/paper).

@@ -1,0 +1,231 @@
+"""Dynamic mooring for the plant: MoorDyn v2 lumped-mass lines (the ``moordyn`` package).
+
+The input file is generated from the same configuration as the quasi-static catenary (line type,
+anchors, fairleads, length, water depth), into a temporary folder that also receives MoorDyn's own
+output; nothing is written to the working directory.  The fairleads are MoorDyn *coupled points*
+driven by the platform's motion; the 6-DOF load on the platform is the sum of their forces with
+their moments about the reference point (the same resultant a coupled body would return).
+
+Hydrodynamic coefficients of the chain, relative to the volume-equivalent diameter the
+configuration gives (0.18 m): transverse drag Cd 1.333, added mass Ca 1.0, axial drag CdAx 0.64,
+axial added mass CaAx 0.5 (MoorPy's studless-chain defaults, ``MoorProps_default.yaml``, which are
+scaled to that diameter); internal damping 100 % of critical per segment (``BA = -1``, the
+OpenFAST MoorDyn examples' choice); seabed contact stiffness 3e6 Pa/m and damping 3e5 Pa s/m
+(MoorDyn's defaults).
+
+Faults: a fairlead fault calls ``moordyn.BreakLine`` at the fault time (moordyn 2.7.2 fires the
+FAILURE section at the first step whatever its time, so it is not used); an anchor fault
+lengthens the line by ``theta`` (the anchor's slide towards the platform, the quasi-static model's
+convention: the slid-over part lies on the seabed) over ``ramp_s`` with
+``SetLineUnstretchedLengthVel`` so that the step does not shock the solver.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ...config import Config
+from ...errors import FowtfdError
+from .system import line_set
+
+__all__ = ["MoorDynMooring", "moordyn_available", "CHAIN"]
+
+CHAIN = {"Cd": 1.333, "Ca": 1.0, "CdAx": 0.64, "CaAx": 0.5, "BA": -1.0}
+
+
+class _stdout_to_stderr:
+    """Point file descriptor 1 at stderr while MoorDyn's C++ code prints."""
+
+    def __enter__(self):
+        import sys
+        sys.stdout.flush()
+        self.saved = os.dup(1)
+        os.dup2(2, 1)
+
+    def __exit__(self, *exc):
+        import sys
+        sys.stdout.flush()
+        os.dup2(self.saved, 1)
+        os.close(self.saved)
+
+
+def moordyn_available() -> bool:
+    try:
+        import moordyn  # noqa: F401
+        return True
+    except ImportError:
+        return False
+
+
+def _require():
+    try:
+        import moordyn
+        return moordyn
+    except ImportError:
+        raise FowtfdError("the MoorDyn mooring needs the 'moordyn' package: "
+                          "pip install 'fowtfd[moordyn]'") from None
+
+
+def _rotation(roll, pitch, yaw) -> np.ndarray:
+    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
+                              math.cos(yaw), math.sin(yaw))
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def _angular_velocity(pose, rate) -> np.ndarray:
+    cp, sp, cy, sy = math.cos(pose[4]), math.sin(pose[4]), math.cos(pose[5]), math.sin(pose[5])
+    E = np.array([[cy * cp, -sy, 0], [sy * cp, cy, 0], [-sp, 0, 1]])
+    return E @ np.asarray(rate[3:6])
+
+
+class MoorDynMooring:
+    """One MoorDyn system of the configuration's lines, coupled at the fairleads."""
+
+    def __init__(self, config: Config, *, segments: int = 20, dt_internal: float = 2e-3,
+                 workdir: str | Path | None = None, tmax_ic: float = 1000.0, dt_ic: float = 2.0):
+        self.md = _require()
+        if not (isinstance(segments, int) and 2 <= segments <= 500):
+            raise FowtfdError(f"moordyn segments = {segments}: an integer in [2, 500]")
+        if not (0 < dt_internal <= 0.05):
+            raise FowtfdError(f"moordyn dt_internal = {dt_internal}: in (0, 0.05] s")
+        self.config, self.segments, self.dt_internal = config, segments, dt_internal
+        self.tmax_ic, self.dt_ic = tmax_ic, dt_ic
+        self.lines = line_set(config)
+        self._tmp = tempfile.TemporaryDirectory(prefix="fowtfd_moordyn_") if workdir is None \
+            else None
+        self.workdir = Path(workdir or self._tmp.name)
+        self.workdir.mkdir(parents=True, exist_ok=True)
+        self.input_file = self.workdir / "fowtfd_mooring.dat"
+        self.input_file.write_text(self.input_text())
+        self.system = None
+        self._ramps: list[tuple[int, float, float, float]] = []
+
+    # ------------------------------------------------------------------ input file
+    def input_text(self) -> str:
+        c, env, L = self.config.mooring, self.config.environment, self.lines
+        n = L.n_lines
+        rows = ["--------------------- MoorDyn Input File -------------------------------",
+                "fowtfd: the quasi-static model's mooring as MoorDyn lumped-mass lines",
+                "---------------------- LINE TYPES --------------------------------------",
+                "TypeName Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx",
+                "(name) (m) (kg/m) (N) (N-s/-) (N-m^2) (-) (-) (-) (-)",
+                f"chain {c.diameter_m} {c.mass_per_length_kg_m} {c.axial_stiffness_N} "
+                f"{CHAIN['BA']} 0 {CHAIN['Cd']} {CHAIN['Ca']} {CHAIN['CdAx']} {CHAIN['CaAx']}",
+                "---------------------- POINTS ------------------------------------------",
+                "ID Attachment X Y Z Mass Volume CdA Ca",
+                "(#) (-) (m) (m) (m) (kg) (m^3) (m^2) (-)"]
+        for i in range(n):
+            a = L.anchors_m[i]
+            rows.append(f"{i + 1} Fixed {a[0]:.6f} {a[1]:.6f} {a[2]:.6f} 0 0 0 0")
+        for i in range(n):
+            f = L.fairleads_body_m[i]
+            rows.append(f"{n + i + 1} Coupled {f[0]:.6f} {f[1]:.6f} {f[2]:.6f} 0 0 0 0")
+        rows += ["---------------------- LINES -------------------------------------------",
+                 "ID LineType AttachA AttachB UnstrLen NumSegs LineOutputs",
+                 "(#) (name) (#) (#) (m) (-) (-)"]
+        for i in range(n):
+            rows.append(f"{i + 1} chain {i + 1} {n + i + 1} {L.unstretched_length_m[i]} "
+                        f"{self.segments} -")
+        rows += ["---------------------- OPTIONS -----------------------------------------",
+                 f"{self.dt_internal} dtM", f"{env.gravity_m_s2} g",
+                 f"{env.water_density_kg_m3} WtrDnsty", f"{env.water_depth_m} WtrDpth",
+                 "3.0e6 kBot", "3.0e5 cBot", f"{self.dt_ic} dtIC", f"{self.tmax_ic} TmaxIC",
+                 "1e-4 threshIC", "0 writeLog",
+                 "------------------------- need this line -------------------------------"]
+        return "\n".join(rows) + "\n"
+
+    # ------------------------------------------------------------------ kinematics
+    def fairleads(self, pose, rate=None) -> tuple[np.ndarray, np.ndarray]:
+        pose = np.asarray(pose, float)
+        R = _rotation(*pose[3:6])
+        P = pose[0:3] + self.lines.fairleads_body_m @ R.T              # (n, 3)
+        if rate is None:
+            return P, np.zeros_like(P)
+        rate = np.asarray(rate, float)
+        w = _angular_velocity(pose, rate)
+        V = rate[0:3] + np.cross(w, P - pose[0:3])
+        return P, V
+
+    def _loads(self, pose, f_points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        P, _ = self.fairleads(pose)
+        F = f_points.reshape(-1, 3)
+        force = F.sum(axis=0)
+        moment = np.cross(P - np.asarray(pose[0:3]), F).sum(axis=0)
+        return np.concatenate([force, moment]), np.linalg.norm(F, axis=1)
+
+    # ------------------------------------------------------------------ running
+    def start(self, pose) -> tuple[np.ndarray, np.ndarray]:
+        """Static initial solve at ``pose`` (MoorDyn's dynamic relaxation); the loads there."""
+        md = self.md
+        cwd = os.getcwd()
+        P, V = self.fairleads(pose)
+        with _stdout_to_stderr():       # MoorDyn's banner and log go to stdout: keep --json clean
+            try:
+                os.chdir(self.workdir)  # MoorDyn writes its outputs next to the input file
+                self.system = md.Create(str(self.input_file))
+                md.SetVerbosity(self.system, md.LEVEL_ERR)
+                status = md.Init(self.system, P.ravel().tolist(), V.ravel().tolist())
+            finally:
+                os.chdir(cwd)
+        if status != 0:
+            raise FowtfdError("MoorDyn's initial static solve failed")
+        self.t = 0.0
+        f = np.array([md.GetPointForce(md.GetPoint(self.system, self.lines.n_lines + i + 1))
+                      for i in range(self.lines.n_lines)])
+        return self._loads(pose, f)
+
+    def step(self, pose, rate, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """Advance MoorDyn by ``dt`` with the fairleads moving to ``pose`` (velocity ``rate``);
+        returns the 6-DOF load on the platform and the fairlead tensions at the end."""
+        md = self.md
+        for k, (line, t0, t1, vel) in enumerate(self._ramps):
+            if t0 <= self.t < t1 + 1e-9:
+                md.SetLineUnstretchedLengthVel(md.GetLine(self.system, line), vel)
+            elif self.t >= t1:
+                md.SetLineUnstretchedLengthVel(md.GetLine(self.system, line), 0.0)
+        P, V = self.fairleads(pose, rate)
+        with _stdout_to_stderr():           # MoorDyn prints the time of every step to stdout
+            f = md.Step(self.system, P.ravel().tolist(), V.ravel().tolist(), self.t, dt)
+        self.t += dt
+        if f is None or not np.all(np.isfinite(f)):
+            raise FowtfdError(f"MoorDyn step failed at t = {self.t:.2f} s")
+        # Step returns the forces the lines exert on the coupled points
+        return self._loads(pose, np.asarray(f, float))
+
+    def break_fairlead(self, line: int) -> None:
+        md = self.md
+        md.BreakLine(self.system, md.GetPoint(self.system, self.lines.n_lines + line),
+                     md.GetLine(self.system, line))
+
+    def drag_anchor(self, line: int, theta: float, ramp_s: float = 5.0) -> None:
+        """Lengthen line ``line`` (1-based) by ``theta`` over ``ramp_s`` from now."""
+        self._ramps.append((line, self.t, self.t + ramp_s, theta / ramp_s))
+
+    def node_positions(self) -> list[np.ndarray]:
+        md = self.md
+        out = []
+        for i in range(self.lines.n_lines):
+            ln = md.GetLine(self.system, i + 1)
+            out.append(np.array([md.GetLineNodePos(ln, k) for k in range(self.segments + 1)]))
+        return out
+
+    def close(self) -> None:
+        if self.system is not None:
+            self.md.Close(self.system)
+            self.system = None
+        if self._tmp is not None:
+            self._tmp.cleanup()
+            self._tmp = None
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
