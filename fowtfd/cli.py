@@ -17,6 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .cli_pipeline import (_cmd_codegen, _cmd_linearize, _cmd_simulate, _cmd_study_paper,
+                           _cmd_sweep)
 from .config import load_config
 from .errors import FowtfdError, InputError
 
@@ -210,145 +212,6 @@ def _cmd_identify(args) -> dict:
         png = str(Path(args.out).with_suffix(".png"))
         result.plot(db, png)
         out["figure"] = png
-    return out
-
-
-def _cmd_simulate(args) -> dict:
-    from .models.mooring import parse_fault
-    from .models.simulate import Plant, plot_simulation
-
-    cfg = load_config(args.config)
-    faults = tuple(parse_fault(f) for f in args.fault)
-    print("[simulate] building the compiled plant (cached after the first time)", file=sys.stderr)
-    plant = Plant(cfg)
-    print(f"[simulate] plant ready in {plant.compile_seconds:.1f} s "
-          f"({'compiled' if plant.compiled_now else 'from the cache'}); running "
-          f"{args.duration:g} s", file=sys.stderr)
-    res = plant.run(wind=args.wind, duration_s=args.duration, hs=args.hs, tp=args.tp,
-                    gamma=args.gamma, seed=args.seed, faults=faults, progress=True)
-    res.to_hdf5(args.out)
-    out = res.summary()
-    out.update({"compile_seconds": plant.compile_seconds, "file": args.out,
-                "faults": [str(f) for f in faults], "wind_speed_m_s": args.wind, "seed": args.seed,
-                "hs_m": args.hs, "tp_s": args.tp, "gamma": args.gamma})
-    if not args.no_plot:
-        png = str(Path(args.out).with_suffix(".png"))
-        plot_simulation(res, png)
-        out["figure"] = png
-    return out
-
-
-def _load_ident_db(args):
-    from .models.hydro.database import load_database
-    return load_database(args.hydro)
-
-
-def _cmd_linearize(args) -> dict:
-    import time
-
-    from .linearize import linearize
-
-    t0 = time.perf_counter()
-    cfg = load_config(args.config)
-    db = _load_ident_db(args)
-    lin = linearize(cfg, args.wind, ident=args.ident, db=db, closed_loop=args.closed_loop)
-    lin.to_hdf5(args.out)
-    out = lin.summary()
-    op = out["operating_point"]
-    out["operating_point"] = {k: op[k] for k in ("rotor_speed_rpm", "blade_pitch_deg", "surge_m",
-                                                 "heave_m", "pitch_deg", "fairlead_tension_N")}
-    out["operating_point_full"] = op
-    out["modes"] = [{"name": m["name"], "frequency_hz": m["frequency_hz"],
-                     "damping_ratio": m["damping_ratio"]} for m in out["modes"]]
-    out["file"] = args.out
-    if args.mat:
-        lin.to_mat(args.mat)
-        out["mat_file"] = args.mat
-    out["seconds"] = time.perf_counter() - t0
-    if not args.json:
-        rows = [f"{m['name']:>12s} {m['frequency_hz']:10.5f} Hz  damping {100 * m['damping_ratio']:7.3f} %"
-                for m in out["modes"]]
-        out["_text"] = (f"linear model at {args.wind} m/s: {lin.n_states} states, inputs "
-                        f"{', '.join(lin.input_names)}; outputs {', '.join(lin.output_names)}\n"
-                        f"operating point: {json.dumps(out['operating_point'])}\n"
-                        + "\n".join(rows) + f"\nwritten {args.out}")
-    return out
-
-
-def _cmd_sweep(args) -> dict:
-    from .linearize import sweep
-    from .linearize.sweep import plot_bode, plot_campbell
-
-    cfg = load_config(args.config)
-    db = _load_ident_db(args)
-    res = sweep(cfg, args.wind, ident=None if args.ident is None else
-                __import__("fowtfd.identify", fromlist=["load_identification"])
-                .load_identification(args.ident, db), db=db, closed_loop=args.closed_loop,
-                progress=True)
-    out = res.to_dict()
-    if res.models:
-        res.to_hdf5(args.out)
-        out["file"] = args.out
-        if not args.no_plot:
-            stem = Path(args.out).with_suffix("")
-            out["figures"] = [str(plot_campbell(res, f"{stem}_campbell.png")),
-                              str(plot_bode(res, f"{stem}_bode.png"))]
-    elif res.failures:
-        raise InputError("--wind", [f["wind_speed_m_s"] for f in res.failures],
-                         "wind speeds whose operating point exists", res.failures[0]["error"])
-    return out
-
-
-def _cmd_study_paper(args) -> dict:
-    from .studies.paper import run_paper_study
-
-    try:
-        lines = tuple(int(v) for v in args.lines.split(","))
-    except ValueError:
-        raise InputError("--lines", args.lines, "comma-separated line numbers, e.g. 1,2") from None
-    return run_paper_study(load_config(args.config), args.out, wind=args.wind, seed=args.seed,
-                           lines=lines, far=args.far, theta=args.theta,
-                           healthy_runs=args.healthy_runs, calibration_runs=args.calibration_runs,
-                           method=args.method, persistence=args.persistence,
-                           sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check)
-
-
-def _cmd_codegen(args) -> dict:
-    import time
-
-    from .linearize import linearize
-    from .observer import design_observer
-    from .observer.codegen import generate
-
-    t0 = time.perf_counter()
-    cfg = load_config(args.config)
-    obs = design_observer(linearize(cfg, args.wind))
-    t_cal = 0.0
-    if not args.no_detector:
-        from . import fd
-        from .studies.paper import calibration_residuals
-        print("[codegen] calibrating the detector on 2 healthy plant runs", file=sys.stderr)
-        t1 = time.perf_counter()
-        stats = fd.calibrate(calibration_residuals(cfg, obs, args.wind, seed=args.seed))
-        obs = obs.with_detector(fd.detector_params(stats, args.far))
-        t_cal = time.perf_counter() - t1
-    t1 = time.perf_counter()
-    files = generate(obs, args.out, float32=args.float32)
-    out = {"out_dir": args.out, "files": files, "states": obs.n, "inputs": list(obs.input_names),
-           "outputs": list(obs.output_names), "wind_speed_m_s": args.wind,
-           "preview_s": obs.delay_s, "float32": args.float32,
-           "detector": None if obs.detector is None else
-           {"threshold": obs.detector.threshold, "far": args.far}}
-    if args.compile:
-        import subprocess
-        proc = subprocess.run(["make", "-C", args.out], capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise InputError("generated C", "a compile error", "code that compiles",
-                             proc.stderr[-1500:])
-        out["compiled"] = True
-    out["calibration_seconds"] = t_cal
-    out["codegen_compile_seconds"] = time.perf_counter() - t1
-    out["seconds"] = time.perf_counter() - t0
     return out
 
 

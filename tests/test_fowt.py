@@ -91,12 +91,15 @@ def test_mooring_chain_rule_stiffness_equals_full_ad(config):
             assert np.max(np.abs(x - y)) <= 1e-12 * np.max(np.abs(y))
 
 
-def _fd_check(m, x0, u0, p, scale_x, scale_u, rel=1e-6):
+def _fd_error(m, x0, u0, p, scale_x, scale_u) -> float:
+    """Largest per-column relative difference between the exact Jacobians and central
+    differences of the nonlinear model."""
     x, u = ca.MX.sym("x", m.nx), ca.MX.sym("u", len(u0))
     xdot = m.f(x, u, ca.DM.zeros(12), p)[0]
     A, B = (np.asarray(v) for v in ca.Function("J", [x, u], [ca.jacobian(xdot, x),
                                                             ca.jacobian(xdot, u)])(x0, u0))
     f = lambda xx, uu: np.asarray(m.f(xx, uu, np.zeros(12), p)[0]).ravel()
+    worst = 0.0
     for M, base, scale, is_x in ((A, x0, scale_x, True), (B, u0, scale_u, False)):
         for j in range(M.shape[1]):
             h = 1e-5 * scale[j]
@@ -107,7 +110,8 @@ def _fd_check(m, x0, u0, p, scale_x, scale_u, rel=1e-6):
             else:
                 fd = (f(x0, base + e) - f(x0, base - e)) / (2 * h)
             ref = max(np.max(np.abs(M[:, j])), 1e-30)
-            assert np.max(np.abs(fd - M[:, j])) <= rel * ref, (is_x, j)
+            worst = max(worst, float(np.max(np.abs(fd - M[:, j])) / ref))
+    return worst
 
 
 SCALE_X = np.r_[1.0, np.ones(6), 10, 10, 1, 0.01, 0.01, 0.01]
@@ -121,14 +125,14 @@ def test_jacobians_match_central_differences(config):
     (its exact derivative there is 0); the drag-on model is checked at a moving state below."""
     m = fowt_model(config, drag=False)
     s = steady_state(m, 16.0)
-    _fd_check(m, s.x, s.u, s.p, SCALE_X, SCALE_U)
+    assert _fd_error(m, s.x, s.u, s.p, SCALE_X, SCALE_U) <= 1e-6
 
 
 def test_jacobians_with_drag_at_a_moving_state(open_model, steady16):
     s = steady16
     x0 = s.x.copy()
     x0[1:7] = [0.8, -0.3, 0.2, 0.01, -0.02, 0.004]
-    _fd_check(open_model, x0, s.u, s.p, SCALE_X, SCALE_U)
+    assert _fd_error(open_model, x0, s.u, s.p, SCALE_X, SCALE_U) <= 1e-6
 
 
 def test_hydrostatics_do_not_depend_on_yaw(config):

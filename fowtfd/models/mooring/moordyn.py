@@ -55,11 +55,8 @@ class _stdout_to_stderr:
 
 
 def moordyn_available() -> bool:
-    try:
-        import moordyn  # noqa: F401
-        return True
-    except ImportError:
-        return False
+    import importlib.util
+    return importlib.util.find_spec("moordyn") is not None
 
 
 def _require():
