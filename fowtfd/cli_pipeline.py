@@ -17,7 +17,11 @@ def _cmd_simulate(args) -> dict:
     cfg = load_config(args.config)
     faults = tuple(parse_fault(f) for f in args.fault)
     print("[simulate] building the compiled plant (cached after the first time)", file=sys.stderr)
-    plant = Plant(cfg)
+    if args.mooring == "moordyn":
+        from .models.simulate_moordyn import MoorDynPlant
+        plant = MoorDynPlant(cfg, segments=args.segments, dt_internal=args.moordyn_dt)
+    else:
+        plant = Plant(cfg)
     print(f"[simulate] plant ready in {plant.compile_seconds:.1f} s "
           f"({'compiled' if plant.compiled_now else 'from the cache'}); running "
           f"{args.duration:g} s", file=sys.stderr)
@@ -26,6 +30,7 @@ def _cmd_simulate(args) -> dict:
     res.to_hdf5(args.out)
     out = res.summary()
     out.update({"compile_seconds": plant.compile_seconds, "file": args.out,
+                "mooring": args.mooring,
                 "faults": [str(f) for f in faults], "wind_speed_m_s": args.wind, "seed": args.seed,
                 "hs_m": args.hs, "tp_s": args.tp, "gamma": args.gamma})
     if not args.no_plot:
@@ -106,7 +111,8 @@ def _cmd_study_paper(args) -> dict:
                            lines=lines, far=args.far, theta=args.theta,
                            healthy_runs=args.healthy_runs, calibration_runs=args.calibration_runs,
                            method=args.method, persistence=args.persistence,
-                           sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check)
+                           sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check,
+                           mooring=args.mooring, segments=args.segments)
 
 
 def _cmd_codegen(args) -> dict:

@@ -19,7 +19,7 @@ def test_static_tensions_match_the_catenary_and_a_break_unloads_the_line(config,
     qs = MooringSystem(config).evaluate(np.zeros(6))
     m = MoorDynMooring(config, segments=20)
     try:
-        F, T = m.start(np.zeros(6))
+        F, T = m.start(np.zeros(6), settle_s=0.0)
         ref = np.array([ln.fairlead_tension_N for ln in qs.lines])
         np.testing.assert_allclose(T, ref, rtol=0.02)
         assert F[2] == pytest.approx(qs.force_6dof[2], rel=0.02)
@@ -41,3 +41,22 @@ def test_bad_parameters(config):
         MoorDynMooring(config, segments=1)
     with pytest.raises(FowtfdError, match="dt_internal"):
         MoorDynMooring(config, dt_internal=1.0)
+
+
+def test_short_coupled_simulation_keeps_stdout_clean(tmp_path, capfd):
+    """The plant with MoorDyn's lines: 20 s of the paper's sea through the CLI, one JSON object on
+    stdout (MoorDyn prints every step; that goes to stderr), the lines loaded, a fairlead break
+    at 10 s unloading line 1."""
+    import json
+    from fowtfd.cli import main
+    out = tmp_path / "md.h5"
+    rc = main(["simulate", "--mooring", "moordyn", "--duration", "20", "--seed", "2",
+               "--fault", "1:fairlead@10", "--out", str(out), "--no-plot", "--json"])
+    assert rc == 0
+    js = json.loads(capfd.readouterr().out)
+    assert js["mooring"] == "moordyn" and js["status"] == "ok" and js["samples"] == 200
+    import h5py
+    with h5py.File(out) as h:
+        t1 = h["outputs/fairlead_tension_1"][()]
+        t3 = h["outputs/fairlead_tension_3"][()]
+    assert t1[50] > 1e6 and np.all(t1[110:] == 0) and np.all(t3 > 5e5)

@@ -178,6 +178,45 @@ class Plant:
         return ca.Function("plant_chunk", ins, [xs, hs[:, (chunk - 1) * nh:], ys],
                            ["x0", "hist", "u", "fw", "p"], ["x", "hist_last", "y"])
 
+    def _integrate(self, x, u_fine, F_fine, faults, t_out, progress, duration_s):
+        """The chunked compiled loop: outputs (N, ny), states (N, nx) and the run's status."""
+        dt, ns, m = self.dt, self.ns, self.model
+        n, n_fine = len(t_out), F_fine.shape[0]
+        moor = MooringSystem(self.config)
+        P = np.stack([moor.fault_vector(faults, t) for t in t_out], axis=1)
+        ny = len(m.output_names) + 6
+        Y = np.full((n, ny), np.nan)
+        X = np.full((n, m.nx), np.nan)
+        hist = np.zeros((6, self.n_hist))
+        status = "ok"
+        c = self.chunk
+        idx = np.arange(2 * ns + 1)
+        for start in range(0, n, c):
+            stop = min(start + c, n)
+            cols = np.arange(start, start + c)
+            cols_c = np.minimum(cols, n - 1)
+            fine = np.minimum(cols[:, None] * 2 * ns + idx[None], n_fine - 1)   # (c, 2ns+1)
+            U = u_fine[:, fine].reshape(len(u_fine), -1)
+            FW = F_fine[fine].transpose(2, 0, 1).reshape(6, -1)
+            out = self.chunk_function(x, hist, U, FW, P[:, cols_c])
+            xs, hs_, ys = (np.asarray(v) for v in out)
+            k = stop - start
+            Y[start:stop] = ys[:, :k].T
+            # the state at the start of each step: x itself, then the accumulated ones
+            X[start] = x
+            # re-run exactly the steps that belong to this run: mapaccum returns the state after
+            # every step; take the one after step k-1 as the next chunk's start
+            X[start + 1:stop] = xs[:, :k - 1].T
+            x = xs[:, k - 1].copy()
+            hist = hs_.copy()
+            if not np.all(np.isfinite(x)):
+                status = f"stopped: non-finite state at t = {t_out[stop - 1]:.1f} s"
+                break
+            if progress and (stop == n or (stop // c) % max(1, n // c // 10) == 0):
+                print(f"  simulate: {t_out[stop - 1] + dt:7.1f} / {duration_s:.0f} s",
+                      file=sys.stderr, flush=True)
+        return Y, X, status
+
     # ------------------------------------------------------------------ running
     def run(self, *, wind: float | np.ndarray, duration_s: float, hs: float = 0.0,
             tp: float = 10.0, gamma: float = 3.3, seed: int = 0, faults: tuple[Fault, ...] = (),
@@ -253,40 +292,8 @@ class Plant:
                     raise InputError(f"open_loop_inputs[{key!r}]", f"shape {series.shape}",
                                      f"{n} finite samples at the output step")
                 u_fine[row] = series[np.minimum(np.arange(n_fine) // (2 * ns), n - 1)]
-        moor = MooringSystem(self.config)
         t_out = np.arange(n) * dt
-        P = np.stack([moor.fault_vector(faults, t) for t in t_out], axis=1)
-        ny = len(m.output_names) + 6
-        Y = np.full((n, ny), np.nan)
-        X = np.full((n, m.nx), np.nan)
-        hist = np.zeros((6, self.n_hist))
-        status = "ok"
-        c = self.chunk
-        idx = np.arange(2 * ns + 1)
-        for start in range(0, n, c):
-            stop = min(start + c, n)
-            cols = np.arange(start, start + c)
-            cols_c = np.minimum(cols, n - 1)
-            fine = np.minimum(cols[:, None] * 2 * ns + idx[None], n_fine - 1)   # (c, 2ns+1)
-            U = u_fine[:, fine].reshape(len(u_fine), -1)
-            FW = F_fine[fine].transpose(2, 0, 1).reshape(6, -1)
-            out = self.chunk_function(x, hist, U, FW, P[:, cols_c])
-            xs, hs_, ys = (np.asarray(v) for v in out)
-            k = stop - start
-            Y[start:stop] = ys[:, :k].T
-            # the state at the start of each step: x itself, then the accumulated ones
-            X[start] = x
-            # re-run exactly the steps that belong to this run: mapaccum returns the state after
-            # every step; take the one after step k-1 as the next chunk's start
-            X[start + 1:stop] = xs[:, :k - 1].T
-            x = xs[:, k - 1].copy()
-            hist = hs_.copy()
-            if not np.all(np.isfinite(x)):
-                status = f"stopped: non-finite state at t = {t_out[stop - 1]:.1f} s"
-                break
-            if progress and (stop == n or (stop // c) % max(1, n // c // 10) == 0):
-                print(f"  simulate: {t_out[stop - 1] + dt:7.1f} / {duration_s:.0f} s",
-                      file=sys.stderr, flush=True)
+        Y, X, status = self._integrate(x, u_fine, F_fine, faults, t_out, progress, duration_s)
         names = m.output_names + tuple(f"radiation_memory_{d}" for d in
                                        ("surge", "sway", "heave", "roll", "pitch", "yaw"))
         wall = time.perf_counter() - t_start

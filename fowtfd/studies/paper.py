@@ -100,7 +100,8 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     duration_s: float = 1600.0, fault_time_s: float = 1500.0,
                     settle_s: float = 200.0, method: str = "chebyshev", persistence: int = 1,
                     sensor_noise: bool = True, check_c: bool = True,
-                    progress: bool = True) -> dict:
+                    progress: bool = True, mooring: str = "quasi-static",
+                    segments: int = 20, moordyn_dt: float = 2e-3) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
@@ -128,7 +129,13 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     lin = linearize(config, wind, ident=ident, db=db)
     obs = design_observer(lin, dt=config.plant.output_step_s)
     _log("building the plant (compiled once, cached)", progress)
-    plant = Plant(config, db=db)
+    if mooring == "moordyn":
+        from ..models.simulate_moordyn import MoorDynPlant
+        plant = MoorDynPlant(config, db=db, segments=segments, dt_internal=moordyn_dt)
+    elif mooring == "quasi-static":
+        plant = Plant(config, db=db)
+    else:
+        raise InputError("--mooring", mooring, "'quasi-static' or 'moordyn'")
     dt = plant.dt
     k_settle, k_fault = int(round(settle_s / dt)), int(round(fault_time_s / dt))
 
@@ -211,6 +218,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     seconds = time.perf_counter() - t0
     summary = {
         "wind_speed_m_s": wind, "seed": seed, "far": far, "threshold": thr, "method": method,
+        "mooring": mooring,
         "persistence": persistence, "sensor_noise": sensor_noise,
         "healthy": {"samples": int(len(healthy_d) - k_settle), "false_alarms": healthy_fa,
                     "false_alarms_per_hour": healthy_fa / ((duration_s - settle_s) / 3600)},
@@ -311,6 +319,7 @@ def _summary_md(path, s):
     text = f"""# fowtfd: the paper's case study
 
 Wind {s['wind_speed_m_s']} m/s, JONSWAP Hs 2.66 m, Tp 7.42 s, 1600 s at 0.1 s, faults at 1500 s;
+plant mooring: {s['mooring']};
 wave seed {s['seed']}; sensor noise {'on' if s['sensor_noise'] else 'off'}.
 Threshold ({s['method']}, design false-alarm rate {s['far']}): d > {s['threshold']:.3f}
 (healthy d: mean {s['calibration']['d_mean']:.3f}, std {s['calibration']['d_std']:.3f},

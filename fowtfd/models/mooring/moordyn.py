@@ -39,19 +39,29 @@ CHAIN = {"Cd": 1.333, "Ca": 1.0, "CdAx": 0.64, "CaAx": 0.5, "BA": -1.0}
 
 
 class _stdout_to_stderr:
-    """Point file descriptor 1 at stderr while MoorDyn's C++ code prints."""
+    """Point file descriptor 1 at stderr (or, ``quiet``, at the null device) while MoorDyn's C++
+    code prints: its banner and warnings are worth a log, its time stamp at every step is not."""
+
+    def __init__(self, quiet: bool = False):
+        self.quiet = quiet
 
     def __enter__(self):
         import sys
         sys.stdout.flush()
         self.saved = os.dup(1)
-        os.dup2(2, 1)
+        if self.quiet:
+            self.null = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(self.null, 1)
+        else:
+            os.dup2(2, 1)
 
     def __exit__(self, *exc):
         import sys
         sys.stdout.flush()
         os.dup2(self.saved, 1)
         os.close(self.saved)
+        if self.quiet:
+            os.close(self.null)
 
 
 def moordyn_available() -> bool:
@@ -158,8 +168,14 @@ class MoorDynMooring:
         return np.concatenate([force, moment]), np.linalg.norm(F, axis=1)
 
     # ------------------------------------------------------------------ running
-    def start(self, pose) -> tuple[np.ndarray, np.ndarray]:
-        """Static initial solve at ``pose`` (MoorDyn's dynamic relaxation); the loads there."""
+    def start(self, pose, settle_s: float = 100.0) -> tuple[np.ndarray, np.ndarray]:
+        """Static initial solve at ``pose`` (MoorDyn's dynamic relaxation), then ``settle_s`` of
+        dynamics with the fairleads held there; the loads at the end.
+
+        The settling matters at the 16 m/s offset: there the downwind line is just slack (4 m
+        more line than the straight grounded-plus-hanging path), its initial catenary fails,
+        the relaxation stops at ~0.9 m/s^2, and held fairleads see its tension swing by 480 kN
+        for ~50 s before it settles (11 kN after 60 s, ``tests/test_moordyn.py``)."""
         md = self.md
         cwd = os.getcwd()
         P, V = self.fairleads(pose)
@@ -176,7 +192,11 @@ class MoorDynMooring:
         self.t = 0.0
         f = np.array([md.GetPointForce(md.GetPoint(self.system, self.lines.n_lines + i + 1))
                       for i in range(self.lines.n_lines)])
-        return self._loads(pose, f)
+        loads = self._loads(pose, f)
+        self.static_tensions = loads[1]
+        for _ in range(int(round(settle_s / 0.1))):
+            loads = self.step(pose, np.zeros(6), 0.1)
+        return loads
 
     def step(self, pose, rate, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """Advance MoorDyn by ``dt`` with the fairleads moving to ``pose`` (velocity ``rate``);
@@ -188,7 +208,7 @@ class MoorDynMooring:
             elif self.t >= t1:
                 md.SetLineUnstretchedLengthVel(md.GetLine(self.system, line), 0.0)
         P, V = self.fairleads(pose, rate)
-        with _stdout_to_stderr():           # MoorDyn prints the time of every step to stdout
+        with _stdout_to_stderr(quiet=True):  # MoorDyn prints the time of every step
             f = md.Step(self.system, P.ravel().tolist(), V.ravel().tolist(), self.t, dt)
         self.t += dt
         if f is None or not np.all(np.isfinite(f)):

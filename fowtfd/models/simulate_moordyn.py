@@ -1,0 +1,114 @@
+"""The plant with MoorDyn's lumped-mass lines in place of the quasi-static catenary.
+
+Loose coupling at the output step (0.1 s): the compiled step of :class:`.simulate.Plant` (RK4,
+radiation convolution, wave loads, controller) advances the platform with the mooring load held
+at MoorDyn's value at the step's start; MoorDyn then advances its lines to the platform's new
+pose and velocity (its own internal step ``dt_internal``, 2 ms by default) and returns the load
+for the next step.  The quasi-static plant's per-step linearized catenary is the same kind of
+hold, one order better; at 0.1 s against the 300-600 s mooring-controlled periods the hold is not
+what limits the comparison (the lines' own dynamics are the point).
+
+The run starts from the quasi-static plant's steady state; MoorDyn's static solve at that pose
+gives its lines' initial shape.  Faults switch at their time (``BreakLine``; the anchor drag as a
+lengthening ramped over ``anchor_ramp_s``).
+"""
+
+from __future__ import annotations
+
+import sys
+
+import casadi as ca
+import numpy as np
+
+from ..codegen import compile_function
+from ..config import Config
+from ..errors import FowtfdError
+from .mooring.faults import FaultKind
+from .mooring.moordyn import MoorDynMooring, _require, _stdout_to_stderr
+from .simulate import Plant
+
+__all__ = ["MoorDynPlant"]
+
+
+class MoorDynPlant(Plant):
+    """:class:`.simulate.Plant` with the mooring load from MoorDyn (module docstring)."""
+
+    def __init__(self, config: Config, *, segments: int = 20, dt_internal: float = 2e-3,
+                 anchor_ramp_s: float = 5.0, **kwargs):
+        _require()
+        self.segments, self.dt_internal, self.anchor_ramp_s = segments, dt_internal, anchor_ramp_s
+        super().__init__(config, **kwargs)
+        self._ext = compile_function(self._external_step(), name="plant_step_ext").function
+
+    def _external_step(self) -> ca.Function:
+        m, ns, dt = self.model, self.ns, self.dt
+        nu, nl = len(m.input_names), m.n_fault // 2
+        x = ca.MX.sym("x", m.nx)
+        hist = ca.MX.sym("hist", 6, self.n_hist)
+        u = ca.MX.sym("u", nu, 2 * ns + 1)
+        fw = ca.MX.sym("fw", 6, 2 * ns + 1)
+        fm, tm = ca.MX.sym("f_moor", 6), ca.MX.sym("tension", nl)
+        rate = x[1:7]
+        mu = ca.mtimes(ca.sparsify(ca.DM(self.taps[0])), rate)
+        mu += ca.mtimes(ca.sparsify(ca.DM(np.hstack(list(self.taps[1:])))), ca.vec(hist))
+        h = dt / ns
+        y0 = m.rigid(x, u[:, 0], ca.vertcat(fw[:, 0], mu), fm, tm)[1]
+        xk = x
+        for k in range(ns):
+            a, b, c = 2 * k, 2 * k + 1, 2 * k + 2
+
+            def rhs(xs, j):
+                return m.rigid(xs, u[:, j], ca.vertcat(fw[:, j], mu), fm, tm)[0]
+            k1 = rhs(xk, a)
+            k2 = rhs(xk + h / 2 * k1, b)
+            k3 = rhs(xk + h / 2 * k2, b)
+            k4 = rhs(xk + h * k3, c)
+            xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        hist_next = ca.horzcat(rate, hist[:, 0:self.n_hist - 1])
+        return ca.Function("plant_step_ext", [x, hist, u, fw, fm, tm],
+                           [xk, hist_next, ca.vertcat(y0, mu)])
+
+    def _integrate(self, x, u_fine, F_fine, faults, t_out, progress, duration_s):
+        m, ns = self.model, self.ns
+        n = len(t_out)
+        ny = len(m.output_names) + 6
+        Y = np.full((n, ny), np.nan)
+        X = np.full((n, m.nx), np.nan)
+        hist = np.zeros((6, self.n_hist))
+        moor = MoorDynMooring(self.config, segments=self.segments, dt_internal=self.dt_internal)
+        self.last_mooring = moor
+        status = "ok"
+        try:
+            fm, tm = moor.start(x[7:13])
+            self.static_tensions = moor.static_tensions.copy()
+            self.settled_tensions = tm.copy()
+            pending = sorted(faults, key=lambda f: f.time_s)
+            idx = np.arange(2 * ns + 1)
+            with _stdout_to_stderr(quiet=True):
+                for k in range(n):
+                    while pending and pending[0].time_s <= t_out[k] + 1e-9:
+                        f = pending.pop(0)
+                        if f.kind is FaultKind.FAIRLEAD:
+                            moor.break_fairlead(f.line)
+                        else:
+                            moor.drag_anchor(f.line, f.magnitude_m, self.anchor_ramp_s)
+                    fine = np.minimum(k * 2 * ns + idx, len(F_fine) - 1)
+                    X[k] = x
+                    out = self._ext(x, hist, u_fine[:, fine], F_fine[fine].T, fm, tm)
+                    x_new, hist, y = (np.asarray(v) for v in out)
+                    Y[k] = y.ravel()
+                    x = x_new.ravel()
+                    if not np.all(np.isfinite(x)):
+                        status = f"stopped: non-finite state at t = {t_out[k]:.1f} s"
+                        break
+                    try:
+                        fm, tm = moor.step(x[7:13], x[1:7], self.dt)
+                    except FowtfdError as exc:
+                        status = f"stopped: {exc}"
+                        break
+                    if progress and k % max(1, n // 10) == 0:
+                        print(f"  simulate (moordyn): {t_out[k]:7.1f} / {duration_s:.0f} s",
+                              file=sys.stderr, flush=True)
+        finally:
+            moor.close()
+        return Y, X, status
