@@ -207,6 +207,9 @@ def _cmd_identify(args) -> dict:
     result = identify(db, radiation_r2=args.radiation_r2, excitation_r2=args.excitation_r2)
     result.to_hdf5(args.out)
     out = result.summary()
+    if not out["targets"]["met"]:
+        print(f"[identify] WARNING: target fit not reached for {', '.join(out['targets']['missed'])}"
+              " (the best fits up to the maximum order are written)", file=sys.stderr)
     out["file"] = args.out
     if not args.no_plot:
         png = str(Path(args.out).with_suffix(".png"))

@@ -144,3 +144,12 @@ def test_joint_a_inf_only_where_needed():
     assert model.added_mass_inf_correction[2, 2] == pytest.approx(delta, rel=1e-3)
     assert model.fits[(2, 2)].order == 4 and model.fits[(2, 2)].r2 > 0.9999
     assert model.added_mass_inf_correction[0, 0] == 0.0          # not used where not needed
+
+
+def test_unreachable_target_is_reported():
+    """A target no order can reach is not silent: the summary names the pairs that missed it."""
+    from fowtfd.identify import identify
+    from fowtfd.models.hydro.database import load_database
+    res = identify(load_database(), radiation_r2=0.9, excitation_r2=0.99999)
+    t = res.summary()["targets"]
+    assert not t["met"] and t["missed"] and all(m.startswith("excitation") for m in t["missed"])

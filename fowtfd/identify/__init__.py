@@ -40,12 +40,19 @@ class Identification:
     seconds: float
     hydro_fingerprint: str = ""
     stored_summary: dict | None = None      # the summary of a loaded file (fits are not stored)
+    targets: tuple = (0.99, 0.995)          # the radiation and excitation R^2 aimed at
 
     def summary(self) -> dict:
         if self.stored_summary is not None:
             return self.stored_summary
         r, e = self.radiation, self.excitation
-        return {"radiation": {"states": r.states, "states_before_reduction": r.fitted_states,
+        rt, et = self.targets
+        missed = [f"radiation {i + 1}{j + 1}" for (i, j), f in r.fits.items()
+                  if r.pair_r2.get((i, j), f.r2) < rt]
+        missed += [f"excitation {k}" for k, v in e.fit_r2.items() if v < et]
+        return {"targets": {"radiation_r2": rt, "excitation_r2": et, "met": not missed,
+                            "missed": missed},
+                "radiation": {"states": r.states, "states_before_reduction": r.fitted_states,
                               "pairs": {f"{i + 1}{j + 1}": {
                                   "order": f.order, "fit_r2": r.pair_r2.get((i, j), f.r2),
                                   "pair_fit_r2": f.r2, "passive": f.passive}
@@ -135,7 +142,8 @@ def identify(db, *, radiation_r2: float = 0.99, excitation_r2: float = 0.995) ->
     rad = fit_radiation(db, target_r2=radiation_r2)
     exc = fit_excitation(db, target_r2=excitation_r2)
     return Identification(radiation=rad, excitation=exc, seconds=time.perf_counter() - t0,
-                          hydro_fingerprint=db.fingerprint())
+                          hydro_fingerprint=db.fingerprint(),
+                          targets=(radiation_r2, excitation_r2))
 
 
 def load_identification(path: str | Path, db=None) -> Identification:
