@@ -272,7 +272,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--no-sensor-noise", action="store_true", help="noise-free measurements")
     g.add_argument("--mooring", choices=["quasi-static", "moordyn"], default="quasi-static",
                    help="mooring of the plant (the observer's linear model is the same)")
-    g.add_argument("--segments", type=int, default=20, help="MoorDyn segments per line (20)")
+    g.add_argument("--segments", type=int, default=40, help="MoorDyn segments per line (40)")
     g.add_argument("--no-c-check", action="store_true",
                    help="skip comparing the generated C observer with the Python one")
     _common(p)
@@ -372,7 +372,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mooring", choices=["quasi-static", "moordyn"], default="quasi-static",
                    help="mooring model of the plant: the implicit catenary (default) or MoorDyn's "
                    "lumped-mass lines (needs the moordyn extra; first step, see README)")
-    p.add_argument("--segments", type=int, default=20, help="MoorDyn segments per line (20)")
+    p.add_argument("--segments", type=int, default=40, help="MoorDyn segments per line (40: "
+                   "static tensions within 1 %% of 80 segments)")
     p.add_argument("--moordyn-dt", type=float, default=2e-3, help="MoorDyn internal step [s]")
     p.add_argument("--out", default="sim.h5", help="output HDF5 file (default sim.h5)")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")

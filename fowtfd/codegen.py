@@ -22,7 +22,8 @@ import casadi as ca
 
 from .errors import FowtfdError
 
-__all__ = ["cache_dir", "generate_c", "compile_function", "CompiledFunction", "compile_library"]
+__all__ = ["cache_dir", "generate_c", "compile_function", "CompiledFunction", "compile_library",
+           "DirectCall"]
 
 
 def cache_dir() -> Path:
@@ -108,3 +109,46 @@ def compile_library(source: Path, *, name: str, flags: tuple[str, ...] = ("-O2",
         raise FowtfdError(f"compiling {source} failed:\n{proc.stderr[-2000:]}")
     os.replace(part, lib)
     return lib, True
+
+
+class DirectCall:
+    """Call a compiled CasADi function through ctypes with numpy buffers: no DM conversion, for
+    loops that must call it from Python once per step (~20 us instead of ~0.7 ms for a function
+    with a few thousand inputs).  Inputs and outputs are dense, column-major (CasADi's layout)."""
+
+    def __init__(self, compiled: CompiledFunction, f: ca.Function):
+        import ctypes
+        import numpy as np
+        self._np, self._ct = np, ctypes
+        self.lib = ctypes.CDLL(str(compiled.library))
+        self.fn = getattr(self.lib, f.name())
+        self.fn.restype = ctypes.c_int
+        self.n_in, self.n_out = f.n_in(), f.n_out()
+        self.shapes_in = [f.size_in(i) for i in range(self.n_in)]
+        self.shapes_out = [f.size_out(i) for i in range(self.n_out)]
+        for i in range(self.n_in):
+            if f.sparsity_in(i).nnz() != f.numel_in(i):
+                raise FowtfdError(f"DirectCall: input {i} of {f.name()} is not dense")
+        self.iw = np.zeros(max(f.sz_iw(), 1), dtype=np.int64)
+        self.w = np.zeros(max(f.sz_w(), 1))
+        self.outs = [np.zeros(sh[0] * sh[1]) for sh in self.shapes_out]
+        P = ctypes.POINTER(ctypes.c_double)
+        self.arg = (P * max(f.sz_arg(), self.n_in))()
+        self.res = (P * max(f.sz_res(), self.n_out))()
+        for k, o in enumerate(self.outs):
+            self.res[k] = o.ctypes.data_as(P)
+        self._P = P
+
+    def __call__(self, *inputs):
+        np = self._np
+        keep = []
+        for k, x in enumerate(inputs):
+            a = np.asarray(x, dtype=float)
+            a = np.ascontiguousarray(a.reshape(self.shapes_in[k], order="F").ravel(order="F"))
+            keep.append(a)
+            self.arg[k] = a.ctypes.data_as(self._P)
+        flag = self.fn(self.arg, self.res, self.iw.ctypes.data_as(
+            self._ct.POINTER(self._ct.c_longlong)), self.w.ctypes.data_as(self._P), 0)
+        if flag:
+            raise FowtfdError(f"compiled function returned {flag}")
+        return [o.reshape(sh, order="F").copy() for o, sh in zip(self.outs, self.shapes_out)]

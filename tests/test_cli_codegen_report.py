@@ -107,3 +107,22 @@ def test_rotor_report(tmp_path, config):
         assert h5["operating_points/thrust_N"].attrs["units"] == "N"
         assert len(h5["controller/kp_s"]) > 10
     assert os.path.getsize(s["figure"]) > 10_000
+
+
+def test_direct_call_equals_the_casadi_call(tmp_path, monkeypatch):
+    """DirectCall (ctypes on the compiled library, column-major numpy buffers) returns what the
+    CasADi Function returns, for matrix inputs and several outputs."""
+    import casadi as ca
+    import numpy as np
+    from fowtfd.codegen import DirectCall, compile_function
+    monkeypatch.setenv("FOWTFD_CACHE", str(tmp_path))
+    X, v = ca.MX.sym("X", 3, 4), ca.MX.sym("v", 4)
+    f = ca.Function("dc_test", [X, v], [ca.mtimes(X, v), ca.sin(X).T, ca.sumsqr(X)])
+    call = DirectCall(compile_function(f), f)
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        a, b = rng.normal(size=(3, 4)), rng.normal(size=4)
+        got = call(a, b)
+        want = [np.asarray(o) for o in f(a, b)]
+        for g, w in zip(got, want):
+            np.testing.assert_allclose(g.reshape(w.shape), w, rtol=1e-14, atol=1e-15)

@@ -20,7 +20,7 @@ import sys
 import casadi as ca
 import numpy as np
 
-from ..codegen import compile_function
+from ..codegen import DirectCall, compile_function
 from ..config import Config
 from ..errors import FowtfdError
 from .mooring.faults import FaultKind
@@ -33,12 +33,13 @@ __all__ = ["MoorDynPlant"]
 class MoorDynPlant(Plant):
     """:class:`.simulate.Plant` with the mooring load from MoorDyn (module docstring)."""
 
-    def __init__(self, config: Config, *, segments: int = 20, dt_internal: float = 2e-3,
+    def __init__(self, config: Config, *, segments: int = 40, dt_internal: float = 2e-3,
                  anchor_ramp_s: float = 5.0, **kwargs):
         _require()
         self.segments, self.dt_internal, self.anchor_ramp_s = segments, dt_internal, anchor_ramp_s
         super().__init__(config, **kwargs)
-        self._ext = compile_function(self._external_step(), name="plant_step_ext").function
+        f = self._external_step()
+        self._ext = DirectCall(compile_function(f, name="plant_step_ext"), f)
 
     def _external_step(self) -> ca.Function:
         m, ns, dt = self.model, self.ns, self.dt
@@ -94,8 +95,7 @@ class MoorDynPlant(Plant):
                             moor.drag_anchor(f.line, f.magnitude_m, self.anchor_ramp_s)
                     fine = np.minimum(k * 2 * ns + idx, len(F_fine) - 1)
                     X[k] = x
-                    out = self._ext(x, hist, u_fine[:, fine], F_fine[fine].T, fm, tm)
-                    x_new, hist, y = (np.asarray(v) for v in out)
+                    x_new, hist, y = self._ext(x, hist, u_fine[:, fine], F_fine[fine].T, fm, tm)
                     Y[k] = y.ravel()
                     x = x_new.ravel()
                     if not np.all(np.isfinite(x)):

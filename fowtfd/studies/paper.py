@@ -101,7 +101,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     settle_s: float = 200.0, method: str = "chebyshev", persistence: int = 1,
                     sensor_noise: bool = True, check_c: bool = True,
                     progress: bool = True, mooring: str = "quasi-static",
-                    segments: int = 20, moordyn_dt: float = 2e-3) -> dict:
+                    segments: int = 40, moordyn_dt: float = 2e-3) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database

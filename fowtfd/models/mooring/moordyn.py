@@ -95,7 +95,7 @@ def _angular_velocity(pose, rate) -> np.ndarray:
 class MoorDynMooring:
     """One MoorDyn system of the configuration's lines, coupled at the fairleads."""
 
-    def __init__(self, config: Config, *, segments: int = 20, dt_internal: float = 2e-3,
+    def __init__(self, config: Config, *, segments: int = 40, dt_internal: float = 2e-3,
                  workdir: str | Path | None = None, tmax_ic: float = 1000.0, dt_ic: float = 2.0):
         self.md = _require()
         if not (isinstance(segments, int) and 2 <= segments <= 500):
@@ -157,14 +157,18 @@ class MoorDynMooring:
             return P, np.zeros_like(P)
         rate = np.asarray(rate, float)
         w = _angular_velocity(pose, rate)
-        V = rate[0:3] + np.cross(w, P - pose[0:3])
+        W = np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+        V = rate[0:3] + (P - pose[0:3]) @ W.T
         return P, V
 
     def _loads(self, pose, f_points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         P, _ = self.fairleads(pose)
         F = f_points.reshape(-1, 3)
         force = F.sum(axis=0)
-        moment = np.cross(P - np.asarray(pose[0:3]), F).sum(axis=0)
+        r = P - np.asarray(pose[0:3])
+        moment = np.array([np.dot(r[:, 1], F[:, 2]) - np.dot(r[:, 2], F[:, 1]),
+                           np.dot(r[:, 2], F[:, 0]) - np.dot(r[:, 0], F[:, 2]),
+                           np.dot(r[:, 0], F[:, 1]) - np.dot(r[:, 1], F[:, 0])])
         return np.concatenate([force, moment]), np.linalg.norm(F, axis=1)
 
     # ------------------------------------------------------------------ running
