@@ -134,37 +134,47 @@ class Plant:
         self.compile_seconds = time.perf_counter() - t0
         self.compiled_now = compiled.compiled_now
 
-    def _step_function(self) -> ca.Function:
-        m, ns, dt = self.model, self.ns, self.dt
-        nu = len(m.input_names)
-        x = ca.MX.sym("x", m.nx)
-        hist = ca.MX.sym("hist", 6, self.n_hist)            # xi'(t_{n-1}) ... xi'(t_{n-N})
-        u = ca.MX.sym("u", nu, 2 * ns + 1)                   # inputs at the half substeps
-        fw = ca.MX.sym("fw", 6, 2 * ns + 1)                  # wave loads at the half substeps
-        p = ca.MX.sym("p", m.n_fault)
-        rate = x[1:7]
-        taps = self.taps
-        mu = ca.mtimes(ca.sparsify(ca.DM(taps[0])), rate)
-        mu += ca.mtimes(ca.sparsify(ca.DM(np.hstack(list(taps[1:])))), ca.vec(hist))
-        h = dt / ns
-        pose0 = x[7:13]
-        f0, tens0, K0 = m.mooring(pose0, p)
-        y0 = m.rigid(x, u[:, 0], ca.vertcat(fw[:, 0], mu), f0, tens0)[1]
+    def _memory(self, x, hist):
+        """The radiation memory load of the convolution (taps as sparse constants)."""
+        mu = ca.mtimes(ca.sparsify(ca.DM(self.taps[0])), x[1:7])
+        return mu + ca.mtimes(ca.sparsify(ca.DM(np.hstack(list(self.taps[1:])))), ca.vec(hist))
+
+    def _rk4(self, x, u, fw, mu, mooring):
+        """``substeps`` RK4 steps over one output step; ``mooring(x_stage) -> (force, tensions)``."""
+        m, h = self.model, self.dt / self.ns
         xk = x
-        for k in range(ns):
+        for k in range(self.ns):
             a, b, c = 2 * k, 2 * k + 1, 2 * k + 2
+
             def rhs(xs, j):
-                if self.mooring_per_stage:
-                    fm, tm = m.mooring(xs[7:13], p)[0:2]
-                else:       # linearized about the step's start (exact force and stiffness there)
-                    fm, tm = f0 + ca.mtimes(K0, xs[7:13] - pose0), tens0
+                fm, tm = mooring(xs)
                 return m.rigid(xs, u[:, j], ca.vertcat(fw[:, j], mu), fm, tm)[0]
             k1 = rhs(xk, a)
             k2 = rhs(xk + h / 2 * k1, b)
             k3 = rhs(xk + h / 2 * k2, b)
             k4 = rhs(xk + h * k3, c)
             xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        hist_next = ca.horzcat(rate, hist[:, 0:self.n_hist - 1])
+        return xk
+
+    def _step_function(self) -> ca.Function:
+        m, ns = self.model, self.ns
+        x = ca.MX.sym("x", m.nx)
+        hist = ca.MX.sym("hist", 6, self.n_hist)            # xi'(t_{n-1}) ... xi'(t_{n-N})
+        u = ca.MX.sym("u", len(m.input_names), 2 * ns + 1)   # inputs at the half substeps
+        fw = ca.MX.sym("fw", 6, 2 * ns + 1)                  # wave loads at the half substeps
+        p = ca.MX.sym("p", m.n_fault)
+        mu = self._memory(x, hist)
+        pose0 = x[7:13]
+        f0, tens0, K0 = m.mooring(pose0, p)
+        y0 = m.rigid(x, u[:, 0], ca.vertcat(fw[:, 0], mu), f0, tens0)[1]
+        if self.mooring_per_stage:
+            def mooring(xs):
+                return m.mooring(xs[7:13], p)[0:2]
+        else:           # linearized about the step's start (exact force and stiffness there)
+            def mooring(xs):
+                return f0 + ca.mtimes(K0, xs[7:13] - pose0), tens0
+        xk = self._rk4(x, u, fw, mu, mooring)
+        hist_next = ca.horzcat(x[1:7], hist[:, 0:self.n_hist - 1])
         return ca.Function("plant_step", [x, hist, u, fw, p], [xk, hist_next, ca.vertcat(y0, mu)],
                            ["x", "hist", "u", "fw", "p"], ["x_next", "hist_next", "y"])
 

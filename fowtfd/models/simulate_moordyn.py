@@ -42,30 +42,17 @@ class MoorDynPlant(Plant):
         self._ext = DirectCall(compile_function(f, name="plant_step_ext"), f)
 
     def _external_step(self) -> ca.Function:
-        m, ns, dt = self.model, self.ns, self.dt
-        nu, nl = len(m.input_names), m.n_fault // 2
+        """The plant's step with the mooring load an input, held over the step."""
+        m, ns = self.model, self.ns
         x = ca.MX.sym("x", m.nx)
         hist = ca.MX.sym("hist", 6, self.n_hist)
-        u = ca.MX.sym("u", nu, 2 * ns + 1)
+        u = ca.MX.sym("u", len(m.input_names), 2 * ns + 1)
         fw = ca.MX.sym("fw", 6, 2 * ns + 1)
-        fm, tm = ca.MX.sym("f_moor", 6), ca.MX.sym("tension", nl)
-        rate = x[1:7]
-        mu = ca.mtimes(ca.sparsify(ca.DM(self.taps[0])), rate)
-        mu += ca.mtimes(ca.sparsify(ca.DM(np.hstack(list(self.taps[1:])))), ca.vec(hist))
-        h = dt / ns
+        fm, tm = ca.MX.sym("f_moor", 6), ca.MX.sym("tension", m.n_fault // 2)
+        mu = self._memory(x, hist)
         y0 = m.rigid(x, u[:, 0], ca.vertcat(fw[:, 0], mu), fm, tm)[1]
-        xk = x
-        for k in range(ns):
-            a, b, c = 2 * k, 2 * k + 1, 2 * k + 2
-
-            def rhs(xs, j):
-                return m.rigid(xs, u[:, j], ca.vertcat(fw[:, j], mu), fm, tm)[0]
-            k1 = rhs(xk, a)
-            k2 = rhs(xk + h / 2 * k1, b)
-            k3 = rhs(xk + h / 2 * k2, b)
-            k4 = rhs(xk + h * k3, c)
-            xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        hist_next = ca.horzcat(rate, hist[:, 0:self.n_hist - 1])
+        xk = self._rk4(x, u, fw, mu, lambda xs: (fm, tm))
+        hist_next = ca.horzcat(x[1:7], hist[:, 0:self.n_hist - 1])
         return ca.Function("plant_step_ext", [x, hist, u, fw, fm, tm],
                            [xk, hist_next, ca.vertcat(y0, mu)])
 
