@@ -375,6 +375,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--segments", type=int, default=40, help="MoorDyn segments per line (40: "
                    "static tensions within 1 %% of 80 segments)")
     p.add_argument("--moordyn-dt", type=float, default=2e-3, help="MoorDyn internal step [s]")
+    p.add_argument("--save-lines", action="store_true", help="with MoorDyn: store every line's "
+                   "node positions each second (/lines in the HDF5) and plot the line shapes")
     p.add_argument("--out", default="sim.h5", help="output HDF5 file (default sim.h5)")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     _common(p)

@@ -19,7 +19,8 @@ def _cmd_simulate(args) -> dict:
     print("[simulate] building the compiled plant (cached after the first time)", file=sys.stderr)
     if args.mooring == "moordyn":
         from .models.simulate_moordyn import MoorDynPlant
-        plant = MoorDynPlant(cfg, segments=args.segments, dt_internal=args.moordyn_dt)
+        plant = MoorDynPlant(cfg, segments=args.segments, dt_internal=args.moordyn_dt,
+                             save_lines_every_s=1.0 if args.save_lines else 0.0)
     else:
         plant = Plant(cfg)
     print(f"[simulate] plant ready in {plant.compile_seconds:.1f} s "
@@ -37,6 +38,11 @@ def _cmd_simulate(args) -> dict:
         png = str(Path(args.out).with_suffix(".png"))
         plot_simulation(res, png)
         out["figure"] = png
+        if "line_nodes" in res.extra:
+            from .models.simulate_moordyn import plot_line_shapes
+            lines_png = str(Path(args.out).with_name(Path(args.out).stem + "_lines.png"))
+            plot_line_shapes(res, lines_png)
+            out["line_figure"] = lines_png
     return out
 
 

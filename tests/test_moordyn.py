@@ -51,7 +51,7 @@ def test_short_coupled_simulation_keeps_stdout_clean(tmp_path, capfd):
     from fowtfd.cli import main
     out = tmp_path / "md.h5"
     rc = main(["simulate", "--mooring", "moordyn", "--duration", "20", "--seed", "2",
-               "--fault", "1:fairlead@10", "--out", str(out), "--no-plot", "--json"])
+               "--fault", "1:fairlead@10", "--out", str(out), "--save-lines", "--json"])
     assert rc == 0
     js = json.loads(capfd.readouterr().out)
     assert js["mooring"] == "moordyn" and js["status"] == "ok" and js["samples"] == 200
@@ -59,4 +59,8 @@ def test_short_coupled_simulation_keeps_stdout_clean(tmp_path, capfd):
     with h5py.File(out) as h:
         t1 = h["outputs/fairlead_tension_1"][()]
         t3 = h["outputs/fairlead_tension_3"][()]
+        nodes = h["lines/nodes"][()]
     assert t1[50] > 1e6 and np.all(t1[110:] == 0) and np.all(t3 > 5e5)
+    assert nodes.shape == (20, 3, 41, 3)             # 1 s sampling, 3 lines, 40 segments
+    np.testing.assert_allclose(nodes[0, 2, 0, 2], -180.0, atol=1e-6)   # the anchor on the seabed
+    assert (tmp_path / "md_lines.png").exists() and (tmp_path / "md.png").exists()

@@ -311,7 +311,8 @@ class Plant:
             time=t_out, outputs={nm: Y[:, j] for j, nm in enumerate(names)}, states=X,
             state_names=m.state_names, wind=wind_fine[::2 * ns][:n],
             wave_elevation=eta_fine[::2 * ns][:n], waves=waves, faults=tuple(faults),
-            status=status, seconds=wall, config=self.config, dt=dt, substeps=ns)
+            status=status, seconds=wall, config=self.config, dt=dt, substeps=ns,
+            extra=dict(getattr(self, "_extra", {})))
 
 
 @dataclass
@@ -385,6 +386,12 @@ class SimulationResult:
             h.attrs["status"] = self.status
             h.attrs["wind_speed_m_s"] = float(np.mean(self.wind))
             h.attrs["provenance"] = json.dumps(provenance())
+            if "line_nodes" in self.extra:      # MoorDyn plant with save_lines
+                gl = h.create_group("lines")
+                gl.create_dataset("time", data=self.extra["line_time"]).attrs["units"] = "s"
+                ds = gl.create_dataset("nodes", data=self.extra["line_nodes"])
+                ds.attrs["units"] = "m"
+                ds.attrs["dims"] = "time, line, node (anchor to fairlead), xyz"
         return Path(path)
 
 

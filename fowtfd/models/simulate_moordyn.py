@@ -27,16 +27,18 @@ from .mooring.faults import FaultKind
 from .mooring.moordyn import MoorDynMooring, _require, _stdout_to_stderr
 from .simulate import Plant
 
-__all__ = ["MoorDynPlant"]
+__all__ = ["MoorDynPlant", "plot_line_shapes"]
 
 
 class MoorDynPlant(Plant):
     """:class:`.simulate.Plant` with the mooring load from MoorDyn (module docstring)."""
 
     def __init__(self, config: Config, *, segments: int = 40, dt_internal: float = 2e-3,
-                 anchor_ramp_s: float = 5.0, **kwargs):
+                 anchor_ramp_s: float = 5.0, save_lines_every_s: float = 0.0, **kwargs):
         _require()
         self.segments, self.dt_internal, self.anchor_ramp_s = segments, dt_internal, anchor_ramp_s
+        self.save_every = int(round(save_lines_every_s / config.plant.output_step_s)) \
+            if save_lines_every_s > 0 else 0
         super().__init__(config, **kwargs)
         f = self._external_step()
         self._ext = DirectCall(compile_function(f, name="plant_step_ext"), f)
@@ -71,6 +73,7 @@ class MoorDynPlant(Plant):
             self.static_tensions = moor.static_tensions.copy()
             self.settled_tensions = tm.copy()
             pending = sorted(faults, key=lambda f: f.time_s)
+            line_t, line_nodes = [], []
             idx = np.arange(2 * ns + 1)
             with _stdout_to_stderr(quiet=True):
                 for k in range(n):
@@ -82,6 +85,9 @@ class MoorDynPlant(Plant):
                             moor.drag_anchor(f.line, f.magnitude_m, self.anchor_ramp_s)
                     fine = np.minimum(k * 2 * ns + idx, len(F_fine) - 1)
                     X[k] = x
+                    if self.save_every and k % self.save_every == 0:
+                        line_t.append(t_out[k])
+                        line_nodes.append(np.stack(moor.node_positions()))
                     x_new, hist, y = self._ext(x, hist, u_fine[:, fine], F_fine[fine].T, fm, tm)
                     Y[k] = y.ravel()
                     x = x_new.ravel()
@@ -98,4 +104,39 @@ class MoorDynPlant(Plant):
                               file=sys.stderr, flush=True)
         finally:
             moor.close()
+        self._extra = ({"line_time": np.array(line_t), "line_nodes": np.array(line_nodes)}
+                       if self.save_every and line_nodes else {})
         return Y, X, status
+
+
+def plot_line_shapes(res, path):
+    """Line shapes (horizontal distance from the anchor against height) at the first saved time,
+    just before the first fault and at the end (PNG)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from ..io import atomic_path
+
+    t, nodes = res.extra["line_time"], res.extra["line_nodes"]
+    picks = [0]
+    if res.faults:
+        before = np.flatnonzero(t < min(f.time_s for f in res.faults))
+        if len(before):
+            picks.append(int(before[-1]))
+    picks.append(len(t) - 1)
+    fig, axes = plt.subplots(1, nodes.shape[1], figsize=(4 * nodes.shape[1], 3.5), squeeze=False)
+    for li, ax in enumerate(axes[0]):
+        for k in dict.fromkeys(picks):
+            p = nodes[k, li]
+            dist = np.hypot(p[:, 0] - p[0, 0], p[:, 1] - p[0, 1])
+            ax.plot(dist, p[:, 2], lw=1, label=f"t = {t[k]:.0f} s")
+        ax.set_title(f"line {li + 1}", fontsize=9)
+        ax.set_xlabel("distance from the anchor [m]")
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_ylabel("z [m]")
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100, format="png")
+    plt.close(fig)
+    return path
