@@ -63,6 +63,13 @@ def _common(p: argparse.ArgumentParser) -> None:
                    "default (the paper's DTU 10MW on the TripleSpar); see fowtfd/data/default.toml")
 
 
+def _model_sources(p: argparse.ArgumentParser) -> None:
+    """The hydrodynamic inputs of the linear model (linearize, sweep)."""
+    p.add_argument("--ident", help="ident.h5 of fowtfd identify (default: identify the database, "
+                   "cached)")
+    p.add_argument("--hydro", help="hydrodynamic database (default: the shipped TripleSpar one)")
+
+
 def _cmd_mooring(args) -> dict:
     from .models.mooring import MooringSystem, parse_fault
 
@@ -391,9 +398,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "ahead; outputs: rotor speed, surge, pitch. All deviations from the "
                        "operating point. Writes OUT (HDF5) and optionally a MATLAB file.")
     p.add_argument("--wind", type=float, default=16.0, help="mean wind speed [m/s] (default 16)")
-    p.add_argument("--ident", help="ident.h5 of fowtfd identify (default: identify the database, "
-                   "cached)")
-    p.add_argument("--hydro", help="hydrodynamic database (default: the shipped TripleSpar one)")
+    _model_sources(p)
     p.add_argument("--out", default="lin.h5", help="output HDF5 (default lin.h5)")
     p.add_argument("--mat", help="also write this MATLAB .mat file")
     p.add_argument("--closed-loop", action="store_true",
@@ -408,8 +413,7 @@ def build_parser() -> argparse.ArgumentParser:
                        "wind speeds. A point that fails is reported and the others are kept.")
     p.add_argument("--wind", type=_values, default=_values("4:25:0.5"), metavar="SPEC",
                    help="START:STOP:STEP (STOP included) or a,b,c (default 4:25:0.5)")
-    p.add_argument("--ident", help="ident.h5 (default: identify the database, cached)")
-    p.add_argument("--hydro", help="hydrodynamic database (default: the shipped TripleSpar one)")
+    _model_sources(p)
     p.add_argument("--out", default="sweep.h5", help="output HDF5 (default sweep.h5)")
     p.add_argument("--closed-loop", action="store_true", help="with the controller's states")
     p.add_argument("--no-plot", action="store_true", help="skip the PNGs")

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from .config import load_config
 from .errors import InputError
+from .models.hydro.database import load_database
 
 def _cmd_simulate(args) -> dict:
     from .models.mooring import parse_fault
@@ -46,11 +47,6 @@ def _cmd_simulate(args) -> dict:
     return out
 
 
-def _load_ident_db(args):
-    from .models.hydro.database import load_database
-    return load_database(args.hydro)
-
-
 def _cmd_linearize(args) -> dict:
     import time
 
@@ -58,7 +54,7 @@ def _cmd_linearize(args) -> dict:
 
     t0 = time.perf_counter()
     cfg = load_config(args.config)
-    db = _load_ident_db(args)
+    db = load_database(args.hydro)
     lin = linearize(cfg, args.wind, ident=args.ident, db=db, closed_loop=args.closed_loop)
     lin.to_hdf5(args.out)
     out = lin.summary()
@@ -88,7 +84,7 @@ def _cmd_sweep(args) -> dict:
     from .linearize.sweep import plot_bode, plot_campbell
 
     cfg = load_config(args.config)
-    db = _load_ident_db(args)
+    db = load_database(args.hydro)
     from .identify import load_identification
     ident = None if args.ident is None else load_identification(args.ident, db)
     res = sweep(cfg, args.wind, ident=ident, db=db, closed_loop=args.closed_loop, progress=True)

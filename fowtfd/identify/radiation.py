@@ -205,8 +205,9 @@ def fit_radiation(db, *, target_r2: float = 0.99, max_order: int = 12,
 
 
 def _balanced_truncation(A, B, C):
-    """Square-root balanced realization (A stable): the transformation and Hankel singular
-    values, ``(T, Ti, s)`` with ``Ti A T`` balanced."""
+    """Square-root balanced realization (A stable): Gramian factors ``Lc``, ``Lo`` and the SVD
+    ``U s Vt`` of ``Lo^T Lc``; the order-k truncation is ``T = Lc Vt_k^T s_k^-1/2``,
+    ``Ti = s_k^-1/2 U_k^T Lo^T`` (``s`` the Hankel singular values)."""
     import scipy.linalg as sl
 
     def factor(W):
@@ -230,7 +231,8 @@ def _enforce_passivity_mimo(A, B, C, omega, max_iter: int = 20, data=None,
     k, m = B.shape
     p = C.shape[0]
     X = [np.linalg.solve(1j * w * np.eye(k) - A, B) for w in omega]
-    G = sum((x @ x.conj().T).real for x in X) / len(X)          # dC G dC^T: the fit's norm
+    Z = np.linalg.solve(A, B)                                   # K(0) = -C Z
+    Eq = np.kron(np.eye(p), Z.T)                                # C Z = 0 as Eq @ vec(C) = 0
     grid = passivity_grid(omega)
     Xg = [np.linalg.solve(1j * w * np.eye(k) - A, B) for w in grid]
     scale = max(np.abs(C @ x).max() for x in Xg)
@@ -245,7 +247,6 @@ def _enforce_passivity_mimo(A, B, C, omega, max_iter: int = 20, data=None,
                 # v^H (H + H^H)/2 v = Re(v^H C x v) = sum_ij C_ij Re(conj(v_i) (x v)_j)
                 rows.append(np.outer(v.conj(), x @ v).real.ravel())
                 new += 1
-        Z = np.linalg.solve(A, B)                               # K(0) = -C Z
         if not new and np.abs(C1 @ Z).max() <= 1e-12 * scale:
             return C1
         Acon = np.array(rows) if rows else np.zeros((0, p * k))
@@ -268,6 +269,8 @@ def _enforce_passivity_mimo(A, B, C, omega, max_iter: int = 20, data=None,
                 R = np.einsum("ik,nkj->nij", c.reshape(p, k), Xs) - data
                 return 2 * np.einsum("nij,nkj->ik", wts * R, Xs.conj()).real.ravel()
         else:
+            G = sum((x @ x.conj().T).real for x in X) / len(X)  # dC G dC^T: the fit's norm
+
             def obj(c):
                 d = (c - C.ravel()).reshape(p, k)
                 return float(np.einsum("ij,jk,ik->", d, G, d)) / scale**2
@@ -276,8 +279,6 @@ def _enforce_passivity_mimo(A, B, C, omega, max_iter: int = 20, data=None,
                 d = (c - C.ravel()).reshape(p, k)
                 return (2 * d @ G).ravel() / scale**2
 
-        # K(0) = 0 kept exactly: C A^-1 B = 0 (linear in C)
-        Eq = np.kron(np.eye(p), Z.T)                            # (p m, p k)
         cons = [{"type": "eq", "fun": lambda c: Eq @ c, "jac": lambda c: Eq}]
         if len(Acon):
             cons.append({"type": "ineq", "fun": lambda c: Acon @ c - margin,

@@ -165,32 +165,42 @@ class LinearModel:
         return Path(path)
 
 
-def mode_table(A: np.ndarray, state_names, blocks: dict) -> list[dict]:
-    """Eigenvalues of ``A`` as modes, each named after the group of states with the largest
-    participation factor ``|v_i w_i|`` (right and left eigenvectors): ``rotor``, a DOF
-    (its velocity and position), ``controller``, ``radiation`` or ``excitation``.  One entry per
-    complex pair; sorted by natural frequency."""
+def dominant_groups(A: np.ndarray, blocks: dict):
+    """Eigen-decomposition of ``A`` and, per eigenvalue, the group of states with the largest
+    participation factor ``|v_i w_i|``: ``(lam, V, names, shares)``."""
     lam, V = np.linalg.eig(A)
-    W = np.linalg.inv(V)
-    P = np.abs(V * W.T)                       # participation of state i in mode k: P[i, k]
+    P = np.abs(V * np.linalg.inv(V).T)        # participation of state i in mode k: P[i, k]
     groups = {"rotor": [0]}
     for k, d in enumerate(DOFS):
         groups[d] = [1 + k, 7 + k]
     for name, sl in blocks.items():
-        if name not in ("structural",):
+        if name != "structural":
             groups[name] = list(range(sl.start, sl.stop))
-    out = []
-    for k, l in enumerate(lam):
-        if l.imag < -1e-12:
-            continue
+    names, shares = [], []
+    for k in range(len(lam)):
         part = {g: float(P[idx, k].sum()) for g, idx in groups.items()}
         name = max(part, key=part.get)
+        names.append(name)
+        shares.append(part[name] / sum(part.values()))
+    return lam, V, names, shares
+
+
+def mode_table(A: np.ndarray, state_names, blocks: dict) -> list[dict]:
+    """Eigenvalues of ``A`` as modes, each named after the group of states with the largest
+    participation factor (:func:`dominant_groups`): ``rotor``, a DOF (its velocity and
+    position), ``controller``, ``radiation`` or ``excitation``.  One entry per complex pair;
+    sorted by natural frequency."""
+    lam, _, names, shares = dominant_groups(A, blocks)
+    out = []
+    for l, name, share in zip(lam, names, shares):
+        if l.imag < -1e-12:
+            continue
         wn = abs(l)
         out.append({"name": name, "eigenvalue": [float(l.real), float(l.imag)],
                     "frequency_hz": float(wn / (2 * np.pi)),
                     "damped_frequency_hz": float(abs(l.imag) / (2 * np.pi)),
                     "damping_ratio": float(-l.real / wn) if wn > 0 else 1.0,
-                    "participation": round(part[name] / sum(part.values()), 4)})
+                    "participation": round(share, 4)})
     return sorted(out, key=lambda m: m["frequency_hz"])
 
 
@@ -231,7 +241,7 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     elif ident.hydro_fingerprint and ident.hydro_fingerprint != db.fingerprint():
         raise InputError("ident", "an identification of another hydrodynamic database",
                          f"one fitted to this database (fingerprint {db.fingerprint()})")
-    model = fowt_model(config, closed_loop=closed_loop, db=db if db is not None else None,
+    model = fowt_model(config, closed_loop=closed_loop, db=db,
                        added_mass_inf_correction=ident.radiation.added_mass_inf_correction)
     bad = [n for n in outputs if n not in model.output_names]
     if bad:

@@ -28,7 +28,7 @@ from scipy.optimize import linear_sum_assignment
 from ..config import Config, load_config
 from ..errors import FowtfdError
 from ..io import atomic_path, provenance
-from .model import PAPER_OUTPUTS, LinearModel, linearize
+from .model import PAPER_OUTPUTS, LinearModel, dominant_groups, linearize
 
 __all__ = ["SweepResult", "sweep", "plot_campbell", "plot_bode"]
 
@@ -76,19 +76,13 @@ class SweepResult:
 
 
 def _tracked_vectors(model: LinearModel):
-    """Eigenvalues (upper half plane) and eigenvectors on the structural/controller states."""
-    lam, V = np.linalg.eig(model.A)
-    keep = [k for k in range(len(lam)) if lam[k].imag >= -1e-12]
-    nmech = model.blocks["radiation"].start
-    modes = model.modes()
-    names = {}
-    for m in modes:
-        names[complex(*m["eigenvalue"])] = m["name"]
-    sel = [k for k in keep if names.get(complex(lam[k].real, lam[k].imag), "") not in
-           ("radiation", "excitation")]
-    vecs = V[:nmech, sel]
-    vecs = vecs / np.linalg.norm(vecs, axis=0)
-    return lam[sel], vecs, [names.get(complex(lam[k].real, lam[k].imag), "?") for k in sel]
+    """Eigenvalues (upper half plane, radiation and excitation modes left out), their
+    eigenvectors on the structural/controller states (unit norm) and their names."""
+    lam, V, names, _ = dominant_groups(model.A, model.blocks)
+    sel = [k for k in range(len(lam)) if lam[k].imag >= -1e-12
+           and names[k] not in ("radiation", "excitation")]
+    vecs = V[:model.blocks["radiation"].start, sel]
+    return lam[sel], vecs / np.linalg.norm(vecs, axis=0), [names[k] for k in sel]
 
 
 def sweep(config: Config | None = None, wind_speeds=(), *, ident=None, db=None,

@@ -68,7 +68,7 @@ from ..io import atomic_path, provenance
 from .fowt import FowtModel, fowt_model, unit_of
 from .hydro.database import HydroDatabase, load_database
 from .mooring.faults import Fault
-from .mooring.system import MooringSystem
+from .mooring.faults import fault_parameters
 from .steady import steady_state
 from .waves import WaveComponents, elevation_at, excitation_record, wave_components
 
@@ -192,8 +192,12 @@ class Plant:
         """The chunked compiled loop: outputs (N, ny), states (N, nx) and the run's status."""
         dt, ns, m = self.dt, self.ns, self.model
         n, n_fine = len(t_out), F_fine.shape[0]
-        moor = MooringSystem(self.config)
-        P = np.stack([moor.fault_vector(faults, t) for t in t_out], axis=1)
+        # the fault vector changes only at fault times: one evaluation per interval between them
+        n_lines = m.n_fault // 2
+        P = np.empty((m.n_fault, n))
+        edges = sorted({0.0, *(f.time_s for f in faults)})
+        for t0 in edges:                       # ascending: each interval overwrites the last
+            P[:, t_out >= t0] = fault_parameters(faults, n_lines, t0)[:, None]
         ny = len(m.output_names) + 6
         Y = np.full((n, ny), np.nan)
         X = np.full((n, m.nx), np.nan)

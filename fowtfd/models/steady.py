@@ -110,8 +110,7 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
                                f"max |acceleration| {res:.3g} left in {worst} after {it} "
                                f"Newton steps")
     x[7:13] = pose
-    y = np.asarray(model.f(x, u, np.zeros(12), p)[1]).ravel()
-    xd = np.asarray(model.f(x, u, np.zeros(12), p)[0]).ravel()
+    xd, y = (np.asarray(v).ravel() for v in model.f(x, u, np.zeros(12), p))
     return SteadyState(wind_speed_m_s=float(wind), x=x, u=u,
                        u_open=np.array([pitch, wind, q_hss]), y=y, p=p,
                        residual=float(np.max(np.abs(xd))), iterations=it)

@@ -3,7 +3,7 @@
 Layout of the output directory::
 
     fowtfd_observer.h   the API: sizes as #defines, fowtfd_observer_t (state and work arrays,
-                        caller-owned: no heap, no global mutable state), init / reset / step / run
+                        caller-owned: no heap, no global mutable state), init / reset / step / run / size
     fowtfd_observer.c   CasADi's generated step (SX, cse; the matrices are compile-time constants)
                         and the thin hand-written API around it
     main.c              example: a few steps at the operating point
@@ -104,6 +104,8 @@ typedef struct {{
 
 /* Start at the operating point (zero deviation). */
 void fowtfd_observer_init(fowtfd_observer_t *s);
+/* sizeof(fowtfd_observer_t), for callers that allocate it from another language. */
+unsigned long fowtfd_observer_size(void);
 void fowtfd_observer_reset(fowtfd_observer_t *s);
 
 /* One sample: returns 0 (updated), 1 (non-finite measurement: prediction only), 2 (non-finite
@@ -134,6 +136,8 @@ void fowtfd_observer_init(fowtfd_observer_t *s) {
 }
 
 void fowtfd_observer_reset(fowtfd_observer_t *s) { fowtfd_observer_init(s); }
+
+unsigned long fowtfd_observer_size(void) { return (unsigned long)sizeof(fowtfd_observer_t); }
 
 int fowtfd_observer_step(fowtfd_observer_t *s, const fowtfd_real u[FOWTFD_OBSERVER_NU],
                          const fowtfd_real y[FOWTFD_OBSERVER_NY], fowtfd_real y_hat[FOWTFD_OBSERVER_NY],
@@ -282,19 +286,10 @@ class CompiledObserver:
         self._lib = ctypes.CDLL(str(self.library))
         real = ctypes.c_float if self.float32 else ctypes.c_double
         self._real = real
-        sz = ctypes.sizeof(real)
         self._dtype = np.float32 if self.float32 else np.float64
-        # fowtfd_observer_t: allocate generously (its size is printed by the header's defines);
-        # a bytes buffer of the struct size as compiled
-        self._state = ctypes.create_string_buffer(self._struct_size(sz))
+        self._lib.fowtfd_observer_size.restype = ctypes.c_ulong
+        self._state = ctypes.create_string_buffer(int(self._lib.fowtfd_observer_size()))
         self._lib.fowtfd_observer_init(self._state)
-
-    def _struct_size(self, sz):
-        text = Path(self.library.with_suffix(".h")).read_text() if self.library.with_suffix(
-            ".h").exists() else ""
-        w = int(re.search(r"SZ_W (\d+)", text).group(1)) if text else 1 << 16
-        iw = int(re.search(r"SZ_IW (\d+)", text).group(1)) if text else 1 << 12
-        return (self.n + w) * sz + iw * 8 + 64
 
     def reset(self):
         self._lib.fowtfd_observer_reset(self._state)
@@ -335,9 +330,6 @@ def build(obs, out_dir: str | Path | None = None, *, float32: bool = False) -> C
         '#include "fowtfd_observer.h"', Path(paths["fowtfd_observer.h"]).read_text()))
     lib, now = compile_library(unit, name="fowtfd_observer" + ("_f32" if float32 else ""),
                                flags=STRICT)
-    header_copy = lib.with_suffix(".h")
-    if not header_copy.exists():
-        header_copy.write_text(Path(paths["fowtfd_observer.h"]).read_text())
     if tmp is not None:
         tmp.cleanup()
     if not lib.exists():

@@ -206,7 +206,7 @@ class MoorDynMooring:
         """Advance MoorDyn by ``dt`` with the fairleads moving to ``pose`` (velocity ``rate``);
         returns the 6-DOF load on the platform and the fairlead tensions at the end."""
         md = self.md
-        for k, (line, t0, t1, vel) in enumerate(self._ramps):
+        for line, t0, t1, vel in self._ramps:
             if t0 <= self.t < t1 + 1e-9:
                 md.SetLineUnstretchedLengthVel(md.GetLine(self.system, line), vel)
             elif self.t >= t1:
