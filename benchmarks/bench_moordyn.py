@@ -1,50 +1,98 @@
-"""MoorDyn convergence and speed: static fairlead tensions against the catenary at the neutral
-pose and at the 16 m/s offset, and the dynamic tension under a prescribed surge motion
-(2 m at 0.8 rad/s, 60 s), for segment counts and internal steps; the cost of 100 s of coupled
-stepping.  Prints one JSON object.  Run: ``.venv/bin/python benchmarks/bench_moordyn.py``.
+"""MoorDyn convergence study and speed.  Prints one JSON object.
+
+Run: ``.venv/bin/python benchmarks/bench_moordyn.py`` (about 10 minutes on one core;
+``--quick`` skips the 160-segment discretizations and the surge stiffness, about 3 minutes).
+
+For uniform lines of 20 to 160 segments and for the default graded lines (a 250 m grounded
+section in 5 segments, the suspended section at the segment length of a uniform line of N):
+
+* static: MoorDyn's fairlead tension at the neutral pose (its initial solve) and at the 16 m/s
+  steady pose (after 100 s with the fairleads held), against the implicit catenary;
+* surge stiffness: the surge force at +-10 m (initial solves) against the catenary's;
+* coupled: 600 s of the paper's healthy case (16 m/s, Hs 2.66 m, Tp 7.42 s, seed 1) in the
+  MoorDyn plant; each fairlead tension's mean, standard deviation and the RMS of its difference
+  from the finest discretization's (uniform, 160 segments, 1 ms), over the last 540 s;
+* speed: the paper's 1600 s at the default discretization, seconds and times faster than real time.
 """
 
 import json
+import sys
 import time
 
 import numpy as np
 
 from fowtfd.config import load_config
 from fowtfd.models.mooring import MooringSystem
-from fowtfd.models.mooring.moordyn import MoorDynMooring
+from fowtfd.models.mooring.moordyn import MoorDynMooring, _stdout_to_stderr
+from fowtfd.models.simulate_moordyn import MoorDynPlant
 
 OFFSET = np.array([68.05, -8.25, -0.095, 0.00335, 0.01889, -0.02915])   # the 16 m/s steady pose
+SEA = dict(wind=16.0, hs=2.66, tp=7.42, seed=1)
+TENSIONS = ("fairlead_tension_1", "fairlead_tension_2", "fairlead_tension_3")
 
 
-def main():
+def surge_force(cfg, x, **kw):
+    m = MoorDynMooring(cfg, **kw)
+    try:
+        return m.start(np.r_[x, 0, 0, 0, 0, 0], settle_s=0.0)[0][0]
+    finally:
+        m.close()
+
+
+def coupled(cfg, **kw):
+    pl = MoorDynPlant(cfg, **kw)
+    t0 = time.perf_counter()
+    r = pl.run(duration_s=600.0, **SEA)
+    T = np.column_stack([r.outputs[k] for k in TENSIONS])[600:]
+    return T, time.perf_counter() - t0
+
+
+def main(quick: bool):
     cfg = load_config()
-    out = {"benchmark": "moordyn_convergence", "catenary": {}, "cases": []}
-    for name, pose in (("neutral", np.zeros(6)), ("offset_16", OFFSET)):
-        out["catenary"][name] = [ln.fairlead_tension_N for ln in
-                                 MooringSystem(cfg).evaluate(pose).lines]
-    for seg, dtm in ((10, 2e-3), (20, 2e-3), (40, 2e-3), (20, 1e-3), (40, 1e-3)):
-        row = {"segments": seg, "dt_internal": dtm}
-        for name, pose in (("neutral", np.zeros(6)), ("offset_16", OFFSET)):
-            m = MoorDynMooring(cfg, segments=seg, dt_internal=dtm)
-            _, T = m.start(pose, settle_s=100.0)
-            row[f"static_{name}_N"] = T.tolist()
-            if name == "neutral":
-                t0 = time.perf_counter()
-                Ts = []
-                for k in range(600):
-                    t = (k + 1) * 0.1
-                    p = pose.copy()
-                    p[0] = 2.0 * np.sin(0.8 * t)
-                    r = np.zeros(6)
-                    r[0] = 1.6 * np.cos(0.8 * t)
-                    Ts.append(m.step(p, r, 0.1)[1])
-                row["seconds_per_60_s"] = time.perf_counter() - t0
-                Ts = np.array(Ts)[200:]
-                row["dynamic_tension_std_N"] = Ts.std(axis=0).tolist()
+    qs = MooringSystem(cfg)
+    k_qs = (qs.evaluate(np.r_[-10, 0, 0, 0, 0, 0]).force_6dof[0]
+            - qs.evaluate(np.r_[10, 0, 0, 0, 0, 0]).force_6dof[0]) / 20
+    out = {"benchmark": "moordyn_convergence",
+           "catenary": {"neutral_N": qs.evaluate(np.zeros(6)).lines[0].fairlead_tension_N,
+                        "offset_16_N": [ln.fairlead_tension_N for ln in qs.evaluate(OFFSET).lines],
+                        "surge_stiffness_N_m": k_qs},
+           "reference": "uniform, 160 segments, 1 ms", "cases": []}
+    cases = [(20, 0.0, 2e-3), (40, 0.0, 2e-3), (80, 0.0, 2e-3), (40, 250.0, 2e-3),
+             (80, 250.0, 2e-3)]
+    if not quick:
+        cases += [(160, 250.0, 1e-3)]
+    ref, _ = coupled(cfg, segments=160, grounded_m=0.0, dt_internal=1e-3)
+    with _stdout_to_stderr():
+        for seg, grounded, dtm in cases:
+            kw = dict(segments=seg, grounded_m=grounded, dt_internal=dtm)
+            row = {"segments": seg, "grounded_m": grounded, "dt_internal_s": dtm}
+            m = MoorDynMooring(cfg, **kw)
+            row["nodes_per_line"] = sum(m.n_upper[:1] + m.n_lower[:1]) + 1
+            row["static_neutral_N"] = float(m.start(np.zeros(6), settle_s=0.0)[1][0])
             m.close()
-        out["cases"].append(row)
+            m = MoorDynMooring(cfg, **kw)
+            row["static_offset_16_N"] = m.start(OFFSET, settle_s=100.0)[1].tolist()
+            m.close()
+            if not quick:
+                row["surge_stiffness_N_m"] = (surge_force(cfg, -10.0, **kw)
+                                              - surge_force(cfg, 10.0, **kw)) / 20
+            T, sec = coupled(cfg, **kw)
+            row["coupled_600_s"] = {
+                "seconds": sec, "mean_N": T.mean(0).tolist(), "std_N": T.std(0).tolist(),
+                "rms_difference_from_reference_N": np.sqrt(((T - ref) ** 2).mean(0)).tolist(),
+                "rms_difference_percent_of_mean": (100 * np.sqrt(((T - ref) ** 2).mean(0))
+                                                   / ref.mean(0)).tolist()}
+            out["cases"].append(row)
+            print(json.dumps(row), file=sys.stderr, flush=True)
+    out["reference_coupled_600_s"] = {"mean_N": ref.mean(0).tolist(), "std_N": ref.std(0).tolist()}
+    pl = MoorDynPlant(cfg)
+    t0 = time.perf_counter()
+    r = pl.run(duration_s=1600.0, **SEA)
+    sec = time.perf_counter() - t0
+    out["speed_1600_s"] = {"seconds": sec, "realtime_factor": 1600.0 / sec, "status": r.status,
+                           "discretization": r.extra["moordyn"]}
     print(json.dumps(out))
 
 
 if __name__ == "__main__":
-    main()
+    main("--quick" in sys.argv)

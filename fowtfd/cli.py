@@ -57,6 +57,18 @@ def _values(text: str) -> list[float]:
             f"{text!r}: give a number, a list a,b,c or a range START:STOP:STEP with STEP > 0") from None
 
 
+def _moordyn_options(p) -> None:
+    """The MoorDyn discretization options, shared by ``simulate`` and ``study paper``."""
+    p.add_argument("--segments", type=int, default=80, help="MoorDyn: the suspended section's "
+                   "segment length is that of a uniform line of this many segments (80: 8.8 m; "
+                   "fairlead tensions within 1 %% of 160 segments, README)")
+    p.add_argument("--grounded", type=float, default=250.0, metavar="M",
+                   help="MoorDyn: length of each line's coarse section from the anchor, which "
+                   "must stay on the seabed (250 m, in 5 segments; 0: uniform lines)")
+    p.add_argument("--moordyn-dt", type=float, default=2e-3, help="MoorDyn internal step [s] "
+                   "(2 ms; 3 ms is unstable at 8.8 m segments)")
+
+
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout, logs on stderr")
     p.add_argument("--config", metavar="FILE", help="TOML configuration overriding the built-in "
@@ -279,7 +291,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--no-sensor-noise", action="store_true", help="noise-free measurements")
     g.add_argument("--mooring", choices=["quasi-static", "moordyn"], default="quasi-static",
                    help="mooring of the plant (the observer's linear model is the same)")
-    g.add_argument("--segments", type=int, default=40, help="MoorDyn segments per line (40)")
+    _moordyn_options(g)
     g.add_argument("--no-c-check", action="store_true",
                    help="skip comparing the generated C observer with the Python one")
     _common(p)
@@ -378,10 +390,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "LINE:anchor:THETA@T (anchor slides THETA m towards the platform); repeatable")
     p.add_argument("--mooring", choices=["quasi-static", "moordyn"], default="quasi-static",
                    help="mooring model of the plant: the implicit catenary (default) or MoorDyn's "
-                   "lumped-mass lines (needs the moordyn extra; first step, see README)")
-    p.add_argument("--segments", type=int, default=40, help="MoorDyn segments per line (40: "
-                   "static tensions within 1 %% of 80 segments)")
-    p.add_argument("--moordyn-dt", type=float, default=2e-3, help="MoorDyn internal step [s]")
+                   "lumped-mass lines (needs the moordyn extra; see the README's MoorDyn section)")
+    _moordyn_options(p)
     p.add_argument("--save-lines", action="store_true", help="with MoorDyn: store every line's "
                    "node positions each second (/lines in the HDF5) and plot the line shapes")
     p.add_argument("--out", default="sim.h5", help="output HDF5 file (default sim.h5)")

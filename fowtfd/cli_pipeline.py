@@ -21,6 +21,7 @@ def _cmd_simulate(args) -> dict:
     if args.mooring == "moordyn":
         from .models.simulate_moordyn import MoorDynPlant
         plant = MoorDynPlant(cfg, segments=args.segments, dt_internal=args.moordyn_dt,
+                             grounded_m=args.grounded,
                              save_lines_every_s=1.0 if args.save_lines else 0.0)
     else:
         plant = Plant(cfg)
@@ -35,6 +36,8 @@ def _cmd_simulate(args) -> dict:
                 "mooring": args.mooring,
                 "faults": [str(f) for f in faults], "wind_speed_m_s": args.wind, "seed": args.seed,
                 "hs_m": args.hs, "tp_s": args.tp, "gamma": args.gamma})
+    if "moordyn" in res.extra:
+        out["moordyn"] = res.extra["moordyn"]
     if not args.no_plot:
         png = str(Path(args.out).with_suffix(".png"))
         plot_simulation(res, png)
@@ -114,7 +117,8 @@ def _cmd_study_paper(args) -> dict:
                            healthy_runs=args.healthy_runs, calibration_runs=args.calibration_runs,
                            method=args.method, persistence=args.persistence,
                            sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check,
-                           mooring=args.mooring, segments=args.segments)
+                           mooring=args.mooring, segments=args.segments,
+                           moordyn_dt=args.moordyn_dt, grounded_m=args.grounded)
 
 
 def _cmd_codegen(args) -> dict:

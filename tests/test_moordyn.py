@@ -17,7 +17,7 @@ def test_static_tensions_match_the_catenary_and_a_break_unloads_the_line(config,
     catenary (measured -1.4 %; 40 segments +0.9 %, 10 segments -11 %: the lumped top segment's
     tension is taken at its middle).  After BreakLine the broken line exerts nothing."""
     qs = MooringSystem(config).evaluate(np.zeros(6))
-    m = MoorDynMooring(config, segments=20)
+    m = MoorDynMooring(config, segments=20, grounded_m=0.0)
     try:
         F, T = m.start(np.zeros(6), settle_s=0.0)
         ref = np.array([ln.fairlead_tension_N for ln in qs.lines])
@@ -34,6 +34,47 @@ def test_static_tensions_match_the_catenary_and_a_break_unloads_the_line(config,
         m.close()
     out = capfd.readouterr().out
     assert out == ""             # MoorDyn's own printing goes to stderr, never to stdout
+
+
+OFFSET_16 = np.array([68.05, -8.25, -0.095, 0.00335, 0.01889, -0.02915])   # the 16 m/s pose
+
+
+def test_anchor_drag_lowers_the_tension_as_the_catenary_says(config):
+    """The paper's case 2 (line 1's anchor slides 150 m towards the platform) at the 16 m/s
+    offset, where line 1 is the taut upwind line: MoorDyn's ramped lengthening, settled, lowers
+    its fairlead tension to the quasi-static catenary's value with the anchor moved (within 3 %,
+    the default discretization) and leaves the other lines alone (within 3 %)."""
+    from fowtfd.models.mooring.faults import Fault, FaultKind
+    qs = MooringSystem(config)
+    before = np.array([ln.fairlead_tension_N for ln in qs.evaluate(OFFSET_16).lines])
+    fault = Fault(line=1, kind=FaultKind.ANCHOR, magnitude_m=150.0)
+    after = np.array([ln.fairlead_tension_N for ln in qs.evaluate(OFFSET_16, [fault]).lines])
+    assert after[0] < 0.8 * before[0]            # the fault matters in the oracle itself
+    m = MoorDynMooring(config)
+    try:
+        _, T0 = m.start(OFFSET_16, settle_s=100.0)
+        assert T0[0] == pytest.approx(before[0], rel=0.02)
+        m.drag_anchor(1, 150.0, ramp_s=5.0)
+        for _ in range(2400):    # the slack grounded chain slides back over ~200 s
+            _, T = m.step(OFFSET_16, np.zeros(6), 0.1)
+    finally:
+        m.close()
+    assert T[0] == pytest.approx(after[0], rel=0.03)
+    np.testing.assert_allclose(T[1:], T0[1:], rtol=0.03)
+
+
+def test_missing_moordyn_names_the_extra(monkeypatch, capfd):
+    """Without the package: a FowtfdError naming the extra, and from the CLI one JSON error
+    object with exit status 2, not a traceback."""
+    import json
+    import sys
+    from fowtfd.cli import main
+    monkeypatch.setitem(sys.modules, "moordyn", None)     # import moordyn now raises ImportError
+    with pytest.raises(FowtfdError, match=r"fowtfd\[moordyn\]"):
+        MoorDynMooring(config=None)
+    rc = main(["simulate", "--mooring", "moordyn", "--duration", "10", "--json"])
+    js = json.loads(capfd.readouterr().out)
+    assert rc == 2 and "fowtfd[moordyn]" in js["error"]
 
 
 def test_bad_parameters(config):
@@ -61,6 +102,42 @@ def test_short_coupled_simulation_keeps_stdout_clean(tmp_path, capfd):
         t3 = h["outputs/fairlead_tension_3"][()]
         nodes = h["lines/nodes"][()]
     assert t1[50] > 1e6 and np.all(t1[110:] == 0) and np.all(t3 > 5e5)
-    assert nodes.shape == (20, 3, 41, 3)             # 1 s sampling, 3 lines, 40 segments
+    assert nodes.shape == (20, 3, 58, 3)    # 1 s sampling, 3 lines, 5 grounded + 52 segments
+    js_md = js["moordyn"]
+    assert js_md["segments_grounded"] == [5, 5, 5] and js_md["segments_suspended"] == [52] * 3
+    assert max(js_md["junction_max_height_m"]) < 0.1   # the coarse section stays on the seabed
     np.testing.assert_allclose(nodes[0, 2, 0, 2], -180.0, atol=1e-6)   # the anchor on the seabed
     assert (tmp_path / "md_lines.png").exists() and (tmp_path / "md.png").exists()
+
+
+def _decay(time, y):
+    """Periods (upward zero crossings about the final mean) and each cycle's peak-to-peak."""
+    y = y - np.mean(y[len(y) // 2:])
+    z = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+    tz = time[z] - y[z] * (time[z + 1] - time[z]) / (y[z + 1] - y[z])
+    return np.diff(tz), np.array([np.ptp(y[a:b + 1]) for a, b in zip(z[:-1], z[1:])])
+
+
+@pytest.mark.slow
+def test_surge_free_decay_against_the_quasi_static_plant(config):
+    """Parked, still water, 10 m surge offset, 1900 s (three periods): MoorDyn's lines give the
+    surge period of the quasi-static plant within 3 % (measured -1.0 %) and, with their drag and
+    inertia, more damping: every cycle's peak-to-peak below the quasi-static one (measured 2.6 %
+    lower in the first cycle, 4.9 % after four)."""
+    from fowtfd.models.simulate import Plant
+    from fowtfd.models.simulate_moordyn import MoorDynPlant
+    from fowtfd.models.steady import steady_state
+    runs = {}
+    for name, cls in (("qs", Plant), ("md", MoorDynPlant)):
+        pl = cls(config, aerodynamics=False, closed_loop=False)
+        x0 = steady_state(pl.model, None).x.copy()
+        x0[7] += 10.0
+        r = pl.run(wind=0.0, duration_s=1900.0, hs=0.0, x0=x0)
+        assert r.status == "ok"
+        runs[name] = _decay(r.time, r.outputs["surge"])
+    (p_qs, a_qs), (p_md, a_md) = runs["qs"], runs["md"]
+    assert len(p_qs) >= 2 and len(p_md) >= 2
+    np.testing.assert_allclose(p_md[:2], p_qs[:2], rtol=0.03)
+    n = min(len(a_qs), len(a_md))
+    assert np.all(a_md[:n] < a_qs[:n])
+    assert np.all(np.diff(a_md[:n]) < 0)                   # and it decays

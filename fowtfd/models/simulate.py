@@ -396,6 +396,8 @@ class SimulationResult:
                 ds = gl.create_dataset("nodes", data=self.extra["line_nodes"])
                 ds.attrs["units"] = "m"
                 ds.attrs["dims"] = "time, line, node (anchor to fairlead), xyz"
+            if "moordyn" in self.extra:
+                h.attrs["moordyn"] = json.dumps(self.extra["moordyn"])
         return Path(path)
 
 

@@ -33,10 +33,12 @@ __all__ = ["MoorDynPlant", "plot_line_shapes"]
 class MoorDynPlant(Plant):
     """:class:`.simulate.Plant` with the mooring load from MoorDyn (module docstring)."""
 
-    def __init__(self, config: Config, *, segments: int = 40, dt_internal: float = 2e-3,
-                 anchor_ramp_s: float = 5.0, save_lines_every_s: float = 0.0, **kwargs):
+    def __init__(self, config: Config, *, segments: int = 80, dt_internal: float = 2e-3,
+                 grounded_m: float = 250.0, anchor_ramp_s: float = 5.0,
+                 save_lines_every_s: float = 0.0, **kwargs):
         _require()
         self.segments, self.dt_internal, self.anchor_ramp_s = segments, dt_internal, anchor_ramp_s
+        self.grounded_m = grounded_m
         self.save_every = int(round(save_lines_every_s / config.plant.output_step_s)) \
             if save_lines_every_s > 0 else 0
         super().__init__(config, **kwargs)
@@ -65,7 +67,9 @@ class MoorDynPlant(Plant):
         Y = np.full((n, ny), np.nan)
         X = np.full((n, m.nx), np.nan)
         hist = np.zeros((6, self.n_hist))
-        moor = MoorDynMooring(self.config, segments=self.segments, dt_internal=self.dt_internal)
+        moor = MoorDynMooring(self.config, segments=self.segments, dt_internal=self.dt_internal,
+                              grounded_m=self.grounded_m)
+        lift = np.zeros(0)
         self.last_mooring = moor
         status = "ok"
         try:
@@ -99,6 +103,9 @@ class MoorDynPlant(Plant):
                     except FowtfdError as exc:
                         status = f"stopped: {exc}"
                         break
+                    if k % 10 == 0 and moor.graded:     # each second: junctions still grounded?
+                        lift = np.maximum(lift, moor.junction_heights()) if lift.size else \
+                            moor.junction_heights()
                     if progress and k % max(1, n // 10) == 0:
                         print(f"  simulate (moordyn): {t_out[k]:7.1f} / {duration_s:.0f} s",
                               file=sys.stderr, flush=True)
@@ -106,6 +113,17 @@ class MoorDynPlant(Plant):
             moor.close()
         self._extra = ({"line_time": np.array(line_t), "line_nodes": np.array(line_nodes)}
                        if self.save_every and line_nodes else {})
+        self._extra["moordyn"] = {
+            "segments": self.segments, "dt_internal_s": self.dt_internal,
+            "grounded_m": self.grounded_m, "segments_suspended": list(moor.n_upper),
+            "segments_grounded": list(moor.n_lower),
+            "static_tensions_N": self.static_tensions.tolist(),
+            "settled_tensions_N": self.settled_tensions.tolist(),
+            "junction_max_height_m": lift.tolist()}
+        if lift.size and lift.max() > 1.0:
+            print(f"[moordyn] warning: a grounded-section junction lifted {lift.max():.1f} m off "
+                  "the seabed: the coarse section is then in the water column; use a smaller "
+                  "grounded_m (--grounded)", file=sys.stderr)
         return Y, X, status
 
 

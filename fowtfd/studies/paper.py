@@ -101,7 +101,8 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     settle_s: float = 200.0, method: str = "chebyshev", persistence: int = 1,
                     sensor_noise: bool = True, check_c: bool = True,
                     progress: bool = True, mooring: str = "quasi-static",
-                    segments: int = 40, moordyn_dt: float = 2e-3) -> dict:
+                    segments: int = 80, moordyn_dt: float = 2e-3,
+                    grounded_m: float = 250.0) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
@@ -131,7 +132,8 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     _log("building the plant (compiled once, cached)", progress)
     if mooring == "moordyn":
         from ..models.simulate_moordyn import MoorDynPlant
-        plant = MoorDynPlant(config, db=db, segments=segments, dt_internal=moordyn_dt)
+        plant = MoorDynPlant(config, db=db, segments=segments, dt_internal=moordyn_dt,
+                             grounded_m=grounded_m)
     elif mooring == "quasi-static":
         plant = Plant(config, db=db)
     else:
@@ -219,6 +221,8 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     summary = {
         "wind_speed_m_s": wind, "seed": seed, "far": far, "threshold": thr, "method": method,
         "mooring": mooring,
+        **({"moordyn": {"segments": segments, "dt_internal_s": moordyn_dt,
+                        "grounded_m": grounded_m}} if mooring == "moordyn" else {}),
         "persistence": persistence, "sensor_noise": sensor_noise,
         "healthy": {"samples": int(len(healthy_d) - k_settle), "false_alarms": healthy_fa,
                     "false_alarms_per_hour": healthy_fa / ((duration_s - settle_s) / 3600)},

@@ -95,7 +95,8 @@ def _angular_velocity(pose, rate) -> np.ndarray:
 class MoorDynMooring:
     """One MoorDyn system of the configuration's lines, coupled at the fairleads."""
 
-    def __init__(self, config: Config, *, segments: int = 40, dt_internal: float = 2e-3,
+    def __init__(self, config: Config, *, segments: int = 80, dt_internal: float = 2e-3,
+                 grounded_m: float = 250.0, grounded_segments: int = 5,
                  workdir: str | Path | None = None, tmax_ic: float = 1000.0, dt_ic: float = 2.0):
         self.md = _require()
         if not (isinstance(segments, int) and 2 <= segments <= 500):
@@ -105,6 +106,19 @@ class MoorDynMooring:
         self.config, self.segments, self.dt_internal = config, segments, dt_internal
         self.tmax_ic, self.dt_ic = tmax_ic, dt_ic
         self.lines = line_set(config)
+        length = float(min(self.lines.unstretched_length_m))
+        if not (0.0 <= grounded_m <= 0.6 * length):
+            raise FowtfdError(f"moordyn grounded_m = {grounded_m}: in [0, {0.6 * length:.0f}] m "
+                              "(0: uniform lines)")
+        if not (isinstance(grounded_segments, int) and grounded_segments >= 1):
+            raise FowtfdError(f"moordyn grounded_segments = {grounded_segments}: an integer >= 1")
+        self.grounded_m = float(grounded_m)
+        self.graded = self.grounded_m > 0.0
+        # the suspended section keeps the segment length of a uniform `segments` line
+        self.n_upper = [max(2, round((L - self.grounded_m) / (L / segments)))
+                        for L in self.lines.unstretched_length_m] if self.graded else \
+            [segments] * self.lines.n_lines
+        self.n_lower = [grounded_segments] * self.lines.n_lines if self.graded else []
         self._tmp = tempfile.TemporaryDirectory(prefix="fowtfd_moordyn_") if workdir is None \
             else None
         self.workdir = Path(workdir or self._tmp.name)
@@ -134,12 +148,21 @@ class MoorDynMooring:
         for i in range(n):
             f = L.fairleads_body_m[i]
             rows.append(f"{n + i + 1} Coupled {f[0]:.6f} {f[1]:.6f} {f[2]:.6f} 0 0 0 0")
+        for i in range(n if self.graded else 0):      # junctions, on the seabed towards the body
+            a, f = L.anchors_m[i], L.fairleads_body_m[i]
+            d = (f[:2] - a[:2]) / np.linalg.norm(f[:2] - a[:2])
+            j = a[:2] + self.grounded_m * d
+            rows.append(f"{2 * n + i + 1} Free {j[0]:.6f} {j[1]:.6f} {a[2]:.6f} 0 0 0 0")
         rows += ["---------------------- LINES -------------------------------------------",
                  "ID LineType AttachA AttachB UnstrLen NumSegs LineOutputs",
                  "(#) (name) (#) (#) (m) (-) (-)"]
-        for i in range(n):
-            rows.append(f"{i + 1} chain {i + 1} {n + i + 1} {L.unstretched_length_m[i]} "
-                        f"{self.segments} -")
+        for i in range(n):   # lines 1..n end at the fairleads (the suspended sections if graded)
+            Li, lower = L.unstretched_length_m[i], 2 * n + i + 1 if self.graded else i + 1
+            rows.append(f"{i + 1} chain {lower} {n + i + 1} {Li - self.grounded_m} "
+                        f"{self.n_upper[i]} -")
+        for i in range(n if self.graded else 0):
+            rows.append(f"{n + i + 1} chain {i + 1} {2 * n + i + 1} {self.grounded_m} "
+                        f"{self.n_lower[i]} -")
         rows += ["---------------------- OPTIONS -----------------------------------------",
                  f"{self.dt_internal} dtM", f"{env.gravity_m_s2} g",
                  f"{env.water_density_kg_m3} WtrDnsty", f"{env.water_depth_m} WtrDpth",
@@ -213,10 +236,15 @@ class MoorDynMooring:
                 md.SetLineUnstretchedLengthVel(md.GetLine(self.system, line), 0.0)
         P, V = self.fairleads(pose, rate)
         with _stdout_to_stderr(quiet=True):  # MoorDyn prints the time of every step
-            f = md.Step(self.system, P.ravel().tolist(), V.ravel().tolist(), self.t, dt)
+            try:
+                f = md.Step(self.system, P.ravel().tolist(), V.ravel().tolist(), self.t, dt)
+            except RuntimeError:
+                f = None
         self.t += dt
         if f is None or not np.all(np.isfinite(f)):
-            raise FowtfdError(f"MoorDyn step failed at t = {self.t:.2f} s")
+            raise FowtfdError(f"MoorDyn step failed at t = {self.t:.2f} s (NaN in the lines): "
+                              f"reduce dt_internal = {self.dt_internal} s (measured stable: "
+                              "2 ms at 80 segments of 8.8 m; 3 ms is not)")
         # Step returns the forces the lines exert on the coupled points
         return self._loads(pose, np.asarray(f, float))
 
@@ -226,16 +254,31 @@ class MoorDynMooring:
                      md.GetLine(self.system, line))
 
     def drag_anchor(self, line: int, theta: float, ramp_s: float = 5.0) -> None:
-        """Lengthen line ``line`` (1-based) by ``theta`` over ``ramp_s`` from now."""
-        self._ramps.append((line, self.t, self.t + ramp_s, theta / ramp_s))
+        """Lengthen line ``line`` (1-based; its grounded section if graded) by ``theta`` over
+        ``ramp_s`` from now."""
+        target = line + self.lines.n_lines if self.graded else line
+        self._ramps.append((target, self.t, self.t + ramp_s, theta / ramp_s))
 
     def node_positions(self) -> list[np.ndarray]:
-        md = self.md
+        """Each line's nodes from the anchor to the fairlead, (nodes, 3) per line."""
+        md, n = self.md, self.lines.n_lines
         out = []
-        for i in range(self.lines.n_lines):
-            ln = md.GetLine(self.system, i + 1)
-            out.append(np.array([md.GetLineNodePos(ln, k) for k in range(self.segments + 1)]))
+        for i in range(n):
+            pieces = [(n + i + 1, self.n_lower[i])] if self.graded else []
+            pieces.append((i + 1, self.n_upper[i]))
+            nodes = [np.array([md.GetLineNodePos(md.GetLine(self.system, ln), k)
+                               for k in range(ns + 1)]) for ln, ns in pieces]
+            out.append(np.concatenate([nodes[0]] + [p[1:] for p in nodes[1:]]))
         return out
+
+    def junction_heights(self) -> np.ndarray:
+        """Height of each junction (grounded to suspended section) above the seabed [m]: it
+        must stay ~0 (the coarse section lies on the seabed); empty for uniform lines."""
+        if not self.graded:
+            return np.zeros(0)
+        md, n = self.md, self.lines.n_lines
+        return np.array([md.GetPointPos(md.GetPoint(self.system, 2 * n + i + 1))[2]
+                         for i in range(n)]) + self.config.environment.water_depth_m
 
     def close(self) -> None:
         if self.system is not None:
