@@ -8,7 +8,7 @@ section in 5 segments, the suspended section at the segment length of a uniform 
 
 * static: MoorDyn's fairlead tension at the neutral pose (its initial solve) and at the 16 m/s
   steady pose (after 100 s with the fairleads held), against the implicit catenary;
-* surge stiffness: the surge force at +-10 m (initial solves) against the catenary's;
+* surge stiffness: the surge force at +-10 m (held, averaged over 200 s) against the catenary's;
 * coupled: 600 s of the paper's healthy case (16 m/s, Hs 2.66 m, Tp 7.42 s, seed 1) in the
   MoorDyn plant; each fairlead tension's mean, standard deviation and the RMS of its difference
   from the finest discretization's (uniform, 160 segments, 1 ms), over the last 540 s;
@@ -32,9 +32,15 @@ TENSIONS = ("fairlead_tension_1", "fairlead_tension_2", "fairlead_tension_3")
 
 
 def surge_force(cfg, x, **kw):
+    """The mean surge force over 200 s with the fairleads held at ``x`` after the initial solve
+    and 100 s: the grounded chain keeps a slow, lightly damped sliding oscillation after
+    MoorDyn's initial solve (+-2 kN; graded lines more than uniform ones), so one sample is
+    biased (graded: +3 % on the stiffness)."""
     m = MoorDynMooring(cfg, **kw)
+    pose = np.r_[x, 0, 0, 0, 0, 0]
     try:
-        return m.start(np.r_[x, 0, 0, 0, 0, 0], settle_s=0.0)[0][0]
+        m.start(pose, settle_s=100.0)
+        return float(np.mean([m.step(pose, np.zeros(6), 0.1)[0][0] for _ in range(2000)]))
     finally:
         m.close()
 

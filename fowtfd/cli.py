@@ -67,6 +67,10 @@ def _moordyn_options(p) -> None:
                    "must stay on the seabed (250 m, in 5 segments; 0: uniform lines)")
     p.add_argument("--moordyn-dt", type=float, default=2e-3, help="MoorDyn internal step [s] "
                    "(2 ms; 3 ms is unstable at 8.8 m segments)")
+    p.add_argument("--anchor-fault", choices=["grounded", "whole-line"], default="grounded",
+                   help="MoorDyn anchor fault: lengthen the grounded section only (the slack "
+                   "appears at the anchor, as behind a sliding anchor; default) or every segment "
+                   "(the whole line sags at once); ramped over 5 s")
 
 
 def _common(p: argparse.ArgumentParser) -> None:

@@ -21,7 +21,7 @@ def _cmd_simulate(args) -> dict:
     if args.mooring == "moordyn":
         from .models.simulate_moordyn import MoorDynPlant
         plant = MoorDynPlant(cfg, segments=args.segments, dt_internal=args.moordyn_dt,
-                             grounded_m=args.grounded,
+                             grounded_m=args.grounded, anchor_fault=args.anchor_fault,
                              save_lines_every_s=1.0 if args.save_lines else 0.0)
     else:
         plant = Plant(cfg)
@@ -118,7 +118,8 @@ def _cmd_study_paper(args) -> dict:
                            method=args.method, persistence=args.persistence,
                            sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check,
                            mooring=args.mooring, segments=args.segments,
-                           moordyn_dt=args.moordyn_dt, grounded_m=args.grounded)
+                           moordyn_dt=args.moordyn_dt, grounded_m=args.grounded,
+                           anchor_fault=args.anchor_fault)
 
 
 def _cmd_codegen(args) -> dict:

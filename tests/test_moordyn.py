@@ -63,6 +63,32 @@ def test_anchor_drag_lowers_the_tension_as_the_catenary_says(config):
     np.testing.assert_allclose(T[1:], T0[1:], rtol=0.03)
 
 
+def test_anchor_fault_modes(config):
+    """Lengthening every segment (``whole-line``, as a uniform MoorDyn line does) lets the hanging
+    part sag at once; lengthening the grounded section (the default) releases the line as the
+    grounded chain slides back: after 1 s the whole-line fault has removed most of line 1's
+    830 kN horizontal pull, the grounded one less than half of it (measured 610 and 200 kN).
+    Uniform lines cannot take the grounded mode."""
+    dfx = {}
+    for mode in ("grounded", "whole-line"):
+        m = MoorDynMooring(config)
+        try:
+            F0, _ = m.start(OFFSET_16, settle_s=100.0)
+            m.drag_anchor(1, 150.0, ramp_s=5.0, mode=mode)
+            for _ in range(10):
+                F, _ = m.step(OFFSET_16, np.zeros(6), 0.1)
+        finally:
+            m.close()
+        dfx[mode] = F[0] - F0[0]
+    assert dfx["whole-line"] > 5e5 and 0 < dfx["grounded"] < 4e5
+    m = MoorDynMooring(config, segments=10, grounded_m=0.0)
+    try:
+        with pytest.raises(FowtfdError, match="graded"):
+            m.drag_anchor(1, 150.0)
+    finally:
+        m.close()
+
+
 def test_missing_moordyn_names_the_extra(monkeypatch, capfd):
     """Without the package: a FowtfdError naming the extra, and from the CLI one JSON error
     object with exit status 2, not a traceback."""

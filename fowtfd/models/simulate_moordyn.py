@@ -8,9 +8,12 @@ for the next step.  The quasi-static plant's per-step linearized catenary is the
 hold, one order better; at 0.1 s against the 300-600 s mooring-controlled periods the hold is not
 what limits the comparison (the lines' own dynamics are the point).
 
-The run starts from the quasi-static plant's steady state; MoorDyn's static solve at that pose
-gives its lines' initial shape.  Faults switch at their time (``BreakLine``; the anchor drag as a
-lengthening ramped over ``anchor_ramp_s``).
+The lines are graded by default (:mod:`.mooring.moordyn`: 80-segment resolution where the line
+hangs, a coarse grounded section); each second the plant checks that the grounded sections'
+junctions stay on the seabed and warns if one lifts.  The run starts from the quasi-static
+plant's steady state; MoorDyn's static solve at that pose gives its lines' initial shape.
+Faults switch at their time (``BreakLine``; the anchor drag as a lengthening ramped over
+``anchor_ramp_s``, of the grounded section or of the whole line, ``anchor_fault``).
 """
 
 from __future__ import annotations
@@ -35,10 +38,13 @@ class MoorDynPlant(Plant):
 
     def __init__(self, config: Config, *, segments: int = 80, dt_internal: float = 2e-3,
                  grounded_m: float = 250.0, anchor_ramp_s: float = 5.0,
+                 anchor_fault: str = "grounded",
                  save_lines_every_s: float = 0.0, **kwargs):
         _require()
         self.segments, self.dt_internal, self.anchor_ramp_s = segments, dt_internal, anchor_ramp_s
-        self.grounded_m = grounded_m
+        self.grounded_m, self.anchor_fault = grounded_m, anchor_fault
+        if anchor_fault not in ("grounded", "whole-line"):
+            raise FowtfdError(f"anchor_fault = {anchor_fault!r}: 'grounded' or 'whole-line'")
         self.save_every = int(round(save_lines_every_s / config.plant.output_step_s)) \
             if save_lines_every_s > 0 else 0
         super().__init__(config, **kwargs)
@@ -86,7 +92,8 @@ class MoorDynPlant(Plant):
                         if f.kind is FaultKind.FAIRLEAD:
                             moor.break_fairlead(f.line)
                         else:
-                            moor.drag_anchor(f.line, f.magnitude_m, self.anchor_ramp_s)
+                            moor.drag_anchor(f.line, f.magnitude_m, self.anchor_ramp_s,
+                                             self.anchor_fault if moor.graded else "whole-line")
                     fine = np.minimum(k * 2 * ns + idx, len(F_fine) - 1)
                     X[k] = x
                     if self.save_every and k % self.save_every == 0:
@@ -115,7 +122,8 @@ class MoorDynPlant(Plant):
                        if self.save_every and line_nodes else {})
         self._extra["moordyn"] = {
             "segments": self.segments, "dt_internal_s": self.dt_internal,
-            "grounded_m": self.grounded_m, "segments_suspended": list(moor.n_upper),
+            "grounded_m": self.grounded_m, "anchor_fault": self.anchor_fault,
+            "anchor_ramp_s": self.anchor_ramp_s, "segments_suspended": list(moor.n_upper),
             "segments_grounded": list(moor.n_lower),
             "static_tensions_N": self.static_tensions.tolist(),
             "settled_tensions_N": self.settled_tensions.tolist(),

@@ -102,7 +102,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     sensor_noise: bool = True, check_c: bool = True,
                     progress: bool = True, mooring: str = "quasi-static",
                     segments: int = 80, moordyn_dt: float = 2e-3,
-                    grounded_m: float = 250.0) -> dict:
+                    grounded_m: float = 250.0, anchor_fault: str = "grounded") -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
@@ -133,7 +133,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     if mooring == "moordyn":
         from ..models.simulate_moordyn import MoorDynPlant
         plant = MoorDynPlant(config, db=db, segments=segments, dt_internal=moordyn_dt,
-                             grounded_m=grounded_m)
+                             grounded_m=grounded_m, anchor_fault=anchor_fault)
     elif mooring == "quasi-static":
         plant = Plant(config, db=db)
     else:
@@ -222,7 +222,8 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
         "wind_speed_m_s": wind, "seed": seed, "far": far, "threshold": thr, "method": method,
         "mooring": mooring,
         **({"moordyn": {"segments": segments, "dt_internal_s": moordyn_dt,
-                        "grounded_m": grounded_m}} if mooring == "moordyn" else {}),
+                        "grounded_m": grounded_m, "anchor_fault": anchor_fault}}
+           if mooring == "moordyn" else {}),
         "persistence": persistence, "sensor_noise": sensor_noise,
         "healthy": {"samples": int(len(healthy_d) - k_settle), "false_alarms": healthy_fa,
                     "false_alarms_per_hour": healthy_fa / ((duration_s - settle_s) / 3600)},
@@ -310,6 +311,13 @@ def _figures(out, runs, thr, lin, y_lin, dt, k_settle, t_fault, cases):
     plt.close(fig)
 
 
+def _moordyn_text(s: dict) -> str:
+    md = s.get("moordyn")
+    return (f" ({md['segments']}-segment resolution, {md['grounded_m']:g} m grounded section, "
+            f"dtM {1e3 * md['dt_internal_s']:g} ms, anchor fault: {md['anchor_fault']})"
+            if md else "")
+
+
 def _summary_md(path, s):
     rows = ["| case | line | fault | theta [m] | detection time [s] | paper [s] |",
             "| --- | --- | --- | --- | --- | --- |"]
@@ -323,7 +331,7 @@ def _summary_md(path, s):
     text = f"""# fowtfd: the paper's case study
 
 Wind {s['wind_speed_m_s']} m/s, JONSWAP Hs 2.66 m, Tp 7.42 s, 1600 s at 0.1 s, faults at 1500 s;
-plant mooring: {s['mooring']};
+plant mooring: {s['mooring']}{_moordyn_text(s)};
 wave seed {s['seed']}; sensor noise {'on' if s['sensor_noise'] else 'off'}.
 Threshold ({s['method']}, design false-alarm rate {s['far']}): d > {s['threshold']:.3f}
 (healthy d: mean {s['calibration']['d_mean']:.3f}, std {s['calibration']['d_std']:.3f},

@@ -13,11 +13,28 @@ scaled to that diameter); internal damping 100 % of critical per segment (``BA =
 OpenFAST MoorDyn examples' choice); seabed contact stiffness 3e6 Pa/m and damping 3e5 Pa s/m
 (MoorDyn's defaults).
 
-Faults: a fairlead fault calls ``moordyn.BreakLine`` at the fault time (moordyn 2.7.2 fires the
-FAILURE section at the first step whatever its time, so it is not used); an anchor fault
-lengthens the line by ``theta`` (the anchor's slide towards the platform, the quasi-static model's
-convention: the slid-over part lies on the seabed) over ``ramp_s`` with
-``SetLineUnstretchedLengthVel`` so that the step does not shock the solver.
+Discretization (``benchmarks/bench_moordyn.py``, README): the lumped-mass touchdown is
+quantized by the segment length, and the surge stiffness with it (uniform 40 segments: -4.8 %
+held statically, surge decay period +7-10 %; 80: -0.7 %).  Only the suspended part and the
+touchdown zone need the fine segments, so by default each line is *graded*: a coarse section of
+``grounded_m`` = 250 m from the anchor in ``grounded_segments`` = 5 segments, joined by a free
+point to the suspended section, whose segments have the length of a uniform line of
+``segments`` (80: 8.8 m, 52 segments).  The junction stays on the seabed with 150 m to spare at
+the 16 m/s offset (the taut line 1 has 403 m on the seabed there) and 70 m at 90 m surge (321 m,
+the catenary); the plant checks it each second.  57 segments instead of 80 at the same
+accuracy: the paper's fairlead tensions within 0.6 % (RMS) of uniform 160 segments, surge
+stiffness -0.6 %.  ``grounded_m = 0`` gives uniform lines.  The internal step is limited by the
+axial wave across a segment (8.8 m / sqrt(EA/m) = 4.1 ms): 2 ms is stable at 8.8 m, 3 ms is not.
+
+Faults: a fairlead fault calls ``moordyn.BreakLine`` on the suspended section at the fault time
+(moordyn 2.7.2 fires the FAILURE section at the first step whatever its time, so it is not used).
+An anchor fault lengthens the line by ``theta`` (the anchor's slide towards the platform, the
+quasi-static model's convention: the slid-over part lies on the seabed) over ``ramp_s`` with
+``SetLineUnstretchedLengthVel`` so that the step does not shock the solver.  In graded lines only
+the grounded section lengthens (the paper's "bottom segment fault"): the new chain appears at
+the anchor and the line's tension falls as the grounded chain slides back, as it would behind
+a sliding anchor, rather than the whole line, hanging part included, sagging at once (what
+lengthening a uniform MoorDyn line does: 610 kN of the 830 kN horizontal load gone in 1 s).
 """
 
 from __future__ import annotations
@@ -253,11 +270,25 @@ class MoorDynMooring:
         md.BreakLine(self.system, md.GetPoint(self.system, self.lines.n_lines + line),
                      md.GetLine(self.system, line))
 
-    def drag_anchor(self, line: int, theta: float, ramp_s: float = 5.0) -> None:
-        """Lengthen line ``line`` (1-based; its grounded section if graded) by ``theta`` over
-        ``ramp_s`` from now."""
-        target = line + self.lines.n_lines if self.graded else line
-        self._ramps.append((target, self.t, self.t + ramp_s, theta / ramp_s))
+    def drag_anchor(self, line: int, theta: float, ramp_s: float = 5.0,
+                    mode: str = "grounded") -> None:
+        """Lengthen line ``line`` (1-based) by ``theta`` over ``ramp_s`` from now: only its
+        grounded section (``mode="grounded"``, graded lines: the slack appears at the anchor) or
+        every segment alike (``"whole-line"``, what lengthening a uniform MoorDyn line does)."""
+        n = self.lines.n_lines
+        if mode == "grounded":
+            if not self.graded:
+                raise FowtfdError("anchor fault mode 'grounded' needs graded lines "
+                                  "(grounded_m > 0); uniform lines lengthen as 'whole-line'")
+            parts = [(line + n, theta)]
+        elif mode == "whole-line":
+            L = float(self.lines.unstretched_length_m[line - 1])
+            parts = ([(line + n, theta * self.grounded_m / L),
+                      (line, theta * (L - self.grounded_m) / L)] if self.graded
+                     else [(line, theta)])
+        else:
+            raise FowtfdError(f"anchor fault mode = {mode!r}: 'grounded' or 'whole-line'")
+        self._ramps += [(ln, self.t, self.t + ramp_s, d / ramp_s) for ln, d in parts]
 
     def node_positions(self) -> list[np.ndarray]:
         """Each line's nodes from the anchor to the fairlead, (nodes, 3) per line."""
