@@ -167,3 +167,14 @@ def test_surge_free_decay_against_the_quasi_static_plant(config):
     n = min(len(a_qs), len(a_md))
     assert np.all(a_md[:n] < a_qs[:n])
     assert np.all(np.diff(a_md[:n]) < 0)                   # and it decays
+
+
+def test_a_lifted_junction_is_reported(config, capfd):
+    """A grounded section longer than the line's grounded length (400 m at rated wind, where the
+    thrust is largest: 84.7 m surge) puts line 1's junction in the water column (measured 6.7 m
+    up): the run says so, in its record and on stderr."""
+    from fowtfd.models.simulate_moordyn import MoorDynPlant
+    r = MoorDynPlant(config, grounded_m=400.0).run(wind=11.5, duration_s=5.0)
+    lift = r.extra["moordyn"]["junction_max_height_m"]
+    assert lift[0] > 1.0 and max(lift[1:]) < 0.1
+    assert "lifted" in capfd.readouterr().err
