@@ -296,6 +296,8 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--mooring", choices=["quasi-static", "moordyn"], default="quasi-static",
                    help="mooring of the plant (the observer's linear model is the same)")
     _moordyn_options(g)
+    g.add_argument("--jobs", type=int, default=None, metavar="N", help="plant runs in N "
+                   "processes at once (default: one per CPU); the results do not depend on N")
     g.add_argument("--no-c-check", action="store_true",
                    help="skip comparing the generated C observer with the Python one")
     _common(p)

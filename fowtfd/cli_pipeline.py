@@ -119,7 +119,7 @@ def _cmd_study_paper(args) -> dict:
                            sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check,
                            mooring=args.mooring, segments=args.segments,
                            moordyn_dt=args.moordyn_dt, grounded_m=args.grounded,
-                           anchor_fault=args.anchor_fault)
+                           anchor_fault=args.anchor_fault, jobs=args.jobs)
 
 
 def _cmd_codegen(args) -> dict:

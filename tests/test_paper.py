@@ -3,6 +3,7 @@
 import json
 
 import h5py
+import numpy as np
 import pytest
 
 from fowtfd.errors import InputError
@@ -14,7 +15,7 @@ def test_short_study_end_to_end(config, tmp_path):
     the JSON contract kept, the fairlead fault detected within the paper's 6 s, no false alarm
     in the healthy run, the generated C agreeing with Python."""
     s = run_paper_study(config, tmp_path, lines=(1,), duration_s=400.0, fault_time_s=300.0,
-                        settle_s=100.0, calibration_runs=1, progress=False)
+                        settle_s=100.0, calibration_runs=1, progress=False, jobs=2)
     for key in ("wind_speed_m_s", "seed", "far", "threshold", "healthy", "vaf_percent",
                 "load_cases", "seconds"):
         assert key in s
@@ -33,6 +34,15 @@ def test_short_study_end_to_end(config, tmp_path):
         assert len(h["runs/case_1/d"]) == 4000
         assert json.loads(h.attrs["summary"])["threshold"] == pytest.approx(s["threshold"])
     assert "| 1 | 1 | fairlead |" in (tmp_path / "summary.md").read_text()
+    # the same study in one process: bit-identical (every run is seeded)
+    one = run_paper_study(config, tmp_path / "serial", lines=(1,), duration_s=400.0,
+                          fault_time_s=300.0, settle_s=100.0, calibration_runs=1,
+                          progress=False, check_c=False, jobs=1)
+    assert one["threshold"] == s["threshold"] and one["vaf_percent"] == s["vaf_percent"]
+    assert [c["d_max_after_fault"] for c in one["load_cases"]] == \
+        [c["d_max_after_fault"] for c in s["load_cases"]]
+    with h5py.File(tmp_path / "results.h5") as a, h5py.File(tmp_path / "serial/results.h5") as b:
+        assert np.array_equal(a["runs/case_2/d"][()], b["runs/case_2/d"][()])
 
 
 def test_load_case_numbering():
@@ -49,6 +59,8 @@ def test_bad_study_input(config, tmp_path):
         run_paper_study(config, tmp_path, far=1.5, progress=False)
     with pytest.raises(InputError, match="fault time"):
         run_paper_study(config, tmp_path, fault_time_s=1700.0, progress=False)
+    with pytest.raises(InputError, match="jobs"):
+        run_paper_study(config, tmp_path, jobs=0, progress=False)
 
 
 def test_study_cli_error_json(capsys):

@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import json
 import math
+import multiprocessing as mp
+import os
 import sys
 import time
 from pathlib import Path
@@ -85,8 +87,52 @@ def calibration_residuals(config: Config, obs, wind: float, *, seed: int = 1, ru
     for i in range(runs):
         _log(f"healthy calibration run {i + 1}/{runs} (seed {seed + 1000 + i})", progress)
         run = plant.run(wind=wind, duration_s=duration_s, seed=seed + 1000 + i, **SEA)
-        out.append(obs.run(*measured(run, obs, seed, 1000 + i, sensor_noise))["z"][k:])
+        out.append(_residuals(run, obs, seed, 1000 + i, sensor_noise)["z"][k:])
     return out
+
+
+def _residuals(run, obs, seed: int, run_id: int, sensor_noise: bool):
+    U, Y = measured(run, obs, seed, run_id, sensor_noise)
+    return obs.run(U, Y)
+
+
+_POOL_PLANT = None      # the plant a forked worker inherits (compiled code is not picklable)
+
+
+def _run_one(plant, spec):
+    wind, duration_s, s, faults = spec
+    return plant.run(wind=wind, duration_s=duration_s, seed=s, faults=faults, **SEA)
+
+
+def _pool_run(spec):
+    return _run_one(_POOL_PLANT, spec)
+
+
+def _plant_runs(plant, specs: dict, wind: float, duration_s: float, jobs: int,
+                progress: bool) -> dict:
+    """Every plant run of the study, ``{key: (seed, faults)}`` -> ``{key: SimulationResult}``,
+    on ``jobs`` forked processes (each run is seeded, so the results do not depend on ``jobs``;
+    the workers inherit the compiled plant, which cannot be pickled)."""
+    global _POOL_PLANT
+    keys = list(specs)
+    args = [(wind, duration_s, specs[k][0], tuple(specs[k][1])) for k in keys]
+    jobs = max(1, min(jobs, len(keys)))
+    if jobs == 1 or "fork" not in mp.get_all_start_methods():
+        out = {}
+        for i, (k, a) in enumerate(zip(keys, args)):
+            _log(f"plant run {i + 1}/{len(keys)}: {k}", progress)
+            out[k] = _run_one(plant, a)
+        return out
+    _POOL_PLANT = plant
+    try:
+        with mp.get_context("fork").Pool(jobs) as pool:
+            out = {}
+            for i, (k, res) in enumerate(zip(keys, pool.imap(_pool_run, args))):
+                _log(f"plant run {i + 1}/{len(keys)} done ({jobs} processes): {k}", progress)
+                out[k] = res
+            return out
+    finally:
+        _POOL_PLANT = None
 
 
 def _log(msg: str, progress: bool) -> None:
@@ -102,7 +148,8 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     sensor_noise: bool = True, check_c: bool = True,
                     progress: bool = True, mooring: str = "quasi-static",
                     segments: int = 80, moordyn_dt: float = 2e-3,
-                    grounded_m: float = 250.0, anchor_fault: str = "grounded") -> dict:
+                    grounded_m: float = 250.0, anchor_fault: str = "grounded",
+                    jobs: int | None = None) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
@@ -119,6 +166,9 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
         raise InputError("--healthy-runs", healthy_runs, "an integer in [0, 1000]")
     if not (isinstance(calibration_runs, int) and 1 <= calibration_runs <= 100):
         raise InputError("calibration runs", calibration_runs, "an integer in [1, 100]")
+    jobs = (os.cpu_count() or 1) if jobs is None else jobs
+    if not (isinstance(jobs, int) and jobs >= 1):
+        raise InputError("--jobs", jobs, "an integer >= 1")
     cases = load_cases(list(lines), theta, config.mooring.n_lines)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -141,32 +191,35 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     dt = plant.dt
     k_settle, k_fault = int(round(settle_s / dt)), int(round(fault_time_s / dt))
 
-    def simulate(s, faults=(), run_id=0):
-        run = plant.run(wind=wind, duration_s=duration_s, seed=s, faults=tuple(faults), **SEA)
-        U, Y = measured(run, obs, seed, run_id, sensor_noise)
-        return run, U, Y, obs.run(U, Y)
+    # --- every plant run (seeded: the results do not depend on how many processes run them)
+    faults = {}
+    for c in cases:
+        kind = FaultKind.FAIRLEAD if c["fault"] == "fairlead" else FaultKind.ANCHOR
+        faults[c["case"]] = Fault(line=c["line"], kind=kind, magnitude_m=c["theta_m"] or 0.0,
+                                  time_s=fault_time_s)
+    specs = {f"calibration {i + 1} (seed {seed + 1000 + i})": (seed + 1000 + i, ())
+             for i in range(calibration_runs)}
+    specs[f"healthy (seed {seed})"] = (seed, ())
+    specs.update({f"case {c}: {flt}": (seed, (flt,)) for c, flt in faults.items()})
+    specs.update({f"Monte Carlo {i + 1} (seed {seed + 2000 + i})": (seed + 2000 + i, ())
+                  for i in range(healthy_runs)})
+    results = iter(_plant_runs(plant, specs, wind, duration_s, jobs, progress).values())
 
     # --- calibration
-    stats = fd.calibrate(calibration_residuals(config, obs, wind, seed=seed, runs=calibration_runs,
-                                               plant=plant, duration_s=duration_s,
-                                               settle_s=settle_s, sensor_noise=sensor_noise,
-                                               progress=progress))
+    stats = fd.calibrate([_residuals(next(results), obs, seed, 1000 + i, sensor_noise)["z"]
+                          [k_settle:] for i in range(calibration_runs)])
     det = fd.detector_params(stats, far, method)
     obs = obs.with_detector(det)
     thr = det.threshold
 
     # --- healthy test run and fault runs
-    runs = {}
-    _log(f"healthy test run (seed {seed})", progress)
-    run, U, Y, o = simulate(seed, run_id=0)
-    runs["healthy"] = (run, U, Y, o, None)
+    def residuals(run, run_id):
+        U, Y = measured(run, obs, seed, run_id, sensor_noise)
+        return run, U, Y, obs.run(U, Y)
+
+    runs = {"healthy": (*residuals(next(results), 0), None)}
     for c in cases:
-        kind = FaultKind.FAIRLEAD if c["fault"] == "fairlead" else FaultKind.ANCHOR
-        flt = Fault(line=c["line"], kind=kind, magnitude_m=c["theta_m"] or 0.0,
-                    time_s=fault_time_s)
-        _log(f"load case {c['case']}: {flt}", progress)
-        run, U, Y, o = simulate(seed, (flt,), run_id=c["case"])
-        runs[f"case_{c['case']}"] = (run, U, Y, o, flt)
+        runs[f"case_{c['case']}"] = (*residuals(next(results), c["case"]), faults[c["case"]])
 
     healthy_d = runs["healthy"][3]["d"]
     healthy_fa = fd.false_alarms(healthy_d, thr, start_index=k_settle)
@@ -191,8 +244,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     if healthy_runs:
         exceed, total, per_run = 0, 0, []
         for i in range(healthy_runs):
-            _log(f"Monte Carlo healthy run {i + 1}/{healthy_runs}", progress)
-            dd = simulate(seed + 2000 + i, run_id=2000 + i)[3]["d"][k_settle:]
+            dd = residuals(next(results), 2000 + i)[3]["d"][k_settle:]
             exceed += int(np.sum(dd > thr))
             total += len(dd)
             per_run.append(fd.false_alarms(dd, thr))
