@@ -108,29 +108,26 @@ def _pool_run(spec):
     return _run_one(_POOL_PLANT, spec)
 
 
-def _plant_runs(plant, specs: dict, wind: float, duration_s: float, jobs: int,
-                progress: bool) -> dict:
-    """Every plant run of the study, ``{key: (seed, faults)}`` -> ``{key: SimulationResult}``,
-    on ``jobs`` forked processes (each run is seeded, so the results do not depend on ``jobs``;
-    the workers inherit the compiled plant, which cannot be pickled)."""
+def _plant_runs(plant, specs: dict, wind: float, duration_s: float, jobs: int, progress: bool):
+    """Every plant run of the study, ``{key: (seed, faults)}``, yielded in order as
+    ``SimulationResult``s (a generator, so that a long Monte Carlo is not held in memory), on
+    ``jobs`` forked processes.  Each run is seeded, so the results do not depend on ``jobs``;
+    the workers inherit the compiled plant, which cannot be pickled."""
     global _POOL_PLANT
     keys = list(specs)
     args = [(wind, duration_s, specs[k][0], tuple(specs[k][1])) for k in keys]
     jobs = max(1, min(jobs, len(keys)))
     if jobs == 1 or "fork" not in mp.get_all_start_methods():
-        out = {}
         for i, (k, a) in enumerate(zip(keys, args)):
             _log(f"plant run {i + 1}/{len(keys)}: {k}", progress)
-            out[k] = _run_one(plant, a)
-        return out
+            yield _run_one(plant, a)
+        return
     _POOL_PLANT = plant
     try:
         with mp.get_context("fork").Pool(jobs) as pool:
-            out = {}
             for i, (k, res) in enumerate(zip(keys, pool.imap(_pool_run, args))):
                 _log(f"plant run {i + 1}/{len(keys)} done ({jobs} processes): {k}", progress)
-                out[k] = res
-            return out
+                yield res
     finally:
         _POOL_PLANT = None
 
@@ -203,7 +200,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     specs.update({f"case {c}: {flt}": (seed, (flt,)) for c, flt in faults.items()})
     specs.update({f"Monte Carlo {i + 1} (seed {seed + 2000 + i})": (seed + 2000 + i, ())
                   for i in range(healthy_runs)})
-    results = iter(_plant_runs(plant, specs, wind, duration_s, jobs, progress).values())
+    results = _plant_runs(plant, specs, wind, duration_s, jobs, progress)
 
     # --- calibration
     stats = fd.calibrate([_residuals(next(results), obs, seed, 1000 + i, sensor_noise)["z"]
