@@ -77,6 +77,11 @@ def test_anchor_fault_modes(config):
             m.drag_anchor(1, 150.0, ramp_s=5.0, mode=mode)
             for _ in range(10):
                 F, _ = m.step(OFFSET_16, np.zeros(6), 0.1)
+            for _ in range(50):              # past the ramp: the line is exactly theta longer
+                m.step(OFFSET_16, np.zeros(6), 0.1)
+            md = m.md
+            added = sum(md.GetLineUnstretchedLength(md.GetLine(m.system, i)) for i in (1, 4))
+            assert added == pytest.approx(707.0 + 150.0, abs=1e-9)
         finally:
             m.close()
         dfx[mode] = F[0] - F0[0]

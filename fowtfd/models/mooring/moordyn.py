@@ -246,11 +246,13 @@ class MoorDynMooring:
         """Advance MoorDyn by ``dt`` with the fairleads moving to ``pose`` (velocity ``rate``);
         returns the 6-DOF load on the platform and the fairlead tensions at the end."""
         md = self.md
-        for line, t0, t1, vel in self._ramps:
-            if t0 <= self.t < t1 + 1e-9:
+        for ramp in list(self._ramps):
+            line, t0, t1, vel = ramp
+            if self.t + 1e-9 < t1:          # this step starts before the ramp's end
                 md.SetLineUnstretchedLengthVel(md.GetLine(self.system, line), vel)
-            elif self.t >= t1:
+            else:
                 md.SetLineUnstretchedLengthVel(md.GetLine(self.system, line), 0.0)
+                self._ramps.remove(ramp)
         P, V = self.fairleads(pose, rate)
         with _stdout_to_stderr(quiet=True):  # MoorDyn prints the time of every step
             try:
