@@ -1,7 +1,7 @@
 """MoorDyn convergence study and speed.  Prints one JSON object.
 
-Run: ``.venv/bin/python benchmarks/bench_moordyn.py`` (about 10 minutes on one core;
-``--quick`` skips the 160-segment discretizations and the surge stiffness, about 3 minutes).
+Run: ``.venv/bin/python benchmarks/bench_moordyn.py`` (about 12 minutes on one core;
+``--quick`` skips the 160-segment discretizations and the surge stiffness, about 5 minutes).
 
 For uniform lines of 20 to 160 segments and for the default graded lines (a 250 m grounded
 section in 5 segments, the suspended section at the segment length of a uniform line of N):
@@ -12,7 +12,10 @@ section in 5 segments, the suspended section at the segment length of a uniform 
 * coupled: 600 s of the paper's healthy case (16 m/s, Hs 2.66 m, Tp 7.42 s, seed 1) in the
   MoorDyn plant; each fairlead tension's mean, standard deviation and the RMS of its difference
   from the finest discretization's (uniform, 160 segments, 1 ms), over the last 540 s;
-* speed: the paper's 1600 s at the default discretization, seconds and times faster than real time.
+* speed: the paper's 1600 s at the default discretization, seconds and times faster than real time;
+* free decay in surge, parked in still water, from 10 m, 3000 s, MoorDyn (default) against the
+  quasi-static plant: periods, peak-to-peak per cycle, damping ratio per cycle
+  (``--decay`` runs only this, ~2 minutes).
 """
 
 import json
@@ -51,6 +54,26 @@ def coupled(cfg, **kw):
     r = pl.run(duration_s=600.0, **SEA)
     T = np.column_stack([r.outputs[k] for k in TENSIONS])[600:]
     return T, time.perf_counter() - t0
+
+
+def decay() -> dict:
+    from fowtfd.models.simulate import Plant
+    from fowtfd.models.steady import steady_state
+    cfg, out = load_config(), {}
+    for name, cls in (("quasi_static", Plant), ("moordyn", MoorDynPlant)):
+        pl = cls(cfg, aerodynamics=False, closed_loop=False)
+        x0 = steady_state(pl.model, None).x.copy()
+        x0[7] += 10.0
+        r = pl.run(wind=0.0, duration_s=3000.0, hs=0.0, x0=x0)
+        y = r.outputs["surge"] - np.mean(r.outputs["surge"][len(r.time) // 2:])
+        z = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+        tz = r.time[z] - y[z] * (r.time[z + 1] - r.time[z]) / (y[z + 1] - y[z])
+        ptp = np.array([np.ptp(y[a:b + 1]) for a, b in zip(z[:-1], z[1:])])
+        delta = np.log(ptp[:-1] / ptp[1:])
+        out[name] = {"periods_s": np.diff(tz).tolist(), "peak_to_peak_m": ptp.tolist(),
+                     "damping_ratio": (delta / np.sqrt(4 * np.pi ** 2 + delta ** 2)).tolist(),
+                     "status": r.status}
+    return out
 
 
 def main(quick: bool):
@@ -97,8 +120,12 @@ def main(quick: bool):
     sec = time.perf_counter() - t0
     out["speed_1600_s"] = {"seconds": sec, "realtime_factor": 1600.0 / sec, "status": r.status,
                            "discretization": r.extra["moordyn"]}
+    out["surge_decay"] = decay()
     print(json.dumps(out))
 
 
 if __name__ == "__main__":
-    main("--quick" in sys.argv)
+    if "--decay" in sys.argv:
+        print(json.dumps({"benchmark": "moordyn_surge_decay", **decay()}))
+    else:
+        main("--quick" in sys.argv)
