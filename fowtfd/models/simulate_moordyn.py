@@ -27,7 +27,7 @@ from ..codegen import DirectCall, compile_function
 from ..config import Config
 from ..errors import FowtfdError
 from .mooring.faults import FaultKind
-from .mooring.moordyn import MoorDynMooring, _require, _stdout_to_stderr
+from .mooring.moordyn import ANCHOR_FAULT_MODES, MoorDynMooring, _require, _stdout_to_stderr
 from .simulate import Plant
 
 __all__ = ["MoorDynPlant", "plot_line_shapes"]
@@ -43,8 +43,8 @@ class MoorDynPlant(Plant):
         _require()
         self.segments, self.dt_internal, self.anchor_ramp_s = segments, dt_internal, anchor_ramp_s
         self.grounded_m, self.anchor_fault = grounded_m, anchor_fault
-        if anchor_fault not in ("grounded", "whole-line"):
-            raise FowtfdError(f"anchor_fault = {anchor_fault!r}: 'grounded' or 'whole-line'")
+        if anchor_fault not in ANCHOR_FAULT_MODES:
+            raise FowtfdError(f"anchor_fault = {anchor_fault!r}: one of {ANCHOR_FAULT_MODES}")
         self.save_every = int(round(save_lines_every_s / config.plant.output_step_s)) \
             if save_lines_every_s > 0 else 0
         super().__init__(config, **kwargs)
@@ -75,13 +75,13 @@ class MoorDynPlant(Plant):
         hist = np.zeros((6, self.n_hist))
         moor = MoorDynMooring(self.config, segments=self.segments, dt_internal=self.dt_internal,
                               grounded_m=self.grounded_m)
-        lift = np.zeros(0)
         self.last_mooring = moor
         status = "ok"
         try:
             fm, tm = moor.start(x[7:13])
             self.static_tensions = moor.static_tensions.copy()
             self.settled_tensions = tm.copy()
+            lift = moor.junction_heights()          # the highest each junction has been
             pending = sorted(faults, key=lambda f: f.time_s)
             line_t, line_nodes = [], []
             idx = np.arange(2 * ns + 1)
@@ -110,9 +110,8 @@ class MoorDynPlant(Plant):
                     except FowtfdError as exc:
                         status = f"stopped: {exc}"
                         break
-                    if k % 10 == 0 and moor.graded:     # each second: junctions still grounded?
-                        lift = np.maximum(lift, moor.junction_heights()) if lift.size else \
-                            moor.junction_heights()
+                    if k % 10 == 0:                     # each second: junctions still grounded?
+                        lift = np.maximum(lift, moor.junction_heights())
                     if progress and k % max(1, n // 10) == 0:
                         print(f"  simulate (moordyn): {t_out[k]:7.1f} / {duration_s:.0f} s",
                               file=sys.stderr, flush=True)

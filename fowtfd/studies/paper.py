@@ -87,13 +87,14 @@ def calibration_residuals(config: Config, obs, wind: float, *, seed: int = 1, ru
     for i in range(runs):
         _log(f"healthy calibration run {i + 1}/{runs} (seed {seed + 1000 + i})", progress)
         run = plant.run(wind=wind, duration_s=duration_s, seed=seed + 1000 + i, **SEA)
-        out.append(_residuals(run, obs, seed, 1000 + i, sensor_noise)["z"][k:])
+        out.append(_observe(run, obs, seed, 1000 + i, sensor_noise)[2]["z"][k:])
     return out
 
 
-def _residuals(run, obs, seed: int, run_id: int, sensor_noise: bool):
+def _observe(run, obs, seed: int, run_id: int, sensor_noise: bool):
+    """``(U, Y, observer output)`` of one plant run (:func:`measured`, then ``obs.run``)."""
     U, Y = measured(run, obs, seed, run_id, sensor_noise)
-    return obs.run(U, Y)
+    return U, Y, obs.run(U, Y)
 
 
 _POOL_PLANT = None      # the plant a forked worker inherits (compiled code is not picklable)
@@ -203,7 +204,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     results = _plant_runs(plant, specs, wind, duration_s, jobs, progress)
 
     # --- calibration
-    stats = fd.calibrate([_residuals(next(results), obs, seed, 1000 + i, sensor_noise)["z"]
+    stats = fd.calibrate([_observe(next(results), obs, seed, 1000 + i, sensor_noise)[2]["z"]
                           [k_settle:] for i in range(calibration_runs)])
     det = fd.detector_params(stats, far, method)
     obs = obs.with_detector(det)
@@ -211,8 +212,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
 
     # --- healthy test run and fault runs
     def residuals(run, run_id):
-        U, Y = measured(run, obs, seed, run_id, sensor_noise)
-        return run, U, Y, obs.run(U, Y)
+        return (run, *_observe(run, obs, seed, run_id, sensor_noise))
 
     runs = {"healthy": (*residuals(next(results), 0), None)}
     for c in cases:

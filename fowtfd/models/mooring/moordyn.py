@@ -50,20 +50,29 @@ from ...config import Config
 from ...errors import FowtfdError
 from .system import line_set
 
-__all__ = ["MoorDynMooring", "moordyn_available", "CHAIN"]
+__all__ = ["MoorDynMooring", "moordyn_available", "CHAIN", "ANCHOR_FAULT_MODES"]
 
 CHAIN = {"Cd": 1.333, "Ca": 1.0, "CdAx": 0.64, "CaAx": 0.5, "BA": -1.0}
+ANCHOR_FAULT_MODES = ("grounded", "whole-line")     # see drag_anchor
 
 
 class _stdout_to_stderr:
     """Point file descriptor 1 at stderr (or, ``quiet``, at the null device) while MoorDyn's C++
-    code prints: its banner and warnings are worth a log, its time stamp at every step is not."""
+    code prints: its banner and warnings are worth a log, its time stamp at every step is not.
+    Nested inside another one it does nothing (the outer redirection holds), so that a plant
+    loop wrapping every step pays for the redirection once, not at each step."""
+
+    _depth = 0
 
     def __init__(self, quiet: bool = False):
         self.quiet = quiet
 
     def __enter__(self):
         import sys
+        _stdout_to_stderr._depth += 1
+        self.active = _stdout_to_stderr._depth == 1
+        if not self.active:
+            return
         sys.stdout.flush()
         self.saved = os.dup(1)
         if self.quiet:
@@ -74,6 +83,9 @@ class _stdout_to_stderr:
 
     def __exit__(self, *exc):
         import sys
+        _stdout_to_stderr._depth -= 1
+        if not self.active:
+            return
         sys.stdout.flush()
         os.dup2(self.saved, 1)
         os.close(self.saved)
@@ -143,7 +155,7 @@ class MoorDynMooring:
         self.input_file = self.workdir / "fowtfd_mooring.dat"
         self.input_file.write_text(self.input_text())
         self.system = None
-        self._ramps: list[tuple[int, float, float, float]] = []
+        self._ramps: list[tuple[int, float, float]] = []     # (MoorDyn line, end time, m/s)
 
     # ------------------------------------------------------------------ input file
     def input_text(self) -> str:
@@ -247,7 +259,7 @@ class MoorDynMooring:
         returns the 6-DOF load on the platform and the fairlead tensions at the end."""
         md = self.md
         for ramp in list(self._ramps):
-            line, t0, t1, vel = ramp
+            line, t1, vel = ramp
             if self.t + 1e-9 < t1:          # this step starts before the ramp's end
                 md.SetLineUnstretchedLengthVel(md.GetLine(self.system, line), vel)
             else:
@@ -289,8 +301,8 @@ class MoorDynMooring:
                       (line, theta * (L - self.grounded_m) / L)] if self.graded
                      else [(line, theta)])
         else:
-            raise FowtfdError(f"anchor fault mode = {mode!r}: 'grounded' or 'whole-line'")
-        self._ramps += [(ln, self.t, self.t + ramp_s, d / ramp_s) for ln, d in parts]
+            raise FowtfdError(f"anchor fault mode = {mode!r}: one of {ANCHOR_FAULT_MODES}")
+        self._ramps += [(ln, self.t + ramp_s, d / ramp_s) for ln, d in parts]
 
     def node_positions(self) -> list[np.ndarray]:
         """Each line's nodes from the anchor to the fairlead, (nodes, 3) per line."""
@@ -307,11 +319,10 @@ class MoorDynMooring:
     def junction_heights(self) -> np.ndarray:
         """Height of each junction (grounded to suspended section) above the seabed [m]: it
         must stay ~0 (the coarse section lies on the seabed); empty for uniform lines."""
-        if not self.graded:
-            return np.zeros(0)
         md, n = self.md, self.lines.n_lines
         return np.array([md.GetPointPos(md.GetPoint(self.system, 2 * n + i + 1))[2]
-                         for i in range(n)]) + self.config.environment.water_depth_m
+                         for i in range(n if self.graded else 0)]) \
+            + self.config.environment.water_depth_m
 
     def close(self) -> None:
         if self.system is not None:
