@@ -73,6 +73,24 @@ def _moordyn_options(p) -> None:
                    "(the whole line sags at once); ramped over 5 s")
 
 
+def _wind_options(p) -> None:
+    """Turbulent inflow, shared by ``simulate`` and ``study paper`` (constant wind by default)."""
+    p.add_argument("--turbulence", choices=["A+", "A", "B", "C"], default=None, metavar="CLASS",
+                   help="IEC 61400-1 ed. 4 normal turbulence of class A+, A, B or C (I_ref 0.18, "
+                   "0.16, 0.14, 0.12): a Kaimal/IEC-coherence field over the rotor disc generated "
+                   "by pyconturb, reduced to the rotor-effective wind; --wind is the mean wind at "
+                   "the hub. Default: constant wind")
+    p.add_argument("--turbulence-seed", type=int, default=None, metavar="N",
+                   help="seed of the turbulence field (default: the wave seed); the same seeds "
+                   "and settings give bit-identical results")
+    p.add_argument("--ti", type=float, default=None, metavar="TI", help="hub turbulence "
+                   "intensity sigma_u / V_hub instead of the class's NTM value (e.g. 0.12); "
+                   "alone it implies generated turbulence")
+    p.add_argument("--wind-file", default=None, metavar="BOX.bts", help="TurbSim full-field "
+                   "binary file to take the wind from (the same wind as an OpenFAST run); the "
+                   "grid must cover the rotor disc and the run; the mean wind is the file's")
+
+
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout, logs on stderr")
     p.add_argument("--config", metavar="FILE", help="TOML configuration overriding the built-in "
@@ -296,6 +314,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--mooring", choices=["quasi-static", "moordyn"], default="quasi-static",
                    help="mooring of the plant (the observer's linear model is the same)")
     _moordyn_options(g)
+    _wind_options(g)
     g.add_argument("--jobs", type=int, default=None, metavar="N", help="plant runs in N "
                    "processes at once (default: one per CPU); the results do not depend on N")
     g.add_argument("--no-c-check", action="store_true",
@@ -385,7 +404,8 @@ def build_parser() -> argparse.ArgumentParser:
                        "superposition, baseline controller) from the steady state of the mean wind. "
                        "Output every 0.1 s to OUT (HDF5, layout in fowtfd.models.simulate) and a PNG "
                        "next to it. The step is generated C, compiled once and cached.")
-    p.add_argument("--wind", type=float, default=16.0, help="mean wind speed [m/s] (default 16)")
+    p.add_argument("--wind", type=float, default=16.0, help="mean wind speed [m/s] (default 16; "
+                   "with --turbulence the mean at the hub; ignored with --wind-file)")
     p.add_argument("--hs", type=float, default=2.66, help="significant wave height [m] (2.66)")
     p.add_argument("--tp", type=float, default=7.42, help="peak period [s] (7.42)")
     p.add_argument("--gamma", type=float, default=3.3, help="JONSWAP peak enhancement (3.3)")
@@ -398,6 +418,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="mooring model of the plant: the implicit catenary (default) or MoorDyn's "
                    "lumped-mass lines (needs the moordyn extra; see the README's MoorDyn section)")
     _moordyn_options(p)
+    _wind_options(p)
     p.add_argument("--save-lines", action="store_true", help="with MoorDyn: store every line's "
                    "node positions each second (/lines in the HDF5) and plot the line shapes")
     p.add_argument("--out", default="sim.h5", help="output HDF5 file (default sim.h5)")

@@ -28,13 +28,17 @@ def _cmd_simulate(args) -> dict:
     print(f"[simulate] plant ready in {plant.compile_seconds:.1f} s "
           f"({'compiled' if plant.compiled_now else 'from the cache'}); running "
           f"{args.duration:g} s", file=sys.stderr)
-    res = plant.run(wind=args.wind, duration_s=args.duration, hs=args.hs, tp=args.tp,
-                    gamma=args.gamma, seed=args.seed, faults=faults, progress=True)
+    wfield = _wind_field(cfg, args, args.wind, args.duration, args.seed)
+    res = plant.run(wind=args.wind if wfield is None else wfield, duration_s=args.duration,
+                    hs=args.hs, tp=args.tp, gamma=args.gamma, seed=args.seed, faults=faults,
+                    progress=True)
     res.to_hdf5(args.out)
     out = res.summary()
     out.update({"compile_seconds": plant.compile_seconds, "file": args.out,
                 "mooring": args.mooring,
-                "faults": [str(f) for f in faults], "wind_speed_m_s": args.wind, "seed": args.seed,
+                "faults": [str(f) for f in faults],
+                "wind_speed_m_s": float(res.wind.mean()) if wfield is not None else args.wind,
+                "seed": args.seed,
                 "hs_m": args.hs, "tp_s": args.tp, "gamma": args.gamma})
     if "moordyn" in res.extra:
         out["moordyn"] = res.extra["moordyn"]
@@ -48,6 +52,18 @@ def _cmd_simulate(args) -> dict:
             plot_line_shapes(res, lines_png)
             out["line_figure"] = lines_png
     return out
+
+
+def _wind_field(cfg, args, wind, duration_s, seed):
+    """The turbulent field of ``--turbulence/--ti/--wind-file``, or None (constant wind)."""
+    from .models.inflow.wind import run_wind
+    if args.turbulence is None and args.ti is None and args.wind_file is None:
+        return None
+    tseed = seed if args.turbulence_seed is None else args.turbulence_seed
+    print("[wind] " + (f"reading {args.wind_file}" if args.wind_file else
+                       f"generating the turbulence field (seed {tseed})"), file=sys.stderr)
+    return run_wind(cfg, wind=wind, duration_s=duration_s, turbulence=args.turbulence,
+                    turbulence_seed=tseed, ti=args.ti, wind_file=args.wind_file)
 
 
 def _cmd_linearize(args) -> dict:

@@ -18,7 +18,7 @@ from pathlib import Path
 from .errors import ConfigError, InputError
 
 __all__ = ["Environment", "MooringConfig", "RotorConfig", "DrivetrainConfig", "ControllerConfig",
-           "PlatformConfig", "PlantConfig", "Config", "load_config", "default_config_path"]
+           "PlatformConfig", "PlantConfig", "InflowConfig", "Config", "load_config", "default_config_path"]
 
 
 def _check(name: str, value: float, lo: float | None = None, hi: float | None = None,
@@ -265,6 +265,26 @@ class PlantConfig:
 
 
 @dataclass(frozen=True, kw_only=True)
+class InflowConfig:
+    """How a turbulent field is built and reduced to the rotor-effective wind
+    (:mod:`fowtfd.models.inflow.turbulence`)."""
+
+    shear_exponent: float = 0.14
+    lambda_1_m: float = 0.0
+    rings: int = 4
+    points_per_ring: int = 8
+
+    def __post_init__(self):
+        _check("inflow.shear_exponent", self.shear_exponent, -0.5, 1.0)
+        _check("inflow.lambda_1_m", self.lambda_1_m, 0.0, 1000.0)
+        if not isinstance(self.rings, int) or not 1 <= self.rings <= 20:
+            raise InputError("inflow.rings", self.rings, "an integer in [1, 20]")
+        if not isinstance(self.points_per_ring, int) or not 3 <= self.points_per_ring <= 64:
+            raise InputError("inflow.points_per_ring", self.points_per_ring,
+                             "an integer in [3, 64]")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Config:
     """The whole configuration: one object handed down to every builder."""
 
@@ -275,6 +295,7 @@ class Config:
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     platform: PlatformConfig = field(default_factory=PlatformConfig)
     plant: PlantConfig = field(default_factory=PlantConfig)
+    inflow: InflowConfig = field(default_factory=InflowConfig)
     source: str = "built-in default"
 
     def __post_init__(self):
@@ -296,7 +317,7 @@ class Config:
 
 _SECTIONS = {"environment": Environment, "mooring": MooringConfig, "rotor": RotorConfig,
              "drivetrain": DrivetrainConfig, "controller": ControllerConfig,
-             "platform": PlatformConfig, "plant": PlantConfig}
+             "platform": PlatformConfig, "plant": PlantConfig, "inflow": InflowConfig}
 
 
 def default_config_path() -> Path:

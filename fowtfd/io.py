@@ -30,6 +30,15 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
         tmp.unlink(missing_ok=True)
 
 
+def _now() -> datetime.datetime:
+    """The creation time, or ``SOURCE_DATE_EPOCH`` if set (the reproducible-builds convention:
+    with it, the same inputs give byte-identical files)."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch is not None and epoch.strip().isdigit():
+        return datetime.datetime.fromtimestamp(int(epoch), datetime.timezone.utc)
+    return datetime.datetime.now(datetime.timezone.utc)
+
+
 def provenance(config=None) -> dict:
     """HDF5 attributes naming what produced a file: versions, time, and the configuration."""
     import casadi
@@ -37,7 +46,7 @@ def provenance(config=None) -> dict:
     from . import __version__
 
     attrs = {"fowtfd_version": __version__, "casadi_version": casadi.__version__,
-             "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat()}
+             "created_utc": _now().isoformat()}
     if config is not None:
         attrs["config"] = json.dumps(config.to_dict())
     return attrs

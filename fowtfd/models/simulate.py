@@ -66,6 +66,7 @@ from ..config import Config
 from ..errors import InputError
 from ..io import atomic_path, provenance
 from .fowt import FowtModel, fowt_model, unit_of
+from .inflow.turbulence import WindField
 from .hydro.database import HydroDatabase, load_database
 from .mooring.faults import Fault
 from .mooring.faults import fault_parameters
@@ -239,7 +240,8 @@ class Plant:
             preview_s: float = 300.0) -> "SimulationResult":
         """Simulate ``duration_s`` from the steady state of the mean wind.
 
-        ``wind``: a constant [m/s], or a series at the output step of length ``samples``
+        ``wind``: a constant [m/s], a :class:`~.inflow.WindField` (its REWS drives the rotor; its
+        hub-point wind and description are kept with the result), or a series at the output step of length ``samples``
         (``duration_s / dt``) or, for the RK4 stages, ``2 substeps samples + 1`` at half substeps.
         ``wave_force`` (optional, (2 ns N + 1, 6)): replaces the JONSWAP loads (e.g. a regular
         wave for checks).  ``x0``: start from this state instead of the steady state.
@@ -258,6 +260,13 @@ class Plant:
             if flt.line > m.n_fault // 2:
                 raise InputError("fault line", flt.line, f"1..{m.n_fault // 2}")
         n_fine = 2 * ns * n + 1
+        wfield = None
+        if isinstance(wind, WindField):       # a turbulent field: the plant takes its REWS
+            wfield = wind
+            if len(wfield.time_s) != n or abs(wfield.time_s[1] - wfield.time_s[0] - dt) > 1e-9 * dt:
+                raise InputError("wind field", f"{len(wfield.time_s)} samples",
+                                 f"{n} samples at the output step {dt} s (the run's length)")
+            wind = wfield.rews
         wind_arr = np.asarray(wind, float)
         if wind_arr.ndim == 0:
             wind_fine = np.full(n_fine, float(wind_arr))
@@ -316,7 +325,9 @@ class Plant:
             state_names=m.state_names, wind=wind_fine[::2 * ns][:n],
             wave_elevation=eta_fine[::2 * ns][:n], waves=waves, faults=tuple(faults),
             status=status, seconds=wall, config=self.config, dt=dt, substeps=ns,
-            extra=dict(getattr(self, "_extra", {})))
+            extra=dict(getattr(self, "_extra", {})),
+            wind_hub=None if wfield is None else wfield.hub,
+            wind_info=None if wfield is None else wfield.attrs())
 
 
 @dataclass
@@ -335,6 +346,8 @@ class SimulationResult:
     dt: float
     substeps: int
     extra: dict = field(default_factory=dict)
+    wind_hub: np.ndarray | None = None      # the hub-point wind of a turbulent field
+    wind_info: dict | None = None           # the field's source, seed, settings and statistics
 
     @property
     def samples(self) -> int:
@@ -348,7 +361,9 @@ class SimulationResult:
         return {"seconds": self.seconds, "realtime_factor": duration / max(self.seconds, 1e-12),
                 "samples": self.samples, "status": self.status,
                 "mean": {k: float(np.mean(self.outputs[k][ok])) for k in keys},
-                "std": {k: float(np.std(self.outputs[k][ok])) for k in keys}}
+                "std": {k: float(np.std(self.outputs[k][ok])) for k in keys},
+                "wind": self.wind_info if self.wind_info is not None else
+                {"source": "constant", "wind_speed_m_s": float(np.mean(self.wind))}}
 
     def elevation_at(self, t: np.ndarray) -> np.ndarray:
         """Wave elevation at the platform at any times (e.g. ``time + delay`` for a preview)."""
@@ -370,6 +385,13 @@ class SimulationResult:
                          ("generator_torque", self.outputs["generator_torque"]),
                          ("wind_speed", self.wind), ("wave_elevation", self.wave_elevation)):
                 gi.create_dataset(k, data=v).attrs["units"] = unit_of(k)
+            if self.wind_hub is not None:
+                ds = gi.create_dataset("wind_hub", data=self.wind_hub)
+                ds.attrs["units"] = "m/s"
+                ds.attrs["description"] = "streamwise wind at the hub point of the field"
+            gi["wind_speed"].attrs["description"] = (
+                "rotor-effective wind speed (REWS), the rotor model's input" if self.wind_info
+                else "constant wind speed")
             if self.waves is not None:
                 gw = h.create_group("waves")
                 for k, v, un in (("omega", self.waves.omega, "rad/s"),
@@ -389,6 +411,9 @@ class SimulationResult:
             h.attrs["wave_ramp_s"] = self.config.plant.wave_ramp_s
             h.attrs["status"] = self.status
             h.attrs["wind_speed_m_s"] = float(np.mean(self.wind))
+            h.attrs["wind"] = json.dumps(self.wind_info if self.wind_info is not None
+                                         else {"source": "constant",
+                                               "wind_speed_m_s": float(np.mean(self.wind))})
             h.attrs["provenance"] = json.dumps(provenance())
             if "line_nodes" in self.extra:      # MoorDyn plant with save_lines
                 gl = h.create_group("lines")
