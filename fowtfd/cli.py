@@ -315,6 +315,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="mooring of the plant (the observer's linear model is the same)")
     _moordyn_options(g)
     _wind_options(g)
+    g.add_argument("--observer-wind", choices=["rews", "anemometer", "mean"], default="rews",
+                   help="the wind speed the observer is given: the true rotor-effective wind "
+                   "(rews, the paper's assumption), the nacelle anemometer, or the constant mean "
+                   "of its operating point")
     g.add_argument("--jobs", type=int, default=None, metavar="N", help="plant runs in N "
                    "processes at once (default: one per CPU); the results do not depend on N")
     g.add_argument("--no-c-check", action="store_true",

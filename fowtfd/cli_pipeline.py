@@ -135,7 +135,10 @@ def _cmd_study_paper(args) -> dict:
                            sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check,
                            mooring=args.mooring, segments=args.segments,
                            moordyn_dt=args.moordyn_dt, grounded_m=args.grounded,
-                           anchor_fault=args.anchor_fault, jobs=args.jobs)
+                           anchor_fault=args.anchor_fault, jobs=args.jobs,
+                           turbulence=args.turbulence, turbulence_seed=args.turbulence_seed,
+                           ti=args.ti, wind_file=args.wind_file,
+                           observer_wind=args.observer_wind)
 
 
 def _cmd_codegen(args) -> dict:

@@ -18,7 +18,7 @@ from pathlib import Path
 from .errors import ConfigError, InputError
 
 __all__ = ["Environment", "MooringConfig", "RotorConfig", "DrivetrainConfig", "ControllerConfig",
-           "PlatformConfig", "PlantConfig", "InflowConfig", "Config", "load_config", "default_config_path"]
+           "PlatformConfig", "PlantConfig", "InflowConfig", "SensorsConfig", "Config", "load_config", "default_config_path"]
 
 
 def _check(name: str, value: float, lo: float | None = None, hi: float | None = None,
@@ -162,14 +162,18 @@ class ControllerConfig:
     cut_out_wind_m_s: float = 25.0
     min_pitch_deg: float = 0.0
     max_pitch_deg: float = 30.0
-    above_rated: str = "constant_power"
+    above_rated: str = "constant_torque"
     optimal_torque_gain_Nm_s2: float = 0.0
     torque_pi_kp_Nm_s: float = 70.84e6
     torque_pi_ki_Nm: float = 15.9e6
     speed_filter_frequency_Hz: float = 0.4
     speed_filter_damping: float = 0.7
-    pitch_natural_frequency_rad_s: float = 0.15
+    pitch_natural_frequency_rad_s: float = 0.10
     pitch_damping_ratio: float = 0.7
+    min_pitch_table_wind_m_s: tuple[float, ...] = ()
+    min_pitch_table_deg: tuple[float, ...] = ()
+    min_pitch_max_cp_near_rated: bool = True
+    min_pitch_wind_filter_s: float = 12.5
 
     def __post_init__(self):
         _check("controller.rated_power_W", self.rated_power_W, 0.0, lo_open=True)
@@ -195,6 +199,18 @@ class ControllerConfig:
         _check("controller.pitch_natural_frequency_rad_s", self.pitch_natural_frequency_rad_s,
                0.0, lo_open=True)
         _check("controller.pitch_damping_ratio", self.pitch_damping_ratio, 0.0, lo_open=True)
+        for name in ("min_pitch_table_wind_m_s", "min_pitch_table_deg"):
+            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+        u, th = self.min_pitch_table_wind_m_s, self.min_pitch_table_deg
+        if len(u) != len(th) or len(u) == 1 or any(b <= a for a, b in zip(u, u[1:])):
+            raise InputError("controller.min_pitch_table_wind_m_s", u, "empty, or >= 2 strictly "
+                             "increasing wind speeds, as many as min_pitch_table_deg")
+        for v in th:
+            _check("controller.min_pitch_table_deg", v, self.min_pitch_deg, self.max_pitch_deg)
+        if not isinstance(self.min_pitch_max_cp_near_rated, bool):
+            raise InputError("controller.min_pitch_max_cp_near_rated",
+                             self.min_pitch_max_cp_near_rated, "true or false")
+        _check("controller.min_pitch_wind_filter_s", self.min_pitch_wind_filter_s, 0.1, 600.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -285,6 +301,53 @@ class InflowConfig:
 
 
 @dataclass(frozen=True, kw_only=True)
+class SensorsConfig:
+    """The turbine's instruments: noise (standard deviations) and sample times
+    (:mod:`fowtfd.models.sensors`)."""
+
+    rotor_speed_std_rad_s: float = 1e-3
+    rotor_speed_sample_s: float = 0.1
+    blade_pitch_std_deg: float = 0.02
+    blade_pitch_sample_s: float = 0.1
+    generator_torque_std_Nm: float = 1.06e3
+    generator_torque_sample_s: float = 0.1
+    gnss_horizontal_std_m: float = 0.05
+    gnss_vertical_std_m: float = 0.10
+    gnss_yaw_std_deg: float = 0.1
+    gnss_sample_s: float = 0.1
+    imu_roll_pitch_std_deg: float = 0.01
+    imu_sample_s: float = 0.1
+    tension_cells: bool = False
+    tension_std_N: float = 10.0e3
+    tension_sample_s: float = 0.1
+    anemometer_std_m_s: float = 0.1
+    anemometer_sample_s: float = 0.1
+    anemometer_distance_constant_m: float = 2.5
+    anemometer_induction_fraction: float = 1.0
+    wave_preview: str = "perfect"
+    wave_preview_coherence_s: float = 130.0
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if "_std" in f.name:
+                _check(f"sensors.{f.name}", v, 0.0)
+            elif f.name.endswith("_sample_s"):
+                _check(f"sensors.{f.name}", v, 0.0, 60.0, lo_open=True)
+        _check("sensors.anemometer_distance_constant_m", self.anemometer_distance_constant_m, 0.0,
+               50.0)
+        _check("sensors.anemometer_induction_fraction", self.anemometer_induction_fraction, 0.0,
+               2.0)
+        _check("sensors.wave_preview_coherence_s", self.wave_preview_coherence_s, 0.0, 1e6,
+               lo_open=True)
+        if not isinstance(self.tension_cells, bool):
+            raise InputError("sensors.tension_cells", self.tension_cells, "true or false")
+        if self.wave_preview not in ("perfect", "radar", "none"):
+            raise InputError("sensors.wave_preview", self.wave_preview,
+                             "'perfect' (the paper's), 'radar' or 'none'")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Config:
     """The whole configuration: one object handed down to every builder."""
 
@@ -296,6 +359,7 @@ class Config:
     platform: PlatformConfig = field(default_factory=PlatformConfig)
     plant: PlantConfig = field(default_factory=PlantConfig)
     inflow: InflowConfig = field(default_factory=InflowConfig)
+    sensors: SensorsConfig = field(default_factory=SensorsConfig)
     source: str = "built-in default"
 
     def __post_init__(self):
@@ -317,7 +381,8 @@ class Config:
 
 _SECTIONS = {"environment": Environment, "mooring": MooringConfig, "rotor": RotorConfig,
              "drivetrain": DrivetrainConfig, "controller": ControllerConfig,
-             "platform": PlatformConfig, "plant": PlantConfig, "inflow": InflowConfig}
+             "platform": PlatformConfig, "plant": PlantConfig, "inflow": InflowConfig,
+             "sensors": SensorsConfig}
 
 
 def default_config_path() -> Path:

@@ -101,17 +101,18 @@ def test_sweep_is_continuous_and_monotone(config):
                 "power": np.array([o.electrical_power_W for o in ops])}
 
     c = columns(ops)
-    for key in ("omega", "pitch", "power"):
+    for key in ("omega", "power"):
         assert np.all(np.diff(c[key]) >= -1e-6 * np.abs(c[key]).max()), key
+    # the pitch falls along the DTU minimum-pitch table up to 7 m/s, then never falls
+    low = winds < 7.0 - 1e-9
+    assert np.all(np.diff(c["pitch"][low]) < 0)
+    assert np.all(np.diff(c["pitch"][~low]) >= -1e-6 * np.abs(c["pitch"]).max())
     # continuity: the largest step of the 0.1 m/s sweep shrinks when that step is refined 100x
-    # (a jump would not).  Pitch and thrust are continuous except at rated wind, where Cq still
-    # rises with pitch above the 0 deg fine pitch at the rated tip-speed ratio: the only stable
-    # equilibrium of the pitch loop (dQ/dtheta < 0) then lies beyond the torque peak, a real jump.
+    # (a jump would not).  At rated wind the steady pitch rises like a square root from the
+    # torque peak (the maximum-Cp floor; tests/test_controller_rated.py), so it shrinks there too.
     rated_k = next(i for i, o in enumerate(ops) if o.region == 3) - 1
     for key, arr in c.items():
         steps = np.abs(np.diff(arr))
-        if key in ("pitch", "thrust"):
-            steps[rated_k] = 0.0
         k = int(np.argmax(steps))
         fine = columns(operating_points(config, np.linspace(winds[k], winds[k + 1], 101)))[key]
         assert np.abs(np.diff(fine)).max() < 0.2 * abs(arr[k + 1] - arr[k]), key
@@ -140,8 +141,8 @@ def test_steady_state_is_an_equilibrium_of_rotor_and_controller(config, model):
     for U in (4.0, 5.0, 7.0, 9.0, 11.2, 16.0, 24.0):
         op = operating_point(config, U)
         x_c = ca.DM(controller_steady_state(model.design, op.rotor_speed_rad_s,
-                                            op.blade_pitch_rad, 50 * op.generator_torque_Nm))
-        dx, pitch, q_g = controller_ode(model.design, x_c, op.rotor_speed_rad_s)
+                                            op.blade_pitch_rad, 50 * op.generator_torque_Nm, U))
+        dx, pitch, q_g = controller_ode(model.design, x_c, op.rotor_speed_rad_s, op.wind_speed_m_s)
         q = aero_loads(model.aero, U, op.rotor_speed_rad_s, pitch)["torque"]
         omega_dot = float((q - 50 * q_g) / J)
         assert abs(omega_dot) < 1e-9
@@ -149,20 +150,22 @@ def test_steady_state_is_an_equilibrium_of_rotor_and_controller(config, model):
         assert float(pitch) == pytest.approx(op.blade_pitch_rad, abs=1e-12)
 
 
-@pytest.mark.parametrize("U", [14.0, 18.0])
+@pytest.mark.parametrize("U", [12.0, 13.0])   # K_p > 0 there (clipped at 0 from 16 m/s)
 def test_closed_loop_poles_match_the_design(config, model, U):
     """Linearized rotor + filter + PI at an above-rated point: the slow pole pair has the design
     natural frequency and damping (the 0.4 Hz filter barely moves it)."""
     op = operating_point(config, U)
-    x = ca.MX.sym("x", 5)                # Omega, filter (2), pitch and torque integrators
-    dx_c, pitch, q_g = controller_ode(model.design, x[1:], x[0])
+    x = ca.MX.sym("x", 6)     # Omega, filter (2), pitch and torque integrators, filtered wind
+    dx_c, pitch, q_g = controller_ode(model.design, x[1:], x[0], U)
     q = aero_loads(model.aero, U, x[0], pitch)["torque"]
     f = ca.vertcat((q - 50 * q_g) / model.drivetrain.total_inertia_kg_m2, dx_c)
     x0 = [op.rotor_speed_rad_s, *controller_steady_state(
-        model.design, op.rotor_speed_rad_s, op.blade_pitch_rad, 50 * op.generator_torque_Nm)]
+        model.design, op.rotor_speed_rad_s, op.blade_pitch_rad, 50 * op.generator_torque_Nm, U)]
     A = np.asarray(ca.Function("A", [x], [ca.jacobian(f, x)])(x0))
     assert np.all(A[4] == 0)                  # the torque integrator is frozen above rated
-    A = np.delete(np.delete(A, 4, 0), 4, 1)
+    # the wind filter is decoupled above rated (the minimum pitch is not active there)
+    assert np.all(A[:5, 5] == 0) and A[5, 5] == pytest.approx(-1 / model.design.wind_filter_s)
+    A = np.delete(np.delete(A, [4, 5], 0), [4, 5], 1)
     ev = np.linalg.eigvals(A)
     assert np.all(ev.real < 0)
     slow = ev[np.argmin(np.abs(ev))] if np.all(np.abs(ev.imag) < 1e-12) else \
@@ -194,9 +197,12 @@ def test_wind_out_of_range(config):
             operating_point(config, U)
 
 
-def test_constant_torque_setting(config):
+def test_constant_power_setting(config):
+    """The default is constant torque above rated (the DTU dll's constant 15 = 2); constant
+    power has the same steady state and other dynamics."""
+    assert config.controller.above_rated == "constant_torque"
     cfg = dataclasses.replace(config, controller=dataclasses.replace(
-        config.controller, above_rated="constant_torque"))
+        config.controller, above_rated="constant_power"))
     a, b = operating_point(config, 16.0), operating_point(cfg, 16.0)
     assert a.blade_pitch_rad == pytest.approx(b.blade_pitch_rad, rel=1e-9)   # same steady state
     assert rotor_model(cfg).design.kp_s != rotor_model(config).design.kp_s   # other dynamics

@@ -209,24 +209,27 @@ def test_substep_convergence_and_linearized_mooring(config, plant):
 # ----------------------------------------------------------------------------- faults
 def test_faults_run_through_and_move_the_platform(plant):
     """The paper's timing: faults at 1500 s, runs to 1600 s.  A parted line 1 (upwind) lets the
-    platform drift downwind; an anchor of line 2 (heading 300 deg) dragged 250 m towards the
-    platform slackens its pull towards +x, -y, so the platform moves towards -x, +y."""
+    platform drift downwind; its anchor dragged 150 m towards the platform does too, less.  At
+    the 68 m mean offset line 2 (heading 300 deg) already lies slack (H = 0), so dragging its
+    anchor 250 m changes no force: the run is the healthy one, exactly (the README's case 4)."""
     before = slice(14000, 15000)
     after = slice(15700, 16000)
+    r0 = plant.run(wind=16.0, duration_s=1600.0, seed=5, **PAPER_SEA)
     r1 = plant.run(wind=16.0, duration_s=1600.0, seed=5, faults=(parse_fault("1:fairlead@1500"),),
                    **PAPER_SEA)
     assert r1.status == "ok"
     assert np.all(r1.outputs["fairlead_tension_1"][15000:] == 0)
     assert np.mean(r1.outputs["surge"][after]) > np.mean(r1.outputs["surge"][before]) + 5
+    ra = plant.run(wind=16.0, duration_s=1600.0, seed=5,
+                   faults=(parse_fault("1:anchor:150@1500"),), **PAPER_SEA)
+    drift = np.mean(ra.outputs["surge"][after] - r0.outputs["surge"][after])
+    assert 0.5 < drift < np.mean(r1.outputs["surge"][after] - r0.outputs["surge"][after])
+    assert np.array_equal(ra.outputs["surge"][:15000], r0.outputs["surge"][:15000])
     r2 = plant.run(wind=16.0, duration_s=1600.0, seed=5,
                    faults=(parse_fault("2:anchor:250@1500"),), **PAPER_SEA)
     assert r2.status == "ok"
-    # the fairlead tension of this steep line is mostly the weight of its suspended part
-    # (V ~ 1.05 MN): it hardly changes; the horizontal pull (~70 kN) goes
-    assert abs(np.mean(r2.outputs["fairlead_tension_2"][after])
-               / np.mean(r2.outputs["fairlead_tension_2"][before]) - 1) < 0.05
-    assert np.mean(r2.outputs["sway"][after]) > np.mean(r2.outputs["sway"][before])
-    assert np.mean(r2.outputs["surge"][after]) < np.mean(r2.outputs["surge"][before])
+    for k in ("surge", "sway", "yaw", "fairlead_tension_2"):
+        assert np.array_equal(r2.outputs[k], r0.outputs[k]), k
 
 
 def test_bad_run_inputs(plant):

@@ -70,7 +70,7 @@ __all__ = ["DOFS", "STRUCTURAL_STATES", "CONTROLLER_STATES", "OPEN_LOOP_INPUTS",
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 STRUCTURAL_STATES = ("rotor_speed",) + tuple(f"{d}_rate" for d in DOFS) + DOFS
 CONTROLLER_STATES = ("speed_filtered", "speed_filtered_rate", "pitch_integrator",
-                     "torque_integrator")
+                     "torque_integrator", "wind_filtered")
 OPEN_LOOP_INPUTS = ("blade_pitch", "wind_speed", "generator_torque")
 HYDRO_INPUTS = tuple(f"wave_force_{d}" for d in DOFS) + tuple(f"radiation_memory_{d}" for d in DOFS)
 
@@ -271,8 +271,9 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     tension = ca.SX.sym("tension", lines.n_lines)
     omega, rate, pose = x[0], x[1:7], x[7:13]
     if closed_loop:
-        dxc, pitch, q_gen = controller_ode(design, x[13:17], omega)
         wind = u[0]
+        dxc, pitch, q_gen = controller_ode(design, x[13:13 + len(CONTROLLER_STATES)], omega, wind,
+                                           rate[4])
     else:
         pitch, wind, q_gen = u[0], u[1], u[2]
 

@@ -443,14 +443,19 @@ def plot_simulation(res: SimulationResult, path: str | Path) -> Path:
 
     t, o = res.time, res.outputs
     tens = [k for k in o if k.startswith("fairlead_tension")]
-    panels = [("rotor speed [rpm]", [o["rotor_speed"] * 30 / np.pi], None),
+    panels = [("wind [m/s]", [res.wind] + ([res.wind_hub] if res.wind_hub is not None else []),
+               ["REWS", "hub point"] if res.wind_hub is not None else None),
+              ("rotor speed [rpm]", [o["rotor_speed"] * 30 / np.pi], None),
+              ("blade pitch [deg]", [np.degrees(o["blade_pitch"])], None),
               ("surge [m]", [o["surge"]], None), ("pitch [deg]", [np.degrees(o["pitch"])], None),
               ("fairlead tension [kN]", [o[k] / 1e3 for k in tens], [k[-1] for k in tens]),
               ("wave elevation [m]", [res.wave_elevation], None)]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 10), sharex=True)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 12), sharex=True)
     for ax, (label, series, legend) in zip(axes, panels):
         for k, v in enumerate(series):
-            ax.plot(t, v, lw=0.7, label=None if legend is None else f"line {legend[k]}")
+            lab = None if legend is None else (legend[k] if len(legend[k]) > 1
+                                                else f"line {legend[k]}")
+            ax.plot(t, v, lw=0.7, label=lab)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         for f in res.faults:
@@ -458,7 +463,10 @@ def plot_simulation(res: SimulationResult, path: str | Path) -> Path:
         if legend:
             ax.legend(fontsize=7, loc="upper left")
     axes[-1].set_xlabel("time [s]")
+    wi = res.wind_info
     axes[0].set_title(f"fowtfd plant: {np.mean(res.wind):.1f} m/s"
+                      + (f" ({wi.get('turbulence', wi.get('source'))}, seed {wi.get('seed', '-')})"
+                         if wi else "")
                       + (f", Hs {res.waves.hs_m} m, Tp {res.waves.tp_s} s, seed {res.waves.seed}"
                          if res.waves is not None else "")
                       + (", faults: " + ", ".join(str(f) for f in res.faults) if res.faults else ""),

@@ -84,7 +84,7 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
         if wind_m_s is None:
             raise ConvergenceError("a parked steady state needs the open-loop model")
         d = rotor_model(cfg).design
-        x[13:17] = controller_steady_state(d, omega, pitch, q_hss * d.gearbox_ratio)
+        x[13:] = controller_steady_state(d, omega, pitch, q_hss * d.gearbox_ratio, wind)
         u = np.array([wind])
     else:
         u = np.array([pitch, wind, q_hss])

@@ -21,6 +21,7 @@ arguments give bit-identical results.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import multiprocessing as mp
@@ -37,7 +38,8 @@ from ..errors import InputError
 from ..io import atomic_path, provenance
 from ..models.mooring.faults import Fault, FaultKind
 
-__all__ = ["PAPER_CASES", "run_paper_study", "load_cases", "calibration_residuals", "measured"]
+__all__ = ["PAPER_CASES", "run_paper_study", "load_cases", "calibration_residuals", "measured",
+           "WIND_SOURCES"]
 
 SEA = dict(hs=2.66, tp=7.42)        # the paper's JONSWAP sea
 
@@ -64,15 +66,27 @@ def load_cases(lines, theta: float, n_lines: int) -> list[dict]:
     return sorted(cases, key=lambda c: c["case"])
 
 
-def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True):
+WIND_SOURCES = ("rews", "anemometer", "mean")
+
+
+def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
+             wind_source: str = "rews"):
     """Observer inputs U (blade pitch, wind, generator torque, previewed elevation) and
-    measurements Y (the plant's outputs, plus seeded sensor noise) of a plant run."""
-    U = np.column_stack([run.outputs["blade_pitch"], run.wind, run.outputs["generator_torque"],
-                         run.elevation_at(run.time + obs.delay_s)])
-    Y = np.column_stack([run.outputs[n] for n in obs.output_names])
-    if sensor_noise:
-        rng = np.random.default_rng([seed, run_id])
-        Y = Y + rng.normal(size=Y.shape) * obs.tuning.measurement_std(obs.output_names)
+    measurements Y (``obs.output_names``), all read from the configured instruments
+    (:mod:`fowtfd.models.sensors`; noise-free with ``sensor_noise=False``).
+
+    ``wind_source``: what the observer is told the wind is: ``rews`` the true rotor-effective
+    wind (the paper's assumption), ``anemometer`` the nacelle anemometer, ``mean`` the constant
+    wind of the observer's operating point."""
+    from ..models.sensors import measure, noiseless
+    if wind_source not in WIND_SOURCES:
+        raise InputError("--observer-wind", wind_source, f"one of {', '.join(WIND_SOURCES)}")
+    s = run.config.sensors if sensor_noise else noiseless(run.config.sensors)
+    m = measure(run, s, seed=seed, run_id=run_id, preview_horizon_s=obs.delay_s)
+    wind = {"rews": lambda: run.wind, "anemometer": lambda: m["anemometer"],
+            "mean": lambda: np.full(len(run.time), obs.u_op[1])}[wind_source]()
+    U = np.column_stack([m["blade_pitch"], wind, m["generator_torque"], m["wave_preview"]])
+    Y = np.column_stack([m[n] for n in obs.output_names])
     return U, Y
 
 
@@ -91,9 +105,9 @@ def calibration_residuals(config: Config, obs, wind: float, *, seed: int = 1, ru
     return out
 
 
-def _observe(run, obs, seed: int, run_id: int, sensor_noise: bool):
+def _observe(run, obs, seed: int, run_id: int, sensor_noise: bool, wind_source: str = "rews"):
     """``(U, Y, observer output)`` of one plant run (:func:`measured`, then ``obs.run``)."""
-    U, Y = measured(run, obs, seed, run_id, sensor_noise)
+    U, Y = measured(run, obs, seed, run_id, sensor_noise, wind_source)
     return U, Y, obs.run(U, Y)
 
 
@@ -101,22 +115,31 @@ _POOL_PLANT = None      # the plant a forked worker inherits (compiled code is n
 
 
 def _run_one(plant, spec):
-    wind, duration_s, s, faults = spec
-    return plant.run(wind=wind, duration_s=duration_s, seed=s, faults=faults, **SEA)
+    wind, duration_s, s, faults, inflow = spec
+    field = None
+    if inflow is not None:              # turbulence: each run its own field (seeded)
+        from ..models.inflow.wind import run_wind
+        opts = dict(inflow)
+        # the run's turbulence seed is offset from the study's as its wave seed is
+        opts["turbulence_seed"] += s - opts.pop("study_seed")
+        field = run_wind(plant.config, wind=wind, duration_s=duration_s, **opts)
+    return plant.run(wind=wind if field is None else field, duration_s=duration_s, seed=s,
+                     faults=faults, **SEA)
 
 
 def _pool_run(spec):
     return _run_one(_POOL_PLANT, spec)
 
 
-def _plant_runs(plant, specs: dict, wind: float, duration_s: float, jobs: int, progress: bool):
+def _plant_runs(plant, specs: dict, wind: float, duration_s: float, jobs: int, progress: bool,
+                inflow: dict | None = None):
     """Every plant run of the study, ``{key: (seed, faults)}``, yielded in order as
     ``SimulationResult``s (a generator, so that a long Monte Carlo is not held in memory), on
     ``jobs`` forked processes.  Each run is seeded, so the results do not depend on ``jobs``;
     the workers inherit the compiled plant, which cannot be pickled."""
     global _POOL_PLANT
     keys = list(specs)
-    args = [(wind, duration_s, specs[k][0], tuple(specs[k][1])) for k in keys]
+    args = [(wind, duration_s, specs[k][0], tuple(specs[k][1]), inflow) for k in keys]
     jobs = max(1, min(jobs, len(keys)))
     if jobs == 1 or "fork" not in mp.get_all_start_methods():
         for i, (k, a) in enumerate(zip(keys, args)):
@@ -147,7 +170,9 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     progress: bool = True, mooring: str = "quasi-static",
                     segments: int = 80, moordyn_dt: float = 2e-3,
                     grounded_m: float = 250.0, anchor_fault: str = "grounded",
-                    jobs: int | None = None) -> dict:
+                    jobs: int | None = None, turbulence: str | None = None,
+                    turbulence_seed: int | None = None, ti: float | None = None,
+                    wind_file: str | None = None, observer_wind: str = "rews") -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
@@ -168,6 +193,18 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     if not (isinstance(jobs, int) and jobs >= 1):
         raise InputError("--jobs", jobs, "an integer >= 1")
     cases = load_cases(list(lines), theta, config.mooring.n_lines)
+    if observer_wind not in WIND_SOURCES:
+        raise InputError("--observer-wind", observer_wind, f"one of {', '.join(WIND_SOURCES)}")
+    inflow = None
+    if turbulence is not None or ti is not None or wind_file is not None:
+        from ..models.inflow.wind import run_wind
+        inflow = {"turbulence": turbulence, "ti": ti, "wind_file": wind_file,
+                  "turbulence_seed": seed if turbulence_seed is None else turbulence_seed,
+                  "study_seed": seed}
+        # check the options once here, before any plant run (a bad class or file fails fast)
+        probe = dict(inflow)
+        probe.pop("study_seed")
+        run_wind(config, wind=wind, duration_s=duration_s, **probe)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
 
@@ -201,18 +238,19 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     specs.update({f"case {c}: {flt}": (seed, (flt,)) for c, flt in faults.items()})
     specs.update({f"Monte Carlo {i + 1} (seed {seed + 2000 + i})": (seed + 2000 + i, ())
                   for i in range(healthy_runs)})
-    results = _plant_runs(plant, specs, wind, duration_s, jobs, progress)
+    results = _plant_runs(plant, specs, wind, duration_s, jobs, progress, inflow)
 
     # --- calibration
-    stats = fd.calibrate([_observe(next(results), obs, seed, 1000 + i, sensor_noise)[2]["z"]
-                          [k_settle:] for i in range(calibration_runs)])
+    stats = fd.calibrate([_observe(next(results), obs, seed, 1000 + i, sensor_noise,
+                                   observer_wind)[2]["z"][k_settle:]
+                          for i in range(calibration_runs)])
     det = fd.detector_params(stats, far, method)
     obs = obs.with_detector(det)
     thr = det.threshold
 
     # --- healthy test run and fault runs
     def residuals(run, run_id):
-        return (run, *_observe(run, obs, seed, run_id, sensor_noise))
+        return (run, *_observe(run, obs, seed, run_id, sensor_noise, observer_wind))
 
     runs = {"healthy": (*residuals(next(results), 0), None)}
     for c in cases:
@@ -274,6 +312,10 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                         "grounded_m": grounded_m, "anchor_fault": anchor_fault}}
            if mooring == "moordyn" else {}),
         "persistence": persistence, "sensor_noise": sensor_noise,
+        "wind": {"observer_wind": observer_wind, **({"source": "constant"} if inflow is None
+                 else {k: v for k, v in inflow.items() if k != "study_seed"}),
+                 "healthy_run": runs["healthy"][0].wind_info},
+        "sensors": dataclasses.asdict(config.sensors),
         "healthy": {"samples": int(len(healthy_d) - k_settle), "false_alarms": healthy_fa,
                     "false_alarms_per_hour": healthy_fa / ((duration_s - settle_s) / 3600)},
         "vaf_percent": vaf, "load_cases": cases, "calibration": {**stats.to_dict(),

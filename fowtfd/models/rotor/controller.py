@@ -49,11 +49,13 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-__all__ = ["ControllerDesign", "torque_upper", "torque_law", "pitch_gains", "controller_ode",
+__all__ = ["ControllerDesign", "torque_upper", "torque_law", "pitch_gains", "min_pitch",
+           "controller_ode",
            "controller_steady_state", "N_STATES"]
 
-#: Number of controller states: filtered speed, its rate, pitch integrator, torque integrator.
-N_STATES = 4
+#: Number of controller states: filtered speed, its rate, pitch integrator, torque integrator,
+#: filtered wind speed (for the minimum-pitch schedule).
+N_STATES = 5
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -79,6 +81,21 @@ class ControllerDesign:
     schedule_pitch_rad: tuple[float, ...] = ()
     kp_s: tuple[float, ...] = ()          # rad / (rad/s)
     ki: tuple[float, ...] = ()            # rad / rad
+    min_pitch_wind_m_s: tuple[float, ...] = ()   # minimum-pitch table: wind speed ...
+    min_pitch_table_rad: tuple[float, ...] = ()  # ... and minimum pitch (empty: pitch_min_rad)
+    wind_filter_s: float = 12.5           # time constant of the wind filter of that schedule
+    floating_gain_s: float = 0.0          # blade pitch per platform pitch rate [rad / (rad/s)]
+
+
+def min_pitch(d: ControllerDesign, wind):
+    """Minimum pitch [rad] at (filtered) wind speed ``wind``: the table, linear, held constant
+    beyond its ends; ``pitch_min_rad`` without a table."""
+    if len(d.min_pitch_wind_m_s) < 2:
+        return d.pitch_min_rad + 0 * wind
+    u = ca.fmin(ca.fmax(wind, d.min_pitch_wind_m_s[0]), d.min_pitch_wind_m_s[-1])
+    table = ca.interpolant("min_pitch", "linear", [list(d.min_pitch_wind_m_s)],
+                           list(d.min_pitch_table_rad))
+    return table(u)
 
 
 def torque_upper(d: ControllerDesign, omega):
@@ -112,26 +129,33 @@ def pitch_gains(d: ControllerDesign, pitch):
     return kp(th), ki(th)
 
 
-def controller_ode(d: ControllerDesign, x_c, omega_measured):
-    """``(x_c', pitch_command [rad], generator_torque_hss [N m])`` of the controller."""
+def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitch_rate=0.0):
+    """``(x_c', pitch_command [rad], generator_torque_hss [N m])`` of the controller; ``wind`` is
+    the wind speed the minimum-pitch schedule is filtered from (the DTU controller's hub wind)."""
     wf, zf = d.filter_rad_s, d.filter_damping
-    om_f, om_f_dot, x_i, x_q = x_c[0], x_c[1], x_c[2], x_c[3]
+    om_f, om_f_dot, x_i, x_q, u_f = x_c[0], x_c[1], x_c[2], x_c[3], x_c[4]
+    th_min = min_pitch(d, u_f)
     e = om_f - d.omega_rated_rad_s
     e_min = om_f - d.omega_min_rad_s
     q_lss, at_up, at_zero = torque_law(d, om_f, x_q)
     q_frozen = ca.logic_or(ca.logic_and(at_up, e_min > 0), ca.logic_and(at_zero, e_min < 0))
     kp, ki = pitch_gains(d, x_i)
-    frozen = ca.logic_or(ca.logic_and(x_i <= d.pitch_min_rad, e < 0),
+    frozen = ca.logic_or(ca.logic_and(x_i <= th_min, e < 0),
                          ca.logic_and(x_i >= d.pitch_max_rad, e > 0))
-    pitch = ca.fmin(ca.fmax(x_i + kp * e, d.pitch_min_rad), d.pitch_max_rad)
+    pitch = ca.fmin(ca.fmax(x_i + kp * e + d.floating_gain_s * platform_pitch_rate, th_min),
+                    d.pitch_max_rad)
+    # the integrator is kept at or above the schedule (which rises with the filtered wind), as an
+    # integrator clamped to [theta_min, theta_max] would be: pulled up with a 1 s time constant
+    pull_up = ca.fmax(th_min - x_i, 0.0) / 1.0
     dx = ca.vertcat(om_f_dot, wf**2 * (omega_measured - om_f) - 2 * zf * wf * om_f_dot,
-                    ca.if_else(frozen, 0.0, ki * e),
-                    ca.if_else(q_frozen, 0.0, d.torque_ki_Nm * e_min))
+                    ca.if_else(frozen, 0.0, ki * e) + pull_up,
+                    ca.if_else(q_frozen, 0.0, d.torque_ki_Nm * e_min),
+                    (wind - u_f) / d.wind_filter_s)
     return dx, pitch, q_lss / d.gearbox_ratio
 
 
 def controller_steady_state(d: ControllerDesign, omega_rad_s: float, pitch_rad: float,
-                            torque_lss_Nm: float) -> np.ndarray:
+                            torque_lss_Nm: float, wind_m_s: float) -> np.ndarray:
     """Controller states in steady state at rotor speed, pitch and low-speed-shaft torque.
 
     At minimum speed the torque integrator is where the PI's output equals the steady torque.
@@ -141,4 +165,4 @@ def controller_steady_state(d: ControllerDesign, omega_rad_s: float, pitch_rad: 
     x_q = torque_lss_Nm - d.torque_kp_Nm_s * (omega_rad_s - d.omega_min_rad_s)
     if omega_rad_s > d.omega_min_rad_s * (1 + 1e-9):
         x_q += 0.01 * d.rated_torque_Nm
-    return np.array([omega_rad_s, 0.0, pitch_rad, x_q])
+    return np.array([omega_rad_s, 0.0, pitch_rad, x_q, wind_m_s])

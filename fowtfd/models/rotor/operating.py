@@ -27,7 +27,7 @@ import numpy as np
 from ...config import Config
 from ...errors import InputError
 from .aero import RotorAero, aero_loads, rotor_aero
-from .controller import ControllerDesign, torque_upper
+from .controller import ControllerDesign, min_pitch, torque_upper
 from .drivetrain import Drivetrain, drivetrain
 
 __all__ = ["OperatingPoint", "RotorModel", "rotor_model", "operating_point", "operating_points",
@@ -87,14 +87,14 @@ def steady_function(aero: RotorAero, d: ControllerDesign) -> ca.Function:
     """``steady(U) -> [Omega, theta, Q_gen_hss, Q_aero, T, P_aero, P_el, region, tsr]``."""
     U = ca.MX.sym("U")
     R = aero.radius_m
-    th_min, om_r = d.pitch_min_rad, d.omega_rated_rad_s
+    th_min, om_r = min_pitch(d, U), d.omega_rated_rad_s
     tsr_max = float(aero.tables.tsr[-1])
 
     def q_aero(om, th, u):
         return aero_loads(aero, u, om, th)["torque"]
 
     # torque balances; decreasing in Omega (theta) above the rotor's torque peak
-    f2 = lambda om, u: q_aero(om, th_min, u) - torque_upper(d, om)         # noqa: E731
+    f2 = lambda om, u: q_aero(om, min_pitch(d, u), u) - torque_upper(d, om)   # noqa: E731
     f3 = lambda th, u: q_aero(om_r, th, u) - d.rated_torque_Nm             # noqa: E731
     om_min = d.omega_min_rad_s
     region3 = q_aero(om_r, th_min, U) >= d.rated_torque_Nm
@@ -158,6 +158,49 @@ def _schedule(aero: RotorAero, d: ControllerDesign, dt: Drivetrain, steady: ca.F
                                kp_s=tuple(np.array(kp)[order]), ki=tuple(np.array(ki)[order]))
 
 
+def _min_pitch_schedule(aero: RotorAero, d: ControllerDesign, c) -> ControllerDesign:
+    """The minimum-pitch schedule over wind speed, on a 0.05 m/s grid.
+
+    * The DTU controller's table (``[controller] min_pitch_table_*``, its ``wpdata.100``:
+      HAWCStab2's power-optimal pitch at the minimum rotor speed, 2.68 / 1.90 / 0.86 deg at
+      4 / 5 / 6 m/s, 0 from 7 m/s): what keeps the thrust at low winds within 3 % of HAWCStab2's
+      (0 deg gave +14 % at 5 m/s).
+    * Near rated (``min_pitch_max_cp_near_rated``): wherever the steady rotor speed reaches the
+      torque-limited region (``K Omega^2 >= Q_r``) or rated speed, the floor is raised to the
+      pitch of maximum Cp (= maximum torque) at the steady tip-speed ratio.  At rated speed and just above rated wind
+      the tip-speed ratio falls below the optimum, where the maximum-Cp pitch of this rigid rotor
+      is positive (0.6 deg at 11.5 m/s).  Below it, pitching up *raises* the torque
+      (dQ/dtheta > 0): the speed loop's sign is reversed, and with a 0 deg floor the steady pitch
+      jumps from 0 to 1.35 deg at rated.  With this floor the pitch loop only works where
+      dQ/dtheta < 0 and the steady pitch is continuous through rated.  In region 1 (minimum speed)
+      the pitch loop is idle and the table alone holds."""
+    if c.min_pitch_table_wind_m_s:
+        d = dataclasses.replace(d, min_pitch_wind_m_s=c.min_pitch_table_wind_m_s,
+                                min_pitch_table_rad=tuple(math.radians(v)
+                                                          for v in c.min_pitch_table_deg))
+    if not c.min_pitch_max_cp_near_rated:
+        return d
+    steady = steady_function(aero, d)
+    winds = np.arange(c.cut_in_wind_m_s, c.cut_out_wind_m_s + 1e-9, 0.05)
+    out = np.asarray(steady.map(len(winds))(winds.reshape(1, -1)))
+    th = np.radians(np.arange(-4.0, 15.0 + 1e-9, 0.01))
+    om_limited = math.sqrt(d.rated_torque_Nm / d.optimal_gain_Nm_s2)
+    base = np.asarray(ca.Function("m", [U := ca.MX.sym("U")], [min_pitch(d, U)]).map(
+        len(winds))(winds.reshape(1, -1))).ravel()
+    table = []
+    for k in range(len(winds)):
+        floor = float(base[k])
+        if out[0, k] >= om_limited * (1 - 1e-6):
+            tsr = float(out[8, k])
+            # the torque's peak over pitch at this tip-speed ratio (the Cq table, which the
+            # loads use: its peak lies up to 0.15 deg from the separately interpolated Cp's)
+            cq = np.asarray(aero.cq(np.vstack([np.full_like(th, tsr), th]))).ravel()
+            floor = max(floor, float(th[int(np.argmax(cq))]))
+        table.append(floor)
+    return dataclasses.replace(d, min_pitch_wind_m_s=tuple(float(u) for u in winds),
+                               min_pitch_table_rad=tuple(table))
+
+
 @lru_cache(maxsize=8)
 def rotor_model(config: Config) -> RotorModel:
     """Table, drivetrain, controller design (gains scheduled) and steady solver of ``config``."""
@@ -176,7 +219,8 @@ def rotor_model(config: Config) -> RotorModel:
         filter_rad_s=2 * math.pi * c.speed_filter_frequency_Hz,
         filter_damping=c.speed_filter_damping,
         natural_frequency_rad_s=c.pitch_natural_frequency_rad_s,
-        damping_ratio=c.pitch_damping_ratio)
+        damping_ratio=c.pitch_damping_ratio, wind_filter_s=c.min_pitch_wind_filter_s)
+    d = _min_pitch_schedule(aero, d, c)
     steady = steady_function(aero, d)
     winds = np.linspace(c.cut_in_wind_m_s, c.cut_out_wind_m_s, 43)
     d = _schedule(aero, d, dtc, steady, winds)
