@@ -134,6 +134,11 @@ def _cmd_study(args) -> dict:
     if args.name == "paper":
         args.out = args.out or "results/paper"
         return _cmd_study_paper(args)
+    if args.name == "turbulence-baseline":
+        from .studies.turbulence_baseline import run_turbulence_baseline
+        return run_turbulence_baseline(cfg, args.out or "results/turbulence_baseline",
+                                       winds=args.winds, classes=tuple(args.classes.split(",")),
+                                       seed=args.seed, duration_s=args.duration, far=args.far)
     args.out = args.out or "results"
     if args.name == "all":
         return {"studies": {k: f(cfg, args.out, plot=not args.no_plot) for k, f in runs.items()}}
@@ -290,8 +295,14 @@ def build_parser() -> argparse.ArgumentParser:
                        "study end to end (identification, linearization, observer, healthy "
                        "calibration runs, the healthy test run and the fault runs of the paper's "
                        "Table 2, detection) into OUT (default results/paper): results.h5, "
-                       "fig3_linear_vs_plant.png, fig4_detection.png, summary.md.")
-    p.add_argument("name", choices=["paper", "all", "mooring", "rotor"], help="which study")
+                       "fig3_linear_vs_plant.png, fig4_detection.png, summary.md. "
+                       "'turbulence-baseline': the platform's response to IEC turbulence "
+                       "(classes C, B, A at 12, 16, 20 m/s) and the false alarms of the paper's "
+                       "detector, calibrated in constant wind, with the observer given the true "
+                       "rotor-effective wind, the nacelle anemometer or the mean wind "
+                       "(results/turbulence_baseline: summary.md/.json, results.h5, a PNG).")
+    p.add_argument("name", choices=["paper", "turbulence-baseline", "all", "mooring", "rotor"],
+                   help="which study")
     p.add_argument("--out", default=None, help="output directory (default: results, or "
                    "results/paper for 'paper')")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG figure")
@@ -315,14 +326,20 @@ def build_parser() -> argparse.ArgumentParser:
                    help="mooring of the plant (the observer's linear model is the same)")
     _moordyn_options(g)
     _wind_options(g)
-    g.add_argument("--observer-wind", choices=["rews", "anemometer", "mean"], default="rews",
-                   help="the wind speed the observer is given: the true rotor-effective wind "
-                   "(rews, the paper's assumption), the nacelle anemometer, or the constant mean "
-                   "of its operating point")
+    g.add_argument("--observer-wind", choices=["rews", "anemometer", "anemometer-ntf", "mean"],
+                   default="rews", help="the wind speed the observer is given: the true "
+                   "rotor-effective wind (rews, the paper's assumption), the nacelle anemometer "
+                   "as read or with its steady induction bias removed (anemometer-ntf), or the "
+                   "constant mean of its operating point")
     g.add_argument("--jobs", type=int, default=None, metavar="N", help="plant runs in N "
                    "processes at once (default: one per CPU); the results do not depend on N")
     g.add_argument("--no-c-check", action="store_true",
                    help="skip comparing the generated C observer with the Python one")
+    g = p.add_argument_group("turbulence-baseline study (also --seed, --far)")
+    g.add_argument("--winds", type=_values, default=[12.0, 16.0, 20.0], metavar="SPEC",
+                   help="mean winds [m/s] (12,16,20)")
+    g.add_argument("--classes", default="C,B,A", help="IEC turbulence classes (C,B,A)")
+    g.add_argument("--duration", type=float, default=1600.0, help="run length [s] (1600)")
     _common(p)
     p.set_defaults(func=_cmd_study)
 

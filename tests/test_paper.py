@@ -67,3 +67,37 @@ def test_study_cli_error_json(capsys):
     from fowtfd.cli import main
     assert main(["study", "paper", "--lines", "9", "--json"]) == 2
     assert json.loads(capsys.readouterr().out)["error_type"] == "InputError"
+
+
+def test_turbulent_short_study_is_seeded_and_uses_the_instruments(config, tmp_path):
+    """The study in class-B turbulence, the observer given the mean wind: each run its own
+    turbulence seed (offset as the wave seeds), recorded; in two processes and in one the same."""
+    kw = dict(lines=(1,), duration_s=400.0, fault_time_s=300.0, settle_s=100.0,
+              calibration_runs=1, progress=False, check_c=False, turbulence="B",
+              turbulence_seed=5, observer_wind="mean")
+    s = run_paper_study(config, tmp_path / "a", jobs=2, **kw)
+    assert s["wind"]["turbulence"] == "B" and s["wind"]["observer_wind"] == "mean"
+    assert s["wind"]["healthy_run"]["seed"] == 5 and s["wind"]["healthy_run"]["rews_std_m_s"] > 1
+    one = run_paper_study(config, tmp_path / "b", jobs=1, **kw)
+    assert one["threshold"] == s["threshold"]
+    with pytest.raises(InputError, match="--turbulence"):
+        run_paper_study(config, tmp_path, turbulence="E", progress=False)
+    with pytest.raises(InputError, match="--observer-wind"):
+        run_paper_study(config, tmp_path, observer_wind="lidar", progress=False)
+
+
+def test_turbulence_baseline_study(config, tmp_path):
+    """The paper's detector calibrated in constant wind, then in class-B turbulence: given the
+    true REWS it false-alarms far less than given only the mean wind, and far above its design
+    rate in both (the starting point of issue 16); constant wind: no false alarm."""
+    from fowtfd.studies.turbulence_baseline import run_turbulence_baseline
+    s = run_turbulence_baseline(config, tmp_path, winds=(16.0,), classes=("B",),
+                                duration_s=800.0, progress=False)
+    calm, turb = s["runs"]
+    assert calm["turbulence"] == "none" and turb["turbulence"] == "B"
+    assert calm["false_alarms"]["rews"]["fraction"] == 0.0
+    fa = {k: v["fraction"] for k, v in turb["false_alarms"].items()}
+    assert 0.02 < fa["rews"] < fa["mean"] and fa["mean"] > 0.5
+    assert turb["std"]["surge"] > 10 * calm["std"]["surge"]
+    for name in ("summary.json", "summary.md", "results.h5", "turbulence_baseline.png"):
+        assert (tmp_path / name).exists()

@@ -272,8 +272,7 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     omega, rate, pose = x[0], x[1:7], x[7:13]
     if closed_loop:
         wind = u[0]
-        dxc, pitch, q_gen = controller_ode(design, x[13:13 + len(CONTROLLER_STATES)], omega, wind,
-                                           rate[4])
+        dxc, pitch, q_gen = controller_ode(design, x[13:13 + len(CONTROLLER_STATES)], omega, wind)
     else:
         pitch, wind, q_gen = u[0], u[1], u[2]
 

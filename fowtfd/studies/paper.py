@@ -66,7 +66,20 @@ def load_cases(lines, theta: float, n_lines: int) -> list[dict]:
     return sorted(cases, key=lambda c: c["case"])
 
 
-WIND_SOURCES = ("rews", "anemometer", "mean")
+WIND_SOURCES = ("rews", "anemometer", "anemometer-ntf", "mean")
+
+
+def _ntf(config, wind: float) -> float:
+    """The steady nacelle transfer function's factor at ``wind``: ``1 - k a`` with ``a`` the
+    momentum-theory induction of the operating point's thrust coefficient (what an operator's
+    calibrated nacelle anemometer divides by)."""
+    from ..models.inflow.wind import rotor_radius
+    from ..models.rotor import operating_point
+    op = operating_point(config, wind)
+    R = rotor_radius(config)
+    ct = min(op.thrust_N / (0.5 * config.rotor.air_density_kg_m3 * math.pi * R**2 * wind**2),
+             0.96)
+    return 1 - config.sensors.anemometer_induction_fraction * 0.5 * (1 - math.sqrt(1 - ct))
 
 
 def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
@@ -76,7 +89,9 @@ def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
     (:mod:`fowtfd.models.sensors`; noise-free with ``sensor_noise=False``).
 
     ``wind_source``: what the observer is told the wind is: ``rews`` the true rotor-effective
-    wind (the paper's assumption), ``anemometer`` the nacelle anemometer, ``mean`` the constant
+    wind (the paper's assumption), ``anemometer`` the nacelle anemometer as read,
+    ``anemometer-ntf`` the same divided by the steady nacelle transfer function of the operating
+    point (its mean induction bias removed, as a calibrated anemometer is), ``mean`` the constant
     wind of the observer's operating point."""
     from ..models.sensors import measure, noiseless
     if wind_source not in WIND_SOURCES:
@@ -84,6 +99,7 @@ def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
     s = run.config.sensors if sensor_noise else noiseless(run.config.sensors)
     m = measure(run, s, seed=seed, run_id=run_id, preview_horizon_s=obs.delay_s)
     wind = {"rews": lambda: run.wind, "anemometer": lambda: m["anemometer"],
+            "anemometer-ntf": lambda: m["anemometer"] / _ntf(run.config, float(obs.u_op[1])),
             "mean": lambda: np.full(len(run.time), obs.u_op[1])}[wind_source]()
     U = np.column_stack([m["blade_pitch"], wind, m["generator_torque"], m["wave_preview"]])
     Y = np.column_stack([m[n] for n in obs.output_names])

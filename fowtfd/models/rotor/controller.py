@@ -1,9 +1,12 @@
 r"""Baseline variable-speed, collective-pitch controller (the DTU 10MW's structure), in CasADi.
 
-States ``x_c = [Omega_f, Omega_f', x_i, x_q]``: a second-order low-pass filter of the measured
-rotor speed (``Omega_f'' = w^2 (Omega - Omega_f) - 2 zeta w Omega_f'``), the pitch integrator
-``x_i`` [rad] and the torque integrator ``x_q`` [N m].  Outputs: collective pitch command and
-generator torque (high-speed shaft).
+States ``x_c = [Omega_f, Omega_f', x_i, x_q, U_f]``: a second-order low-pass filter of the
+measured rotor speed (``Omega_f'' = w^2 (Omega - Omega_f) - 2 zeta w Omega_f'``), the pitch
+integrator ``x_i`` [rad], the torque integrator ``x_q`` [N m] and the first-order filtered wind
+speed ``U_f' = (U - U_f) / T_w`` of the minimum-pitch schedule (``T_w`` 12.5 s, two rotor periods
+at rated: the DTU controller's constant 36; it filters the hub wind HAWC2 hands its controller,
+here the rotor-effective wind).  Outputs: collective pitch command and generator torque
+(high-speed shaft).
 
 Torque (low-speed shaft, on the filtered speed).  The upper torque curve
 
@@ -21,8 +24,11 @@ PI controller that holds the minimum speed (the DTU controller's torque PI, gain
 at the limits (anti-windup).  In low winds the speed is exactly ``Omega_min``; once ``Q_up`` binds,
 the turbine tracks the optimal curve.
 
-Pitch: ``theta = clip(x_i + K_p(x_i) e, theta_min, theta_max)``, ``x_i' = K_i(x_i) e`` with
-``e = Omega_f - Omega_r`` and anti-windup (the integrator stops at the pitch limits).  Scheduling on
+Pitch: ``theta = clip(x_i + K_p(x_i) e, theta_min(U_f), theta_max)``, ``x_i' = K_i(x_i) e`` with
+``e = Omega_f - Omega_r`` and anti-windup (the integrator stops at the pitch limits, and is pulled
+up to a rising ``theta_min`` with a 1 s time constant, as a clamped integrator would be).
+``theta_min(U)`` is a table over wind speed (:func:`min_pitch`; the schedule is made in
+:mod:`.operating`: the DTU controller's ``wpdata.100`` and, near rated, the maximum-Cp pitch).  Scheduling on
 ``x_i``, which equals the steady pitch in steady state, avoids an algebraic loop.  Gains from the
 closed-loop rotor-speed dynamics at each above-rated operating point (filter neglected, its
 0.4 Hz is far above the loop):
@@ -84,7 +90,6 @@ class ControllerDesign:
     min_pitch_wind_m_s: tuple[float, ...] = ()   # minimum-pitch table: wind speed ...
     min_pitch_table_rad: tuple[float, ...] = ()  # ... and minimum pitch (empty: pitch_min_rad)
     wind_filter_s: float = 12.5           # time constant of the wind filter of that schedule
-    floating_gain_s: float = 0.0          # blade pitch per platform pitch rate [rad / (rad/s)]
 
 
 def min_pitch(d: ControllerDesign, wind):
@@ -129,7 +134,7 @@ def pitch_gains(d: ControllerDesign, pitch):
     return kp(th), ki(th)
 
 
-def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitch_rate=0.0):
+def controller_ode(d: ControllerDesign, x_c, omega_measured, wind):
     """``(x_c', pitch_command [rad], generator_torque_hss [N m])`` of the controller; ``wind`` is
     the wind speed the minimum-pitch schedule is filtered from (the DTU controller's hub wind)."""
     wf, zf = d.filter_rad_s, d.filter_damping
@@ -142,8 +147,7 @@ def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitc
     kp, ki = pitch_gains(d, x_i)
     frozen = ca.logic_or(ca.logic_and(x_i <= th_min, e < 0),
                          ca.logic_and(x_i >= d.pitch_max_rad, e > 0))
-    pitch = ca.fmin(ca.fmax(x_i + kp * e + d.floating_gain_s * platform_pitch_rate, th_min),
-                    d.pitch_max_rad)
+    pitch = ca.fmin(ca.fmax(x_i + kp * e, th_min), d.pitch_max_rad)
     # the integrator is kept at or above the schedule (which rises with the filtered wind), as an
     # integrator clamped to [theta_min, theta_max] would be: pulled up with a 1 s time constant
     pull_up = ca.fmax(th_min - x_i, 0.0) / 1.0
