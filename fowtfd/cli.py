@@ -134,6 +134,17 @@ def _cmd_study(args) -> dict:
     if args.name == "paper":
         args.out = args.out or "results/paper"
         return _cmd_study_paper(args)
+    if args.name == "turbulence":
+        from .studies.turbulence import run_turbulence_study
+        winds = args.winds_turb or [12.0, 16.0, 20.0, 24.0]
+        per_run_h = (args.duration - 200.0) / 3600
+        healthy = max(0, math.ceil(args.hours / per_run_h / len(winds)))
+        return run_turbulence_study(cfg, args.out or "results/turbulence", winds=winds,
+                                    turbulence_class=args.turbulence_class, seed=args.seed,
+                                    duration_s=args.duration, healthy_runs=healthy,
+                                    calibration_runs=args.calibration_runs_turb,
+                                    fault_seeds=args.seeds, target_years=args.target_years,
+                                    preview=args.preview, jobs=args.jobs)
     if args.name == "turbulence-baseline":
         from .studies.turbulence_baseline import run_turbulence_baseline
         return run_turbulence_baseline(cfg, args.out or "results/turbulence_baseline",
@@ -301,8 +312,8 @@ def build_parser() -> argparse.ArgumentParser:
                        "detector, calibrated in constant wind, with the observer given the true "
                        "rotor-effective wind, the nacelle anemometer or the mean wind "
                        "(results/turbulence_baseline: summary.md/.json, results.h5, a PNG).")
-    p.add_argument("name", choices=["paper", "turbulence-baseline", "all", "mooring", "rotor"],
-                   help="which study")
+    p.add_argument("name", choices=["paper", "turbulence", "turbulence-baseline", "all",
+                                    "mooring", "rotor"], help="which study")
     p.add_argument("--out", default=None, help="output directory (default: results, or "
                    "results/paper for 'paper')")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG figure")
@@ -335,6 +346,20 @@ def build_parser() -> argparse.ArgumentParser:
                    "processes at once (default: one per CPU); the results do not depend on N")
     g.add_argument("--no-c-check", action="store_true",
                    help="skip comparing the generated C observer with the Python one")
+    g = p.add_argument_group("turbulence study (also --seed, --far, --jobs, --duration)")
+    g.add_argument("--class", dest="turbulence_class", default="B", choices=["A+", "A", "B", "C"],
+                   help="IEC turbulence class of every run (B)")
+    g.add_argument("--hours", type=float, default=4.0, help="healthy test hours in all, spread "
+                   "over the winds (4; the issue's target is 100)")
+    g.add_argument("--seeds", type=int, default=2, help="fault runs per fault and wind (2)")
+    g.add_argument("--turbulence-winds", dest="winds_turb", type=_values, default=None,
+                   metavar="SPEC", help="mean winds [m/s] (12,16,20,24)")
+    g.add_argument("--turbulence-calibration-runs", dest="calibration_runs_turb", type=int,
+                   default=4, help="healthy CUSUM calibration runs per wind (4)")
+    g.add_argument("--target-years", type=float, default=1.0, help="mean time between false "
+                   "alarms the CUSUM threshold is set for [years of operation] (1)")
+    g.add_argument("--preview", choices=["perfect", "radar", "none"], default="radar",
+                   help="the wave preview the observer gets (radar: with the prediction error)")
     g = p.add_argument_group("turbulence-baseline study (also --seed, --far)")
     g.add_argument("--winds", type=_values, default=[12.0, 16.0, 20.0], metavar="SPEC",
                    help="mean winds [m/s] (12,16,20)")

@@ -1,0 +1,130 @@
+r"""A sequential test on the whitened residual, with its threshold set from a false-alarm budget.
+
+**The test** (Basseville & Nikiforov, *Detection of Abrupt Changes*, 1993, sections 2.2 and
+7.2): Page's CUSUM of the log-likelihood ratio of a change in the residual's covariance, from the
+whitened healthy residual (``d2 = z^T S^-1 z`` ~ chi-square(p)) to ``r`` times its covariance
+(``variance_ratio``, 4 by default: a fault that doubles the residual's amplitude):
+
+.. math::  s_k = \tfrac12 (1 - 1/r)\, d2_k - \tfrac p2 \ln r,\qquad
+           g_k = \max(0,\ g_{k-1} + s_k),\qquad \text{alarm: } g_k > h.
+
+Healthy, ``E[s] < 0`` and ``g`` keeps returning to 0; after a fault the residual grows and ``g``
+climbs at ``E[s]`` per sample.  A fault's residual is a mean change in an unknown direction; the
+covariance LLR is the direction-free statistic that catches it (its ``d2`` grows with the mean).
+
+**The threshold from a budget.**  An operator counts false alarms per year, so ``h`` is set for a
+target mean time between false alarms ``T_FA`` (one year of operation by default), calibrated on
+healthy runs and extrapolated, because a year of simulation is out of reach:
+
+1. the CUSUM of every healthy run is cut into its *excursions* (maximal stretches with ``g > 0``)
+   and the maximum of each is kept, with the total healthy time ``T``;
+2. the maxima above ``u``, their upper ``tail_fraction`` (10 %, at least 20 of them), are fitted
+   by an exponential tail, ``P(M > h | M > u) = exp(-(h - u) / beta)``, ``beta`` their mean
+   excess (maximum likelihood);
+3. the false-alarm rate at ``h`` is ``lambda(h) = (n_u / T) exp(-(h - u) / beta)``; solving
+   ``lambda(h) = 1 / T_FA`` gives ``h = u + beta ln(n_u T_FA / T)``.
+
+Why an exponential tail: for increments with a light upper tail the maxima of CUSUM excursions
+have one (Siegmund 1985, *Sequential Analysis*, ch. X), and when ``s`` is the true LLR its rate is
+exactly 1 (Wald's identity: ``E[e^s] = 1``), i.e. ``beta = 1`` nat.  ``tests/test_cusum.py``
+checks the fit (``beta``) and the extrapolation (the false-alarm rate predicted from 2 hours
+against the one counted over 400 hours) on synthetic chi-square residuals, where the truth is
+known.  The extrapolation factor ``T_FA / T`` is reported with every threshold: it says how far
+beyond its data the calibration reaches.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["CusumParams", "llr_increments", "cusum", "excursion_maxima", "calibrate_cusum",
+           "SECONDS_PER_YEAR", "first_alarm"]
+
+SECONDS_PER_YEAR = 365.25 * 86400.0
+
+
+@dataclass(frozen=True)
+class CusumParams:
+    p: int                       # residual dimension
+    variance_ratio: float        # r of the alternative
+    threshold: float             # h [nats]
+    target_mtbfa_s: float        # the budget the threshold is set for
+    beta: float                  # fitted exponential tail scale [nats]
+    u: float                     # tail start [nats]
+    rate_above_u_per_s: float
+    healthy_seconds: float
+    excursions: int
+    extrapolation_factor: float
+    max_healthy: float           # the largest g seen in calibration
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def llr_increments(d2: np.ndarray, p: int, variance_ratio: float = 4.0) -> np.ndarray:
+    """``s_k`` of the covariance-change LLR (module docstring)."""
+    r = float(variance_ratio)
+    if not (math.isfinite(r) and r > 1):
+        raise InputError("variance_ratio", variance_ratio, "> 1")
+    return 0.5 * (1 - 1 / r) * np.asarray(d2, float) - 0.5 * p * math.log(r)
+
+
+def cusum(d2: np.ndarray, p: int, variance_ratio: float = 4.0, g0: float = 0.0) -> np.ndarray:
+    """Page's CUSUM ``g_k = max(0, g_{k-1} + s_k)`` over ``d2`` (non-finite samples add 0)."""
+    s = llr_increments(d2, p, variance_ratio)
+    s = np.where(np.isfinite(s), s, 0.0)
+    g = np.empty(len(s))
+    acc = g0
+    for k, v in enumerate(s):
+        acc = max(0.0, acc + v)
+        g[k] = acc
+    return g
+
+
+def excursion_maxima(g: np.ndarray) -> np.ndarray:
+    """The maximum of each maximal stretch of ``g > 0`` (a stretch still open at the end counts)."""
+    pos = np.asarray(g) > 0
+    if not np.any(pos):
+        return np.zeros(0)
+    edges = np.diff(np.concatenate([[0], pos.astype(int), [0]]))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    return np.array([g[a:b].max() for a, b in zip(starts, stops)])
+
+
+def calibrate_cusum(healthy_d2: list, dt: float, p: int, *, variance_ratio: float = 4.0,
+                    target_mtbfa_s: float = SECONDS_PER_YEAR,
+                    tail_fraction: float = 0.1, min_tail: int = 20) -> CusumParams:
+    """The threshold for ``target_mtbfa_s`` between false alarms from healthy ``d2`` series."""
+    if not (math.isfinite(target_mtbfa_s) and target_mtbfa_s > 0):
+        raise InputError("target mean time between false alarms", target_mtbfa_s, "> 0 s")
+    maxima, T, gmax = [], 0.0, 0.0
+    for d2 in healthy_d2:
+        g = cusum(d2, p, variance_ratio)
+        maxima.append(excursion_maxima(g))
+        T += len(d2) * dt
+        gmax = max(gmax, float(g.max(initial=0.0)))
+    M = np.sort(np.concatenate(maxima)) if maxima else np.zeros(0)
+    n_tail = max(min_tail, int(math.ceil(tail_fraction * len(M))))
+    if len(M) < n_tail or T <= 0:
+        raise InputError("healthy calibration data", f"{len(M)} CUSUM excursions",
+                         f"at least {n_tail} excursions (more or longer healthy runs)")
+    u = float(M[-n_tail - 1]) if len(M) > n_tail else 0.0
+    tail = M[M > u]
+    beta = float(np.mean(tail - u))
+    rate_u = len(tail) / T
+    h = u + beta * math.log(max(rate_u * target_mtbfa_s, 1.0))
+    return CusumParams(p=p, variance_ratio=float(variance_ratio), threshold=float(h),
+                       target_mtbfa_s=float(target_mtbfa_s), beta=beta, u=u,
+                       rate_above_u_per_s=rate_u, healthy_seconds=T, excursions=int(len(M)),
+                       extrapolation_factor=target_mtbfa_s / T, max_healthy=gmax)
+
+
+def first_alarm(g: np.ndarray, threshold: float, start_index: int = 0) -> int | None:
+    """Index of the first ``g > threshold`` at or after ``start_index`` (None if none)."""
+    k = np.flatnonzero(np.asarray(g)[start_index:] > threshold)
+    return None if len(k) == 0 else int(start_index + k[0])

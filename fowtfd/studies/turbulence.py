@@ -1,0 +1,353 @@
+"""Mooring fault detection in turbulence without a wind sensor: ``fowtfd study turbulence``.
+
+The new detector: the wind-estimating observer scheduled over 8-25 m/s
+(:mod:`fowtfd.observer.scheduled`; no wind measurement, the wave preview with the configured
+instrument's error, which the design models) and the CUSUM of its whitened residual with the
+threshold set for one false alarm per ``target_years`` of operation (:mod:`fowtfd.fd.cusum`),
+calibrated on healthy turbulent runs of their own seeds and extrapolated.  Beside it on the same
+runs, unchanged, the paper's detector (the observer of the mean wind, Mahalanobis distance,
+Chebyshev threshold, calibrated on two constant-wind runs) given the true REWS, the nacelle
+anemometer, or nothing but the mean wind (a fault found while that detector was already
+alarming in the 10 s before counts as not detected).  The wave preview is the radar-like
+prediction of :mod:`fowtfd.models.sensors` by default (``preview``; ``none``: no preview, the
+excitation model then runs as a disturbance model).
+
+Runs (all class ``turbulence_class``, JONSWAP Hs 2.66 m, Tp 7.42 s, the configured sensors):
+
+* calibration: ``calibration_runs`` healthy runs per wind (seeds ``seed + 5000 + ...``);
+* healthy test: ``healthy_runs`` per wind (seeds ``seed + 10000 + ...``), ``duration_s`` each;
+* faults: lines 1-3 parted at the fairlead, line 1's anchor dragged 150 m, line 2's 250 m, each
+  ``fault_seeds`` times per wind (seeds ``seed + 20000 + ...``), at a time drawn uniformly in
+  the run's second half from ``default_rng([seed, run_id])``.
+
+The wave seed and the turbulence seed of a run are the same number.  Outputs: ``summary.json``,
+``summary.md`` (the tables), ``turbulence_study.png`` and ``results.h5`` (per run the metrics;
+the ``d2``/CUSUM series of the fault runs).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import multiprocessing as mp
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .. import fd
+from ..config import Config, load_config
+from ..errors import InputError
+from ..fd.cusum import SECONDS_PER_YEAR, calibrate_cusum, cusum, first_alarm
+from ..io import atomic_path, provenance
+from ..models.mooring.faults import Fault, FaultKind
+from .paper import SEA, calibration_residuals, measured
+
+__all__ = ["run_turbulence_study", "FAULTS", "WINDS"]
+
+WINDS = (12.0, 16.0, 20.0, 24.0)
+#: (label, line, kind, drag [m])
+FAULTS = (("L1 fairlead", 1, "fairlead", 0.0), ("L2 fairlead", 2, "fairlead", 0.0),
+          ("L3 fairlead", 3, "fairlead", 0.0), ("L1 anchor 150 m", 1, "anchor", 150.0),
+          ("L2 anchor 250 m", 2, "anchor", 250.0))
+PAPER_SOURCES = ("rews", "anemometer", "mean")
+
+_CTX = None            # what a forked worker inherits: plant, observers (not picklable)
+
+
+def _log(msg, progress):
+    if progress:
+        print(f"[study turbulence] {msg}", file=sys.stderr, flush=True)
+
+
+def _one(spec):
+    """One plant run and every detector's statistics on it (runs in a worker)."""
+    from ..models.inflow.wind import run_wind
+    from ..models.sensors import measure
+    c = _CTX
+    wind, seed, fault, run_id = spec["wind"], spec["seed"], spec.get("fault"), spec["run_id"]
+    cfg, plant, sobs = c["config"], c["plant"], c["sobs"]
+    field = run_wind(cfg, wind=wind, duration_s=c["duration_s"], turbulence=c["class"],
+                     turbulence_seed=seed)
+    run = plant.run(wind=field, duration_s=c["duration_s"], seed=seed,
+                    faults=(fault,) if fault else (), **SEA)
+    m = measure(run, seed=seed, run_id=run_id, preview_horizon_s=sobs.delay_s)
+    U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
+    Y = np.column_stack([m[n] for n in sobs.output_names])
+    o = sobs.run(U, Y, wind0=wind)
+    k0 = c["k_settle"]
+    out = {"spec": {k: v for k, v in spec.items() if k != "fault"}, "status": run.status,
+           "fault": str(fault) if fault else "", "d2": o["d2"].astype(np.float64),
+           "outside_envelope": o["outside_envelope"],
+           "wind_error_std": float(np.std(o["wind_hat"][k0:] - run.wind[k0:])),
+           "rews_std": float(np.std(run.wind[k0:])), "paper": {}}
+    obs = c["paper_obs"][wind]
+    for src in PAPER_SOURCES:
+        Up, Yp = measured(run, obs, seed, run_id, True, src)
+        out["paper"][src] = obs.run(Up, Yp)["d"].astype(np.float64)
+    if fault and "tension" in c:
+        i = fault.line - 1
+        out["tension_change_N"] = float(np.mean(run.outputs[f"fairlead_tension_{fault.line}"]
+                                                [-200:]) - c["tension"][wind][i])
+    return out
+
+
+def _pool(specs, jobs, progress, label):
+    jobs = max(1, min(jobs, len(specs)))
+    if jobs == 1 or "fork" not in mp.get_all_start_methods():
+        for i, s in enumerate(specs):
+            yield _one(s)
+            _log(f"{label}: {i + 1}/{len(specs)}", progress and (i + 1) % 10 == 0)
+        return
+    with mp.get_context("fork").Pool(jobs) as pool:
+        for i, r in enumerate(pool.imap(_one, specs)):
+            _log(f"{label}: {i + 1}/{len(specs)} ({jobs} processes)",
+                 progress and ((i + 1) % 10 == 0 or i + 1 == len(specs)))
+            yield r
+
+
+def run_turbulence_study(config: Config | None = None, out_dir="results/turbulence", *,
+                         winds=WINDS, turbulence_class: str = "B", seed: int = 1,
+                         duration_s: float = 1600.0, settle_s: float = 200.0,
+                         calibration_runs: int = 4, healthy_runs: int = 4, fault_seeds: int = 2,
+                         target_years: float = 1.0, far: float = 0.01, jobs: int | None = None,
+                         preview: str | None = "radar", progress: bool = True) -> dict:
+    global _CTX
+    from ..identify import identification_for
+    from ..linearize import linearize
+    from ..models.hydro.database import load_database
+    from ..models.simulate import Plant
+    from ..observer import design_observer
+    from ..observer.scheduled import design_scheduled_observer
+
+    t0 = time.perf_counter()
+    config = config if config is not None else load_config()
+    if turbulence_class not in ("A+", "A", "B", "C"):
+        raise InputError("--class", turbulence_class, "an IEC class A+, A, B or C")
+    for w in winds:
+        if not 8.0 <= w <= 25.0:
+            raise InputError("--winds", w, "mean winds inside the scheduled envelope 8-25 m/s")
+    for name, v, lo in (("--calibration-runs", calibration_runs, 1), ("--healthy-runs",
+                        healthy_runs, 0), ("--fault-seeds", fault_seeds, 0)):
+        if not (isinstance(v, int) and lo <= v <= 10000):
+            raise InputError(name, v, f"an integer in [{lo}, 10000]")
+    jobs = (os.cpu_count() or 1) if jobs is None else jobs
+    if preview is not None:
+        if preview not in ("perfect", "radar", "none"):
+            raise InputError("--preview", preview, "perfect, radar or none")
+        config = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
+                                                                          wave_preview=preview))
+    db = load_database()
+    ident = identification_for(db)
+    plant = Plant(config, db=db)
+    s = config.sensors
+    g = math.exp(-14.0 / s.wave_preview_coherence_s)
+    m0 = (SEA["hs"] / 4) ** 2
+    var_e = {"perfect": 0.0, "radar": 2 * (1 - g) * m0, "none": m0}[s.wave_preview]
+    _log(f"designing the scheduled wind-estimating observer (8-25 m/s, preview "
+         f"'{s.wave_preview}')", progress)
+    sobs = design_scheduled_observer(config, winds=range(8, 26), turbulence_class=turbulence_class,
+                                     ident=ident, db=db, preview_error_std_m=math.sqrt(var_e),
+                                     preview_error_scale=10.0)
+    paper_obs, tension = {}, {}
+    from ..models.steady import steady_state
+    for w in winds:
+        _log(f"the paper's observer and detector at {w:g} m/s (2 constant-wind runs)", progress)
+        obs = design_observer(linearize(config, w, ident=ident, db=db), dt=plant.dt)
+        stats = fd.calibrate(calibration_residuals(config, obs, w, seed=seed, plant=plant,
+                                                   duration_s=duration_s, settle_s=settle_s))
+        paper_obs[w] = obs.with_detector(fd.detector_params(stats, far))
+        st = steady_state(plant.model, w)
+        tension[w] = [float(st.y[plant.model.output_index(f"fairlead_tension_{i + 1}")])
+                      for i in range(config.mooring.n_lines)]
+    k_settle = int(round(settle_s / plant.dt))
+    _CTX = {"config": config, "plant": plant, "sobs": sobs, "paper_obs": paper_obs,
+            "duration_s": duration_s, "class": turbulence_class, "k_settle": k_settle,
+            "tension": tension}
+    try:
+        cal_specs = [{"wind": w, "seed": seed + 5000 + 100 * j + i, "run_id": 5000 + i}
+                     for j, w in enumerate(winds) for i in range(calibration_runs)]
+        cal = list(_pool(cal_specs, jobs, progress, "calibration runs"))
+        cus = calibrate_cusum([r["d2"][k_settle:] for r in cal], plant.dt, len(sobs.output_names),
+                              target_mtbfa_s=target_years * SECONDS_PER_YEAR)
+        _log(f"CUSUM threshold {cus.threshold:.2f} nats for one false alarm per "
+             f"{target_years:g} year(s) (extrapolated x{cus.extrapolation_factor:.0f})", progress)
+        specs = [{"wind": w, "seed": seed + 10000 + 100 * j + i, "run_id": 10000 + i,
+                  "kind": "healthy"} for j, w in enumerate(winds) for i in range(healthy_runs)]
+        for j, w in enumerate(winds):
+            for f_i, (label, line, kind, drag) in enumerate(FAULTS):
+                for i in range(fault_seeds):
+                    rid = 20000 + 1000 * f_i + i
+                    rng = np.random.default_rng([seed, rid, j])
+                    t_f = round(float(rng.uniform(0.5, 0.9) * duration_s), 1)
+                    flt = Fault(line=line, kind=FaultKind.FAIRLEAD if kind == "fairlead" else
+                                FaultKind.ANCHOR, magnitude_m=drag, time_s=t_f)
+                    specs.append({"wind": w, "seed": seed + 20000 + 100 * j + 10 * f_i + i,
+                                  "run_id": rid, "kind": label, "fault": flt, "fault_time": t_f})
+        results = list(_pool(specs, jobs, progress, "test runs"))
+    finally:
+        _CTX = None
+    summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, duration_s, settle_s)
+    summary.update({"winds_m_s": list(winds), "turbulence_class": turbulence_class,
+                    "seed": seed, "duration_s": duration_s, "settle_s": settle_s,
+                    "wave_preview": s.wave_preview, "preview_error_std_m": math.sqrt(var_e),
+                    "cusum": cus.to_dict(), "target_years": target_years,
+                    "calibration_hours": cus.healthy_seconds / 3600,
+                    "scheduled_observer": {"winds": sobs.winds.tolist(), "states": sobs.n,
+                                           "inputs": list(sobs.input_names)},
+                    "paper_thresholds": {str(w): o.detector.threshold
+                                         for w, o in paper_obs.items()},
+                    "seconds": time.perf_counter() - t0, "out_dir": str(out_dir)})
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    _write(out, summary, results, cus, k_settle)
+    return summary
+
+
+def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
+    healthy_h = 0.0
+    rows = {}
+    fa = {"cusum": 0, **{f"paper_{s}": 0 for s in PAPER_SOURCES}}
+    delays: dict = {}
+    outside = 0
+    for r in results:
+        sp = r["spec"]
+        w, kind = sp["wind"], sp["kind"]
+        g = np.zeros(len(r["d2"]))              # the CUSUM starts when the observer has settled
+        g[k0:] = cusum(r["d2"][k0:], cus.p, cus.variance_ratio)
+        r["g"] = g
+        thr_p = paper_obs[w].detector.threshold
+        outside += r["outside_envelope"]
+        if kind == "healthy":
+            hours = (len(g) - k0) * dt / 3600
+            healthy_h += hours
+            above = (g[k0:] > cus.threshold).astype(int)        # alarm onsets
+            fa["cusum"] += int(above[0]) + int(np.sum(np.diff(above) == 1))
+            for s in PAPER_SOURCES:
+                fa[f"paper_{s}"] += fd.false_alarms(r["paper"][s], thr_p, start_index=k0)
+            continue
+        kf = int(round(sp["fault_time"] / dt))
+        rec = delays.setdefault((kind, w), {"cusum": [], **{f"paper_{s}": []
+                                                             for s in PAPER_SOURCES},
+                                            "cusum_false_before": 0, "tension_change_N": []})
+        a = first_alarm(g, cus.threshold, kf)
+        early = first_alarm(g, cus.threshold, k0)
+        rec["cusum_false_before"] += int(early is not None and early < kf)
+        rec["cusum"].append(np.inf if a is None else (a - kf) * dt)
+        for s in PAPER_SOURCES:           # already alarming in the 10 s before: no detection
+            busy = np.any(r["paper"][s][max(k0, kf - 100):kf] > thr_p)
+            t = None if busy else fd.detect(r["paper"][s], thr_p, kf, dt)
+            rec[f"paper_{s}"].append(np.inf if t is None else t)
+        if "tension_change_N" in r:
+            rec["tension_change_N"].append(r["tension_change_N"])
+    for (kind, w), rec in sorted(delays.items()):
+        row = {"fault": kind, "wind_m_s": w, "runs": len(rec["cusum"]),
+               "cusum_false_alarms_before_fault": rec["cusum_false_before"],
+               "fairlead_tension_change_kN": float(np.mean(rec["tension_change_N"]) / 1e3)
+               if rec["tension_change_N"] else None}
+        for key in ("cusum", *(f"paper_{s}" for s in PAPER_SOURCES)):
+            d = np.array(rec[key])
+            det = d[np.isfinite(d)]
+            row[key] = {"detected": int(len(det)), "median_s": float(np.median(d))
+                        if len(det) == len(d) else (float(np.median(d)) if len(det) > len(d) / 2
+                                                    else None),
+                        "p95_s": float(np.percentile(det, 95)) if len(det) else None,
+                        "max_s": float(det.max()) if len(det) else None}
+        rows[f"{kind} @ {w:g}"] = row
+    return {"healthy_hours": healthy_h,
+            "false_alarms": {k: {"count": v, "per_hour": v / healthy_h if healthy_h else None}
+                             for k, v in fa.items()},
+            "faults": list(rows.values()), "scheduling_samples_outside_envelope": outside}
+
+
+def _write(out, s, results, cus, k0):
+    import h5py
+    with atomic_path(out / "results.h5") as tmp, h5py.File(tmp, "w") as h:
+        h.attrs["summary"] = json.dumps(s)
+        h.attrs.update(provenance())
+        for i, r in enumerate(results):
+            gr = h.create_group(f"runs/{i:04d}")
+            gr.attrs["spec"] = json.dumps(r["spec"])
+            gr.attrs["fault"] = r["fault"]
+            gr.attrs["wind_error_std_m_s"] = r["wind_error_std"]
+            if r["fault"]:
+                gr.create_dataset("d2", data=r["d2"].astype(np.float32))
+                gr.create_dataset("cusum", data=r["g"].astype(np.float32))
+    fa = s["false_alarms"]
+    lines = [f"# fowtfd: fault detection in turbulence (class {s['turbulence_class']}, "
+             f"preview '{s['wave_preview']}', no wind sensor)", "",
+             f"CUSUM threshold {s['cusum']['threshold']:.2f} nats for one false alarm per "
+             f"{s['target_years']:g} year(s), from {s['calibration_hours']:.1f} calibration hours "
+             f"(extrapolated x{s['cusum']['extrapolation_factor']:.0f}; tail scale "
+             f"{s['cusum']['beta']:.2f} nats).", "",
+             f"## False alarms in {s['healthy_hours']:.1f} healthy hours "
+             f"({', '.join(f'{w:g}' for w in s['winds_m_s'])} m/s)", "",
+             "| detector | false alarms | per hour |", "| --- | --- | --- |"]
+    names = {"cusum": "new: estimated wind, scheduled, CUSUM",
+             "paper_rews": "paper's, given the true REWS",
+             "paper_anemometer": "paper's, given the anemometer",
+             "paper_mean": "paper's, given the mean wind"}
+    for k, v in fa.items():
+        lines.append(f"| {names[k]} | {v['count']} | {v['per_hour']:.3g} |")
+    lines += ["", "## Detection delays [s] (median / 95th percentile / worst; detected of runs)",
+              "", "| fault | wind | line tension change [kN] | new (CUSUM) | paper, true REWS | "
+              "paper, anemometer | paper, mean wind |", "| --- | --- | --- | --- | --- | --- | --- |"]
+
+    def cell(c, n):
+        if not c["detected"]:
+            return f"- (0/{n})"
+        med = "-" if c["median_s"] is None else f"{c['median_s']:.1f}"
+        return f"{med} / {c['p95_s']:.1f} / {c['max_s']:.1f} ({c['detected']}/{n})"
+    for r in s["faults"]:
+        tc = "-" if r["fairlead_tension_change_kN"] is None else \
+            f"{r['fairlead_tension_change_kN']:.0f}"
+        lines.append(f"| {r['fault']} | {r['wind_m_s']:g} | {tc} | " + " | ".join(
+            cell(r[k], r["runs"]) for k in ("cusum", "paper_rews", "paper_anemometer",
+                                            "paper_mean")) + " |")
+    lines += ["", f"Scheduling samples outside the 8-25 m/s envelope (clipped): "
+              f"{s['scheduling_samples_outside_envelope']}.", f"Total time {s['seconds']:.0f} s.",
+              ""]
+    with atomic_path(out / "summary.md") as tmp:
+        tmp.write_text("\n".join(lines))
+    with atomic_path(out / "summary.json") as tmp:
+        tmp.write_text(json.dumps(s, indent=2, default=float))
+    _figure(out / "turbulence_study.png", s, results, k0)
+
+
+def _figure(path, s, results, k0):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
+    thr = s["cusum"]["threshold"]
+    for r in results:
+        if r["spec"]["kind"] == "healthy":
+            axes[0].plot(np.arange(len(r["g"]))[k0:] * 0.1, r["g"][k0:], lw=0.4, color="0.5")
+    axes[0].axhline(thr, color="r", lw=1, label=f"threshold {thr:.1f} (1 per "
+                    f"{s['target_years']:g} y)")
+    axes[0].set_xlabel("time [s]")
+    axes[0].set_ylabel("CUSUM g [nats]")
+    axes[0].set_title("healthy runs", fontsize=9)
+    axes[0].legend(fontsize=7)
+    labels, med = [], {k: [] for k in ("cusum", "paper_rews", "paper_mean")}
+    for r in s["faults"]:
+        labels.append(f"{r['fault']} @ {r['wind_m_s']:g}")
+        for k in med:
+            c = r[k]
+            med[k].append(c["max_s"] if c["detected"] == r["runs"] else np.nan)
+    x = np.arange(len(labels))
+    for j, (k, lab) in enumerate((("cusum", "new (CUSUM)"), ("paper_rews", "paper, true REWS"),
+                                  ("paper_mean", "paper, mean wind"))):
+        axes[1].bar(x + (j - 1) * 0.27, med[k], 0.27, label=lab)
+    axes[1].set_xticks(x, labels, rotation=75, fontsize=6)
+    axes[1].set_ylabel("worst detection delay [s] (blank: missed in a run)")
+    axes[1].set_yscale("log")
+    axes[1].legend(fontsize=7)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+
