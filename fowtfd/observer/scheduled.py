@@ -151,7 +151,8 @@ class ScheduledObserver:
                 z[k], d2[k] = zk, zk @ Si @ zk
                 w = np.concatenate([dx, du, zk + self.C @ dx])
                 dx = b * (M[i] @ w) + a * (M[i + 1] @ w)
-            else:                                    # prediction only
+            else:                  # prediction only; d2 is NaN there (a CUSUM holds)
+                d2[k] = np.nan
                 dx = b * (self.A[i] @ dx) + a * (self.A[i + 1] @ dx)
             x = xo + dx
             vs += beta * (x[self.wind_state] - vs)

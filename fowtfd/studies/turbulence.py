@@ -191,6 +191,8 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     finally:
         _CTX = None
     summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, duration_s, settle_s)
+    _log("the paper's conditions: constant 16 m/s, perfect preview, cases 1-4", progress)
+    summary["paper_conditions"] = _paper_conditions(config, plant, cus, ident, db, seed)
     summary.update({"winds_m_s": list(winds), "turbulence_class": turbulence_class,
                     "seed": seed, "duration_s": duration_s, "settle_s": settle_s,
                     "wave_preview": s.wave_preview, "preview_error_std_m": math.sqrt(var_e),
@@ -205,6 +207,41 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     out.mkdir(parents=True, exist_ok=True)
     _write(out, summary, results, cus, k_settle)
     return summary
+
+
+def _paper_conditions(config, plant, cus, ident, db, seed):
+    """The paper's case study with the new detector: constant 16 m/s, the perfect 14 s preview,
+    faults at 1500 s; the observer designed for that preview, the CUSUM threshold as calibrated
+    in turbulence (one false alarm per budget)."""
+    from ..models.sensors import measure
+    from ..observer.scheduled import design_scheduled_observer
+    from .paper import PAPER_CASES
+    cfg = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
+                                                                  wave_preview="perfect"))
+    sobs = design_scheduled_observer(cfg, winds=range(13, 20), ident=ident, db=db)
+    k0, kf = int(round(200.0 / plant.dt)), int(round(1500.0 / plant.dt))
+    out = {}
+    cases = {"healthy": None, **{c: v for c, v in PAPER_CASES.items()}}
+    for key, v in cases.items():
+        faults = () if v is None else (Fault(line=v[0], kind=FaultKind.FAIRLEAD if v[1] ==
+                                             "fairlead" else FaultKind.ANCHOR,
+                                             magnitude_m=v[2] or 0.0, time_s=1500.0),)
+        run = plant.run(wind=16.0, duration_s=1600.0, seed=seed, faults=faults, **SEA)
+        m = measure(run, cfg.sensors, seed=seed, run_id=0 if v is None else key,
+                    preview_horizon_s=sobs.delay_s)
+        U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
+        o = sobs.run(U, np.column_stack([m[n] for n in sobs.output_names]), wind0=16.0)
+        g = np.zeros(len(o["d2"]))
+        g[k0:] = cusum(o["d2"][k0:], cus.p, cus.variance_ratio)
+        first = first_alarm(g, cus.threshold, k0)
+        if v is None:
+            out["healthy_false_alarms"] = int(first is not None)
+            continue
+        a = first_alarm(g, cus.threshold, kf)
+        out[f"case_{key}"] = {"fault": str(faults[0]), "paper_detection_s": v[3],
+                              "false_alarm_before": bool(first is not None and first < kf),
+                              "detection_s": None if a is None else (a - kf) * plant.dt}
+    return out
 
 
 def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
@@ -307,6 +344,16 @@ def _write(out, s, results, cus, k0):
         lines.append(f"| {r['fault']} | {r['wind_m_s']:g} | {tc} | " + " | ".join(
             cell(r[k], r["runs"]) for k in ("cusum", "paper_rews", "paper_anemometer",
                                             "paper_mean")) + " |")
+    pc = s.get("paper_conditions", {})
+    if pc:
+        lines += ["", "## The paper's conditions (constant 16 m/s, perfect preview, faults at "
+                  "1500 s; the same CUSUM threshold)", "", "| case | fault | new [s] | paper [s] |",
+                  "| --- | --- | --- | --- |"]
+        for c in (1, 2, 3, 4):
+            r = pc[f"case_{c}"]
+            det = "not detected" if r["detection_s"] is None else f"{r['detection_s']:.1f}"
+            lines.append(f"| {c} | {r['fault']} | {det} | {r['paper_detection_s']:g} |")
+        lines.append(f"\nFalse alarms in the healthy run: {pc['healthy_false_alarms']}.")
     lines += ["", f"Scheduling samples outside the 8-25 m/s envelope (clipped): "
               f"{s['scheduling_samples_outside_envelope']}.", f"Total time {s['seconds']:.0f} s.",
               ""]

@@ -1,0 +1,246 @@
+"""Generated C of the scheduled, wind-estimating observer with its CUSUM detector.
+
+One strict C99 file pair, ``fowtfd_sched.{h,c}``: the grid's tables as ``static const`` arrays
+(hexadecimal floating literals, so the numbers are the Python ones bit for bit), no heap, no
+globals that change, a caller-owned state struct, and the step of
+:meth:`fowtfd.observer.scheduled.ScheduledObserver.run` followed by the CUSUM of
+:mod:`fowtfd.fd.cusum` (active from ``settle_steps`` on, as the study's).  A measurement or input
+that is not finite skips the update (prediction only, ``status`` 1; the CUSUM holds).  API::
+
+    void fowtfd_sched_init(fowtfd_sched_state *s, double wind0);
+    int  fowtfd_sched_step(fowtfd_sched_state *s, const double u[3], const double y[3],
+                           double y_hat[3], double z[3], double *d2, double *wind_hat,
+                           double *g, int *alarm);     /* returns the status */
+
+Inputs: blade pitch [rad], generator torque [N m, high-speed shaft], the wave elevation previewed
+``delay_s`` [m]; measurements rotor speed [rad/s], surge [m], pitch [rad]; ``wind_hat`` the
+estimated rotor-effective wind [m/s].  Loops are dense and in row order (the compiler vectorises
+the two matrix-vector products that are most of the cost).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..codegen import compile_library
+from .codegen import STRICT
+
+__all__ = ["generate_scheduled", "build_scheduled", "CompiledScheduled"]
+
+
+def _arr(name: str, a: np.ndarray) -> str:
+    a = np.asarray(a, float)
+    dims = f"[{a.size}]"                       # flat, row-major (indexed by the macros below)
+    flat = a.ravel()
+    body = ",\n".join(", ".join(float(v).hex() for v in flat[i:i + 6])
+                      for i in range(0, len(flat), 6))
+    return f"static const double {name}{dims} = {{\n{body}\n}};\n"
+
+
+_HEADER = """/* fowtfd: the scheduled wind-estimating observer with its CUSUM detector (generated). */
+#ifndef FOWTFD_SCHED_H
+#define FOWTFD_SCHED_H
+#define FOWTFD_SCHED_NX @NX@
+#define FOWTFD_SCHED_NU @NU@
+#define FOWTFD_SCHED_NY @NY@
+#define FOWTFD_SCHED_NG @NG@
+typedef struct {
+    double x[FOWTFD_SCHED_NX];   /* the absolute state estimate (last: the wind) */
+    double vs;                   /* the scheduling wind [m/s] */
+    double g;                    /* the CUSUM [nats] */
+    long k;                      /* steps taken */
+    long outside;                /* steps whose scheduling wind was clipped to the grid */
+} fowtfd_sched_state;
+void fowtfd_sched_init(fowtfd_sched_state *s, double wind0);
+int fowtfd_sched_step(fowtfd_sched_state *s, const double u[FOWTFD_SCHED_NU],
+                      const double y[FOWTFD_SCHED_NY], double y_hat[FOWTFD_SCHED_NY],
+                      double z[FOWTFD_SCHED_NY], double *d2, double *wind_hat, double *g,
+                      int *alarm);
+void fowtfd_sched_run(fowtfd_sched_state *s, long n, const double *u, const double *y,
+                      double *y_hat, double *z, double *d2, double *wind_hat, double *g,
+                      int *alarm, int *status);
+#endif
+"""
+
+_DEFINES = """#define NX FOWTFD_SCHED_NX
+#define NU FOWTFD_SCHED_NU
+#define NY FOWTFD_SCHED_NY
+#define NG FOWTFD_SCHED_NG
+#define NW (NX + NU + NY)
+"""
+
+_BODY = """
+static void locate(double v, int *i, double *a, int *clipped) {
+    double vc = v;
+    int j;
+    *clipped = 0;
+    if (vc < W[0]) { vc = W[0]; *clipped = 1; }
+    if (vc > W[NG - 1]) { vc = W[NG - 1]; *clipped = 1; }
+    for (j = 0; j < NG - 2 && vc >= W[j + 1]; ++j) {}
+    *i = j;
+    *a = (vc - W[j]) / (W[j + 1] - W[j]);
+}
+
+void fowtfd_sched_init(fowtfd_sched_state *s, double wind0) {
+    int i, n, c;
+    double a;
+    locate(wind0, &i, &a, &c);
+    for (n = 0; n < NX; ++n) s->x[n] = (1.0 - a) * XOP[(i) * NX + n] + a * XOP[(i + 1) * NX + n];
+    s->x[NX - 1] = wind0;
+    s->vs = wind0;
+    s->g = 0.0;
+    s->k = 0;
+    s->outside = 0;
+}
+
+int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[NY],
+                      double y_hat[NY], double z[NY], double *d2, double *wind_hat, double *g,
+                      int *alarm) {
+    double w[NW], xo[NX], a, b, acc0, acc1, si, q = 0.0;
+    int i, n, j, c, ok = 1;
+    locate(s->vs, &i, &a, &c);
+    s->outside += c;
+    b = 1.0 - a;
+    for (n = 0; n < NX; ++n) {
+        xo[n] = b * XOP[(i) * NX + n] + a * XOP[(i + 1) * NX + n];
+        w[n] = s->x[n] - xo[n];
+    }
+    *wind_hat = s->x[NX - 1];
+    for (j = 0; j < NY; ++j) {
+        double cx = 0.0;
+        for (n = 0; n < NX; ++n) cx += CM[j * NX + n] * w[n];
+        y_hat[j] = b * YOP[(i) * NY + j] + a * YOP[(i + 1) * NY + j] + cx;
+        z[j] = y[j] - y_hat[j];
+        w[NX + NU + j] = z[j] + cx;
+        if (!isfinite(z[j])) ok = 0;
+    }
+    for (j = 0; j < NU; ++j) {
+        w[NX + j] = u[j] - (b * UOP[(i) * NU + j] + a * UOP[(i + 1) * NU + j]);
+        if (!isfinite(w[NX + j])) ok = 0;
+    }
+    if (ok) {
+        for (j = 0; j < NY; ++j) {
+            for (n = 0; n < NY; ++n) {
+                si = b * SINV[((i) * NY + j) * NY + n] + a * SINV[((i + 1) * NY + j) * NY + n];
+                q += z[j] * si * z[n];
+            }
+        }
+        for (n = 0; n < NX; ++n) {
+            acc0 = 0.0;
+            acc1 = 0.0;
+            for (j = 0; j < NW; ++j) {
+                acc0 += M[((long)(i) * NX + n) * NW + j] * w[j];
+                acc1 += M[((long)(i + 1) * NX + n) * NW + j] * w[j];
+            }
+            s->x[n] = xo[n] + (b * acc0 + a * acc1);
+        }
+    } else {                                   /* prediction only */
+        for (n = 0; n < NX; ++n) {
+            acc0 = 0.0;
+            acc1 = 0.0;
+            for (j = 0; j < NX; ++j) {
+                acc0 += A[((long)(i) * NX + n) * NX + j] * w[j];
+                acc1 += A[((long)(i + 1) * NX + n) * NX + j] * w[j];
+            }
+            s->x[n] = xo[n] + (b * acc0 + a * acc1);
+        }
+        for (j = 0; j < NY; ++j) z[j] = 0.0;
+    }
+    *d2 = q;
+    s->vs += BETA * (s->x[NX - 1] - s->vs);
+    if (ok && s->k >= SETTLE) {
+        s->g += C1 * q - C0;
+        if (s->g < 0.0) s->g = 0.0;
+    }
+    *g = s->g;
+    *alarm = s->g > THRESHOLD;
+    s->k += 1;
+    return ok ? 0 : 1;
+}
+
+void fowtfd_sched_run(fowtfd_sched_state *s, long n, const double *u, const double *y,
+                      double *y_hat, double *z, double *d2, double *wind_hat, double *g,
+                      int *alarm, int *status) {
+    long k;
+    for (k = 0; k < n; ++k)
+        status[k] = fowtfd_sched_step(s, u + k * NU, y + k * NY, y_hat + k * NY, z + k * NY,
+                                      d2 + k, wind_hat + k, g + k, alarm + k);
+}
+"""
+
+
+def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000) -> dict:
+    """Write ``fowtfd_sched.h`` and ``fowtfd_sched.c`` for ``sobs`` and its CUSUM
+    (:class:`fowtfd.fd.cusum.CusumParams`) into ``out_dir``."""
+    import math
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    r = cusum_params.variance_ratio
+    G, n, m = sobs.B.shape
+    p = sobs.C.shape[0]
+    head = (_HEADER.replace("@NX@", str(n)).replace("@NU@", str(m)).replace("@NY@", str(p))
+            .replace("@NG@", str(G)))
+    consts = (f"static const double BETA = {float(sobs.dt / sobs.schedule_filter_s).hex()};\n"
+              f"static const double C1 = {float(0.5 * (1 - 1 / r)).hex()};\n"
+              f"static const double C0 = {float(0.5 * p * math.log(r)).hex()};\n"
+              f"static const double THRESHOLD = {float(cusum_params.threshold).hex()};\n"
+              f"static const long SETTLE = {int(settle_steps)};\n")
+    tables = "".join(_arr(k, v) for k, v in (
+        ("W", sobs.winds), ("XOP", sobs.x_op), ("UOP", sobs.u_op), ("YOP", sobs.y_op),
+        ("CM", sobs.C), ("SINV", sobs.S_inv), ("A", sobs.A), ("M", sobs.fused())))
+    src = ('/* fowtfd: the scheduled wind-estimating observer with its CUSUM (generated). */\n'
+           '#include <math.h>\n#include "fowtfd_sched.h"\n' + _DEFINES + consts + tables + _BODY)
+    files = {"fowtfd_sched.h": head, "fowtfd_sched.c": src}
+    for name, text in files.items():
+        tmp = out / f".{name}.part"
+        tmp.write_text(text)
+        os.replace(tmp, out / name)
+    return {k: str(out / k) for k in files}
+
+
+@dataclass
+class CompiledScheduled:
+    library: Path
+    n: int
+    compiled_now: bool
+
+    def __post_init__(self):
+        self._lib = ctypes.CDLL(str(self.library))
+        self._state = ctypes.create_string_buffer(8 * (self.n + 4) + 64)
+
+    def run(self, U, Y, wind0: float) -> dict:
+        U = np.ascontiguousarray(U, np.float64)
+        Y = np.ascontiguousarray(Y, np.float64)
+        N, p = len(U), Y.shape[1]
+        self._lib.fowtfd_sched_init(self._state, ctypes.c_double(wind0))
+        out = {k: np.empty((N, p)) for k in ("y_hat", "z")}
+        out.update({k: np.empty(N) for k in ("d2", "wind_hat", "g")})
+        alarm, status = np.empty(N, np.intc), np.empty(N, np.intc)
+        dp = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))     # noqa: E731
+        ip = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_int))        # noqa: E731
+        self._lib.fowtfd_sched_run(self._state, ctypes.c_long(N), dp(U), dp(Y), dp(out["y_hat"]),
+                                   dp(out["z"]), dp(out["d2"]), dp(out["wind_hat"]),
+                                   dp(out["g"]), ip(alarm), ip(status))
+        out.update(alarm=alarm, status=status)
+        return out
+
+
+def build_scheduled(sobs, cusum_params, out_dir=None, *, settle_steps: int = 2000,
+                    flags=STRICT) -> CompiledScheduled:
+    """Generate, compile with the strict flags (cached by the source's hash) and load."""
+    tmp = tempfile.TemporaryDirectory() if out_dir is None else None
+    d = Path(out_dir if out_dir is not None else tmp.name)
+    paths = generate_scheduled(sobs, cusum_params, d, settle_steps=settle_steps)
+    unit = d / ".fowtfd_sched_unit.c"
+    unit.write_text(Path(paths["fowtfd_sched.c"]).read_text().replace(
+        '#include "fowtfd_sched.h"', Path(paths["fowtfd_sched.h"]).read_text()))
+    lib, now = compile_library(unit, name="fowtfd_sched", flags=tuple(flags))
+    if tmp is not None:
+        tmp.cleanup()
+    return CompiledScheduled(library=lib, n=sobs.n, compiled_now=now)

@@ -1,0 +1,116 @@
+"""The wind-estimating, scheduled observer: the wind it estimates against the true REWS, the
+whiteness and scale of its residuals, a gust that must not look like a fault, the envelope."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.stats import chi2
+
+from fowtfd.models.inflow.wind import run_wind
+from fowtfd.models.sensors import measure
+from fowtfd.models.simulate import Plant
+from fowtfd.observer.scheduled import design_scheduled_observer, rews_wind_model
+
+WINDS = tuple(range(12, 21))
+
+
+@pytest.fixture(scope="module")
+def setup(config):
+    sobs = design_scheduled_observer(config, winds=WINDS)
+    return config, sobs, Plant(config)
+
+
+def _signals(run, sobs, config, preview="perfect", seed=1):
+    s = dataclasses.replace(config.sensors, wave_preview=preview)
+    m = measure(run, s, seed=seed, preview_horizon_s=sobs.delay_s)
+    U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
+    return U, np.column_stack([m[n] for n in sobs.output_names])
+
+
+def test_wind_model_is_the_rotor_averaged_iec_spectrum(config):
+    wm = rews_wind_model(config, 16.0, "B")
+    assert wm.sigma_m_s == pytest.approx(1.551, rel=0.01)     # tests/test_inflow.py's value
+    assert 20 < wm.tau_s < 60
+    assert rews_wind_model(config, 16.0, "A").sigma_m_s > wm.sigma_m_s
+
+
+@pytest.fixture(scope="module")
+def turbulent(setup):
+    config, sobs, plant = setup
+    field = run_wind(config, wind=16.0, duration_s=1600.0, turbulence="B", turbulence_seed=3)
+    return plant.run(wind=field, duration_s=1600.0, hs=2.66, tp=7.42, seed=3)
+
+
+def test_estimates_the_turbulent_wind_with_white_residuals(setup, turbulent):
+    """Class B at 16 m/s, no wind given: the estimate follows the true REWS (correlation > 0.97,
+    error < 0.35 m/s std); the whitened residual's squared norm has the chi-square(3) mean and
+    tail (seen: 2.93 and 8.6e-4 above its 0.999 quantile)."""
+    config, sobs, plant = setup
+    run = turbulent
+    o = sobs.run(*_signals(run, sobs, config), wind0=16.0)
+    k = 2000
+    err = o["wind_hat"][k:] - run.wind[k:]
+    assert np.corrcoef(o["wind_hat"][k:], run.wind[k:])[0, 1] > 0.97
+    assert np.std(err) < 0.35 and abs(np.mean(err)) < 0.15
+    d2 = o["d2"][k:]
+    assert 2.5 < np.mean(d2) < 3.5
+    assert np.mean(d2 > chi2.ppf(0.999, 3)) < 3e-3
+    assert o["outside_envelope"] == 0
+
+
+def test_a_gust_is_not_a_fault(setup):
+    """A gust from 14 to 20 m/s in 30 s and back (no waves): the scheduled observer's estimate
+    follows it (unbiased on the 20 m/s plateau; seen 0.004 m/s) and its residual keeps the
+    chi-square scale (seen max 17.4, mean 2.7 on the plateau).  The same observer frozen at
+    14 m/s reads the plateau 1.2 m/s low and its residual grows (mean 3.9): what the scheduling
+    is for."""
+    config, sobs, plant = setup
+    t = np.arange(6000) * 0.1
+    wind = np.interp(t, [0, 250, 280, 400, 430, 600], [14, 14, 20, 20, 14, 14])
+    run = plant.run(wind=wind, duration_s=600.0)
+    U, Y = _signals(run, sobs, config)
+    plateau = (t > 300) & (t < 400)
+    o = sobs.run(U, Y, wind0=float(np.mean(wind)))
+    k = t >= 150
+    assert np.max(np.abs(o["wind_hat"][k] - wind[k])) < 1.5
+    assert abs(np.mean(o["wind_hat"][plateau] - wind[plateau])) < 0.2
+    assert np.max(o["d2"][k]) < chi2.ppf(1 - 1e-6, 3) and np.mean(o["d2"][plateau]) < 3.3
+    single = design_scheduled_observer(config, winds=(14.0, 14.5))    # in effect one point
+    o1 = single.run(U, Y, wind0=14.0)
+    assert np.mean(o1["wind_hat"][plateau] - wind[plateau]) < -0.8
+    assert np.mean(o1["d2"][plateau]) > 1.2 * np.mean(o["d2"][plateau])
+    assert o1["outside_envelope"] > 0                # it is told the wind left its envelope
+
+
+def test_bad_schedules(config):
+    from fowtfd.errors import InputError
+    with pytest.raises(InputError, match="scheduling winds"):
+        design_scheduled_observer(config, winds=(16.0,))
+    with pytest.raises(InputError, match="wind_speed_m_s"):
+        design_scheduled_observer(config, winds=(20.0, 30.0))    # outside the operating range
+
+
+def test_generated_c_agrees_and_is_nan_safe(setup, turbulent, tmp_path):
+    """The strict-C99 library of the scheduled observer and its CUSUM against Python over a
+    turbulent run: the wind estimate, d2 and the CUSUM within 1e-9, alarms identical; a
+    non-finite measurement skips the update (status 1) and holds the CUSUM, in both."""
+    from fowtfd.fd.cusum import calibrate_cusum, cusum
+    from fowtfd.observer.codegen_scheduled import build_scheduled
+    config, sobs, _ = setup
+    U, Y = _signals(turbulent, sobs, config)
+    Y[5000, 1] = np.nan
+    o = sobs.run(U, Y, wind0=16.0)
+    cal = calibrate_cusum([o["d2"][2000:]], 0.1, 3, target_mtbfa_s=3600.0)   # some alarms
+    g = np.zeros(len(U))
+    g[2000:] = cusum(o["d2"][2000:], 3)
+    lib = build_scheduled(sobs, cal, tmp_path)
+    assert (tmp_path / "fowtfd_sched.c").exists() and (tmp_path / "fowtfd_sched.h").exists()
+    c = lib.run(U, Y, 16.0)
+    ok = np.isfinite(o["d2"])
+    assert np.max(np.abs(c["wind_hat"] - o["wind_hat"])) < 1e-9 * 20
+    assert np.max(np.abs(c["d2"][ok] - o["d2"][ok])) < 1e-9 * np.max(o["d2"][ok])
+    assert np.max(np.abs(c["g"] - g)) < 1e-9 * max(1.0, g.max())
+    assert np.array_equal(c["alarm"] > 0, g > cal.threshold) and np.any(g > cal.threshold)
+    assert c["status"][5000] == 1 and c["status"].sum() == 1 and not ok[5000]
+    assert c["g"][5000] == c["g"][4999]
