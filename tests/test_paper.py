@@ -101,3 +101,26 @@ def test_turbulence_baseline_study(config, tmp_path):
     assert turb["std"]["surge"] > 10 * calm["std"]["surge"]
     for name in ("summary.json", "summary.md", "results.h5", "turbulence_baseline.png"):
         assert (tmp_path / name).exists()
+
+
+@pytest.mark.slow
+def test_turbulence_study_short(config, tmp_path):
+    """fowtfd study turbulence, shortened (16 m/s, 800 s runs, one of each): every fairlead break
+    and line 1's anchor drag found by the new detector within 60 s, the slack line 2's anchor
+    drag shown by its unchanged tension; the paper's conditions; the files and the JSON."""
+    from fowtfd.studies.turbulence import run_turbulence_study
+    s = run_turbulence_study(config, tmp_path, winds=(16.0,), calibration_runs=2,
+                             healthy_runs=1, fault_seeds=1, duration_s=800.0,
+                             schedule_winds=range(12, 21), progress=False, jobs=2)
+    rows = {r["fault"]: r for r in s["faults"]}
+    for f in ("L1 fairlead", "L2 fairlead", "L3 fairlead", "L1 anchor 150 m"):
+        assert rows[f]["cusum"]["detected"] == 1 and rows[f]["cusum"]["max_s"] < 60, f
+    assert abs(rows["L2 anchor 250 m"]["fairlead_tension_change_kN"]) < 20
+    assert abs(rows["L1 fairlead"]["fairlead_tension_change_kN"]) > 1000
+    assert s["cusum"]["extrapolation_factor"] > 1000 and s["healthy_hours"] > 0.1
+    pc = s["paper_conditions"]
+    assert pc["healthy_false_alarms"] == 0
+    assert all(pc[f"case_{c}"]["detection_s"] is not None for c in (1, 2, 3))
+    for name in ("summary.json", "summary.md", "results.h5", "turbulence_study.png"):
+        assert (tmp_path / name).exists()
+    json.loads((tmp_path / "summary.json").read_text())

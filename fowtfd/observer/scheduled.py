@@ -177,13 +177,22 @@ def _augment(lin, wm: WindModel, dt: float):
 
 def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: str = "B",
                               dt: float = 0.1, tuning: ObserverTuning = DEFAULT_TUNING,
-                              accel_scale: float = 3.0, schedule_filter_s: float = 10.0,
+                              accel_scale: float = 3.0, near_rated_scale: float = 10.0,
+                              near_rated_until_m_s: float = 13.0,
+                              schedule_filter_s: float = 10.0,
                               preview_error_std_m: float = 0.0, preview_error_scale: float = 1.0,
                               ident=None, db=None, progress=None) -> ScheduledObserver:
     """Linearize at every wind of ``winds`` and design each point's wind-estimating Kalman
     predictor.  ``accel_scale`` multiplies the paper observer's process noise on the velocity
-    states (3: the normalised innovation squared is 2.8-2.95 for 3 outputs on class-B runs at
-    16 m/s; 1 gave 3.5-4.2).  The wind state's process noise is its shaping filter's,
+    states, which stands for what the linear models miss.  Chosen by measurement on class-B runs:
+    at 16-24 m/s a scale of 3 whitens the residual best (normalised innovation squared 2.8-2.95
+    for 3 outputs; 1 gave 3.5-4.2).  At 12 m/s, where the wind crosses rated and the rotor
+    leaves the steady manifold the grid is built on, 3 let the CUSUM climb to 270-480 nats in
+    some healthy runs (a finer grid near rated did not help); 10 holds it below 11 nats there.
+    10 everywhere, though, lost the breaks of the slack lines 2 and 3 at 16 m/s.  So the grid
+    points up to ``near_rated_until_m_s`` (13 m/s) use ``near_rated_scale`` (10), those from
+    1 m/s above it ``accel_scale`` (3), linear in between: the detector is deliberately more
+    cautious near rated.  The wind state's process noise is its shaping filter's,
     ``2 sigma_R^2 dt / tau``."""
     from ..identify import identification_for
     from ..linearize import linearize
@@ -206,8 +215,10 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
         n = Ad.shape[0]
         R = np.diag(tuning.measurement_std(lin.output_names) ** 2)
         q = np.full(n, tuning.state_floor)
+        blend = min(max(float(v) - near_rated_until_m_s, 0.0), 1.0)
+        scale = near_rated_scale + blend * (accel_scale - near_rated_scale)
         acc = np.concatenate([[tuning.rotor_accel_std],
-                              np.asarray(tuning.platform_accel_std, float)]) * accel_scale
+                              np.asarray(tuning.platform_accel_std, float)]) * scale
         q[0:7] = (acc * dt) ** 2
         q[n - 1] = 2 * wm.sigma_m_s**2 * dt / wm.tau_s
         Q = np.diag(q)
@@ -234,5 +245,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                              output_names=tuple(lin.output_names), dt=dt, delay_s=lin.delay_s,
                              schedule_filter_s=schedule_filter_s, wind_models=tuple(models),
                              turbulence_class=turbulence_class,
-                             meta={"accel_scale": accel_scale, "states": int(C.shape[1])},
+                             meta={"accel_scale": accel_scale, "near_rated_scale": near_rated_scale,
+                                   "near_rated_until_m_s": near_rated_until_m_s,
+                                   "states": int(C.shape[1])},
                              **{k: np.array(v) for k, v in stacks.items()})

@@ -114,7 +114,8 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                          duration_s: float = 1600.0, settle_s: float = 200.0,
                          calibration_runs: int = 4, healthy_runs: int = 4, fault_seeds: int = 2,
                          target_years: float = 1.0, far: float = 0.01, jobs: int | None = None,
-                         preview: str | None = "radar", progress: bool = True) -> dict:
+                         preview: str | None = "radar", schedule_winds=range(8, 26),
+                         progress: bool = True) -> dict:
     global _CTX
     from ..identify import identification_for
     from ..linearize import linearize
@@ -127,9 +128,11 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     config = config if config is not None else load_config()
     if turbulence_class not in ("A+", "A", "B", "C"):
         raise InputError("--class", turbulence_class, "an IEC class A+, A, B or C")
+    lo, hi = min(schedule_winds), max(schedule_winds)
     for w in winds:
-        if not 8.0 <= w <= 25.0:
-            raise InputError("--winds", w, "mean winds inside the scheduled envelope 8-25 m/s")
+        if not lo <= w <= hi:
+            raise InputError("--turbulence-winds", w, f"mean winds inside the scheduled envelope "
+                             f"{lo:g}-{hi:g} m/s")
     for name, v, lo in (("--calibration-runs", calibration_runs, 1), ("--healthy-runs",
                         healthy_runs, 0), ("--fault-seeds", fault_seeds, 0)):
         if not (isinstance(v, int) and lo <= v <= 10000):
@@ -147,9 +150,10 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     g = math.exp(-14.0 / s.wave_preview_coherence_s)
     m0 = (SEA["hs"] / 4) ** 2
     var_e = {"perfect": 0.0, "radar": 2 * (1 - g) * m0, "none": m0}[s.wave_preview]
-    _log(f"designing the scheduled wind-estimating observer (8-25 m/s, preview "
+    _log(f"designing the scheduled wind-estimating observer ({lo:g}-{hi:g} m/s, preview "
          f"'{s.wave_preview}')", progress)
-    sobs = design_scheduled_observer(config, winds=range(8, 26), turbulence_class=turbulence_class,
+    sobs = design_scheduled_observer(config, winds=schedule_winds,
+                                     turbulence_class=turbulence_class,
                                      ident=ident, db=db, preview_error_std_m=math.sqrt(var_e),
                                      preview_error_scale=10.0)
     paper_obs, tension = {}, {}
@@ -288,9 +292,9 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
         for key in ("cusum", *(f"paper_{s}" for s in PAPER_SOURCES)):
             d = np.array(rec[key])
             det = d[np.isfinite(d)]
-            row[key] = {"detected": int(len(det)), "median_s": float(np.median(d))
-                        if len(det) == len(d) else (float(np.median(d)) if len(det) > len(d) / 2
-                                                    else None),
+            med = float(np.median(d)) if len(det) > len(d) / 2 else None
+            row[key] = {"detected": int(len(det)),
+                        "median_s": med if med is not None and math.isfinite(med) else None,
                         "p95_s": float(np.percentile(det, 95)) if len(det) else None,
                         "max_s": float(det.max()) if len(det) else None}
         rows[f"{kind} @ {w:g}"] = row
@@ -354,7 +358,8 @@ def _write(out, s, results, cus, k0):
             det = "not detected" if r["detection_s"] is None else f"{r['detection_s']:.1f}"
             lines.append(f"| {c} | {r['fault']} | {det} | {r['paper_detection_s']:g} |")
         lines.append(f"\nFalse alarms in the healthy run: {pc['healthy_false_alarms']}.")
-    lines += ["", f"Scheduling samples outside the 8-25 m/s envelope (clipped): "
+    lines += ["", f"Scheduling samples outside the {s['scheduled_observer']['winds'][0]:g}-"
+              f"{s['scheduled_observer']['winds'][-1]:g} m/s envelope (clipped, recorded): "
               f"{s['scheduling_samples_outside_envelope']}.", f"Total time {s['seconds']:.0f} s.",
               ""]
     with atomic_path(out / "summary.md") as tmp:
