@@ -254,6 +254,7 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
     fa = {"cusum": 0, **{f"paper_{s}": 0 for s in PAPER_SOURCES}}
     delays: dict = {}
     outside = 0
+    per_wind: dict = {}
     for r in results:
         sp = r["spec"]
         w, kind = sp["wind"], sp["kind"]
@@ -266,7 +267,16 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
             hours = (len(g) - k0) * dt / 3600
             healthy_h += hours
             above = (g[k0:] > cus.threshold).astype(int)        # alarm onsets
-            fa["cusum"] += int(above[0]) + int(np.sum(np.diff(above) == 1))
+            n_fa = int(above[0]) + int(np.sum(np.diff(above) == 1))
+            fa["cusum"] += n_fa
+            pw = per_wind.setdefault(w, {"hours": 0.0, "cusum_false_alarms": 0,
+                                         "cusum_max_nats": 0.0, "runs_with_alarm": []})
+            pw["hours"] += hours
+            pw["cusum_false_alarms"] += n_fa
+            pw["cusum_max_nats"] = max(pw["cusum_max_nats"], float(g.max()))
+            if n_fa:
+                pw["runs_with_alarm"].append({"seed": sp["seed"], "first_alarm_s": float(
+                    first_alarm(g, cus.threshold, k0) * dt)})
             for s in PAPER_SOURCES:
                 fa[f"paper_{s}"] += fd.false_alarms(r["paper"][s], thr_p, start_index=k0)
             continue
@@ -301,7 +311,8 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
     return {"healthy_hours": healthy_h,
             "false_alarms": {k: {"count": v, "per_hour": v / healthy_h if healthy_h else None}
                              for k, v in fa.items()},
-            "faults": list(rows.values()), "scheduling_samples_outside_envelope": outside}
+            "faults": list(rows.values()), "scheduling_samples_outside_envelope": outside,
+            "healthy_per_wind": {f"{w:g}": v for w, v in sorted(per_wind.items())}}
 
 
 def _write(out, s, results, cus, k0):
@@ -333,6 +344,11 @@ def _write(out, s, results, cus, k0):
              "paper_mean": "paper's, given the mean wind"}
     for k, v in fa.items():
         lines.append(f"| {names[k]} | {v['count']} | {v['per_hour']:.3g} |")
+    lines += ["", "| wind [m/s] | healthy hours | new: false alarms | largest healthy CUSUM [nats] |",
+              "| --- | --- | --- | --- |"]
+    for w, v in s.get("healthy_per_wind", {}).items():
+        lines.append(f"| {w} | {v['hours']:.1f} | {v['cusum_false_alarms']} | "
+                     f"{v['cusum_max_nats']:.1f} |")
     lines += ["", "## Detection delays [s] (median / 95th percentile / worst; detected of runs)",
               "", "| fault | wind | line tension change [kN] | new (CUSUM) | paper, true REWS | "
               "paper, anemometer | paper, mean wind |", "| --- | --- | --- | --- | --- | --- | --- |"]
