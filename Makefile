@@ -33,6 +33,7 @@ bench: $(STAMP_STUDY)
 	$(PY) benchmarks/bench_plant.py
 	$(PY) benchmarks/bench_linearize.py
 	$(PY) benchmarks/bench_observer.py
+	$(PY) benchmarks/bench_sched_observer.py
 	$(PY) benchmarks/bench_turbulence.py
 	$(PY) benchmarks/bench_moordyn.py
 
