@@ -21,7 +21,6 @@ the two matrix-vector products that are most of the cost).
 from __future__ import annotations
 
 import ctypes
-import os
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from ..codegen import compile_library
+from ..io import atomic_path
 from .codegen import STRICT
 
 __all__ = ["generate_scheduled", "build_scheduled", "CompiledScheduled"]
@@ -198,9 +198,8 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000)
            '#include <math.h>\n#include "fowtfd_sched.h"\n' + _DEFINES + consts + tables + _BODY)
     files = {"fowtfd_sched.h": head, "fowtfd_sched.c": src}
     for name, text in files.items():
-        tmp = out / f".{name}.part"
-        tmp.write_text(text)
-        os.replace(tmp, out / name)
+        with atomic_path(out / name) as tmp:
+            tmp.write_text(text)
     return {k: str(out / k) for k in files}
 
 
