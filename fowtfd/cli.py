@@ -75,7 +75,7 @@ def _moordyn_options(p) -> None:
 
 def _wind_options(p) -> None:
     """Turbulent inflow, shared by ``simulate`` and ``study paper`` (constant wind by default)."""
-    p.add_argument("--turbulence", choices=["A+", "A", "B", "C"], default=None, metavar="CLASS",
+    p.add_argument("--turbulence", default=None, metavar="CLASS",
                    help="IEC 61400-1 ed. 4 normal turbulence of class A+, A, B or C (I_ref 0.18, "
                    "0.16, 0.14, 0.12): a Kaimal/IEC-coherence field over the rotor disc generated "
                    "by pyconturb, reduced to the rotor-effective wind; --wind is the mean wind at "

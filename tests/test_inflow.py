@@ -174,6 +174,10 @@ def test_bad_inflow_input_is_a_clear_error(config, tmp_path, capsys):
     assert field_from_bts(config, box, duration_s=60.0, dt_s=0.1).rews.shape == (600,)
     cut = tmp_path / "cut.bts"
     cut.write_bytes(box.read_bytes()[:-1000])
+    rc, out = _sim(tmp_path, "never0.h5", "--turbulence", "D")
+    err = json.loads(capsys.readouterr().out)
+    assert rc == 2 and "--turbulence" in err["error"] and err["error_type"] == "InputError"
+    assert not out.exists()
     rc, out = _sim(tmp_path, "never.h5", "--wind-file", str(cut))
     err = json.loads(capsys.readouterr().out)
     assert rc == 2 and "cut.bts" in err["error"] and err["error_type"] == "InputError"
