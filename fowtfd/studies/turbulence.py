@@ -302,9 +302,8 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
         for key in ("cusum", *(f"paper_{s}" for s in PAPER_SOURCES)):
             d = np.array(rec[key])
             det = d[np.isfinite(d)]
-            med = float(np.median(d)) if len(det) > len(d) / 2 else None
-            row[key] = {"detected": int(len(det)),
-                        "median_s": med if med is not None and math.isfinite(med) else None,
+            row[key] = {"detected": int(len(det)),            # delays of the detected runs
+                        "median_s": float(np.median(det)) if len(det) else None,
                         "p95_s": float(np.percentile(det, 95)) if len(det) else None,
                         "max_s": float(det.max()) if len(det) else None}
         rows[f"{kind} @ {w:g}"] = row
@@ -349,7 +348,8 @@ def _write(out, s, results, cus, k0):
     for w, v in s.get("healthy_per_wind", {}).items():
         lines.append(f"| {w} | {v['hours']:.1f} | {v['cusum_false_alarms']} | "
                      f"{v['cusum_max_nats']:.1f} |")
-    lines += ["", "## Detection delays [s] (median / 95th percentile / worst; detected of runs)",
+    lines += ["", "## Detection delays [s] (median / 95th percentile / worst of the detected runs; "
+              "detected of runs)",
               "", "| fault | wind | line tension change [kN] | new (CUSUM) | paper, true REWS | "
               "paper, anemometer | paper, mean wind |", "| --- | --- | --- | --- | --- | --- | --- |"]
 
