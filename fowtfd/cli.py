@@ -531,6 +531,9 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Print the configuration (built-in default or --config FILE).")
     _common(p)
     p.set_defaults(func=_cmd_config)
+
+    from .cli_campaign import add_campaign_parser       # fowtfd campaign run / report
+    add_campaign_parser(sub)
     return parser
 
 

@@ -1,0 +1,175 @@
+"""Fault detectors of a campaign: a registry of :class:`Detector` entries.
+
+A task runs one plant, feeds its instruments to the Kalman observer of the task's wind and hands
+the run to the detector named by the task's ``detector`` factor.  A detector
+
+* declares its settings (``[detectors.NAME]`` in the design; they enter every task's identity)
+  and its own result columns (``NAME_...``), beside the :data:`STANDARD_COLUMNS` every detector
+  fills;
+* is calibrated once per calibration key (configuration, mooring, wind, calibration settings) from
+  the healthy calibration runs' residuals (:class:`CalibrationData`): :meth:`Detector.calibrate`
+  returns a picklable state, computed in the campaign's calibration task and shipped to the
+  workers;
+* evaluates one run (:class:`RunContext`): :meth:`Detector.evaluate` returns its columns and the
+  time series to save with ``save_series``.
+
+A second detector is one more subclass and one :func:`register` call::
+
+    class Cusum(Detector):
+        name = "cusum"
+        settings = {"h": (float, 5.0, 0.0, None), "drift": (float, 0.5, 0.0, None)}
+        columns = {"cusum_h": "float64"}
+        def calibrate(self, settings, data): ...
+        def evaluate(self, settings, state, ctx): ...
+    register(Cusum())
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from ... import fd
+from ...errors import InputError
+
+__all__ = ["Detector", "PaperDetector", "DETECTORS", "register", "CalibrationData", "RunContext",
+           "STANDARD_COLUMNS", "standard_columns"]
+
+#: the columns every detector fills (name -> type), see docs/campaign.md
+STANDARD_COLUMNS = {
+    "detection_time_s": "float64",          # after the fault; NaN: not detected or no fault
+    "detected": "bool",
+    "false_alarms_before_fault": "int64",   # alarm onsets in [settle_s, fault or end)
+    "false_alarms_per_hour": "float64",
+    "d_max_before_fault": "float64",        # the test statistic's maximum in [settle_s, fault)
+    "d_max_after_fault": "float64",         # ... in [fault, end); NaN without a fault
+    "threshold": "float64",
+}
+
+
+@dataclass(frozen=True)
+class CalibrationData:
+    """What a detector is calibrated from: the observer (without detector) at the wind and the
+    residuals ``z`` of the healthy calibration runs after ``settle_s`` (one (N, p) array each)."""
+
+    observer: Any
+    residuals: tuple
+    dt: float
+
+
+@dataclass(frozen=True)
+class RunContext:
+    """One evaluated run: the task, the plant's result, the observer's inputs ``U`` and
+    measurements ``Y`` (:func:`fowtfd.studies.paper.measured`), the observer (without
+    detector), the output step ``dt`` and the sample indices of the settle time and the fault
+    (``None`` for a healthy run)."""
+
+    task: Any
+    run: Any
+    U: np.ndarray
+    Y: np.ndarray
+    observer: Any
+    dt: float
+    k_settle: int
+    k_fault: int | None
+
+
+def standard_columns(stat: np.ndarray, threshold: float, ctx: RunContext,
+                     persistence: int = 1) -> dict:
+    """The :data:`STANDARD_COLUMNS` of a test statistic ``stat`` against ``threshold``."""
+    stat = np.asarray(stat, float)
+    k0, kf, n = ctx.k_settle, ctx.k_fault, len(stat)
+    stop = n if kf is None else kf
+    fa = fd.false_alarms(stat, threshold, stop_index=stop, start_index=k0)
+    healthy_s = max(stop - k0, 0) * ctx.dt
+    det = None if kf is None else fd.detect(stat, threshold, kf, ctx.dt, persistence)
+    before = stat[k0:stop]
+    return {"detection_time_s": math.nan if det is None else float(det),
+            "detected": det is not None,
+            "false_alarms_before_fault": int(fa),
+            "false_alarms_per_hour": fa / (healthy_s / 3600) if healthy_s > 0 else math.nan,
+            "d_max_before_fault": float(np.max(before)) if len(before) else math.nan,
+            "d_max_after_fault": math.nan if kf is None else float(np.max(stat[kf:])),
+            "threshold": float(threshold)}
+
+
+class Detector:
+    """A registry entry (module docstring).  ``settings``: name -> (type, default, lo, hi);
+    ``columns``: the detector's own columns, name -> "float64" | "int64" | "bool" | "string"."""
+
+    name: ClassVar[str] = ""
+    settings: ClassVar[dict] = {}
+    columns: ClassVar[dict] = {}
+
+    def check_settings(self, raw: dict, where: str) -> dict:
+        """The settings with defaults filled in; :class:`InputError` names ``where.KEY``."""
+        if not isinstance(raw, dict):
+            raise InputError(where, raw, "a table of settings")
+        bad = set(raw) - set(self.settings)
+        if bad:
+            raise InputError(f"{where}.{sorted(bad)[0]}", raw[sorted(bad)[0]],
+                             f"a setting of detector {self.name!r}: {sorted(self.settings)}")
+        out = {}
+        for key, (kind, default, lo, hi) in self.settings.items():
+            v = raw.get(key, default)
+            if kind is str:
+                if v not in lo:           # for strings, lo holds the choices
+                    raise InputError(f"{where}.{key}", v, f"one of {', '.join(lo)}")
+            elif (not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v)
+                  or (kind is int and int(v) != v) or (lo is not None and v < lo)
+                  or (hi is not None and v > hi)):
+                rng = f"in [{lo}, {hi}]" if hi is not None else f">= {lo}"
+                raise InputError(f"{where}.{key}", v, f"a {kind.__name__} {rng}")
+            out[key] = kind(v)
+        return out
+
+    def calibrate(self, settings: dict, data: CalibrationData):
+        raise NotImplementedError
+
+    def evaluate(self, settings: dict, state, ctx: RunContext) -> tuple[dict, dict]:
+        raise NotImplementedError
+
+
+class PaperDetector(Detector):
+    """The paper's: Mahalanobis distance of the residual, Chebyshev threshold for the design
+    false-alarm rate ``far`` (:mod:`fowtfd.fd`, calibrated as :mod:`fowtfd.studies.paper`)."""
+
+    name = "paper"
+    settings = {"far": (float, 0.01, 1e-12, 0.999999), "method": (str, "chebyshev",
+                                                                   ("chebyshev", "chi2"), None),
+                "persistence": (int, 1, 1, 10000)}
+    columns = {"paper_d_mean": "float64", "paper_d_std": "float64",
+               "paper_alarm_fraction": "float64"}
+
+    def calibrate(self, settings, data):
+        stats = fd.calibrate(list(data.residuals))
+        return fd.detector_params(stats, settings["far"], settings["method"])
+
+    def evaluate(self, settings, state, ctx):
+        out = ctx.observer.with_detector(state).run(ctx.U, ctx.Y)
+        d = out["d"]
+        cols = standard_columns(d, state.threshold, ctx, settings["persistence"])
+        healthy = d[ctx.k_settle:len(d) if ctx.k_fault is None else ctx.k_fault]
+        cols.update(paper_d_mean=float(state.d_mean), paper_d_std=float(state.d_std),
+                    paper_alarm_fraction=float(np.mean(healthy > state.threshold))
+                    if len(healthy) else math.nan)
+        return cols, {"d": d, "alarm": out["alarm"], "z": out["z"]}
+
+
+DETECTORS: dict[str, Detector] = {}
+
+
+def register(detector: Detector) -> Detector:
+    """Add ``detector`` to :data:`DETECTORS` (its columns must carry its name as a prefix)."""
+    bad = [c for c in detector.columns if not c.startswith(detector.name + "_")]
+    if not detector.name or bad or detector.name in DETECTORS:
+        raise ValueError(f"detector {detector.name!r}: a new name, columns prefixed with it "
+                         f"(not {bad})")
+    DETECTORS[detector.name] = detector
+    return detector
+
+
+register(PaperDetector())

@@ -1,0 +1,206 @@
+"""What runs on a worker: the calibration of a wind, and one task (a plant run, its observer and
+its detector) ending in one row written atomically.
+
+Per worker process (a module-level cache, so per dask worker): the compiled plant of each
+(configuration hash, mooring model) is built once (its C library comes from fowtfd's on-disk
+cache, :mod:`fowtfd.codegen`) and kept; the last calibrations computed here are kept too.  A
+calibration (:func:`calibrate`) is a dask task of its own, one per calibration key in the whole
+campaign: its result, the observer and every detector's state, is shipped by dask to the workers
+whose tasks need it and kept in their memory while the client holds it.
+
+A task never raises: any error becomes a row with ``status = "failed"`` and the message, so a
+deterministic failure is recorded once and the campaign goes on.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import math
+import os
+import socket
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from .detectors import DETECTORS, STANDARD_COLUMNS, CalibrationData, RunContext
+from .store import write_row
+
+__all__ = ["Calibration", "calibrate", "execute_task", "plant_for", "warm_plant",
+           "clear_caches"]
+
+_PLANTS: dict = {}              # (config hash, mooring) -> Plant
+_CALIBRATIONS: dict = {}        # calibration key -> Calibration (the last few)
+_MAX_CALIBRATIONS = 16
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """The result of :func:`calibrate`: the observer without detector, each detector's state
+    (by ``(name, settings items)``), or the error that stopped it."""
+
+    key: str
+    config: object
+    config_hash: str
+    observer: object
+    states: dict
+    error: str
+    wall_s: float
+    worker: str
+
+
+def clear_caches() -> None:
+    _PLANTS.clear()
+    _CALIBRATIONS.clear()
+
+
+def _worker_name() -> str:
+    try:
+        from distributed import get_worker
+        return str(get_worker().name)
+    except (ImportError, ValueError):
+        return "local"
+
+
+def plant_for(config, chash: str, mooring: str):
+    """The worker's plant of this configuration and mooring model (built on first use)."""
+    key = (chash, mooring)
+    if key not in _PLANTS:
+        if mooring == "moordyn":
+            from ...models.simulate_moordyn import MoorDynPlant
+            _PLANTS[key] = MoorDynPlant(config)
+        else:
+            from ...models.simulate import Plant
+            _PLANTS[key] = Plant(config)
+    return _PLANTS[key]
+
+
+def warm_plant(config, chash: str, mooring: str) -> float:
+    """Build (load) the plant on this worker ahead of its first task; returns the seconds."""
+    t0 = time.perf_counter()
+    plant_for(config, chash, mooring)
+    return time.perf_counter() - t0
+
+
+def calibrate(spec) -> Calibration:
+    """The observer at ``spec.wind_m_s`` and the detectors' states from the healthy calibration
+    runs (:func:`fowtfd.studies.paper.calibration_residuals`)."""
+    if spec.key in _CALIBRATIONS:
+        return _CALIBRATIONS[spec.key]
+    t0 = time.perf_counter()
+    try:
+        from ...linearize import linearize
+        from ...observer import design_observer
+        from ..paper import calibration_residuals
+        plant = plant_for(spec.config, spec.config_hash, spec.mooring)
+        lin = linearize(spec.config, spec.wind_m_s)
+        obs = design_observer(lin, dt=plant.dt)
+        z = calibration_residuals(spec.config, obs, spec.wind_m_s, seed=spec.seed,
+                                  runs=spec.runs, plant=plant, duration_s=spec.duration_s,
+                                  settle_s=spec.settle_s, sensor_noise=spec.sensor_noise)
+        data = CalibrationData(observer=obs, residuals=tuple(z), dt=plant.dt)
+        states = {(name, dset): DETECTORS[name].calibrate(dict(dset), data)
+                  for name, dset in spec.detectors}
+        error = ""
+    except Exception as exc:            # recorded in the rows of every task of this key
+        obs, states, error = None, {}, f"calibration failed: {type(exc).__name__}: {exc}"
+    cal = Calibration(key=spec.key, config=spec.config, config_hash=spec.config_hash,
+                      observer=obs, states=states, error=error,
+                      wall_s=time.perf_counter() - t0, worker=_worker_name())
+    if not error:
+        while len(_CALIBRATIONS) >= _MAX_CALIBRATIONS:
+            _CALIBRATIONS.pop(next(iter(_CALIBRATIONS)))
+        _CALIBRATIONS[spec.key] = cal
+    return cal
+
+
+def _fault(task):
+    from ...models.mooring.faults import Fault, FaultKind
+    if task.fault_kind == "none":
+        return ()
+    kind = FaultKind(task.fault_kind)
+    return (Fault(line=task.fault_line, kind=kind, time_s=task.fault_time_s,
+                  magnitude_m=task.fault_size_m if kind is FaultKind.ANCHOR else 0.0),)
+
+
+def compute(task, cal: Calibration, settings, series_path: Path | None) -> dict:
+    """One task's result columns (the detector's and ``plant_status``, ``setup_s``)."""
+    from ...models.inflow.wind import run_wind
+    from ..paper import measured
+    if cal.error:
+        raise RuntimeError(cal.error)
+    t0 = time.perf_counter()
+    plant = plant_for(cal.config, cal.config_hash, task.mooring)
+    setup = time.perf_counter() - t0
+    field = run_wind(cal.config, wind=task.wind_m_s, duration_s=task.duration_s,
+                     turbulence=None if task.turbulence == "none" else task.turbulence,
+                     turbulence_seed=task.turbulence_seed or 0)
+    run = plant.run(wind=task.wind_m_s if field is None else field, duration_s=task.duration_s,
+                    hs=task.hs_m, tp=task.tp_s, seed=task.wave_seed, faults=_fault(task))
+    if run.status != "ok":
+        raise RuntimeError(f"plant run {run.status}")
+    U, Y = measured(run, cal.observer, task.noise_seed, 0, settings.sensor_noise,
+                    task.observer_wind)
+    dt = plant.dt
+    ctx = RunContext(task=task, run=run, U=U, Y=Y, observer=cal.observer, dt=dt,
+                     k_settle=int(round(settings.settle_s / dt)),
+                     k_fault=None if task.fault_kind == "none"
+                     else int(round(task.fault_time_s / dt)))
+    det = DETECTORS[task.detector]
+    cols, series = det.evaluate(dict(task.detector_settings),
+                                cal.states[(task.detector, task.detector_settings)], ctx)
+    if series_path is not None:
+        _save_series(series_path, run, U, Y, series, task)
+        cols["series_file"] = str(Path("series") / series_path.name)
+    return {**cols, "plant_status": run.status, "setup_s": setup}
+
+
+def _save_series(path: Path, run, U, Y, series: dict, task) -> None:
+    import h5py
+
+    from ...io import atomic_path
+    with atomic_path(path) as tmp:
+        run.to_hdf5(tmp)
+        with h5py.File(tmp, "a") as h:
+            g = h.create_group("campaign")
+            g.attrs["task"] = json.dumps(task.values())
+            g.attrs["task_id"] = task.task_id
+            g.create_dataset("inputs_u", data=U).attrs["columns"] = json.dumps(
+                ["blade_pitch", "wind", "generator_torque", "wave_preview"])
+            g.create_dataset("measured_y", data=Y)
+            for k, v in series.items():
+                g.create_dataset(f"detector/{k}", data=v)
+
+
+def _base_row(task, campaign: str, settings) -> dict:
+    row = {"task_id": task.task_id, "task_index": task.index, "campaign": campaign,
+           **task.values(), "settle_s": settings.settle_s,
+           "calibration_seed": settings.calibration_seed}
+    for k, t in STANDARD_COLUMNS.items():
+        row[k] = math.nan if t == "float64" else None
+    return row
+
+
+def execute_task(task, cal, out_dir: str, campaign: str, settings, custom=None) -> dict:
+    """Run ``task`` and write its row (module docstring); returns the row.
+
+    ``custom``: a function ``(task, settings) -> columns`` replacing the computation (used by the
+    benchmark to time the machinery with trivial tasks)."""
+    from ... import __version__
+    t0, c0 = time.perf_counter(), time.process_time()
+    started = datetime.datetime.now(datetime.timezone.utc).isoformat()
+    row = _base_row(task, campaign, settings)
+    series = (Path(out_dir) / "series" / f"{task.task_id}.h5") if settings.save_series else None
+    try:
+        cols = custom(task, settings) if custom is not None else \
+            compute(task, cal, settings, series)
+        row.update(cols)
+        row.update(status="ok", error="")
+    except Exception as exc:
+        row.update(status="failed", error=f"{type(exc).__name__}: {exc}"[:2000])
+    row.update(wall_time_s=time.perf_counter() - t0, cpu_time_s=time.process_time() - c0,
+               fowtfd_version=__version__,
+               config_hash=task.config_hash, worker=_worker_name(), host=socket.gethostname(),
+               pid=os.getpid(), started_utc=started)
+    write_row(out_dir, row)
+    return row
