@@ -9,7 +9,6 @@ Instructions are counted by valgrind's callgrind (stable on a noisy machine) whe
 import json
 import os
 import platform
-import re
 import shutil
 import subprocess
 import tempfile
@@ -18,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from _callgrind import instructions_per_call
 from fowtfd.config import load_config
 from fowtfd.linearize import linearize
 from fowtfd.observer import design_observer
@@ -62,17 +62,7 @@ def main():
     t_build = time.perf_counter() - t0
     ns = min(float(subprocess.run([str(work / "bench"), "200000"], capture_output=True,
                                   text=True, check=True).stdout.split()[0]) for _ in range(3))
-    instr = None
-    if shutil.which("valgrind"):
-        out = work / "cg.out"
-        subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
-                        str(work / "bench"), "2000"], capture_output=True, check=True)
-        ann = subprocess.run(["callgrind_annotate", "--inclusive=yes", str(out)],
-                             capture_output=True, text=True).stdout
-        for line in ann.splitlines():
-            if "fowtfd_observer_step" in line:
-                instr = int(re.sub(r"[,\s].*", "", line.strip().replace(",", ""))) / 2000
-                break
+    instr = instructions_per_call(work / "bench", "fowtfd_observer_step", 2000, work / "cg.out")
     # the best numpy step: one fused product [A - LC, B, L] @ [x; u; y]
     M = np.hstack([obs.A - obs.L @ obs.C, obs.B, obs.L])
     v = np.zeros(n + m + p)

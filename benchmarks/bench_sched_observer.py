@@ -9,13 +9,12 @@ Prints one JSON object.  Run: ``.venv/bin/python benchmarks/bench_sched_observer
 import json
 import os
 import platform
-import re
-import shutil
 import subprocess
 import tempfile
 import time
 from pathlib import Path
 
+from _callgrind import instructions_per_call
 from fowtfd.config import load_config
 from fowtfd.fd.cusum import CusumParams
 from fowtfd.observer.codegen_scheduled import generate_scheduled
@@ -65,21 +64,11 @@ def main():
                         str(work / "fowtfd_sched.c"), "-lm"], check=True, cwd=work)
         ns = min(float(subprocess.run([str(exe), "100000"], capture_output=True, text=True,
                                       check=True).stdout.split()[0]) for _ in range(3))
-        instr = None
-        if shutil.which("valgrind"):
-            out = work / f"cg_{label}.out"
-            proc = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
-                                   str(exe), "2000"], capture_output=True)
-            if proc.returncode != 0:      # valgrind cannot run some -march=native instructions
-                res[label] = {"ns_per_step": ns, "instructions_per_step": None,
-                              "note": f"callgrind failed (exit {proc.returncode})"}
-                continue
-            ann = subprocess.run(["callgrind_annotate", "--inclusive=yes", str(out)],
-                                 capture_output=True, text=True).stdout
-            for line in ann.splitlines():
-                if "fowtfd_sched_step" in line:
-                    instr = int(re.sub(r"[,\s].*", "", line.strip().replace(",", ""))) / 2000
-                    break
+        instr = instructions_per_call(exe, "fowtfd_sched_step", 2000, work / f"cg_{label}.out")
+        if instr is None:          # valgrind cannot run some -march=native instructions
+            res[label] = {"ns_per_step": ns, "instructions_per_step": None,
+                          "note": "callgrind could not run this build"}
+            continue
         res[label] = {"ns_per_step": ns, "instructions_per_step": instr}
     t_build = time.perf_counter() - t0
     G, n, m = sobs.B.shape

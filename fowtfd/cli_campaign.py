@@ -10,7 +10,6 @@ command (:func:`main`).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 __all__ = ["add_campaign_parser", "main"]
@@ -118,33 +117,10 @@ def add_campaign_parser(sub) -> argparse.ArgumentParser:
     return p
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """A parser of ``fowtfd campaign ...`` alone (what :func:`main` uses)."""
-    parser = argparse.ArgumentParser(prog="fowtfd")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    add_campaign_parser(sub)
-    return parser
-
-
 def main(argv: list[str] | None = None) -> int:
-    """``fowtfd campaign ARGV`` with :func:`fowtfd.cli.main`'s output and exit codes."""
-    from .errors import FowtfdError
-
-    argv = list(sys.argv[1:] if argv is None else argv)
-    args = build_parser().parse_args(["campaign", *argv])
-    try:
-        out = args.func(args)
-    except FowtfdError as exc:
-        print(f"fowtfd {args.command}: error: {exc}", file=sys.stderr)
-        if args.json:
-            print(json.dumps({"error": str(exc), "error_type": type(exc).__name__}))
-        return 2
-    text = out.pop("_text", None)
-    if args.json:
-        print(json.dumps(out))
-    else:
-        print(text if text is not None else json.dumps(out, indent=2))
-    return 0
+    """``fowtfd campaign ARGV`` (``python -m fowtfd.cli_campaign``): :func:`fowtfd.cli.main`."""
+    from .cli import main as cli_main
+    return cli_main(["campaign", *(sys.argv[1:] if argv is None else argv)])
 
 
 if __name__ == "__main__":

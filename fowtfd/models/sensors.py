@@ -44,7 +44,7 @@ import numpy as np
 from ..config import SensorsConfig
 from ..errors import InputError
 
-__all__ = ["Measurements", "measure", "CHANNELS", "noiseless"]
+__all__ = ["Measurements", "measure", "CHANNELS", "noiseless", "axial_induction"]
 
 CHANNELS = ("rotor_speed", "blade_pitch", "generator_torque", "surge", "sway", "heave", "roll",
             "pitch", "yaw", "anemometer", "wave_preview")
@@ -83,16 +83,15 @@ def _sampled(x: np.ndarray, dt: float, sample_s: float, std: float, rng) -> np.n
     return x[idx] + noise
 
 
-def _induction(run, config) -> np.ndarray:
-    rho, R = config.rotor.air_density_kg_m3, _radius(config)
-    u_rel = np.maximum(run.outputs["wind_relative"], 0.5)
-    ct = np.clip(run.outputs["thrust"] / (0.5 * rho * math.pi * R**2 * u_rel**2), 0.0, 0.96)
+def axial_induction(config, thrust_N, wind_m_s):
+    """Momentum-theory axial induction ``a = (1 - sqrt(1 - C_T)) / 2`` of a thrust at a wind
+    speed, ``C_T = T / (rho/2 pi R^2 U^2)`` capped at 0.96 (the nacelle anemometer's bias, and the
+    steady nacelle transfer function that removes it)."""
+    from .inflow.wind import rotor_radius
+    rho, R = config.rotor.air_density_kg_m3, rotor_radius(config)
+    u = np.maximum(wind_m_s, 0.5)
+    ct = np.clip(np.asarray(thrust_N) / (0.5 * rho * math.pi * R**2 * u**2), 0.0, 0.96)
     return 0.5 * (1 - np.sqrt(1 - ct))
-
-
-def _radius(config) -> float:
-    from .rotor.aero import rotor_aero
-    return float(rotor_aero(config).radius_m)
 
 
 def _lag(x: np.ndarray, dt: float, tau: np.ndarray | float) -> np.ndarray:
@@ -146,7 +145,8 @@ def measure(run, sensors: SensorsConfig | None = None, *, seed: int = 0, run_id:
     # the nacelle anemometer: hub-point wind relative to the nacelle, induction, lag, noise
     hub = run.wind_hub if run.wind_hub is not None else run.wind
     v_nacelle = run.wind - o["wind_relative"]
-    u_a = (1 - s.anemometer_induction_fraction * _induction(run, run.config)) * (hub - v_nacelle)
+    a = axial_induction(run.config, o["thrust"], o["wind_relative"])
+    u_a = (1 - s.anemometer_induction_fraction * a) * (hub - v_nacelle)
     u_a = _lag(u_a, dt, s.anemometer_distance_constant_m / np.maximum(np.abs(u_a), 0.5))
     ch["anemometer"] = _sampled(u_a, dt, s.anemometer_sample_s, s.anemometer_std_m_s,
                                 rngs[CHANNELS.index("anemometer")])

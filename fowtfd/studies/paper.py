@@ -73,13 +73,10 @@ def _ntf(config, wind: float) -> float:
     """The steady nacelle transfer function's factor at ``wind``: ``1 - k a`` with ``a`` the
     momentum-theory induction of the operating point's thrust coefficient (what an operator's
     calibrated nacelle anemometer divides by)."""
-    from ..models.inflow.wind import rotor_radius
     from ..models.rotor import operating_point
-    op = operating_point(config, wind)
-    R = rotor_radius(config)
-    ct = min(op.thrust_N / (0.5 * config.rotor.air_density_kg_m3 * math.pi * R**2 * wind**2),
-             0.96)
-    return 1 - config.sensors.anemometer_induction_fraction * 0.5 * (1 - math.sqrt(1 - ct))
+    from ..models.sensors import axial_induction
+    a = float(axial_induction(config, operating_point(config, wind).thrust_N, wind))
+    return 1 - config.sensors.anemometer_induction_fraction * a
 
 
 def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,

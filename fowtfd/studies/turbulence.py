@@ -266,8 +266,7 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
         if kind == "healthy":
             hours = (len(g) - k0) * dt / 3600
             healthy_h += hours
-            above = (g[k0:] > cus.threshold).astype(int)        # alarm onsets
-            n_fa = int(above[0]) + int(np.sum(np.diff(above) == 1))
+            n_fa = fd.false_alarms(g, cus.threshold, start_index=k0)      # alarm onsets
             fa["cusum"] += n_fa
             pw = per_wind.setdefault(w, {"hours": 0.0, "cusum_false_alarms": 0,
                                          "cusum_max_nats": 0.0, "runs_with_alarm": []})

@@ -1,0 +1,23 @@
+"""Instructions per call of one function of a benchmark harness, counted by valgrind's callgrind
+(repeatable on a noisy machine), shared by the observer benchmarks."""
+
+import re
+import shutil
+import subprocess
+
+
+def instructions_per_call(exe, function: str, calls: int, out_file) -> float | None:
+    """Inclusive instructions of ``function`` over ``exe calls``, divided by ``calls``; None when
+    valgrind is missing or cannot run the binary (e.g. -march=native instructions: SIGILL)."""
+    if not shutil.which("valgrind"):
+        return None
+    proc = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out_file}",
+                           str(exe), str(calls)], capture_output=True)
+    if proc.returncode != 0:
+        return None
+    ann = subprocess.run(["callgrind_annotate", "--inclusive=yes", str(out_file)],
+                         capture_output=True, text=True).stdout
+    for line in ann.splitlines():
+        if function in line:
+            return int(re.sub(r"[,\s].*", "", line.strip().replace(",", ""))) / calls
+    return None
