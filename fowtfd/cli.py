@@ -144,7 +144,8 @@ def _cmd_study(args) -> dict:
                                     duration_s=args.duration, healthy_runs=healthy,
                                     calibration_runs=args.calibration_runs_turb,
                                     fault_seeds=args.seeds, target_years=args.target_years,
-                                    preview=args.preview, jobs=args.jobs)
+                                    preview=args.preview, jobs=args.jobs,
+                                    observer_model=args.observer_model)
     if args.name == "turbulence-baseline":
         from .studies.turbulence_baseline import run_turbulence_baseline
         return run_turbulence_baseline(cfg, args.out or "results/turbulence_baseline",
@@ -365,6 +366,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "alarms the CUSUM threshold is set for [years of operation] (1)")
     g.add_argument("--preview", choices=["perfect", "radar", "none"], default="radar",
                    help="the wave preview the observer gets (radar: with the prediction error)")
+    g.add_argument("--observer-model", choices=["nonlinear", "linear"], default="nonlinear",
+                   help="the new observer's prediction: the linear models plus the nonlinear "
+                   "model's residual (nonlinear, default) or the scheduled linear models alone")
     g = p.add_argument_group("turbulence-baseline study (also --seed, --far)")
     g.add_argument("--winds", type=_values, default=[12.0, 16.0, 20.0], metavar="SPEC",
                    help="mean winds [m/s] (12,16,20)")

@@ -23,6 +23,7 @@ import casadi as ca
 from .errors import FowtfdError
 
 __all__ = ["cache_dir", "generate_c", "compile_function", "CompiledFunction", "compile_library",
+           "embedded_source",
            "DirectCall"]
 
 
@@ -152,3 +153,32 @@ class DirectCall:
         if flag:
             raise FowtfdError(f"compiled function returned {flag}")
         return [o.reshape(sh, order="F").copy() for o, sh in zip(self.outs, self.shapes_out)]
+
+
+def embedded_source(f: ca.Function, *, prefix: str, real: str = "double") -> str:
+    """CasADi's C for ``f`` to paste into a hand-written C99 translation unit: its preamble and
+    its internal functions (``casadi_f0`` is ``f``; call it as ``casadi_f0(arg, res, iw, w, 0)``
+    with work arrays of ``f.sz_arg()``, ``sz_res()``, ``sz_iw()``, ``sz_w()``), without the
+    exported wrapper API; helper symbols prefixed ``prefix``; unused parameters marked so the
+    strict flags (``-Wall -Wextra -Werror -pedantic``) hold.  No heap: CasADi's generated code
+    allocates nothing, its rootfinders included."""
+    import re
+    with tempfile.TemporaryDirectory() as tmp:
+        cg = ca.CodeGenerator("embedded.c", {"with_header": False, "casadi_real": real,
+                                             "casadi_int": "long"})
+        cg.add(f)
+        cg.generate(tmp + os.sep)
+        src = (Path(tmp) / "embedded.c").read_text()
+    cut = src.find(f"CASADI_SYMBOL_EXPORT int {f.name()}(")
+    body = src[:cut] if cut > 0 else src
+    body = re.sub(r"#define CASADI_PREFIX\(ID\) \w+ ## ID",
+                  f"#define CASADI_PREFIX(ID) {prefix} ## ID", body)
+    body = body.replace('#ifdef __cplusplus\nextern "C" {\n#endif\n', "")
+    for name in re.findall(r"static const casadi_int (casadi_s\d+)\[", body):
+        if len(re.findall(rf"\b{name}\b", body)) <= 2:          # its #define and its definition
+            body = re.sub(rf"static const casadi_int {name}\[.*?;\n", "", body)
+            body = re.sub(rf"#define {name} CASADI_PREFIX\(\w+\)\n", "", body)
+    body = re.sub(r"(static int casadi_f\d+\(const casadi_real\*\* arg, casadi_real\*\* res, "
+                  r"casadi_int\* iw, casadi_real\* w, int mem\) \{\n)",
+                  r"\1  (void)arg; (void)res; (void)iw; (void)w; (void)mem;\n", body)
+    return body

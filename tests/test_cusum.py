@@ -39,6 +39,9 @@ def test_exponential_tail_and_extrapolated_false_alarm_rate():
     cal = calibrate_cusum(hours(2), dt, p, target_mtbfa_s=20 * 3600.0)
     assert cal.beta == pytest.approx(1.0, rel=0.25)
     assert cal.extrapolation_factor == pytest.approx(10.0)
+    lo, hi = cal.threshold_90                 # brackets h, and the true beta's threshold
+    h_true = cal.u + 1.0 * math.log(cal.rate_above_u_per_s * 20 * 3600.0)
+    assert lo < cal.threshold < hi and lo < h_true < hi
     alarms, T = 0, 0.0
     for chunk in range(8):                               # 400 h in 8 chunks of 50 h
         d2 = np.concatenate(hours(50))

@@ -62,9 +62,9 @@ def test_estimates_the_turbulent_wind_with_white_residuals(setup, turbulent):
 def test_a_gust_is_not_a_fault(setup):
     """A gust from 14 to 20 m/s in 30 s and back (no waves): the scheduled observer's estimate
     follows it (unbiased on the 20 m/s plateau; seen 0.004 m/s) and its residual keeps the
-    chi-square scale.  The same observer frozen at 14 m/s reads the plateau more than 0.8 m/s
+    chi-square scale.  The linear observer frozen at 14 m/s reads the plateau more than 0.8 m/s
     low (its residual, with the cautious default process noise, hardly grows): what the
-    scheduling is for."""
+    scheduling is for (the nonlinear prediction's rotor would follow it even unscheduled)."""
     config, sobs, plant = setup
     t = np.arange(6000) * 0.1
     wind = np.interp(t, [0, 250, 280, 400, 430, 600], [14, 14, 20, 20, 14, 14])
@@ -76,7 +76,8 @@ def test_a_gust_is_not_a_fault(setup):
     assert np.max(np.abs(o["wind_hat"][k] - wind[k])) < 1.5
     assert abs(np.mean(o["wind_hat"][plateau] - wind[plateau])) < 0.2
     assert np.max(o["d2"][k]) < chi2.ppf(1 - 1e-6, 3) and np.mean(o["d2"][plateau]) < 3.3
-    single = design_scheduled_observer(config, winds=(14.0, 14.5))    # in effect one point
+    single = design_scheduled_observer(config, winds=(14.0, 14.5),    # in effect one point
+                                       nonlinear=False)
     o1 = single.run(U, Y, wind0=14.0)
     assert np.mean(o1["wind_hat"][plateau] - wind[plateau]) < -0.8
     assert o1["outside_envelope"] > 0                # it is told the wind left its envelope
@@ -90,13 +91,19 @@ def test_bad_schedules(config):
         design_scheduled_observer(config, winds=(20.0, 30.0))    # outside the operating range
 
 
-def test_generated_c_agrees_and_is_nan_safe(setup, turbulent, tmp_path):
+@pytest.mark.parametrize("nonlinear", [True, False])
+def test_generated_c_agrees_and_is_nan_safe(setup, turbulent, tmp_path, nonlinear):
     """The strict-C99 library of the scheduled observer and its CUSUM against Python over a
     turbulent run: the wind estimate, d2 and the CUSUM within 1e-9, alarms identical; a
-    non-finite measurement skips the update (status 1) and holds the CUSUM, in both."""
+    non-finite measurement skips the update (status 1) and holds the CUSUM, in both.  Both the
+    nonlinear prediction (the default; CasADi's C of the structural model inside) and the
+    linear one (on a 3-point grid, to keep the test short)."""
     from fowtfd.fd.cusum import calibrate_cusum, cusum
     from fowtfd.observer.codegen_scheduled import build_scheduled
     config, sobs, _ = setup
+    if not nonlinear:
+        sobs = design_scheduled_observer(config, winds=(14.0, 16.0, 18.0), nonlinear=False)
+    assert sobs.nonlinear == nonlinear
     U, Y = _signals(turbulent, sobs, config)
     Y[5000, 1] = np.nan
     o = sobs.run(U, Y, wind0=16.0)
@@ -114,3 +121,7 @@ def test_generated_c_agrees_and_is_nan_safe(setup, turbulent, tmp_path):
     assert np.array_equal(c["alarm"] > 0, g > cal.threshold) and np.any(g > cal.threshold)
     assert c["status"][5000] == 1 and c["status"].sum() == 1 and not ok[5000]
     assert c["g"][5000] == c["g"][4999]
+    assert c["outside"] == o["outside_envelope"]
+    r = sobs.run_compiled(U, Y, 16.0)                 # the study's path: the same library
+    assert np.array_equal(np.isnan(r["d2"]), ~ok)
+    assert np.max(np.abs(r["d2"][ok] - o["d2"][ok])) < 1e-9 * np.max(o["d2"][ok])

@@ -22,7 +22,9 @@ healthy runs and extrapolated, because a year of simulation is out of reach:
    by an exponential tail, ``P(M > h | M > u) = exp(-(h - u) / beta)``, ``beta`` their mean
    excess (maximum likelihood);
 3. the false-alarm rate at ``h`` is ``lambda(h) = (n_u / T) exp(-(h - u) / beta)``; solving
-   ``lambda(h) = 1 / T_FA`` gives ``h = u + beta ln(n_u T_FA / T)``.
+   ``lambda(h) = 1 / T_FA`` gives ``h = u + beta ln(n_u T_FA / T)``;
+4. its uncertainty: ``2 n_u beta_hat / beta`` is chi-square(2 n_u) for exponential excesses, so
+   ``beta``'s 90 % interval, and with it ``h``'s (``threshold_90``), is reported beside ``h``.
 
 Why an exponential tail: for increments with a light upper tail the maxima of CUSUM excursions
 have one (Siegmund 1985, *Sequential Analysis*, ch. X), and when ``s`` is the true LLR its rate is
@@ -61,6 +63,7 @@ class CusumParams:
     excursions: int
     extrapolation_factor: float
     max_healthy: float           # the largest g seen in calibration
+    threshold_90: tuple = (math.nan, math.nan)   # h for beta at its 90 % confidence bounds
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -118,7 +121,13 @@ def calibrate_cusum(healthy_d2: list, dt: float, p: int, *, variance_ratio: floa
     beta = float(np.mean(tail - u))
     rate_u = len(tail) / T
     h = u + beta * math.log(max(rate_u * target_mtbfa_s, 1.0))
-    return CusumParams(p=p, variance_ratio=float(variance_ratio), threshold=float(h),
+    # the exponential MLE's sampling law, 2 n beta_hat / beta ~ chi-square(2 n): beta's and so
+    # h's 90 % interval (the tail's start u and the rate above it taken as known)
+    from scipy.stats import chi2
+    nt = len(tail)
+    b_lo, b_hi = (2 * nt * beta / chi2.ppf(q, 2 * nt) for q in (0.95, 0.05))
+    ln = math.log(max(rate_u * target_mtbfa_s, 1.0))
+    return CusumParams(threshold_90=(float(u + b_lo * ln), float(u + b_hi * ln)),p=p, variance_ratio=float(variance_ratio), threshold=float(h),
                        target_mtbfa_s=float(target_mtbfa_s), beta=beta, u=u,
                        rate_above_u_per_s=rate_u, healthy_seconds=T, excursions=int(len(M)),
                        extrapolation_factor=target_mtbfa_s / T, max_healthy=gmax)

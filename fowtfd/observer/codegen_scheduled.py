@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..codegen import compile_library
+from ..codegen import compile_library, embedded_source
 from ..io import atomic_path
 from .codegen import STRICT
 
@@ -76,6 +76,50 @@ _DEFINES = """#define NX FOWTFD_SCHED_NX
 """
 
 _BODY = """
+#if NONLINEAR
+/* What the linear model misses: r = f(x_s, [pitch, wind, torque], d) - (Acs dx + Bcs du), the
+ * nonlinear structural dynamics (CasADi's C above) minus the interpolated linear ones; d = the
+ * excitation model's wave load and the radiation model's memory load.  Nonzero: not finite. */
+static int residual(const double x[NX], const double u[NU], const double w[NW], int i, double a,
+                    double r[NS]) {
+    const double *arg[SF_SZ_ARG];
+    double *res[SF_SZ_RES], uu[3], dd[12], fx[NS], wk[SF_SZ_W], b = 1.0 - a, l0, l1;
+    long iw[SF_SZ_IW];
+    int j, n;
+    for (j = 0; j < 6; ++j) {
+        l0 = EXCD[j] * u[2];
+        for (n = 0; n < NEX; ++n) l0 += EXCC[j * NEX + n] * x[EX0 + n];
+        l1 = 0.0;
+        for (n = 0; n < NRAD; ++n) l1 += RADC[j * NRAD + n] * x[RAD0 + n];
+        dd[j] = l0;
+        dd[6 + j] = l1;
+    }
+    uu[0] = u[0];
+    uu[1] = x[NX - 1];
+    uu[2] = u[1];
+    arg[0] = x;
+    arg[1] = uu;
+    arg[2] = dd;
+    res[0] = fx;
+    if (casadi_f0(arg, res, iw, wk, 0)) return 1;
+    for (j = 0; j < NS; ++j) {
+        l0 = 0.0;
+        l1 = 0.0;
+        for (n = 0; n < NX; ++n) {
+            l0 += ACS[((long)(i) * NS + j) * NX + n] * w[n];
+            l1 += ACS[((long)(i + 1) * NS + j) * NX + n] * w[n];
+        }
+        for (n = 0; n < NU; ++n) {
+            l0 += BCS[((i) * NS + j) * NU + n] * w[NX + n];
+            l1 += BCS[((i + 1) * NS + j) * NU + n] * w[NX + n];
+        }
+        r[j] = fx[j] - (b * l0 + a * l1);
+        if (!isfinite(r[j])) return 1;
+    }
+    return 0;
+}
+#endif
+
 static void locate(double v, int *i, double *a, int *clipped) {
     double vc = v;
     int j;
@@ -103,6 +147,9 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
                       double y_hat[NY], double z[NY], double *d2, double *wind_hat, double *g,
                       int *alarm) {
     double w[NW], xo[NX], a, b, acc0, acc1, si, q = 0.0;
+#if NONLINEAR
+    double r[NS];
+#endif
     int i, n, j, c, ok = 1;
     locate(s->vs, &i, &a, &c);
     s->outside += c;
@@ -125,6 +172,11 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
         if (!isfinite(w[NX + j])) ok = 0;
     }
     if (ok) {
+#if NONLINEAR
+        if (residual(s->x, u, w, i, a, r)) ok = 0;
+#endif
+    }
+    if (ok) {
         for (j = 0; j < NY; ++j) {
             for (n = 0; n < NY; ++n) {
                 si = b * SINV[((i) * NY + j) * NY + n] + a * SINV[((i + 1) * NY + j) * NY + n];
@@ -138,6 +190,12 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
                 acc0 += M[((long)(i) * NX + n) * NW + j] * w[j];
                 acc1 += M[((long)(i + 1) * NX + n) * NW + j] * w[j];
             }
+#if NONLINEAR
+            for (j = 0; j < NS; ++j) {
+                acc0 += GAM[((long)(i) * NX + n) * NS + j] * r[j];
+                acc1 += GAM[((long)(i + 1) * NX + n) * NS + j] * r[j];
+            }
+#endif
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
     } else {                                   /* prediction only */
@@ -194,8 +252,23 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000)
     tables = "".join(_arr(k, v) for k, v in (
         ("W", sobs.winds), ("XOP", sobs.x_op), ("UOP", sobs.u_op), ("YOP", sobs.y_op),
         ("CM", sobs.C), ("SINV", sobs.S_inv), ("A", sobs.A), ("M", sobs.fused())))
+    casadi = ""
+    consts += f"#define NONLINEAR {int(sobs.nonlinear)}\n"
+    if sobs.nonlinear:                 # the structural model's C and the residual's tables
+        h = sobs.hydro
+        f = sobs.structural_casadi()
+        consts += (f"#define NS {sobs.Gam.shape[2]}\n#define NRAD {h['rad_C'].shape[1]}\n"
+                   f"#define RAD0 {h['radiation'].start}\n#define NEX {h['exc_C'].shape[1]}\n"
+                   f"#define EX0 {h['excitation'].start}\n"
+                   + "".join(f"#define SF_SZ_{k.upper()} {max(getattr(f, 'sz_' + k)(), 1)}\n"
+                             for k in ("arg", "res", "iw", "w")))
+        tables += "".join(_arr(k, v) for k, v in (
+            ("ACS", sobs.Acs), ("BCS", sobs.Bcs), ("GAM", sobs.Gam), ("RADC", h["rad_C"]),
+            ("EXCC", h["exc_C"]), ("EXCD", h["exc_D"])))
+        casadi = embedded_source(f, prefix="fowtfd_sched_sf_")
     src = ('/* fowtfd: the scheduled wind-estimating observer with its CUSUM (generated). */\n'
-           '#include <math.h>\n#include "fowtfd_sched.h"\n' + _DEFINES + consts + tables + _BODY)
+           '#include <math.h>\n#include "fowtfd_sched.h"\n' + casadi + _DEFINES + consts + tables
+           + _BODY)
     files = {"fowtfd_sched.h": head, "fowtfd_sched.c": src}
     for name, text in files.items():
         with atomic_path(out / name) as tmp:
@@ -227,6 +300,9 @@ class CompiledScheduled:
                                    dp(out["z"]), dp(out["d2"]), dp(out["wind_hat"]),
                                    dp(out["g"]), ip(alarm), ip(status))
         out.update(alarm=alarm, status=status)
+        # fowtfd_sched_state: x[NX], vs, g (doubles), then long k, long outside
+        off = 8 * (self.n + 2) + ctypes.sizeof(ctypes.c_long)
+        out["outside"] = int(ctypes.c_long.from_buffer(self._state, off).value)
         return out
 
 

@@ -24,6 +24,27 @@ does not depend on it), so their coordinates agree across the grid and interpola
 A scheduling wind outside the grid is clipped to it and counted (``outside_envelope``): reported,
 never silently extrapolated.
 
+**The nonlinear prediction** (``nonlinear=True``, the default).  Scheduling alone is not
+enough near rated: in a gust from below rated the rotor overspeeds with the blades still at fine
+pitch, far from the steady manifold the grid is linearized on, and the platform's surge swings
+by 30 m through the catenary's stiffening; the linear models' prediction error there reached a
+CUSUM of 60-360 nats in healthy runs.  So each step adds what the linear model misses, the
+residual of the healthy nonlinear structural dynamics (:func:`structural_casadi`: the BEM rotor,
+the rigid body, the implicit catenary of :mod:`fowtfd.models.fowt`) at the estimated state,
+inputs and hydrodynamic loads, held over the step:
+
+.. math::  x_{k+1} = x_{op} + A_d \delta x + B_d \delta u + L z
+           + \Gamma \big(f(x_s, u, d) - A_{c,s} \delta x - B_{c,s} \delta u\big),
+           \qquad \Gamma = \int_0^{dt} e^{A_c t}\,dt\; E_s
+
+(``E_s`` the structural states' columns; ``d`` the identified radiation and excitation models'
+loads).  Where the model is linear the bracket is zero and the observer is the scheduled linear
+one; the gain ``L`` and the innovation covariance stay those of the grid.  A constant-gain
+extended Kalman predictor, in effect, at one evaluation of ``f`` per step (the covariance
+propagation of a full EKF, 108^3 per step, was not needed: the residual whiteness below is
+reached without it).  A mooring load linearized about the scheduled point instead of the
+catenary was measured too and is not enough (CUSUM 94-100 nats in the same 12 m/s runs).
+
 **Residuals.**  ``z = y - y_hat`` and ``d2 = z^T S(v_s)^-1 z`` with ``S = C P C^T + R`` the model's
 innovation covariance at the scheduling wind: whitened by the model, not by a calibration, so the
 same statistics hold over the whole envelope (:mod:`fowtfd.fd.cusum` runs on ``d2``).
@@ -94,6 +115,52 @@ class ScheduledObserver:
     wind_models: tuple
     turbulence_class: str
     meta: dict = field(default_factory=dict)
+    # the nonlinear prediction (module docstring); None: the linear LPV observer
+    Acs: np.ndarray | None = None        # (G, 13, n) structural rows of the continuous A
+    Bcs: np.ndarray | None = None        # (G, 13, m) and of B
+    Gam: np.ndarray | None = None        # (G, n, 13) int_0^dt e^(A t) dt, structural columns
+    hydro: dict | None = None            # rad_C, exc_C, exc_D, slices of the hydro states
+    model_source: tuple | None = None    # (config, db, A_inf correction): rebuilds f_nl
+
+    def __getstate__(self):              # the compiled structural model is rebuilt, not pickled
+        st = dict(self.__dict__)
+        st["meta"] = {k: v for k, v in self.meta.items() if k not in ("fused", "f_nl", "lib")}
+        return st
+
+    @property
+    def nonlinear(self) -> bool:
+        return self.Gam is not None
+
+    def structural_function(self):
+        """The nonlinear structural dynamics ``f(x_s, [pitch, wind, torque], d) -> x_s'`` of the
+        healthy model, compiled (:func:`structural_dynamics`), built once per process."""
+        if "f_nl" not in self.meta:
+            self.meta["f_nl"] = structural_dynamics(*self.model_source)
+        return self.meta["f_nl"]
+
+    def run_compiled(self, U: np.ndarray, Y: np.ndarray, wind0: float | None = None) -> dict:
+        """:meth:`run` through the generated C library (:mod:`.codegen_scheduled`; built once per
+        process, cached by its source's hash): ``z``, ``d2`` (NaN where the update was skipped),
+        ``wind_hat``, ``outside_envelope``; agrees with :meth:`run` to 1e-12
+        (``tests/test_scheduled_observer.py``) at a fifth of its time."""
+        from ..fd.cusum import CusumParams
+        from .codegen_scheduled import build_scheduled
+        if "lib" not in self.meta:          # the CUSUM is not used here: no threshold needed
+            none = CusumParams(p=len(self.output_names), variance_ratio=4.0,
+                               threshold=float(np.finfo(float).max), target_mtbfa_s=1.0,
+                               beta=1.0, u=0.0,
+                               rate_above_u_per_s=0.0, healthy_seconds=0.0, excursions=0,
+                               extrapolation_factor=0.0, max_healthy=0.0)
+            self.meta["lib"] = build_scheduled(self, none)
+        v = float(np.median(self.winds) if wind0 is None else wind0)
+        c = self.meta["lib"].run(U, Y, v)
+        d2 = np.where(c["status"] == 0, c["d2"], np.nan)
+        return {"z": c["z"], "d2": d2, "wind_hat": c["wind_hat"],
+                "outside_envelope": c["outside"]}
+
+    def structural_casadi(self):
+        """The CasADi Function behind :meth:`structural_function` (for the generated C)."""
+        return structural_casadi(*self.model_source)
 
     @property
     def n(self) -> int:
@@ -133,6 +200,10 @@ class ScheduledObserver:
         x[self.wind_state] = v
         vs, beta = v, self.dt / self.schedule_filter_s
         M = self.fused()
+        nl = self.nonlinear
+        if nl:
+            f_nl, h = self.structural_function(), self.hydro
+            rs, ws = h["radiation"], h["excitation"]
         z, d2 = np.zeros((N, p)), np.zeros(N)
         wind_hat, wind_sched = np.empty(N), np.empty(N)
         X = np.empty((N, self.n))
@@ -150,7 +221,15 @@ class ScheduledObserver:
                 Si = b * self.S_inv[i] + a * self.S_inv[i + 1]
                 z[k], d2[k] = zk, zk @ Si @ zk
                 w = np.concatenate([dx, du, zk + self.C @ dx])
-                dx = b * (M[i] @ w) + a * (M[i + 1] @ w)
+                dxn = b * (M[i] @ w) + a * (M[i + 1] @ w)
+                if nl:             # what the linear model misses, held over the step
+                    d = np.concatenate([h["exc_C"] @ x[ws] + h["exc_D"] * U[k, 2],
+                                        h["rad_C"] @ x[rs]])
+                    f = f_nl(x[:13], np.array([U[k, 0], x[self.wind_state], U[k, 1]]), d)
+                    f_lin = (b * self.Acs[i] + a * self.Acs[i + 1]) @ dx + \
+                        (b * self.Bcs[i] + a * self.Bcs[i + 1]) @ du
+                    dxn += (b * self.Gam[i] + a * self.Gam[i + 1]) @ (f - f_lin)
+                dx = dxn
             else:                  # prediction only; d2 is NaN there (a CUSUM holds)
                 d2[k] = np.nan
                 dx = b * (self.A[i] @ dx) + a * (self.A[i + 1] @ dx)
@@ -161,7 +240,8 @@ class ScheduledObserver:
 
 
 def _augment(lin, wm: WindModel, dt: float):
-    """The wind-as-a-state model of ``lin``, discretized (ZOH): (Ad, Bd, C, keep)."""
+    """The wind-as-a-state model of ``lin``, discretized (ZOH): (Ad, Bd, C, keep, Aa, Ba, Gam)
+    with the continuous ``Aa``, ``Ba`` and ``Gam = int_0^dt e^(Aa t) dt [:, :13]``."""
     A, B, C = lin.A, lin.B, lin.C
     n = A.shape[0]
     iw = list(lin.input_names).index("wind_speed")
@@ -172,31 +252,59 @@ def _augment(lin, wm: WindModel, dt: float):
     M = np.zeros((n + 1 + len(keep),) * 2)
     M[:n + 1, :n + 1], M[:n + 1, n + 1:] = Aa * dt, Ba * dt
     E = scipy.linalg.expm(M)
-    return E[:n + 1, :n + 1], E[:n + 1, n + 1:], np.hstack([C, np.zeros((C.shape[0], 1))]), keep
+    Mg = np.zeros((n + 1 + 13,) * 2)
+    Mg[:n + 1, :n + 1], Mg[:n + 1, n + 1:] = Aa * dt, np.eye(n + 1)[:, :13] * dt
+    Gam = scipy.linalg.expm(Mg)[:n + 1, n + 1:]
+    return (E[:n + 1, :n + 1], E[:n + 1, n + 1:], np.hstack([C, np.zeros((C.shape[0], 1))]),
+            keep, Aa, Ba, Gam)
+
+
+def structural_casadi(config, db, a_inf_correction):
+    """``f(x_s (13), [pitch, wind, torque], d (12: wave load, radiation load)) -> x_s'``: the
+    healthy open-loop model of :mod:`fowtfd.models.fowt`, its implicit catenary included."""
+    import casadi as ca
+    from ..models.fowt import fowt_model
+    from ..models.mooring.faults import fault_parameters
+    model = fowt_model(config, db=db, added_mass_inf_correction=a_inf_correction)
+    xs, u, d = ca.MX.sym("x", model.nx), ca.MX.sym("u", 3), ca.MX.sym("d", 12)
+    p = ca.DM(fault_parameters((), config.mooring.n_lines))
+    return ca.Function("sched_structural", [xs, u, d], [model.f(xs, u, d, p)[0]])
+
+
+def structural_dynamics(config, db, a_inf_correction):
+    """:func:`structural_casadi` generated as C, compiled once (:mod:`fowtfd.codegen`) and
+    called directly (a few microseconds per step): ``f(x, u, d) -> x'`` on numpy arrays."""
+    from ..codegen import DirectCall, compile_function
+    f = structural_casadi(config, db, a_inf_correction)
+    call = DirectCall(compile_function(f, name=f.name()), f)
+    return lambda *args: call(*args)[0].ravel()
 
 
 def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: str = "B",
                               dt: float = 0.1, tuning: ObserverTuning = DEFAULT_TUNING,
-                              accel_scale: float = 3.0, near_rated_scale: float = 10.0,
+                              accel_scale: float = 3.0, near_rated_scale: float | None = None,
                               near_rated_until_m_s: float = 13.0,
                               schedule_filter_s: float = 10.0,
                               preview_error_std_m: float = 0.0, preview_error_scale: float = 1.0,
+                              nonlinear: bool = True,
                               ident=None, db=None, progress=None) -> ScheduledObserver:
     """Linearize at every wind of ``winds`` and design each point's wind-estimating Kalman
-    predictor.  ``accel_scale`` multiplies the paper observer's process noise on the velocity
-    states, which stands for what the linear models miss.  Chosen by measurement on class-B runs:
-    at 16-24 m/s a scale of 3 whitens the residual best (normalised innovation squared 2.8-2.95
-    for 3 outputs; 1 gave 3.5-4.2).  At 12 m/s, where the wind crosses rated and the rotor
-    leaves the steady manifold the grid is built on, 3 let the CUSUM climb to 270-480 nats in
-    some healthy runs (a finer grid near rated did not help); 10 holds it below 11 nats there.
-    10 everywhere, though, lost the breaks of the slack lines 2 and 3 at 16 m/s.  So the grid
-    points up to ``near_rated_until_m_s`` (13 m/s) use ``near_rated_scale`` (10), those from
-    1 m/s above it ``accel_scale`` (3), linear in between: the detector is deliberately more
-    cautious near rated.  The wind state's process noise is its shaping filter's,
-    ``2 sigma_R^2 dt / tau``."""
+    predictor; ``nonlinear`` (default) adds the nonlinear prediction (module docstring).
+
+    ``accel_scale`` multiplies the paper observer's process noise on the velocity states, which
+    stands for what the models miss.  Chosen by measurement on class-B runs: at 16-24 m/s a
+    scale of 3 whitens the residual best (normalised innovation squared 2.8-2.95 for 3 outputs;
+    1 gave 3.5-4.2).  ``near_rated_scale`` (default: ``accel_scale``) applies to the grid points
+    up to ``near_rated_until_m_s``, blended linearly over the next 1 m/s.  The linear observer
+    (``nonlinear=False``) needs 10 there: with 3 its CUSUM climbed to 270-480 nats in healthy
+    12 m/s runs, where the rotor leaves the steady manifold the grid is built on (10 held it
+    below 11 nats but lost the breaks of the slack lines 2 and 3).  With the nonlinear
+    prediction, 3 everywhere holds the same runs below 10 nats (``docs/detection_turbulence.md``).
+    The wind state's process noise is its shaping filter's, ``2 sigma_R^2 dt / tau``."""
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
+    near_rated_scale = accel_scale if near_rated_scale is None else near_rated_scale
     winds = np.asarray(sorted(float(w) for w in winds))
     if len(winds) < 2 or np.any(np.diff(winds) <= 0):
         raise InputError("scheduling winds", winds.tolist(), "at least two increasing speeds")
@@ -204,14 +312,15 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
         raise InputError("schedule_filter_s", schedule_filter_s, "(0, 600] s")
     db = db if db is not None else load_database()
     ident = ident if ident is not None else identification_for(db)
-    stacks = {k: [] for k in ("A", "B", "L", "S_inv", "x_op", "u_op", "y_op")}
+    stacks = {k: [] for k in ("A", "B", "L", "S_inv", "x_op", "u_op", "y_op", "Acs", "Bcs",
+                              "Gam")}
     models, C, lin = [], None, None
     for v in winds:
         if progress:
             progress(f"linearizing at {v:g} m/s")
         lin = linearize(config, float(v), ident=ident, db=db)
         wm = rews_wind_model(config, float(v), turbulence_class)
-        Ad, Bd, C, keep = _augment(lin, wm, dt)
+        Ad, Bd, C, keep, Aa, Ba, Gam = _augment(lin, wm, dt)
         n = Ad.shape[0]
         R = np.diag(tuning.measurement_std(lin.output_names) ** 2)
         q = np.full(n, tuning.state_floor)
@@ -237,15 +346,28 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
             raise FowtfdError(f"wind-estimating observer at {v:g} m/s unstable (rho {rho:.6f})")
         for key, val in (("A", Ad), ("B", Bd), ("L", L), ("S_inv", np.linalg.inv(S)),
                          ("x_op", np.append(lin.x_op, v)), ("u_op", lin.u_op[keep]),
-                         ("y_op", lin.y_op)):
+                         ("y_op", lin.y_op), ("Acs", Aa[:13]), ("Bcs", Ba[:13]),
+                         ("Gam", Gam)):
             stacks[key].append(val)
         models.append(wm)
     names = tuple(lin.input_names[j] for j in keep)
+    nl = {}
+    if nonlinear:
+        rs, ws = lin.blocks["radiation"], lin.blocks["excitation"]
+        nl = {"hydro": {"rad_C": np.asarray(ident.radiation.C, float),
+                        "exc_C": np.asarray(ident.excitation.C, float),
+                        "exc_D": np.asarray(ident.excitation.D, float).ravel(),
+                        "radiation": rs, "excitation": ws},
+              "model_source": (config, db, np.asarray(
+                  ident.radiation.added_mass_inf_correction, float))}
+    else:
+        for k in ("Acs", "Bcs", "Gam"):
+            stacks.pop(k)
     return ScheduledObserver(winds=winds, C=C, input_names=names,
                              output_names=tuple(lin.output_names), dt=dt, delay_s=lin.delay_s,
                              schedule_filter_s=schedule_filter_s, wind_models=tuple(models),
                              turbulence_class=turbulence_class,
                              meta={"accel_scale": accel_scale, "near_rated_scale": near_rated_scale,
                                    "near_rated_until_m_s": near_rated_until_m_s,
-                                   "states": int(C.shape[1])},
-                             **{k: np.array(v) for k, v in stacks.items()})
+                                   "states": int(C.shape[1]), "nonlinear": bool(nonlinear)},
+                             **nl, **{k: np.array(v) for k, v in stacks.items()})

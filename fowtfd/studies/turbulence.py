@@ -77,7 +77,7 @@ def _one(spec):
     m = measure(run, seed=seed, run_id=run_id, preview_horizon_s=sobs.delay_s)
     U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
     Y = np.column_stack([m[n] for n in sobs.output_names])
-    o = sobs.run(U, Y, wind0=wind)
+    o = sobs.run_compiled(U, Y, wind0=wind)          # the generated C library
     k0 = c["k_settle"]
     out = {"spec": {k: v for k, v in spec.items() if k != "fault"}, "status": run.status,
            "fault": str(fault) if fault else "", "d2": o["d2"].astype(np.float64),
@@ -115,7 +115,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                          calibration_runs: int = 4, healthy_runs: int = 4, fault_seeds: int = 2,
                          target_years: float = 1.0, far: float = 0.01, jobs: int | None = None,
                          preview: str | None = "radar", schedule_winds=range(8, 26),
-                         progress: bool = True) -> dict:
+                         observer_model: str = "nonlinear", progress: bool = True) -> dict:
     global _CTX
     from ..identify import identification_for
     from ..linearize import linearize
@@ -138,6 +138,9 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         if not (isinstance(v, int) and lo <= v <= 10000):
             raise InputError(name, v, f"an integer in [{lo}, 10000]")
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
+    if observer_model not in ("nonlinear", "linear"):
+        raise InputError("--observer-model", observer_model, "nonlinear or linear")
+    linear = observer_model == "linear"
     if preview is not None:
         if preview not in ("perfect", "radar", "none"):
             raise InputError("--preview", preview, "perfect, radar or none")
@@ -151,11 +154,15 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     m0 = (SEA["hs"] / 4) ** 2
     var_e = {"perfect": 0.0, "radar": 2 * (1 - g) * m0, "none": m0}[s.wave_preview]
     _log(f"designing the scheduled wind-estimating observer ({lo:g}-{hi:g} m/s, preview "
-         f"'{s.wave_preview}')", progress)
+         f"'{s.wave_preview}', {observer_model} prediction)", progress)
+    # the linear observer needs the cautious process noise near rated (design's docstring)
     sobs = design_scheduled_observer(config, winds=schedule_winds,
                                      turbulence_class=turbulence_class,
                                      ident=ident, db=db, preview_error_std_m=math.sqrt(var_e),
-                                     preview_error_scale=10.0)
+                                     preview_error_scale=10.0, nonlinear=not linear,
+                                     near_rated_scale=10.0 if linear else None)
+    _log("generating and compiling its C library (cached)", progress)
+    sobs.run_compiled(np.zeros((1, 3)), np.zeros((1, 3)))     # built before the workers fork
     paper_obs, tension = {}, {}
     from ..models.steady import steady_state
     for w in winds:
@@ -196,14 +203,18 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         _CTX = None
     summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, duration_s, settle_s)
     _log("the paper's conditions: constant 16 m/s, perfect preview, cases 1-4", progress)
-    summary["paper_conditions"] = _paper_conditions(config, plant, cus, ident, db, seed)
+    summary["paper_conditions"] = _paper_conditions(config, plant, cus, ident, db, seed,
+                                                    not linear)
     summary.update({"winds_m_s": list(winds), "turbulence_class": turbulence_class,
                     "seed": seed, "duration_s": duration_s, "settle_s": settle_s,
                     "wave_preview": s.wave_preview, "preview_error_std_m": math.sqrt(var_e),
                     "cusum": cus.to_dict(), "target_years": target_years,
                     "calibration_hours": cus.healthy_seconds / 3600,
                     "scheduled_observer": {"winds": sobs.winds.tolist(), "states": sobs.n,
-                                           "inputs": list(sobs.input_names)},
+                                           "inputs": list(sobs.input_names),
+                                           "prediction": observer_model,
+                                           "accel_scale": sobs.meta["accel_scale"],
+                                           "near_rated_scale": sobs.meta["near_rated_scale"]},
                     "paper_thresholds": {str(w): o.detector.threshold
                                          for w, o in paper_obs.items()},
                     "seconds": time.perf_counter() - t0, "out_dir": str(out_dir)})
@@ -213,7 +224,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     return summary
 
 
-def _paper_conditions(config, plant, cus, ident, db, seed):
+def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True):
     """The paper's case study with the new detector: constant 16 m/s, the perfect 14 s preview,
     faults at 1500 s; the observer designed for that preview, the CUSUM threshold as calibrated
     in turbulence (one false alarm per budget)."""
@@ -222,7 +233,8 @@ def _paper_conditions(config, plant, cus, ident, db, seed):
     from .paper import PAPER_CASES
     cfg = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
                                                                   wave_preview="perfect"))
-    sobs = design_scheduled_observer(cfg, winds=range(13, 20), ident=ident, db=db)
+    sobs = design_scheduled_observer(cfg, winds=range(13, 20), ident=ident, db=db,
+                                     nonlinear=nonlinear)
     k0, kf = int(round(200.0 / plant.dt)), int(round(1500.0 / plant.dt))
     out = {}
     cases = {"healthy": None, **{c: v for c, v in PAPER_CASES.items()}}
@@ -234,7 +246,7 @@ def _paper_conditions(config, plant, cus, ident, db, seed):
         m = measure(run, cfg.sensors, seed=seed, run_id=0 if v is None else key,
                     preview_horizon_s=sobs.delay_s)
         U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
-        o = sobs.run(U, np.column_stack([m[n] for n in sobs.output_names]), wind0=16.0)
+        o = sobs.run_compiled(U, np.column_stack([m[n] for n in sobs.output_names]), wind0=16.0)
         g = np.zeros(len(o["d2"]))
         g[k0:] = cusum(o["d2"][k0:], cus.p, cus.variance_ratio)
         first = first_alarm(g, cus.threshold, k0)
@@ -327,12 +339,17 @@ def _write(out, s, results, cus, k0):
                 gr.create_dataset("d2", data=r["d2"].astype(np.float32))
                 gr.create_dataset("cusum", data=r["g"].astype(np.float32))
     fa = s["false_alarms"]
+    so = s["scheduled_observer"]
     lines = [f"# fowtfd: fault detection in turbulence (class {s['turbulence_class']}, "
              f"preview '{s['wave_preview']}', no wind sensor)", "",
+             f"New detector: {so['prediction']} prediction, {so['states']} states, scheduled over "
+             f"{so['winds'][0]:g}-{so['winds'][-1]:g} m/s (process-noise scale "
+             f"{so['accel_scale']:g}, {so['near_rated_scale']:g} near rated).", "",
              f"CUSUM threshold {s['cusum']['threshold']:.2f} nats for one false alarm per "
              f"{s['target_years']:g} year(s), from {s['calibration_hours']:.1f} calibration hours "
              f"(extrapolated x{s['cusum']['extrapolation_factor']:.0f}; tail scale "
-             f"{s['cusum']['beta']:.2f} nats).", "",
+             f"{s['cusum']['beta']:.2f} nats; 90 % interval of the threshold "
+             f"{s['cusum']['threshold_90'][0]:.1f}-{s['cusum']['threshold_90'][1]:.1f} nats).", "",
              f"## False alarms in {s['healthy_hours']:.1f} healthy hours "
              f"({', '.join(f'{w:g}' for w in s['winds_m_s'])} m/s)", "",
              "| detector | false alarms | per hour |", "| --- | --- | --- |"]
