@@ -1,7 +1,10 @@
 """Benchmark: one step of the generated scheduled, wind-estimating observer with its CUSUM (the
 library ``fowtfd study turbulence`` checks), in instructions (valgrind's callgrind, stable on a
 noisy machine) and ns per step, against its multiply-adds: two fused products of
-``n x (n + m + p)`` (the two grid points it interpolates between), ``C dx`` and the interpolations.
+``n x (n + m + p)`` (the two grid points it interpolates between), ``C dx`` and the interpolations;
+with the nonlinear prediction (the default) also the residual's products (``Acs``, ``Bcs``,
+``Gam``, the hydrodynamic loads) and, counted apart, the structural model's CasADi C
+(``casadi_f0``: the BEM rotor, the rigid body, three implicit catenaries by Newton).
 
 Prints one JSON object.  Run: ``.venv/bin/python benchmarks/bench_sched_observer.py``.
 """
@@ -70,15 +73,24 @@ def main():
                           "note": "callgrind could not run this build"}
             continue
         res[label] = {"ns_per_step": ns, "instructions_per_step": instr}
+        if sobs.nonlinear:
+            res[label]["structural_model_instructions_per_step"] = instructions_per_call(
+                exe, "casadi_f0", 2000, work / f"cg_{label}_f0.out")
     t_build = time.perf_counter() - t0
     G, n, m = sobs.B.shape
     p = sobs.C.shape[0]
     macs = 2 * n * (n + m + p) + p * n + 2 * n + p * p
+    if sobs.nonlinear:                     # Acs dx, Bcs du, Gam r at both points; the loads
+        ns_, h = sobs.Gam.shape[2], sobs.hydro
+        macs += 2 * ns_ * (n + m) + 2 * n * ns_ + 6 * (h["rad_C"].shape[1] + h["exc_C"].shape[1])
     print(json.dumps({
         "benchmark": "scheduled_observer_step", "grid_points": G, "states": n, "inputs": m,
-        "outputs": p, "multiply_adds_per_step": macs, **res,
-        "instructions_per_multiply_add_O2": (res["O2"]["instructions_per_step"] / macs
-                                             if res["O2"]["instructions_per_step"] else None),
+        "outputs": p, "nonlinear_prediction": sobs.nonlinear,
+        "multiply_adds_per_step": macs, **res,
+        "instructions_per_multiply_add_O2": (
+            (res["O2"]["instructions_per_step"]
+             - (res["O2"].get("structural_model_instructions_per_step") or 0)) / macs
+            if res["O2"]["instructions_per_step"] else None),
         "library_bytes": (work / "fowtfd_sched.c").stat().st_size,
         "design_seconds": t_design, "codegen_compile_seconds": t_build,
         "machine": platform.processor() or platform.machine(), "cpus": os.cpu_count()}))

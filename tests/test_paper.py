@@ -118,9 +118,9 @@ def test_turbulence_study_short(config, tmp_path):
     assert abs(rows["L2 anchor 250 m"]["fairlead_tension_change_kN"]) < 20
     assert abs(rows["L1 fairlead"]["fairlead_tension_change_kN"]) > 1000
     assert s["cusum"]["extrapolation_factor"] > 1000 and s["healthy_hours"] > 0.1
-    pc = s["paper_conditions"]
-    assert pc["healthy_false_alarms"] == 0
-    assert all(pc[f"case_{c}"]["detection_s"] is not None for c in (1, 2, 3))
+    for pc in s["paper_conditions"].values():          # wind estimated, wind given
+        assert pc["healthy_false_alarms"] == 0
+        assert all(pc[f"case_{c}"]["detection_s"] is not None for c in (1, 2, 3))
     for name in ("summary.json", "summary.md", "results.h5", "turbulence_study.png"):
         assert (tmp_path / name).exists()
     json.loads((tmp_path / "summary.json").read_text())

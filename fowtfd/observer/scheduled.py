@@ -8,13 +8,13 @@ those of the rotor-averaged IEC Kaimal spectrum of the design class at that wind
 (:func:`rews_wind_model`: ``sigma_R^2 = int S_R``, ``tau = S_R(0) / (4 sigma_R^2)``).  The rotor is
 the anemometer: rotor speed, blade pitch and generator torque (and the platform's motion) tell the
 Kalman filter what the wind did.  Inputs: blade pitch, generator torque, previewed elevation;
-outputs: as the linear model's (rotor speed, surge, pitch).  Chosen by measurement over an
-extended Kalman filter on the CasADi rotor: the linear wind state already tracks the class-B REWS
-at 16 m/s with a correlation of 0.98 (error std 0.26-0.33 m/s) and whitened residuals whose
-squared norm follows chi-square(3) to 1e-4 in its tail, at the cost of one matrix-vector product.
+outputs: as the linear model's (rotor speed, surge, pitch).  At 16 m/s the linear wind state
+alone tracks the class-B REWS with a correlation of 0.98 (error std 0.26-0.33 m/s) and whitened
+residuals whose squared norm follows chi-square(3) to 1e-4 in its tail; near rated it does not,
+hence the nonlinear prediction below.
 
-**Scheduling.**  One such model per wind speed of a grid (``winds``, 11-25 m/s by default:
-rated and above, where the pitch loop and the platform change most), each with its own operating
+**Scheduling.**  One such model per wind speed of a grid (``winds``, 11-25 m/s by default;
+the turbulence study uses 8-25), each with its own operating
 point, Kalman gain and innovation covariance.  Between grid points everything is interpolated
 linearly in the scheduling wind, which is the wind estimate filtered over ``schedule_filter_s``
 (10 s: the scheduling must not follow the wave-frequency error of the estimate).  The state is
@@ -286,7 +286,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                               near_rated_until_m_s: float = 13.0,
                               schedule_filter_s: float = 10.0,
                               preview_error_std_m: float = 0.0, preview_error_scale: float = 1.0,
-                              nonlinear: bool = True,
+                              nonlinear: bool = True, wind_known: bool = False,
                               ident=None, db=None, progress=None) -> ScheduledObserver:
     """Linearize at every wind of ``winds`` and design each point's wind-estimating Kalman
     predictor; ``nonlinear`` (default) adds the nonlinear prediction (module docstring).
@@ -300,7 +300,9 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     12 m/s runs, where the rotor leaves the steady manifold the grid is built on (10 held it
     below 11 nats but lost the breaks of the slack lines 2 and 3).  With the nonlinear
     prediction, 3 everywhere holds the same runs below 10 nats (``docs/detection_turbulence.md``).
-    The wind state's process noise is its shaping filter's, ``2 sigma_R^2 dt / tau``."""
+    The wind state's process noise is its shaping filter's, ``2 sigma_R^2 dt / tau``;
+    ``wind_known``: none, for a constant wind that is given (the paper's conditions: start the
+    observer at it, ``run(..., wind0=...)``, and the wind state stays there)."""
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
@@ -329,7 +331,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
         acc = np.concatenate([[tuning.rotor_accel_std],
                               np.asarray(tuning.platform_accel_std, float)]) * scale
         q[0:7] = (acc * dt) ** 2
-        q[n - 1] = 2 * wm.sigma_m_s**2 * dt / wm.tau_s
+        q[n - 1] = 0.0 if wind_known else 2 * wm.sigma_m_s**2 * dt / wm.tau_s
         Q = np.diag(q)
         if preview_error_std_m > 0:          # the preview's error drives the excitation model
             b = Bd[:, -1:]
@@ -369,5 +371,6 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                              turbulence_class=turbulence_class,
                              meta={"accel_scale": accel_scale, "near_rated_scale": near_rated_scale,
                                    "near_rated_until_m_s": near_rated_until_m_s,
-                                   "states": int(C.shape[1]), "nonlinear": bool(nonlinear)},
+                                   "states": int(C.shape[1]), "nonlinear": bool(nonlinear),
+                                   "wind_known": bool(wind_known)},
                              **nl, **{k: np.array(v) for k, v in stacks.items()})

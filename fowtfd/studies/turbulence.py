@@ -133,10 +133,10 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         if not lo <= w <= hi:
             raise InputError("--turbulence-winds", w, f"mean winds inside the scheduled envelope "
                              f"{lo:g}-{hi:g} m/s")
-    for name, v, lo in (("--calibration-runs", calibration_runs, 1), ("--healthy-runs",
+    for name, v, least in (("--calibration-runs", calibration_runs, 1), ("--healthy-runs",
                         healthy_runs, 0), ("--fault-seeds", fault_seeds, 0)):
-        if not (isinstance(v, int) and lo <= v <= 10000):
-            raise InputError(name, v, f"an integer in [{lo}, 10000]")
+        if not (isinstance(v, int) and least <= v <= 10000):
+            raise InputError(name, v, f"an integer in [{least}, 10000]")
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
     if observer_model not in ("nonlinear", "linear"):
         raise InputError("--observer-model", observer_model, "nonlinear or linear")
@@ -227,14 +227,16 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
 def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True):
     """The paper's case study with the new detector: constant 16 m/s, the perfect 14 s preview,
     faults at 1500 s; the observer designed for that preview, the CUSUM threshold as calibrated
-    in turbulence (one false alarm per budget)."""
+    in turbulence (one false alarm per budget).  Twice: with the wind estimated (``wind_hat``,
+    as in turbulence) and with it given, as the paper's detector has it (``wind_known``)."""
     from ..models.sensors import measure
     from ..observer.scheduled import design_scheduled_observer
     from .paper import PAPER_CASES
     cfg = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
                                                                   wave_preview="perfect"))
-    sobs = design_scheduled_observer(cfg, winds=range(13, 20), ident=ident, db=db,
-                                     nonlinear=nonlinear)
+    variants = {v: design_scheduled_observer(cfg, winds=range(13, 20), ident=ident, db=db,
+                                             nonlinear=nonlinear, wind_known=v == "wind_known")
+                for v in ("wind_estimated", "wind_known")}
     k0, kf = int(round(200.0 / plant.dt)), int(round(1500.0 / plant.dt))
     out = {}
     cases = {"healthy": None, **{c: v for c, v in PAPER_CASES.items()}}
@@ -243,20 +245,24 @@ def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True):
                                              "fairlead" else FaultKind.ANCHOR,
                                              magnitude_m=v[2] or 0.0, time_s=1500.0),)
         run = plant.run(wind=16.0, duration_s=1600.0, seed=seed, faults=faults, **SEA)
-        m = measure(run, cfg.sensors, seed=seed, run_id=0 if v is None else key,
-                    preview_horizon_s=sobs.delay_s)
-        U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
-        o = sobs.run_compiled(U, np.column_stack([m[n] for n in sobs.output_names]), wind0=16.0)
-        g = np.zeros(len(o["d2"]))
-        g[k0:] = cusum(o["d2"][k0:], cus.p, cus.variance_ratio)
-        first = first_alarm(g, cus.threshold, k0)
-        if v is None:
-            out["healthy_false_alarms"] = int(first is not None)
-            continue
-        a = first_alarm(g, cus.threshold, kf)
-        out[f"case_{key}"] = {"fault": str(faults[0]), "paper_detection_s": v[3],
-                              "false_alarm_before": bool(first is not None and first < kf),
-                              "detection_s": None if a is None else (a - kf) * plant.dt}
+        for name, sobs in variants.items():
+            m = measure(run, cfg.sensors, seed=seed, run_id=0 if v is None else key,
+                        preview_horizon_s=sobs.delay_s)
+            U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
+            o = sobs.run_compiled(U, np.column_stack([m[n] for n in sobs.output_names]),
+                                  wind0=16.0)
+            g = np.zeros(len(o["d2"]))
+            g[k0:] = cusum(o["d2"][k0:], cus.p, cus.variance_ratio)
+            first = first_alarm(g, cus.threshold, k0)
+            res = out.setdefault(name, {})
+            if v is None:
+                res["healthy_false_alarms"] = int(first is not None)
+                res["healthy_max_cusum_nats"] = float(g.max())
+                continue
+            a = first_alarm(g, cus.threshold, kf)
+            res[f"case_{key}"] = {"fault": str(faults[0]), "paper_detection_s": v[3],
+                                  "false_alarm_before": bool(first is not None and first < kf),
+                                  "detection_s": None if a is None else (a - kf) * plant.dt}
     return out
 
 
@@ -383,13 +389,21 @@ def _write(out, s, results, cus, k0):
     pc = s.get("paper_conditions", {})
     if pc:
         lines += ["", "## The paper's conditions (constant 16 m/s, perfect preview, faults at "
-                  "1500 s; the same CUSUM threshold)", "", "| case | fault | new [s] | paper [s] |",
-                  "| --- | --- | --- | --- |"]
+                  "1500 s; the same CUSUM threshold)", "",
+                  "| case | fault | new, wind estimated [s] | new, wind given [s] | paper [s] |",
+                  "| --- | --- | --- | --- | --- |"]
+
+        def det(r):
+            return "not detected" if r["detection_s"] is None else f"{r['detection_s']:.1f}"
         for c in (1, 2, 3, 4):
-            r = pc[f"case_{c}"]
-            det = "not detected" if r["detection_s"] is None else f"{r['detection_s']:.1f}"
-            lines.append(f"| {c} | {r['fault']} | {det} | {r['paper_detection_s']:g} |")
-        lines.append(f"\nFalse alarms in the healthy run: {pc['healthy_false_alarms']}.")
+            we, wk = pc["wind_estimated"][f"case_{c}"], pc["wind_known"][f"case_{c}"]
+            lines.append(f"| {c} | {we['fault']} | {det(we)} | {det(wk)} | "
+                         f"{we['paper_detection_s']:g} |")
+        lines.append("\nFalse alarms in the healthy run: "
+                     f"{pc['wind_estimated']['healthy_false_alarms']} (wind estimated; largest "
+                     f"CUSUM {pc['wind_estimated']['healthy_max_cusum_nats']:.1f} nats), "
+                     f"{pc['wind_known']['healthy_false_alarms']} (wind given; "
+                     f"{pc['wind_known']['healthy_max_cusum_nats']:.1f} nats).")
     lines += ["", f"Scheduling samples outside the {s['scheduled_observer']['winds'][0]:g}-"
               f"{s['scheduled_observer']['winds'][-1]:g} m/s envelope (clipped, recorded): "
               f"{s['scheduling_samples_outside_envelope']}.", f"Total time {s['seconds']:.0f} s.",
