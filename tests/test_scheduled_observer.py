@@ -125,3 +125,18 @@ def test_generated_c_agrees_and_is_nan_safe(setup, turbulent, tmp_path, nonlinea
     r = sobs.run_compiled(U, Y, 16.0)                 # the study's path: the same library
     assert np.array_equal(np.isnan(r["d2"]), ~ok)
     assert np.max(np.abs(r["d2"][ok] - o["d2"][ok])) < 1e-9 * np.max(o["d2"][ok])
+
+
+def test_wind_given_stays_given(setup):
+    """``wind_known``: for the paper's conditions (constant wind, given) the wind state gets no
+    process noise, so started at the true wind it stays there to rounding, while the estimating
+    observer moves its wind with the waves' effect on the rotor."""
+    config, _, plant = setup
+    run = plant.run(wind=16.0, duration_s=300.0, hs=2.66, tp=7.42, seed=4)
+    known = design_scheduled_observer(config, winds=(15.0, 16.0, 17.0), wind_known=True)
+    est = design_scheduled_observer(config, winds=(15.0, 16.0, 17.0))
+    U, Y = _signals(run, known, config)
+    ok, oe = known.run(U, Y, wind0=16.0), est.run(U, Y, wind0=16.0)
+    assert np.max(np.abs(ok["wind_hat"] - 16.0)) < 1e-9
+    assert np.std(oe["wind_hat"][1000:]) > 1e-3
+    assert np.mean(ok["d2"][1000:]) < 4.0
