@@ -21,3 +21,17 @@ def instructions_per_call(exe, function: str, calls: int, out_file) -> float | N
         if function in line:
             return int(re.sub(r"[,\s].*", "", line.strip().replace(",", ""))) / calls
     return None
+
+
+def self_instructions(out_file, patterns, calls: int) -> float | None:
+    """Exclusive instructions of every function whose line in the profile ``out_file`` holds one
+    of ``patterns`` (e.g. a symbol prefix or a library's name), per call."""
+    ann = subprocess.run(["callgrind_annotate", "--inclusive=no", "--threshold=100",
+                          str(out_file)], capture_output=True, text=True)
+    if ann.returncode != 0:
+        return None
+    total = 0
+    for line in ann.stdout.splitlines():
+        if any(p in line for p in patterns) and re.match(r"\s*[\d,]+ ", line):
+            total += int(line.split()[0].replace(",", ""))
+    return total / calls

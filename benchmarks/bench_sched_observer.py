@@ -17,7 +17,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _callgrind import instructions_per_call
+from _callgrind import instructions_per_call, self_instructions
 from fowtfd.config import load_config
 from fowtfd.fd.cusum import CusumParams
 from fowtfd.observer.codegen_scheduled import generate_scheduled
@@ -73,9 +73,9 @@ def main():
                           "note": "callgrind could not run this build"}
             continue
         res[label] = {"ns_per_step": ns, "instructions_per_step": instr}
-        if sobs.nonlinear:
-            res[label]["structural_model_instructions_per_step"] = instructions_per_call(
-                exe, "casadi_f0", 2000, work / f"cg_{label}_f0.out")
+        if sobs.nonlinear:      # CasADi's functions (prefixed) and the libm they call
+            res[label]["structural_model_instructions_per_step"] = self_instructions(
+                work / f"cg_{label}.out", ("fowtfd_sched_sf_", "libm.so"), 2000)
     t_build = time.perf_counter() - t0
     G, n, m = sobs.B.shape
     p = sobs.C.shape[0]

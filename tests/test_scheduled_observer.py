@@ -119,7 +119,8 @@ def test_generated_c_agrees_and_is_nan_safe(setup, turbulent, tmp_path, nonlinea
     assert np.max(np.abs(c["d2"][ok] - o["d2"][ok])) < 1e-9 * np.max(o["d2"][ok])
     assert np.max(np.abs(c["g"] - g)) < 1e-9 * max(1.0, g.max())
     assert np.array_equal(c["alarm"] > 0, g > cal.threshold) and np.any(g > cal.threshold)
-    assert c["status"][5000] == 1 and c["status"].sum() == 1 and not ok[5000]
+    assert c["status"][5000] == 1 and np.sum(c["status"] == 1) == 1 and not ok[5000]
+    assert np.sum(c["status"] == 2) == o["nonlinear_dropped"]
     assert c["g"][5000] == c["g"][4999]
     assert c["outside"] == o["outside_envelope"]
     r = sobs.run_compiled(U, Y, 16.0)                 # the study's path: the same library
@@ -140,3 +141,18 @@ def test_wind_given_stays_given(setup):
     assert np.max(np.abs(ok["wind_hat"] - 16.0)) < 1e-9
     assert np.std(oe["wind_hat"][1000:]) > 1e-3
     assert np.mean(ok["d2"][1000:]) < 4.0
+
+
+def test_stays_finite_after_a_fault(setup):
+    """After a fairlead break the healthy model no longer holds: the nonlinear term is left out
+    of the steps beyond the gate, so the estimate stays that of the stable linear observer (it
+    diverged to d2 ~ 1e37 within 60-120 s of the fault without the gate) and d2 stays large."""
+    from fowtfd.models.mooring.faults import Fault, FaultKind
+    config, sobs, plant = setup
+    run = plant.run(wind=16.0, duration_s=900.0, hs=2.66, tp=7.42, seed=5,
+                    faults=(Fault(line=1, kind=FaultKind.FAIRLEAD, time_s=300.0),))
+    o = sobs.run(*_signals(run, sobs, config), wind0=16.0)
+    k = 3000
+    assert np.all(np.isfinite(o["x_hat"])) and np.all(np.isfinite(o["d2"][k:]))
+    assert o["nonlinear_dropped"] > 100 and np.median(o["d2"][k + 600:]) > 57
+    assert np.max(o["d2"][k + 600:]) < 1e8

@@ -5,7 +5,9 @@ One strict C99 file pair, ``fowtfd_sched.{h,c}``: the grid's tables as ``static 
 globals that change, a caller-owned state struct, and the step of
 :meth:`fowtfd.observer.scheduled.ScheduledObserver.run` followed by the CUSUM of
 :mod:`fowtfd.fd.cusum` (active from ``settle_steps`` on, as the study's).  A measurement or input
-that is not finite skips the update (prediction only, ``status`` 1; the CUSUM holds).  API::
+that is not finite skips the update (prediction only, ``status`` 1; the CUSUM holds); with the
+nonlinear prediction, a step whose ``d2`` is beyond the gate or whose structural model is not
+finite is the linear observer's (``status`` 2; see :mod:`.scheduled`).  API::
 
     void fowtfd_sched_init(fowtfd_sched_state *s, double wind0);
     int  fowtfd_sched_step(fowtfd_sched_state *s, const double u[3], const double y[3],
@@ -149,6 +151,7 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
     double w[NW], xo[NX], a, b, acc0, acc1, si, q = 0.0;
 #if NONLINEAR
     double r[NS];
+    int nlon = 0;
 #endif
     int i, n, j, c, ok = 1;
     locate(s->vs, &i, &a, &c);
@@ -172,17 +175,16 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
         if (!isfinite(w[NX + j])) ok = 0;
     }
     if (ok) {
-#if NONLINEAR
-        if (residual(s->x, u, w, i, a, r)) ok = 0;
-#endif
-    }
-    if (ok) {
         for (j = 0; j < NY; ++j) {
             for (n = 0; n < NY; ++n) {
                 si = b * SINV[((i) * NY + j) * NY + n] + a * SINV[((i + 1) * NY + j) * NY + n];
                 q += z[j] * si * z[n];
             }
         }
+#if NONLINEAR
+        /* beyond the gate, or where the model leaves its range: the linear observer's step */
+        nlon = q <= NLGATE && !residual(s->x, u, w, i, a, r);
+#endif
         for (n = 0; n < NX; ++n) {
             acc0 = 0.0;
             acc1 = 0.0;
@@ -191,9 +193,11 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
                 acc1 += M[((long)(i + 1) * NX + n) * NW + j] * w[j];
             }
 #if NONLINEAR
-            for (j = 0; j < NS; ++j) {
-                acc0 += GAM[((long)(i) * NX + n) * NS + j] * r[j];
-                acc1 += GAM[((long)(i + 1) * NX + n) * NS + j] * r[j];
+            if (nlon) {
+                for (j = 0; j < NS; ++j) {
+                    acc0 += GAM[((long)(i) * NX + n) * NS + j] * r[j];
+                    acc1 += GAM[((long)(i + 1) * NX + n) * NS + j] * r[j];
+                }
             }
 #endif
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
@@ -219,6 +223,9 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
     *g = s->g;
     *alarm = s->g > THRESHOLD;
     s->k += 1;
+#if NONLINEAR
+    if (ok && !nlon) return 2;
+#endif
     return ok ? 0 : 1;
 }
 
@@ -257,7 +264,8 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000)
     if sobs.nonlinear:                 # the structural model's C and the residual's tables
         h = sobs.hydro
         f = sobs.structural_casadi()
-        consts += (f"#define NS {sobs.Gam.shape[2]}\n#define NRAD {h['rad_C'].shape[1]}\n"
+        consts += (f"static const double NLGATE = {float(min(sobs.nl_gate, 1e300)).hex()};\n"
+                   f"#define NS {sobs.Gam.shape[2]}\n#define NRAD {h['rad_C'].shape[1]}\n"
                    f"#define RAD0 {h['radiation'].start}\n#define NEX {h['exc_C'].shape[1]}\n"
                    f"#define EX0 {h['excitation'].start}\n"
                    + "".join(f"#define SF_SZ_{k.upper()} {max(getattr(f, 'sz_' + k)(), 1)}\n"

@@ -44,6 +44,12 @@ extended Kalman predictor, in effect, at one evaluation of ``f`` per step (the c
 propagation of a full EKF, 108^3 per step, was not needed: the residual whiteness below is
 reached without it).  A mooring load linearized about the scheduled point instead of the
 catenary was measured too and is not enough (CUSUM 94-100 nats in the same 12 m/s runs).
+After a fault the healthy model's forces keep pulling the estimate where the plant is not, and
+with the nonlinear term it diverged within 60-120 s of the fault (d2 to 1e37, the catenary out
+of its range); so the term is left out of a step whose ``d2`` exceeds ``nl_gate`` (the
+chi-square(p) level exceeded once in 1e12 healthy samples, 57 for p = 3) or where it is not
+finite: the estimate is then the stable linear observer's, and ``nonlinear_dropped`` counts
+such steps.
 
 **Residuals.**  ``z = y - y_hat`` and ``d2 = z^T S(v_s)^-1 z`` with ``S = C P C^T + R`` the model's
 innovation covariance at the scheduling wind: whitened by the model, not by a calibration, so the
@@ -121,6 +127,7 @@ class ScheduledObserver:
     Gam: np.ndarray | None = None        # (G, n, 13) int_0^dt e^(A t) dt, structural columns
     hydro: dict | None = None            # rad_C, exc_C, exc_D, slices of the hydro states
     model_source: tuple | None = None    # (config, db, A_inf correction): rebuilds f_nl
+    nl_gate: float = math.inf            # d2 above which the nonlinear term is left out
 
     def __getstate__(self):              # the compiled structural model is rebuilt, not pickled
         st = dict(self.__dict__)
@@ -156,7 +163,8 @@ class ScheduledObserver:
         c = self.meta["lib"].run(U, Y, v)
         d2 = np.where(c["status"] == 0, c["d2"], np.nan)
         return {"z": c["z"], "d2": d2, "wind_hat": c["wind_hat"],
-                "outside_envelope": c["outside"]}
+                "outside_envelope": c["outside"],
+                "nonlinear_dropped": int(np.sum(c["status"] == 2))}
 
     def structural_casadi(self):
         """The CasADi Function behind :meth:`structural_function` (for the generated C)."""
@@ -207,7 +215,7 @@ class ScheduledObserver:
         z, d2 = np.zeros((N, p)), np.zeros(N)
         wind_hat, wind_sched = np.empty(N), np.empty(N)
         X = np.empty((N, self.n))
-        outside = 0
+        outside = dropped = 0
         for k in range(N):
             i, a, out = self._at(vs)
             outside += out
@@ -222,13 +230,18 @@ class ScheduledObserver:
                 z[k], d2[k] = zk, zk @ Si @ zk
                 w = np.concatenate([dx, du, zk + self.C @ dx])
                 dxn = b * (M[i] @ w) + a * (M[i + 1] @ w)
-                if nl:             # what the linear model misses, held over the step
+                if nl and d2[k] <= self.nl_gate:   # what the linear model misses, held
                     d = np.concatenate([h["exc_C"] @ x[ws] + h["exc_D"] * U[k, 2],
                                         h["rad_C"] @ x[rs]])
                     f = f_nl(x[:13], np.array([U[k, 0], x[self.wind_state], U[k, 1]]), d)
-                    f_lin = (b * self.Acs[i] + a * self.Acs[i + 1]) @ dx + \
-                        (b * self.Bcs[i] + a * self.Bcs[i + 1]) @ du
-                    dxn += (b * self.Gam[i] + a * self.Gam[i + 1]) @ (f - f_lin)
+                    r = f - ((b * self.Acs[i] + a * self.Acs[i + 1]) @ dx
+                             + (b * self.Bcs[i] + a * self.Bcs[i + 1]) @ du)
+                    if np.all(np.isfinite(r)):
+                        dxn += (b * self.Gam[i] + a * self.Gam[i + 1]) @ r
+                    else:
+                        dropped += 1
+                elif nl:
+                    dropped += 1
                 dx = dxn
             else:                  # prediction only; d2 is NaN there (a CUSUM holds)
                 d2[k] = np.nan
@@ -236,7 +249,7 @@ class ScheduledObserver:
             x = xo + dx
             vs += beta * (x[self.wind_state] - vs)
         return {"z": z, "d2": d2, "wind_hat": wind_hat, "wind_sched": wind_sched,
-                "outside_envelope": int(outside), "x_hat": X}
+                "outside_envelope": int(outside), "nonlinear_dropped": int(dropped), "x_hat": X}
 
 
 def _augment(lin, wm: WindModel, dt: float):
@@ -356,7 +369,11 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     nl = {}
     if nonlinear:
         rs, ws = lin.blocks["radiation"], lin.blocks["excitation"]
-        nl = {"hydro": {"rad_C": np.asarray(ident.radiation.C, float),
+        # beyond a residual the healthy model gives once in 1e12 samples, the plant is no longer
+        # the healthy model (a fault, after its alarm): the nonlinear term is left out so that
+        # the estimate stays that of the stable linear observer and never diverges
+        from scipy.stats import chi2
+        nl = {"nl_gate": float(chi2.isf(1e-12, C.shape[0])), "hydro": {"rad_C": np.asarray(ident.radiation.C, float),
                         "exc_C": np.asarray(ident.excitation.C, float),
                         "exc_D": np.asarray(ident.excitation.D, float).ravel(),
                         "radiation": rs, "excitation": ws},
