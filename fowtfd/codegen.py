@@ -23,7 +23,7 @@ import casadi as ca
 from .errors import FowtfdError
 
 __all__ = ["cache_dir", "generate_c", "compile_function", "CompiledFunction", "compile_library",
-           "DirectCall"]
+           "DirectCall", "c_table"]
 
 
 def cache_dir() -> Path:
@@ -42,6 +42,20 @@ def generate_c(functions: list[ca.Function], name: str, directory: Path) -> Path
         cg.add(f)
     cg.generate(str(directory) + os.sep)
     return directory / f"{name}.c"
+
+
+def c_table(name: str, values, *, float32: bool = False, per_line: int = 4) -> str:
+    """A flat ``static const`` C array of ``values`` in hexadecimal floating literals (the
+    numbers are the Python ones bit for bit; rounded once to float for ``float32``)."""
+    import numpy as np
+    flat = np.asarray(values, np.float32 if float32 else np.float64).ravel()
+    if not np.all(np.isfinite(flat)):
+        raise FowtfdError(f"table {name} has non-finite entries")
+    lit = (lambda v: float(v).hex() + "f") if float32 else (lambda v: float(v).hex())
+    body = ",\n".join("    " + ", ".join(lit(v) for v in flat[i:i + per_line])
+                       for i in range(0, len(flat), per_line))
+    return (f"static const {'float' if float32 else 'double'} {name}[{max(len(flat), 1)}] = "
+            f"{{\n{body if len(flat) else '    0'}\n}};\n")
 
 
 @dataclass(frozen=True)

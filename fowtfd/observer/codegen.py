@@ -2,10 +2,10 @@
 
 Layout of the output directory::
 
-    fowtfd_observer.h   the API: sizes as #defines, fowtfd_observer_t (state and work arrays,
-                        caller-owned: no heap, no global mutable state), init / reset / step / run / size
-    fowtfd_observer.c   CasADi's generated step (SX, cse; the matrices are compile-time constants)
-                        and the thin hand-written API around it
+    fowtfd_observer.h   the API: sizes and status codes as #defines, fowtfd_observer_t (state and
+                        work arrays, caller-owned: no heap, no global mutable state), init /
+                        reset / step / run / size; compiles as C++ too (extern "C")
+    fowtfd_observer.c   the observer's matrices as constant tables and the step as dense loops
     main.c              example: a few steps at the operating point
     replay.c            reads rows "u1..um y1..yp" from stdin, writes "y_hat_1..p z_1..p d alarm"
     Makefile            gcc -std=c99 -Wall -Wextra -Werror -pedantic -O2
@@ -13,68 +13,118 @@ Layout of the output directory::
 Signals are physical (SI: blade pitch rad, wind m/s, generator torque N m on the high-speed
 shaft, previewed wave elevation m; rotor speed rad/s, surge m, pitch rad): the operating point is
 subtracted inside.  ``fowtfd_observer_step`` returns 0 after a normal update, 1 when a measurement
-was not finite (prediction only: the state is not poisoned; ``z``, ``d`` and ``alarm`` are 0), 2 when
-an input was not finite (nothing is updated).
+(or its residual) was not finite (prediction only: the state is not poisoned; ``z``, ``d`` and
+``alarm`` are 0), 2 when an input was not finite (nothing is updated), 3 when finite but absurd
+inputs overflowed the update (the state is reset to the operating point): the state is finite
+after every call.
 
-CasADi's generated code is used as generated, with three textual edits so that it passes
-``-Wall -Wextra -Werror -pedantic``: its unused entry points are dropped, its internal symbols get
-the ``fowtfd_obs_`` prefix, and its unused work-array parameters are cast to void.
+The step is the one of :meth:`fowtfd.observer.Observer.step_function`: ``y_hat = C x``,
+``z = y - y_op - y_hat``, ``x+ = [A B L] [x; u - u_op; valid z]`` and the Mahalanobis distance of
+``z``.  The tables are hexadecimal floating literals (the Python numbers bit for bit, or rounded
+once to float with ``float32``); ``[A B L]`` is stored in blocks of ``RB`` rows, column-major
+inside a block, so that the product is ``n + m + p`` updates of ``RB`` contiguous accumulators: a
+fixed-length loop without a reduction, which compilers vectorise at ``-O2`` with no fast-math
+(the summation order of every row is the plain column order, so a vectorised build and a scalar
+one, e.g. a Cortex-M4F's, give the same bits).  CasADi's SX code of the same function (one
+straight-line multiply-add per matrix entry, every entry an immediate) cost 3.4 instructions per
+multiply-add and would not fit a microcontroller's flash; ``benchmarks/bench_observer.py``
+measures this one.
 """
 
 from __future__ import annotations
 
 import ctypes
 import os
-import re
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-import casadi as ca
 import numpy as np
 
-from ..codegen import compile_library
+from ..codegen import c_table, compile_library
 from ..errors import FowtfdError
+from . import DetectorParams
 
 __all__ = ["generate", "CompiledObserver", "build"]
 
 STRICT = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2")
 
 
-def _casadi_source(f: ca.Function, real: str) -> str:
-    with tempfile.TemporaryDirectory() as tmp:
-        cg = ca.CodeGenerator("obs.c", {"with_header": False, "casadi_real": real,
-                                        "casadi_int": "long"})
-        cg.add(f)
-        cg.generate(tmp + os.sep)
-        src = (Path(tmp) / "obs.c").read_text()
-    # keep CasADi's preamble and its internal function casadi_f0 (and helpers), drop the
-    # exported wrapper API (entry points, sparsity queries) that this library does not use
-    cut = src.find("CASADI_SYMBOL_EXPORT int observer_step(")
-    body = src[:cut] if cut > 0 else src
-    body = re.sub(r"CASADI_SYMBOL_EXPORT void \w+_casadi_version\(.*?\n}\n", "", body, flags=re.S)
-    body = re.sub(r"CASADI_SYMBOL_EXPORT int \w+_casadi_(int|real)_size\(void\).*?\n", "", body)
-    body = body.replace("#define CASADI_PREFIX(ID) obs_ ## ID", "#define CASADI_PREFIX(ID) fowtfd_obs_ ## ID")
-    body = body.replace('#ifdef __cplusplus\nextern "C" {\n#endif\n', "")
-    # sparsity patterns only the dropped entry points used
-    for name in re.findall(r"static const casadi_int (casadi_s\d+)\[", body):
-        if len(re.findall(rf"\b{name}\b", body)) <= 2:          # its #define and its definition
-            body = re.sub(rf"static const casadi_int {name}\[.*?;\n", "", body)
-            body = re.sub(rf"#define {name} CASADI_PREFIX\(\w+\)\n", "", body)
-    # unused parameters of the generated function
-    body = re.sub(r"(static int casadi_f0\(const casadi_real\*\* arg, casadi_real\*\* res, "
-                  r"casadi_int\* iw, casadi_real\* w, int mem\) \{\n)",
-                  r"\1  (void)iw; (void)w; (void)mem;\n", body)
-    return body
+#: rows per block of the state update: 16 accumulators (eight SSE2 / four AVX registers of
+#: doubles, sixteen of a Cortex-M4F's 32 single registers), a fixed-length axpy per column
+RB = 16
 
 
-def _header(obs, f: ca.Function, real: str) -> str:
+def _layout(obs):
+    """``G = [[A B L]; C [A B L]]`` (``n + p`` rows: the new state and its predicted output),
+    padded with zero rows to ``NP``, a multiple of ``RB``; per block of ``RB`` rows the columns
+    that are not all zero (a third of ``[A B L]`` is exact zeros: the excitation and radiation
+    states' blocks), each as ``RB`` contiguous numbers.  Returns ``(NP, strips, cols, start)``."""
+    n, m, p = obs.n, obs.B.shape[1], obs.C.shape[0]
+    G = np.hstack([obs.A, obs.B, obs.L])
+    rows = np.vstack([G, obs.C @ G])
+    nb = -(-(n + p) // RB)
+    full = np.zeros((nb * RB, n + m + p))
+    full[:n + p] = rows
+    strips, cols, start = [], [], [0]
+    for b in range(nb):
+        blk = full[b * RB:(b + 1) * RB]
+        keep = np.flatnonzero(np.any(blk != 0, axis=0))
+        strips.append(blk[:, keep].T)              # [column][row]
+        cols.extend(int(j) for j in keep)
+        start.append(len(cols))
+    return nb * RB, np.concatenate(strips), np.array(cols), np.array(start)
+
+
+def _tables(obs, float32: bool) -> str:
+    p = obs.C.shape[0]
+    det = obs.detector or DetectorParams.none(p)
+    NP, strips, cols, start = _layout(obs)
+    has_det = bool(np.isfinite(det.threshold))
+    thr = float(det.threshold) if has_det else 0.0
+    tab = lambda name, v: c_table(name, v, float32=float32)          # noqa: E731
+    ints = lambda name, v, t: (f"static const {t} {name}[{len(v)}] = {{\n    "      # noqa: E731
+                               + ",".join(("\n    " if i and i % 16 == 0 else " ") + str(int(x))
+                                          for i, x in enumerate(v)).strip() + "\n};\n")
+    return (f"#define NP {NP}\n"
+            + tab("FOWTFD_U_OP", obs.u_op) + tab("FOWTFD_Y_OP", obs.y_op)
+            + tab("FOWTFD_Z_MEAN", det.z_mean) + tab("FOWTFD_SIGMA_INV", det.sigma_inv)
+            + tab("FOWTFD_THRESHOLD", [thr])
+            + f"static const int FOWTFD_HAS_DETECTOR = {int(has_det)};\n"
+            + ints("FOWTFD_COL", cols, "unsigned short") + ints("FOWTFD_START", start, "int")
+            + tab("FOWTFD_G", strips))
+
+
+def _product() -> str:
+    """The block loop of the state update, the accumulators written out (so that they live in
+    registers: the compiler's SLP vectoriser packs them, a scalar FPU keeps them in its bank)."""
+    acc = [f"a{r}" for r in range(RB)]
+    lines = ["    for (b = 0; b < NP / RB; ++b) {",
+             "        const fowtfd_real *g = FOWTFD_G + (long)FOWTFD_START[b] * RB;",
+             "        fowtfd_real *o = xn + b * RB;",
+             "        fowtfd_real " + ", ".join(f"{a} = 0" for a in acc) + ";",
+             "        for (k = FOWTFD_START[b]; k < FOWTFD_START[b + 1]; ++k, g += RB) {",
+             "            const fowtfd_real wj = w[FOWTFD_COL[k]];"]
+    for r0 in range(0, RB, 4):
+        lines.append("            " + " ".join(f"{acc[r]} += g[{r}] * wj;"
+                                               for r in range(r0, min(r0 + 4, RB))))
+    lines.append("        }")
+    for r0 in range(0, RB, 4):
+        lines.append("        " + " ".join(f"o[{r}] = {acc[r]};" for r in range(r0, min(r0 + 4, RB))))
+    for r0 in range(0, RB, 4):          # column sums: a NaN or inf anywhere reaches them
+        lines.append("        " + " ".join(f"c[{r}] += {acc[r]};" for r in range(r0, min(r0 + 4, RB))))
+    lines.append("    }")
+    return "\n".join(lines) + "\n"
+
+
+def _header(obs, real: str) -> str:
     n, m, p = obs.n, obs.B.shape[1], obs.C.shape[0]
     names_u = ", ".join(obs.input_names)
     names_y = ", ".join(obs.output_names)
     return f"""/* fowtfd observer: steady-state Kalman predictor of the wave-excited linear model at
  * {obs.wind_speed_m_s:g} m/s (sample time {obs.dt:g} s) with the Mahalanobis fault detector.
- * Generated by fowtfd; C99, no dependency beyond the C standard library, no heap.
+ * Generated by fowtfd; C99 (the header also compiles as C++), no dependency beyond the C
+ * standard library (sqrt), no heap, no global mutable state.
  *
  * Inputs u (physical, SI): {names_u}
  *   (the wave elevation is the one {obs.delay_s:.3f} s ahead of the sample's time)
@@ -89,18 +139,32 @@ def _header(obs, f: ca.Function, real: str) -> str:
 #define FOWTFD_OBSERVER_NY {p}
 #define FOWTFD_OBSERVER_DT {obs.dt!r}
 #define FOWTFD_OBSERVER_PREVIEW_S {obs.delay_s!r}
-#define FOWTFD_OBSERVER_SZ_W {max(f.sz_w(), 1)}
-#define FOWTFD_OBSERVER_SZ_IW {max(f.sz_iw(), 1)}
+#define FOWTFD_OBSERVER_SZ_W {n + m + p + _layout(obs)[0]}
+#define FOWTFD_OBSERVER_SZ_IW 1
+
+/* Status codes of fowtfd_observer_step (also in the status array of fowtfd_observer_run). */
+#define FOWTFD_OBSERVER_OK 0          /* normal update */
+#define FOWTFD_OBSERVER_BAD_Y 1       /* a measurement (or its residual) not finite: prediction
+                                         only; z, d and alarm are 0 */
+#define FOWTFD_OBSERVER_BAD_U 2       /* an input (or its deviation) not finite: nothing updated,
+                                         no output written */
+#define FOWTFD_OBSERVER_RESET 3       /* the update overflowed: the state is reset to the
+                                         operating point (outputs of this step are written) */
 
 typedef {real} fowtfd_real;
 
 /* The caller owns this (stack, static or anywhere): state and work arrays. */
 typedef struct {{
     fowtfd_real x[FOWTFD_OBSERVER_NX];      /* state estimate, deviation from the operating point */
-    fowtfd_real w[FOWTFD_OBSERVER_SZ_W];    /* work array of the generated step */
-    long iw[FOWTFD_OBSERVER_SZ_IW];
+    fowtfd_real w[FOWTFD_OBSERVER_SZ_W];    /* [x; u - u_op; z] of the step, then the new state
+                                               and C times it (the next y_hat); padding */
+    long iw[FOWTFD_OBSERVER_SZ_IW];         /* unused (kept for the layout of earlier versions) */
     long steps;                             /* steps taken since init/reset */
 }} fowtfd_observer_t;
+
+#ifdef __cplusplus
+extern "C" {{
+#endif
 
 /* Start at the operating point (zero deviation). */
 void fowtfd_observer_init(fowtfd_observer_t *s);
@@ -108,8 +172,8 @@ void fowtfd_observer_init(fowtfd_observer_t *s);
 unsigned long fowtfd_observer_size(void);
 void fowtfd_observer_reset(fowtfd_observer_t *s);
 
-/* One sample: returns 0 (updated), 1 (non-finite measurement: prediction only), 2 (non-finite
- * input: nothing updated).  y_hat and z have FOWTFD_OBSERVER_NY entries; d and alarm may be NULL. */
+/* One sample: returns a status code above (0 after a normal update).  y_hat and z have
+ * FOWTFD_OBSERVER_NY entries; d and alarm may be NULL.  The state stays finite for any input. */
 int fowtfd_observer_step(fowtfd_observer_t *s, const fowtfd_real u[FOWTFD_OBSERVER_NU],
                          const fowtfd_real y[FOWTFD_OBSERVER_NY], fowtfd_real y_hat[FOWTFD_OBSERVER_NY],
                          fowtfd_real z[FOWTFD_OBSERVER_NY], fowtfd_real *d, int *alarm);
@@ -119,19 +183,28 @@ void fowtfd_observer_run(fowtfd_observer_t *s, long n, const fowtfd_real *u, con
                          fowtfd_real *y_hat, fowtfd_real *z, fowtfd_real *d, int *alarm,
                          int *status);
 
+#ifdef __cplusplus
+}}
+#endif
+
 #endif
 """
 
 
 _API = r"""
-/* ---------------------------------------------------------------- hand-written API */
-#include "fowtfd_observer.h"
+#define NX FOWTFD_OBSERVER_NX
+#define NU FOWTFD_OBSERVER_NU
+#define NY FOWTFD_OBSERVER_NY
+#define NW (NX + NU + NY)
+#define RB @RB@
 
 static int fowtfd_finite(fowtfd_real v) { return v == v && v - v == 0; }  /* not NaN, not inf */
 
 void fowtfd_observer_init(fowtfd_observer_t *s) {
     int i;
-    for (i = 0; i < FOWTFD_OBSERVER_NX; ++i) s->x[i] = 0;
+    for (i = 0; i < NX; ++i) s->x[i] = 0;
+    for (i = 0; i < FOWTFD_OBSERVER_SZ_W; ++i) s->w[i] = 0;
+    s->iw[0] = 0;
     s->steps = 0;
 }
 
@@ -139,29 +212,46 @@ void fowtfd_observer_reset(fowtfd_observer_t *s) { fowtfd_observer_init(s); }
 
 unsigned long fowtfd_observer_size(void) { return (unsigned long)sizeof(fowtfd_observer_t); }
 
-int fowtfd_observer_step(fowtfd_observer_t *s, const fowtfd_real u[FOWTFD_OBSERVER_NU],
-                         const fowtfd_real y[FOWTFD_OBSERVER_NY], fowtfd_real y_hat[FOWTFD_OBSERVER_NY],
-                         fowtfd_real z[FOWTFD_OBSERVER_NY], fowtfd_real *d, int *alarm) {
-    const fowtfd_real *arg[4];
-    fowtfd_real *res[5];
-    fowtfd_real x_next[FOWTFD_OBSERVER_NX], y_used[FOWTFD_OBSERVER_NY], valid = 1, dd = 0, al = 0;
-    int i, status = 0;
-    for (i = 0; i < FOWTFD_OBSERVER_NU; ++i)
-        if (!fowtfd_finite(u[i])) return 2;
-    for (i = 0; i < FOWTFD_OBSERVER_NY; ++i) {
-        y_used[i] = y[i];
-        if (!fowtfd_finite(y[i])) valid = 0;
+int fowtfd_observer_step(fowtfd_observer_t *s, const fowtfd_real u[NU], const fowtfd_real y[NY],
+                         fowtfd_real y_hat[NY], fowtfd_real z[NY], fowtfd_real *d, int *alarm) {
+    fowtfd_real *w = s->w;                 /* [x; u - u_op; z (0 when not valid)] */
+    fowtfd_real *xn = s->w + NW;           /* NP: the new state, C times it, zero padding */
+    fowtfd_real e[NY], c[RB], q = 0, dd = 0;
+    int i, j, b, k, valid = 1, status = FOWTFD_OBSERVER_OK, al = 0;
+    for (i = 0; i < NU; ++i) {
+        w[NX + i] = u[i] - FOWTFD_U_OP[i];
+        if (!fowtfd_finite(w[NX + i])) return FOWTFD_OBSERVER_BAD_U;
     }
-    if (!valid) {                 /* any finite value: the update is multiplied by valid = 0 */
-        for (i = 0; i < FOWTFD_OBSERVER_NY; ++i) y_used[i] = 0;
-        status = 1;
+    for (i = 0; i < NX; ++i) w[i] = s->x[i];
+    /* y_hat = C x + y_op (C x computed with the state, last step); z = (y - y_op) - C x */
+    for (i = 0; i < NY; ++i) {
+        const fowtfd_real yh = xn[NX + i];
+        y_hat[i] = yh + FOWTFD_Y_OP[i];
+        z[i] = (y[i] - FOWTFD_Y_OP[i]) - yh;
+        if (!fowtfd_finite(z[i])) valid = 0;
     }
-    arg[0] = s->x; arg[1] = u; arg[2] = y_used; arg[3] = &valid;
-    res[0] = x_next; res[1] = y_hat; res[2] = z; res[3] = &dd; res[4] = &al;
-    casadi_f0(arg, res, s->iw, s->w, 0);
-    for (i = 0; i < FOWTFD_OBSERVER_NX; ++i) s->x[i] = x_next[i];
+    if (valid) {                           /* the Mahalanobis distance of z */
+        for (i = 0; i < NY; ++i) e[i] = z[i] - FOWTFD_Z_MEAN[i];
+        for (i = 0; i < NY; ++i)
+            for (j = 0; j < NY; ++j) q += e[i] * FOWTFD_SIGMA_INV[i * NY + j] * e[j];
+        dd = q > 0 ? @SQRT@(q) : 0;
+        q = 0;
+        al = FOWTFD_HAS_DETECTOR && dd > FOWTFD_THRESHOLD[0];
+        for (i = 0; i < NY; ++i) w[NX + NU + i] = z[i];
+    } else {
+        for (i = 0; i < NY; ++i) z[i] = w[NX + NU + i] = 0;
+        status = FOWTFD_OBSERVER_BAD_Y;
+    }
+    /* [x+; C x+] = G w: per block of RB rows, one axpy of RB accumulators per column */
+    for (i = 0; i < RB; ++i) c[i] = 0;
+@PRODUCT@    for (i = 0; i < RB; ++i) q += c[i];
+    if (!fowtfd_finite(q)) {                             /* overflow (absurd but finite inputs): start again */
+        for (i = 0; i < NP; ++i) xn[i] = 0;
+        status = FOWTFD_OBSERVER_RESET;
+    }
+    for (i = 0; i < NX; ++i) s->x[i] = xn[i];
     if (d) *d = dd;
-    if (alarm) *alarm = al > 0.5;
+    if (alarm) *alarm = al;
     s->steps++;
     return status;
 }
@@ -171,13 +261,20 @@ void fowtfd_observer_run(fowtfd_observer_t *s, long n, const fowtfd_real *u, con
                          int *status) {
     long k;
     for (k = 0; k < n; ++k) {
-        int st = fowtfd_observer_step(s, u + k * FOWTFD_OBSERVER_NU, y + k * FOWTFD_OBSERVER_NY,
-                                      y_hat + k * FOWTFD_OBSERVER_NY, z + k * FOWTFD_OBSERVER_NY,
+        int st = fowtfd_observer_step(s, u + k * NU, y + k * NY, y_hat + k * NY, z + k * NY,
                                       d ? d + k : 0, alarm ? alarm + k : 0);
         if (status) status[k] = st;
     }
 }
 """
+
+
+def _source(obs, float32: bool) -> str:
+    return ("/* fowtfd observer: the step (generated by fowtfd; see fowtfd_observer.h). */\n"
+            "#include <math.h>\n#include \"fowtfd_observer.h\"\n\n" + _tables(obs, float32)
+            + _API.replace("@RB@", str(RB)).replace("@SQRT@", "sqrtf" if float32 else "sqrt")
+            .replace("@PRODUCT@", _product()))
+
 
 _MAIN = r"""/* Example: run the observer for a few samples at the operating point (built by make). */
 #include <stdio.h>
@@ -255,12 +352,11 @@ def generate(obs, out_dir: str | Path, *, float32: bool = False) -> dict:
     """Write the C library of ``obs`` (an :class:`fowtfd.observer.Observer`, with its detector)
     into ``out_dir``; returns the paths."""
     real = "float" if float32 else "double"
-    f = obs.step_function()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    src = _casadi_source(f, real) + _API
+    src = _source(obs, float32)
     fmt = (lambda v: f"{v!r}f") if float32 else repr
-    files = {"fowtfd_observer.h": _header(obs, f, real), "fowtfd_observer.c": src,
+    files = {"fowtfd_observer.h": _header(obs, real), "fowtfd_observer.c": src,
              "main.c": _MAIN.replace("@U_OP@", ", ".join(fmt(float(v)) for v in obs.u_op))
              .replace("@Y_OP@", ", ".join(fmt(float(v)) for v in obs.y_op)),
              "replay.c": _REPLAY, "Makefile": _MAKEFILE}
