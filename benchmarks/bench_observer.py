@@ -1,11 +1,18 @@
-"""Benchmark: one observer step in the generated C (ns and instructions per step) against the
-arithmetic it needs, n (n + m + p) multiply-adds, and the best numpy step (one fused
+"""Benchmark: one step of the observer library that ``fowtfd codegen`` ships (the detector
+calibrated and included, exactly the files the command writes) in instructions and ns, against
+the arithmetic it needs, ``n (n + m + p)`` multiply-adds, and the best numpy step (one fused
 matrix-vector product); codegen and compile time.
 
+Builds: ``-O2`` (the Makefile's flags; instructions counted by valgrind's callgrind, stable on a
+noisy machine), ``-O3 -march=native`` (timed; callgrind cannot decode the AVX-512 this machine's
+native code uses, so its instructions are counted on ``-O3 -march=haswell``, AVX2, which valgrind
+runs) and the float32 library at ``-O2``.
+
 Prints one JSON object.  Run: ``.venv/bin/python benchmarks/bench_observer.py``.
-Instructions are counted by valgrind's callgrind (stable on a noisy machine) when installed.
 """
 
+import contextlib
+import io
 import json
 import os
 import platform
@@ -18,10 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from _callgrind import instructions_per_call
-from fowtfd.config import load_config
-from fowtfd.linearize import linearize
-from fowtfd.observer import design_observer
-from fowtfd.observer.codegen import generate
+from fowtfd.cli import main as fowtfd_main
 
 HARNESS = r"""
 #include <stdio.h>
@@ -48,23 +52,52 @@ int main(int argc, char **argv) {
 """
 
 
+def _codegen(out: Path, *extra) -> dict:
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        rc = fowtfd_main(["codegen", "--out", str(out), "--json", *extra])
+    if rc != 0:
+        raise SystemExit(f"fowtfd codegen failed: {buf.getvalue()}")
+    return json.loads(buf.getvalue())
+
+
+def _measure(work: Path, label: str, flags, count: bool = True) -> dict:
+    exe = work / f"bench_{label}"
+    subprocess.run(["gcc", "-std=c99", *flags, "-o", str(exe), str(work / "bench.c"),
+                    str(work / "fowtfd_observer.c"), "-lm"], check=True, cwd=work)
+    ns = min(float(subprocess.run([str(exe), "100000"], capture_output=True, text=True,
+                                  check=True).stdout.split()[0]) for _ in range(3))
+    instr = (instructions_per_call(exe, "fowtfd_observer_step", 2000, work / f"cg_{label}.out")
+             if count else None)
+    return {"flags": " ".join(flags), "ns_per_step": ns, "instructions_per_step": instr}
+
+
 def main():
-    lin = linearize(load_config(), 16.0)
-    obs = design_observer(lin)
-    n, m, p = obs.n, obs.B.shape[1], obs.C.shape[0]
-    work = Path(tempfile.mkdtemp(prefix="fowtfd_obs_bench_"))
+    root = Path(tempfile.mkdtemp(prefix="fowtfd_obs_bench_"))
+    work, work32 = root / "f64", root / "f32"
     t0 = time.perf_counter()
-    generate(obs, work)
-    (work / "bench.c").write_text(HARNESS)
-    cmd = ["gcc", "-std=c99", "-O2", "-o", str(work / "bench"), str(work / "bench.c"),
-           str(work / "fowtfd_observer.c"), "-lm"]
-    subprocess.run(cmd, check=True, cwd=work)
-    t_build = time.perf_counter() - t0
-    ns = min(float(subprocess.run([str(work / "bench"), "200000"], capture_output=True,
-                                  text=True, check=True).stdout.split()[0]) for _ in range(3))
-    instr = instructions_per_call(work / "bench", "fowtfd_observer_step", 2000, work / "cg.out")
-    # the best numpy step: one fused product [A - LC, B, L] @ [x; u; y]
-    M = np.hstack([obs.A - obs.L @ obs.C, obs.B, obs.L])
+    js = _codegen(work)                                   # the shipped artifact, detector included
+    t_codegen = time.perf_counter() - t0
+    _codegen(work32, "--float32")
+    for w in (work, work32):
+        (w / "bench.c").write_text(HARNESS)
+    t0 = time.perf_counter()
+    subprocess.run(["make", "-s", "-C", str(work)], check=True, capture_output=True)
+    t_make = time.perf_counter() - t0
+    n, m, p = js["states"], len(js["inputs"]), len(js["outputs"])
+    macs = n * (n + m + p)
+    builds = {"O2": _measure(work, "O2", ["-O2"]),
+              "O3_native": _measure(work, "O3_native", ["-O3", "-march=native"], count=False),
+              "O3_haswell": _measure(work, "O3_haswell", ["-O3", "-march=haswell"]),
+              "float32_O2": _measure(work32, "f32_O2", ["-O2"])}
+    builds["O3_native"]["note"] = ("timed only: callgrind cannot run this machine's AVX-512 "
+                                   "code; O3_haswell (AVX2) is its instruction count")
+    for b in builds.values():
+        b["instructions_per_multiply_add"] = (None if b["instructions_per_step"] is None
+                                              else b["instructions_per_step"] / macs)
+    # the best numpy step: one fused product [A - LC, B, L] @ [x; u; y] (same size)
+    rng = np.random.default_rng(0)
+    M = rng.normal(size=(n, n + m + p)) * 1e-2
     v = np.zeros(n + m + p)
     best = np.inf
     for _ in range(5):
@@ -72,17 +105,20 @@ def main():
         for _ in range(20000):
             v[:n] = M @ v
         best = min(best, (time.perf_counter() - t) / 20000)
-    macs = n * (n + m + p)
     print(json.dumps({
-        "benchmark": "observer_step", "states": n, "inputs": m, "outputs": p,
-        "multiply_adds": macs, "c_ns_per_step": ns,
-        "c_instructions_per_step": instr,
-        "instructions_per_multiply_add": None if instr is None else instr / macs,
+        "benchmark": "observer_step", "artifact": "fowtfd codegen (detector included)",
+        "states": n, "inputs": m, "outputs": p, "multiply_adds": macs,
+        "detector_threshold": js["detector"]["threshold"], **builds,
+        "c_ns_per_step": builds["O2"]["ns_per_step"],
+        "c_instructions_per_step": builds["O2"]["instructions_per_step"],
+        "instructions_per_multiply_add": builds["O2"]["instructions_per_multiply_add"],
+        "target_instructions_per_multiply_add": 2.0,
         "numpy_fused_ns_per_step": best * 1e9,
-        "codegen_and_compile_seconds": t_build, "target_codegen_compile_s": 10.0,
-        "target_instructions": 2 * macs,
+        "fowtfd_codegen_seconds": t_codegen,     # linearize, calibrate on 2 plant runs, write
+        "make_seconds": t_make, "target_make_s": 10.0,
+        "library_c_bytes": (work / "fowtfd_observer.c").stat().st_size,
         "machine": platform.processor() or platform.machine(), "cpus": os.cpu_count()}))
-    shutil.rmtree(work, ignore_errors=True)
+    shutil.rmtree(root, ignore_errors=True)
 
 
 if __name__ == "__main__":

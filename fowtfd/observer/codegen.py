@@ -95,26 +95,55 @@ def _tables(obs, float32: bool) -> str:
             + tab("FOWTFD_G", strips))
 
 
-def _product() -> str:
-    """The block loop of the state update, the accumulators written out (so that they live in
-    registers: the compiler's SLP vectoriser packs them, a scalar FPU keeps them in its bank)."""
+def _vector_kernel(nv: int, lanes: int) -> list:
+    """The block's accumulators as ``nv`` vectors of ``lanes`` numbers (GNU C vector types)."""
+    v = [f"v{i}" for i in range(nv)]
+    gs = [f"g{i}" for i in range(nv)]
+    out = ["        fowtfd_vec " + ", ".join(f"{x} = {{0}}" for x in v) + ", " + ", ".join(gs) + ";",
+           "        for (k = FOWTFD_START[b]; k < FOWTFD_START[b + 1]; ++k, g += RB) {",
+           "            const fowtfd_real wj = w[FOWTFD_COL[k]];"]
+    out += [f"            memcpy(&{gs[i]}, g + {i * lanes}, sizeof {gs[i]});" for i in range(nv)]
+    out += [f"            {v[i]} += {gs[i]} * wj;" for i in range(nv)]
+    out.append("        }")
+    out += [f"        memcpy(o + {i * lanes}, &{v[i]}, sizeof {v[i]});" for i in range(nv)]
+    return out
+
+
+def _product(float32: bool) -> str:
+    """The block loop of the state update.  On a SIMD target of GCC or Clang (SSE2, AVX, AVX-512,
+    NEON) the ``RB`` accumulators are vectors of the target's width (GNU C ``vector_size``: in
+    registers whatever the tables hold, not left to the auto-vectoriser's cost model); elsewhere
+    (a Cortex-M4F, other compilers) ``RB`` named scalar accumulators.  Both add each row's terms
+    in the same order: the same bits."""
     acc = [f"a{r}" for r in range(RB)]
-    lines = ["    for (b = 0; b < NP / RB; ++b) {",
-             "        const fowtfd_real *g = FOWTFD_G + (long)FOWTFD_START[b] * RB;",
-             "        fowtfd_real *o = xn + b * RB;",
-             "        fowtfd_real " + ", ".join(f"{a} = 0" for a in acc) + ";",
-             "        for (k = FOWTFD_START[b]; k < FOWTFD_START[b + 1]; ++k, g += RB) {",
-             "            const fowtfd_real wj = w[FOWTFD_COL[k]];"]
+    size = 4 if float32 else 8
+    scalar = ["        fowtfd_real " + ", ".join(f"{a} = 0" for a in acc) + ";",
+              "        for (k = FOWTFD_START[b]; k < FOWTFD_START[b + 1]; ++k, g += RB) {",
+              "            const fowtfd_real wj = w[FOWTFD_COL[k]];"]
     for r0 in range(0, RB, 4):
-        lines.append("            " + " ".join(f"{acc[r]} += g[{r}] * wj;"
-                                               for r in range(r0, min(r0 + 4, RB))))
-    lines.append("        }")
+        scalar.append("            " + " ".join(f"{acc[r]} += g[{r}] * wj;"
+                                                for r in range(r0, min(r0 + 4, RB))))
+    scalar.append("        }")
     for r0 in range(0, RB, 4):
-        lines.append("        " + " ".join(f"o[{r}] = {acc[r]};" for r in range(r0, min(r0 + 4, RB))))
-    for r0 in range(0, RB, 4):          # column sums: a NaN or inf anywhere reaches them
-        lines.append("        " + " ".join(f"c[{r}] += {acc[r]};" for r in range(r0, min(r0 + 4, RB))))
-    lines.append("    }")
-    return "\n".join(lines) + "\n"
+        scalar.append("        " + " ".join(f"o[{r}] = {acc[r]};" for r in range(r0, min(r0 + 4, RB))))
+    head = ["static void fowtfd_product(const fowtfd_real *w, fowtfd_real *xn) {",
+            "    int b, k;",
+            "    for (b = 0; b < NP / RB; ++b) {",
+            "        const fowtfd_real *g = FOWTFD_G + (long)FOWTFD_START[b] * RB;",
+            "        fowtfd_real *o = xn + b * RB;"]
+    tail = ["    }", "}"]
+    lines = ["/* [x+; C x+] = G w: per block of RB rows, one axpy of RB accumulators per column that",
+             " * is not zero in the block */",
+             "#if (defined(__GNUC__) || defined(__clang__)) && (defined(__SSE2__) || "
+             "defined(__ARM_NEON)) \\", "    && !defined(FOWTFD_SCALAR)"]
+    for k, (cond, vbytes) in enumerate((("defined(__AVX512F__)", 64), ("defined(__AVX__)", 32),
+                                        (None, 16))):
+        lines.append(("#if " if k == 0 else "#elif " if cond else "#else") + (cond or ""))
+        lanes = vbytes // size
+        lines += [f"typedef fowtfd_real fowtfd_vec __attribute__((vector_size({vbytes})));",
+                  *head, *_vector_kernel(RB // lanes, lanes), *tail]
+    lines += ["#endif", "#else", *head, *scalar, *tail, "#endif", ""]
+    return "\n".join(lines)
 
 
 def _header(obs, real: str) -> str:
@@ -212,12 +241,13 @@ void fowtfd_observer_reset(fowtfd_observer_t *s) { fowtfd_observer_init(s); }
 
 unsigned long fowtfd_observer_size(void) { return (unsigned long)sizeof(fowtfd_observer_t); }
 
+@PRODUCT@
 int fowtfd_observer_step(fowtfd_observer_t *s, const fowtfd_real u[NU], const fowtfd_real y[NY],
                          fowtfd_real y_hat[NY], fowtfd_real z[NY], fowtfd_real *d, int *alarm) {
     fowtfd_real *w = s->w;                 /* [x; u - u_op; z (0 when not valid)] */
     fowtfd_real *xn = s->w + NW;           /* NP: the new state, C times it, zero padding */
-    fowtfd_real e[NY], c[RB], q = 0, dd = 0;
-    int i, j, b, k, valid = 1, status = FOWTFD_OBSERVER_OK, al = 0;
+    fowtfd_real e[NY], q = 0, dd = 0;
+    int i, j, valid = 1, status = FOWTFD_OBSERVER_OK, al = 0;
     for (i = 0; i < NU; ++i) {
         w[NX + i] = u[i] - FOWTFD_U_OP[i];
         if (!fowtfd_finite(w[NX + i])) return FOWTFD_OBSERVER_BAD_U;
@@ -235,24 +265,23 @@ int fowtfd_observer_step(fowtfd_observer_t *s, const fowtfd_real u[NU], const fo
         for (i = 0; i < NY; ++i)
             for (j = 0; j < NY; ++j) q += e[i] * FOWTFD_SIGMA_INV[i * NY + j] * e[j];
         dd = q > 0 ? @SQRT@(q) : 0;
-        q = 0;
         al = FOWTFD_HAS_DETECTOR && dd > FOWTFD_THRESHOLD[0];
         for (i = 0; i < NY; ++i) w[NX + NU + i] = z[i];
     } else {
         for (i = 0; i < NY; ++i) z[i] = w[NX + NU + i] = 0;
         status = FOWTFD_OBSERVER_BAD_Y;
     }
-    /* [x+; C x+] = G w: per block of RB rows, one axpy of RB accumulators per column */
-    for (i = 0; i < RB; ++i) c[i] = 0;
-@PRODUCT@    for (i = 0; i < RB; ++i) q += c[i];
+    if (d) *d = dd;                        /* outputs first: nothing but the product is live */
+    if (alarm) *alarm = al;                /* across its loop (the vectoriser's choices stay */
+    s->steps++;                            /* the same whatever the tables hold) */
+    fowtfd_product(w, xn);                 /* [x+; C x+] = G w */
+    q = 0;
+    for (i = 0; i < NP; ++i) q += xn[i];   /* a NaN or inf anywhere reaches the sum */
     if (!fowtfd_finite(q)) {                             /* overflow (absurd but finite inputs): start again */
         for (i = 0; i < NP; ++i) xn[i] = 0;
         status = FOWTFD_OBSERVER_RESET;
     }
     for (i = 0; i < NX; ++i) s->x[i] = xn[i];
-    if (d) *d = dd;
-    if (alarm) *alarm = al;
-    s->steps++;
     return status;
 }
 
@@ -271,9 +300,9 @@ void fowtfd_observer_run(fowtfd_observer_t *s, long n, const fowtfd_real *u, con
 
 def _source(obs, float32: bool) -> str:
     return ("/* fowtfd observer: the step (generated by fowtfd; see fowtfd_observer.h). */\n"
-            "#include <math.h>\n#include \"fowtfd_observer.h\"\n\n" + _tables(obs, float32)
+            "#include <math.h>\n#include <string.h>\n#include \"fowtfd_observer.h\"\n\n" + _tables(obs, float32)
             + _API.replace("@RB@", str(RB)).replace("@SQRT@", "sqrtf" if float32 else "sqrt")
-            .replace("@PRODUCT@", _product()))
+            .replace("@PRODUCT@", _product(float32)))
 
 
 _MAIN = r"""/* Example: run the observer for a few samples at the operating point (built by make). */
