@@ -351,6 +351,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "processes at once (default: one per CPU); the results do not depend on N")
     g.add_argument("--no-c-check", action="store_true",
                    help="skip comparing the generated C observer with the Python one")
+    g.add_argument("--float32", action="store_true", help="also run every run through the "
+                   "float32 C library and compare it with the float64 one (residuals in units "
+                   "of their healthy std, alarms, detection times)")
     g = p.add_argument_group("turbulence study (also --seed, --far, --jobs, --duration)")
     g.add_argument("--class", dest="turbulence_class", default="B", choices=["A+", "A", "B", "C"],
                    help="IEC turbulence class of every run (B)")

@@ -138,7 +138,8 @@ def _cmd_study_paper(args) -> dict:
                            anchor_fault=args.anchor_fault, jobs=args.jobs,
                            turbulence=args.turbulence, turbulence_seed=args.turbulence_seed,
                            ti=args.ti, wind_file=args.wind_file,
-                           observer_wind=args.observer_wind)
+                           observer_wind=args.observer_wind,
+                           float32=getattr(args, "float32", False))
 
 
 def _cmd_codegen(args) -> dict:

@@ -15,7 +15,7 @@ def test_short_study_end_to_end(config, tmp_path):
     the JSON contract kept, the fairlead fault detected within the paper's 6 s, no false alarm
     in the healthy run, the generated C agreeing with Python."""
     s = run_paper_study(config, tmp_path, lines=(1,), duration_s=400.0, fault_time_s=300.0,
-                        settle_s=100.0, calibration_runs=1, progress=False, jobs=2)
+                        settle_s=100.0, calibration_runs=1, progress=False, jobs=2, float32=True)
     for key in ("wind_speed_m_s", "seed", "far", "threshold", "healthy", "vaf_percent",
                 "load_cases", "seconds"):
         assert key in s
@@ -27,6 +27,11 @@ def test_short_study_end_to_end(config, tmp_path):
     assert s["healthy"]["false_alarms"] == 0
     assert all(v > 90 for v in s["vaf_percent"].values())
     assert s["c_observer"]["alarms_identical"] and s["c_observer"]["max_abs_difference"] < 1e-9
+    # the float32 library (issue 20): residuals within 1 % of their healthy std of the float64
+    # library's, the same alarms and detection times
+    f32 = s["c_observer"]["float32"]
+    assert f32["worst"] < 0.01 and f32["alarms_identical"]
+    assert f32["detection_time_s"]["case_1"] == c1["detection_time_s"]
     for name in ("results.h5", "fig3_linear_vs_plant.png", "fig4_detection.png", "summary.md"):
         assert (tmp_path / name).exists()
     with h5py.File(tmp_path / "results.h5") as h:

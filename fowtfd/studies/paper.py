@@ -185,7 +185,8 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     grounded_m: float = 250.0, anchor_fault: str = "grounded",
                     jobs: int | None = None, turbulence: str | None = None,
                     turbulence_seed: int | None = None, ti: float | None = None,
-                    wind_file: str | None = None, observer_wind: str = "rews") -> dict:
+                    wind_file: str | None = None, observer_wind: str = "rews",
+                    float32: bool = False) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
@@ -303,7 +304,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
 
     # --- generated C agrees with the Python detector
     c_check = None
-    if check_c:
+    if check_c or float32:
         from ..observer.codegen import build
         _log("compiling the generated C observer (cached)", progress)
         comp = build(obs)
@@ -316,6 +317,9 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                         float(np.max(np.abs(oc["z"] - o["z"]))))
             same &= bool(np.array_equal(oc["alarm"], o["alarm"]))
         c_check = {"max_abs_difference": worst, "alarms_identical": same}
+        if float32:
+            c_check["float32"] = _float32_check(obs, comp, runs, stats, thr, k_fault, dt,
+                                                persistence, progress)
 
     seconds = time.perf_counter() - t0
     summary = {
@@ -344,6 +348,31 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     with atomic_path(out / "summary.json") as tmp:
         tmp.write_text(json.dumps(summary, indent=2))
     return summary
+
+
+def _float32_check(obs, comp64, runs, stats, thr, k_fault, dt, persistence, progress) -> dict:
+    """Every run through the float32 build of the generated library against the float64 one:
+    the worst residual difference in units of each residual's healthy standard deviation (the
+    calibration's), alarms and detection times."""
+    from ..observer.codegen import build
+    _log("compiling the float32 C observer (cached)", progress)
+    comp32 = build(obs, float32=True)
+    std = np.sqrt(np.diag(stats.sigma))
+    worst = np.zeros(len(std))
+    same, det32 = True, {}
+    for key in runs:
+        _, U, Y, _, _ = runs[key]
+        comp64.reset()
+        comp32.reset()
+        o64, o32 = comp64.run(U, Y), comp32.run(U, Y)
+        worst = np.maximum(worst, np.max(np.abs(o32["z"].astype(float) - o64["z"]), axis=0) / std)
+        same &= bool(np.array_equal(o32["alarm"], o64["alarm"]))
+        if key.startswith("case_"):
+            det32[key] = fd.detect(o32["d"].astype(float), thr, k_fault, dt, persistence)
+    return {"max_residual_difference_over_healthy_std": dict(zip(obs.output_names,
+                                                                 map(float, worst))),
+            "worst": float(worst.max()), "target": 0.01, "alarms_identical": same,
+            "detection_time_s": det32}
 
 
 def _write_results(path, runs, thr, summary, dt, lin, y_lin):
@@ -449,6 +478,7 @@ False alarms in the healthy test run (after the first 200 s): {s['healthy']['fal
 Linear model vs plant, variance accounted for: {vaf}.
 {'' if mc is None else f"Monte Carlo: {mc['runs']} healthy runs, empirical rate {mc['empirical_rate']:.2e} per sample (design {mc['design_rate']})."}
 {'' if s['c_observer'] is None else f"Generated C observer vs Python: max |difference| {s['c_observer']['max_abs_difference']:.2e}, alarms identical: {s['c_observer']['alarms_identical']}."}
+{'' if not (s['c_observer'] or {}).get('float32') else f"float32 C library vs float64: residuals within {100 * s['c_observer']['float32']['worst']:.3f} % of their healthy std, alarms identical: {s['c_observer']['float32']['alarms_identical']}."}
 
 Total time {s['seconds']:.1f} s.
 """
