@@ -5,7 +5,7 @@ PY     := $(VENV)/bin/python
 STAMP_STUDY := $(VENV)/.installed-study
 STAMP_TEST  := $(VENV)/.installed-test
 
-.PHONY: study test bench clean
+.PHONY: study test bench embedded clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -36,6 +36,11 @@ bench: $(STAMP_STUDY)
 	$(PY) benchmarks/bench_sched_observer.py
 	$(PY) benchmarks/bench_turbulence.py
 	$(PY) benchmarks/bench_moordyn.py
+
+# The float32 observer on a Cortex-M4F under QEMU (needs gcc-arm-none-eabi,
+# libnewlib-arm-none-eabi, qemu-system-arm): sizes, stack, outputs against the host build.
+embedded: $(STAMP_STUDY)
+	$(PY) -m fowtfd.observer.embedded --out build/embedded --json
 
 clean:
 	rm -rf $(VENV) results build *.egg-info
