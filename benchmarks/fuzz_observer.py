@@ -1,0 +1,52 @@
+"""The long fuzz of the observer library that ``fowtfd codegen`` ships (issue 20 item 5): the
+float64 and float32 builds, each ``--steps`` steps (default 2 000 000) in several seeded runs,
+under ASan + UBSan (:mod:`fowtfd.observer.fuzz`), at -O2 and -O0; the header as C++.
+
+Prints one JSON object.  Run: ``.venv/bin/python benchmarks/fuzz_observer.py [--steps N]``.
+"""
+
+import argparse
+import json
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+from fowtfd import fd
+from fowtfd.config import load_config
+from fowtfd.linearize import linearize
+from fowtfd.observer import design_observer
+from fowtfd.observer.fuzz import check_cplusplus, run_fuzz
+from fowtfd.studies.paper import calibration_residuals
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--steps", type=int, default=2_000_000)
+    ap.add_argument("--seeds", type=int, default=4)
+    a = ap.parse_args()
+    cfg = load_config()
+    obs = design_observer(linearize(cfg, 16.0))           # as fowtfd codegen: with its detector
+    obs = obs.with_detector(fd.detector_params(fd.calibrate(
+        calibration_residuals(cfg, obs, 16.0, seed=1)), 0.01))
+    root = Path(tempfile.mkdtemp(prefix="fowtfd_fuzz_"))
+    runs, t0 = [], time.perf_counter()
+    per = max(a.steps // a.seeds, 1)
+    for float32 in (False, True):
+        for opt in ("-O2", "-O0"):
+            for seed in range(1, a.seeds + 1):
+                t = time.perf_counter()
+                r = run_fuzz(obs, root / f"{int(float32)}{opt}{seed}", steps=per, seed=seed,
+                             float32=float32, opt=opt)
+                runs.append({"float32": float32, "opt": opt, "seed": seed, **r,
+                             "seconds": time.perf_counter() - t})
+    total = {f"status_{k}": sum(r[f"status_{k}"] for r in runs) for k in range(4)}
+    print(json.dumps({"benchmark": "fuzz_observer", "steps_total": sum(r["steps"] for r in runs),
+                      "findings": 0, **total, "runs": runs,
+                      **check_cplusplus(obs, root / "cpp"),
+                      "seconds": time.perf_counter() - t0}))
+    shutil.rmtree(root, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,240 @@
+"""Fuzzing the generated observer step under AddressSanitizer and UndefinedBehaviorSanitizer.
+
+``run_fuzz`` generates the library of an observer (:mod:`fowtfd.observer.codegen`), compiles it
+with a harness (``-O2 -fsanitize=address,undefined,float-cast-overflow,float-divide-by-zero
+-fno-sanitize-recover=all``: the first finding aborts the run) and drives ``fowtfd_observer_step``
+and ``fowtfd_observer_run`` with seeded random inputs and measurements in episodes of a thousand
+steps: realistic (the operating point plus noise), sprinkled with special values (NaN of either
+sign, +-inf, +-the largest finite number, 1e30, denormals, +-0, million-sigma excursions),
+sustained absurd finite values (which overflow the update), denormal-only rows, all-special rows.
+After every call it checks the contract of ``fowtfd_observer.h``:
+
+* the status is 0..3, and 2 exactly when an input is not finite (state, step count and outputs
+  then untouched), 1 or 3 when an input is finite and a measurement is not;
+* the state is finite after every call; status 3 leaves it at zero (the operating point);
+* status 1: ``z``, ``d`` and ``alarm`` are 0; otherwise ``y_hat`` and ``z`` are finite, ``d`` is
+  >= 0 and not NaN (it may be +inf when a finite residual's distance overflows), alarm 0 or 1.
+
+The harness prints one JSON line (status counts, largest state magnitude); the C++ check compiles
+the header with ``g++ -std=c++11 -pedantic -fsyntax-only`` and links a C++ caller to the C library.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+from ..errors import FowtfdError
+from .codegen import generate
+
+__all__ = ["run_fuzz", "check_cplusplus", "SANITIZE"]
+
+SANITIZE = ("-fsanitize=address,undefined,float-cast-overflow,float-divide-by-zero",
+            "-fno-sanitize-recover=all", "-fno-omit-frame-pointer")
+
+_HARNESS = r"""
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "fowtfd_observer.h"
+#include "fuzz_op.h"
+
+#define NX FOWTFD_OBSERVER_NX
+#define NU FOWTFD_OBSERVER_NU
+#define NY FOWTFD_OBSERVER_NY
+#define FAIL(msg) do { fprintf(stderr, "contract violated at step %ld: %s\n", k, msg); \
+                       exit(3); } while (0)
+
+static unsigned long long rs;
+static unsigned long long rnd(void) {                    /* splitmix64 */
+    unsigned long long z = (rs += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+static double unif(void) { return (double)(rnd() >> 11) * (1.0 / 9007199254740992.0); }
+static double gauss(void) {
+    double u1 = unif(), u2 = unif();
+    if (u1 < 1e-300) u1 = 1e-300;
+    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+}
+static int finite_(fowtfd_real v) { return v == v && v - v == 0; }
+
+static fowtfd_real special(double nominal, double scale) {
+    switch (rnd() % 11) {
+    case 0: return (fowtfd_real)NAN;
+    case 1: return (fowtfd_real)-NAN;
+    case 2: return (fowtfd_real)INFINITY;
+    case 3: return (fowtfd_real)-INFINITY;
+    case 4: return (rnd() & 1) ? FUZZ_BIG : -FUZZ_BIG;
+    case 5: return (fowtfd_real)(1e30 * gauss());
+    case 6: return FUZZ_DENORMAL * (fowtfd_real)(rnd() % 1000);
+    case 7: return (fowtfd_real)nominal + FUZZ_DENORMAL;
+    case 8: return (fowtfd_real)0.0;
+    case 9: return (fowtfd_real)-0.0;
+    default: return (fowtfd_real)(nominal + scale * 1e6 * gauss());
+    }
+}
+static fowtfd_real normal(double nominal, double scale) {
+    return (fowtfd_real)(nominal + scale * gauss());
+}
+static fowtfd_real value(int mode, double nominal, double scale) {
+    switch (mode) {
+    case 1: return (rnd() % 20 == 0) ? special(nominal, scale) : normal(nominal, scale);
+    case 2: return (rnd() & 1) ? FUZZ_BIG * (fowtfd_real)unif() : (fowtfd_real)(1e30 * gauss());
+    case 3: return FUZZ_DENORMAL * (fowtfd_real)(rnd() % 7);
+    case 4: return special(nominal, scale);
+    default: return normal(nominal, scale);
+    }
+}
+
+int main(int argc, char **argv) {
+    long steps = argc > 1 ? atol(argv[1]) : 100000, k = 0, count[4] = {0, 0, 0, 0};
+    static fowtfd_observer_t s, before;
+    fowtfd_real u[NU], y[NY], yh[NY], z[NY], d, big = 0;
+    static fowtfd_real ub[64 * NU], yb[64 * NY], yhb[64 * NY], zb[64 * NY], db[64];
+    int alarm, i, mode = 0, st, bad_u, bad_y, ab[64], sb[64];
+    rs = argc > 2 ? strtoull(argv[2], NULL, 10) : 1;
+    fowtfd_observer_init(&s);
+    for (k = 0; k < steps; ++k) {
+        int with_d = (k % 17) != 0;
+        if (k % 1000 == 0) {
+            unsigned long long r = rnd() % 100;
+            mode = r < 55 ? 0 : r < 80 ? 1 : r < 88 ? 2 : r < 94 ? 3 : 4;
+        }
+        if (mode == 2 && k % 1000 > 50) mode = 0;           /* absurd values in bursts */
+        for (i = 0; i < NU; ++i) u[i] = value(mode, FUZZ_U_OP[i], FUZZ_U_SCALE[i]);
+        for (i = 0; i < NY; ++i) y[i] = value(mode, FUZZ_Y_OP[i], FUZZ_Y_SCALE[i]);
+        bad_u = bad_y = 0;
+        for (i = 0; i < NU; ++i) bad_u |= !finite_(u[i]);
+        for (i = 0; i < NY; ++i) bad_y |= !finite_(y[i]);
+        memcpy(&before, &s, sizeof s);
+        for (i = 0; i < NY; ++i) yh[i] = z[i] = (fowtfd_real)12345;
+        d = (fowtfd_real)12345;
+        alarm = 12345;
+        st = fowtfd_observer_step(&s, u, y, yh, z, with_d ? &d : NULL, with_d ? &alarm : NULL);
+        if (st < 0 || st > 3) FAIL("status outside 0..3");
+        count[st]++;
+        for (i = 0; i < NX; ++i) {
+            if (!finite_(s.x[i])) FAIL("non-finite state");
+            if (fabs((double)s.x[i]) > (double)big) big = (fowtfd_real)fabs((double)s.x[i]);
+        }
+        if (bad_u != (st == FOWTFD_OBSERVER_BAD_U)) FAIL("status 2 <=> a non-finite input");
+        if (st == FOWTFD_OBSERVER_BAD_U) {
+            if (memcmp(&before, &s, sizeof s) != 0 && memcmp(before.x, s.x, sizeof s.x) != 0)
+                FAIL("status 2 changed the state");
+            if (before.steps != s.steps) FAIL("status 2 counted a step");
+            for (i = 0; i < NY; ++i)
+                if (yh[i] != 12345 || z[i] != 12345) FAIL("status 2 wrote an output");
+            continue;
+        }
+        if (s.steps != before.steps + 1) FAIL("step not counted");
+        if (bad_y && st == FOWTFD_OBSERVER_OK) FAIL("status 0 with a non-finite measurement");
+        if (st == FOWTFD_OBSERVER_RESET)
+            for (i = 0; i < NX; ++i) if (s.x[i] != 0) FAIL("status 3 without a reset");
+        for (i = 0; i < NY; ++i) if (!finite_(yh[i])) FAIL("non-finite y_hat");
+        if (st == FOWTFD_OBSERVER_BAD_Y) {
+            for (i = 0; i < NY; ++i) if (z[i] != 0) FAIL("status 1 with z != 0");
+            if (with_d && (d != 0 || alarm != 0)) FAIL("status 1 with d or alarm != 0");
+        } else if (!bad_y) {
+            for (i = 0; i < NY; ++i) if (!finite_(z[i])) FAIL("non-finite z");
+            if (with_d && (d != d || d < 0 || (alarm != 0 && alarm != 1))) FAIL("bad d or alarm");
+        }
+        if (k % 5000 == 4999) {                              /* the batch entry point */
+            long n = (long)(rnd() % 65), j;
+            for (j = 0; j < n * NU; ++j) ub[j] = value(1, FUZZ_U_OP[j % NU], FUZZ_U_SCALE[j % NU]);
+            for (j = 0; j < n * NY; ++j) yb[j] = value(1, FUZZ_Y_OP[j % NY], FUZZ_Y_SCALE[j % NY]);
+            fowtfd_observer_run(&s, n, ub, yb, yhb, zb, (rnd() & 1) ? db : NULL, ab,
+                                (rnd() & 1) ? sb : NULL);
+            for (i = 0; i < NX; ++i) if (!finite_(s.x[i])) FAIL("non-finite state after run");
+        }
+    }
+    printf("{\"steps\": %ld, \"status_0\": %ld, \"status_1\": %ld, \"status_2\": %ld, "
+           "\"status_3\": %ld, \"max_abs_state\": %.6g}\n", steps, count[0], count[1],
+           count[2], count[3], (double)big);
+    return 0;
+}
+"""
+
+
+def _op_header(obs, float32: bool) -> str:
+    t = "float" if float32 else "double"
+    # realistic spread of each signal (inputs: pitch rad, wind m/s, torque N m, elevation m;
+    # measurements: the tuning's sensor standard deviations, times 50 for the waves' motion)
+    u_scale = [0.02, 1.0, 2e3, 1.0]
+    y_scale = list(50 * obs.tuning.measurement_std(obs.output_names))
+    arr = lambda name, v: f"static const double {name}[] = {{{', '.join(map(repr, map(float, v)))}}};\n"  # noqa: E731,E501
+    big = "FLT_MAX" if float32 else "DBL_MAX"
+    den = "1.4e-45f" if float32 else "4.9e-324"
+    return (f"#define FUZZ_BIG (({t}){big})\n#define FUZZ_DENORMAL (({t}){den})\n"
+            + arr("FUZZ_U_OP", obs.u_op) + arr("FUZZ_U_SCALE", u_scale[:len(obs.u_op)])
+            + arr("FUZZ_Y_OP", obs.y_op) + arr("FUZZ_Y_SCALE", y_scale))
+
+
+def run_fuzz(obs, out_dir, *, steps: int = 100_000, seed: int = 1, float32: bool = False,
+             opt: str = "-O2", edit=None) -> dict:
+    """Generate, build with the sanitizers and fuzz ``steps`` steps; the harness's JSON, or a
+    :class:`FowtfdError` with the sanitizer's or the contract check's report.  ``edit``
+    (``str -> str``, optional) changes the generated ``fowtfd_observer.c`` first: the tests break
+    the library on purpose to see the harness catch it."""
+    if shutil.which("gcc") is None:
+        raise FowtfdError("gcc not found: the fuzz harness needs it")
+    d = Path(out_dir)
+    generate(obs, d, float32=float32)
+    if edit is not None:
+        src = d / "fowtfd_observer.c"
+        src.write_text(edit(src.read_text()))
+    (d / "fuzz_op.h").write_text(_op_header(obs, float32))
+    (d / "fuzz.c").write_text(_HARNESS)
+    exe = d / ("fuzz_f32" if float32 else "fuzz")
+    cc = subprocess.run(["gcc", "-std=c99", opt, "-g", "-Wall", "-Wextra", "-Werror", *SANITIZE,
+                         "fuzz.c", "fowtfd_observer.c", "-lm", "-o", exe.name], cwd=d,
+                        capture_output=True, text=True)
+    if cc.returncode != 0:
+        raise FowtfdError(f"building the fuzz harness failed:\n{cc.stderr[-2000:]}")
+    proc = subprocess.run([str(exe), str(steps), str(seed)], cwd=d, capture_output=True,
+                          text=True, env={"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0",
+                                          "UBSAN_OPTIONS": "print_stacktrace=1"})
+    if proc.returncode != 0 or proc.stderr.strip():
+        raise FowtfdError(f"fuzzing failed (exit {proc.returncode}):\n{proc.stderr[-3000:]}")
+    return json.loads(proc.stdout)
+
+
+_CPP = r"""// C++ caller of the generated C library (extern "C" in the header).
+#include <cstdio>
+#include "fowtfd_observer.h"
+int main() {
+    fowtfd_observer_t s;
+    fowtfd_real u[FOWTFD_OBSERVER_NU] = {}, y[FOWTFD_OBSERVER_NY] = {};
+    fowtfd_real yh[FOWTFD_OBSERVER_NY], z[FOWTFD_OBSERVER_NY], d;
+    int alarm;
+    fowtfd_observer_init(&s);
+    int st = fowtfd_observer_step(&s, u, y, yh, z, &d, &alarm);
+    std::printf("%d %lu\n", st, fowtfd_observer_size());
+    return st > 3;
+}
+"""
+
+
+def check_cplusplus(obs, out_dir, *, float32: bool = False) -> dict:
+    """The header through ``g++ -fsyntax-only`` (C++11, -Wall -Wextra -Werror -pedantic) and a
+    C++ program linked against the C library."""
+    if shutil.which("g++") is None:
+        raise FowtfdError("g++ not found")
+    d = Path(out_dir)
+    generate(obs, d, float32=float32)
+    (d / "caller.cpp").write_text(_CPP)
+    flags = ["-std=c++11", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+    steps = [["g++", *flags, "-fsyntax-only", "-x", "c++", "fowtfd_observer.h"],
+             ["gcc", "-std=c99", "-O2", "-c", "fowtfd_observer.c", "-o", "fowtfd_observer.o"],
+             ["g++", *flags, "caller.cpp", "fowtfd_observer.o", "-lm", "-o", "caller"],
+             ["./caller"]]
+    for cmd in steps:
+        proc = subprocess.run(cmd, cwd=d, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise FowtfdError(f"{' '.join(cmd)} failed:\n{proc.stderr[-2000:]}")
+    return {"header_compiles_as_cplusplus": True, "cplusplus_caller_output": proc.stdout.strip()}
