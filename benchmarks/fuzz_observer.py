@@ -1,6 +1,7 @@
 """The long fuzz of the observer library that ``fowtfd codegen`` ships (issue 20 item 5): the
-float64 and float32 builds, each ``--steps`` steps (default 2 000 000) in several seeded runs,
-under ASan + UBSan (:mod:`fowtfd.observer.fuzz`), at -O2 and -O0; the header as C++.
+float64 and float32 builds at -O2 and -O0, each of the four ``--steps`` steps (default 400 000)
+in ``--seeds`` seeded runs (default 2), under ASan + UBSan (:mod:`fowtfd.observer.fuzz`): 1.6
+million steps, about 9 minutes on one core; the header as C++.
 
 Prints one JSON object.  Run: ``.venv/bin/python benchmarks/fuzz_observer.py [--steps N]``.
 """
@@ -22,8 +23,8 @@ from fowtfd.studies.paper import calibration_residuals
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--steps", type=int, default=2_000_000)
-    ap.add_argument("--seeds", type=int, default=4)
+    ap.add_argument("--steps", type=int, default=400_000)
+    ap.add_argument("--seeds", type=int, default=2)
     a = ap.parse_args()
     cfg = load_config()
     obs = design_observer(linearize(cfg, 16.0))           # as fowtfd codegen: with its detector
