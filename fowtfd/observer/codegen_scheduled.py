@@ -75,6 +75,58 @@ _DEFINES = """#define NX FOWTFD_SCHED_NX
 #define NW (NX + NU + NY)
 """
 
+_DOT2 = """
+/* r0 = m0 . w and r1 = m1 . w over len entries (two rows of the fused tables, one pass over w).
+ * On SIMD targets of GCC/Clang: GNU C vectors of the target's width, four chains per product
+ * (the sums are regrouped by lanes: within 1e-15 relative of the row-order sum); elsewhere
+ * the plain loop. */
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__SSE2__) || defined(__ARM_NEON)) \\
+    && !defined(FOWTFD_SCALAR)
+#if defined(__AVX__)
+typedef double fowtfd_vd __attribute__((vector_size(32)));
+#else
+typedef double fowtfd_vd __attribute__((vector_size(16)));
+#endif
+#define VL ((int)(sizeof(fowtfd_vd) / sizeof(double)))
+static void dot2(const double *m0, const double *m1, const double *w, int len, double *r0,
+                 double *r1) {
+    fowtfd_vd a0 = {0}, a1 = {0}, a2 = {0}, a3 = {0}, b0 = {0}, b1 = {0}, b2 = {0}, b3 = {0};
+    fowtfd_vd w0, w1, w2, w3, t;
+    double s0 = 0.0, s1 = 0.0;
+    int j = 0, l;
+    for (; j + 4 * VL <= len; j += 4 * VL) {
+        memcpy(&w0, w + j, sizeof w0);
+        memcpy(&w1, w + j + VL, sizeof w1);
+        memcpy(&w2, w + j + 2 * VL, sizeof w2);
+        memcpy(&w3, w + j + 3 * VL, sizeof w3);
+        memcpy(&t, m0 + j, sizeof t); a0 += t * w0;
+        memcpy(&t, m0 + j + VL, sizeof t); a1 += t * w1;
+        memcpy(&t, m0 + j + 2 * VL, sizeof t); a2 += t * w2;
+        memcpy(&t, m0 + j + 3 * VL, sizeof t); a3 += t * w3;
+        memcpy(&t, m1 + j, sizeof t); b0 += t * w0;
+        memcpy(&t, m1 + j + VL, sizeof t); b1 += t * w1;
+        memcpy(&t, m1 + j + 2 * VL, sizeof t); b2 += t * w2;
+        memcpy(&t, m1 + j + 3 * VL, sizeof t); b3 += t * w3;
+    }
+    for (; j < len; ++j) { s0 += m0[j] * w[j]; s1 += m1[j] * w[j]; }
+    a0 += a1 + (a2 + a3);
+    b0 += b1 + (b2 + b3);
+    for (l = 0; l < VL; ++l) { s0 += a0[l]; s1 += b0[l]; }
+    *r0 = s0;
+    *r1 = s1;
+}
+#else
+static void dot2(const double *m0, const double *m1, const double *w, int len, double *r0,
+                 double *r1) {
+    double s0 = 0.0, s1 = 0.0;
+    int j;
+    for (j = 0; j < len; ++j) { s0 += m0[j] * w[j]; s1 += m1[j] * w[j]; }
+    *r0 = s0;
+    *r1 = s1;
+}
+#endif
+"""
+
 _BODY = """
 static void locate(double v, int *i, double *a, int *clipped) {
     double vc = v;
@@ -132,22 +184,14 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
             }
         }
         for (n = 0; n < NX; ++n) {
-            acc0 = 0.0;
-            acc1 = 0.0;
-            for (j = 0; j < NW; ++j) {
-                acc0 += M[((long)(i) * NX + n) * NW + j] * w[j];
-                acc1 += M[((long)(i + 1) * NX + n) * NW + j] * w[j];
-            }
+            dot2(M + ((long)(i) * NX + n) * NW, M + ((long)(i + 1) * NX + n) * NW, w, NW,
+                 &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
     } else {                                   /* prediction only */
         for (n = 0; n < NX; ++n) {
-            acc0 = 0.0;
-            acc1 = 0.0;
-            for (j = 0; j < NX; ++j) {
-                acc0 += A[((long)(i) * NX + n) * NX + j] * w[j];
-                acc1 += A[((long)(i + 1) * NX + n) * NX + j] * w[j];
-            }
+            dot2(A + ((long)(i) * NX + n) * NX, A + ((long)(i + 1) * NX + n) * NX, w, NX,
+                 &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
         for (j = 0; j < NY; ++j) z[j] = 0.0;
@@ -195,7 +239,8 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000)
         ("W", sobs.winds), ("XOP", sobs.x_op), ("UOP", sobs.u_op), ("YOP", sobs.y_op),
         ("CM", sobs.C), ("SINV", sobs.S_inv), ("A", sobs.A), ("M", sobs.fused())))
     src = ('/* fowtfd: the scheduled wind-estimating observer with its CUSUM (generated). */\n'
-           '#include <math.h>\n#include "fowtfd_sched.h"\n' + _DEFINES + consts + tables + _BODY)
+           '#include <math.h>\n#include <string.h>\n#include "fowtfd_sched.h"\n' + _DEFINES
+           + consts + tables + _DOT2 + _BODY)
     files = {"fowtfd_sched.h": head, "fowtfd_sched.c": src}
     for name, text in files.items():
         with atomic_path(out / name) as tmp:
