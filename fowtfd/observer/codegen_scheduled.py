@@ -115,6 +115,33 @@ static void dot2(const double *m0, const double *m1, const double *w, int len, d
     *r0 = s0;
     *r1 = s1;
 }
+/* The same for four rows (two state rows at the two grid points): each w vector is loaded once
+ * for four products, two chains each. */
+static void dot4(const double *m0, const double *m1, const double *m2, const double *m3,
+                 const double *w, int len, double r[4]) {
+    fowtfd_vd a0 = {0}, a1 = {0}, a2 = {0}, a3 = {0}, c0 = {0}, c1 = {0}, c2 = {0}, c3 = {0};
+    fowtfd_vd w0, w1, t;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    int j = 0, l;
+    for (; j + 2 * VL <= len; j += 2 * VL) {
+        memcpy(&w0, w + j, sizeof w0);
+        memcpy(&w1, w + j + VL, sizeof w1);
+        memcpy(&t, m0 + j, sizeof t); a0 += t * w0;
+        memcpy(&t, m1 + j, sizeof t); a1 += t * w0;
+        memcpy(&t, m2 + j, sizeof t); a2 += t * w0;
+        memcpy(&t, m3 + j, sizeof t); a3 += t * w0;
+        memcpy(&t, m0 + j + VL, sizeof t); c0 += t * w1;
+        memcpy(&t, m1 + j + VL, sizeof t); c1 += t * w1;
+        memcpy(&t, m2 + j + VL, sizeof t); c2 += t * w1;
+        memcpy(&t, m3 + j + VL, sizeof t); c3 += t * w1;
+    }
+    for (; j < len; ++j) {
+        s0 += m0[j] * w[j]; s1 += m1[j] * w[j]; s2 += m2[j] * w[j]; s3 += m3[j] * w[j];
+    }
+    a0 += c0; a1 += c1; a2 += c2; a3 += c3;
+    for (l = 0; l < VL; ++l) { s0 += a0[l]; s1 += a1[l]; s2 += a2[l]; s3 += a3[l]; }
+    r[0] = s0; r[1] = s1; r[2] = s2; r[3] = s3;
+}
 #else
 static void dot2(const double *m0, const double *m1, const double *w, int len, double *r0,
                  double *r1) {
@@ -123,6 +150,11 @@ static void dot2(const double *m0, const double *m1, const double *w, int len, d
     for (j = 0; j < len; ++j) { s0 += m0[j] * w[j]; s1 += m1[j] * w[j]; }
     *r0 = s0;
     *r1 = s1;
+}
+static void dot4(const double *m0, const double *m1, const double *m2, const double *m3,
+                 const double *w, int len, double r[4]) {
+    dot2(m0, m1, w, len, r, r + 1);
+    dot2(m2, m3, w, len, r + 2, r + 3);
 }
 #endif
 """
@@ -154,7 +186,7 @@ void fowtfd_sched_init(fowtfd_sched_state *s, double wind0) {
 int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[NY],
                       double y_hat[NY], double z[NY], double *d2, double *wind_hat, double *g,
                       int *alarm) {
-    double w[NW], xo[NX], a, b, acc0, acc1, si, q = 0.0;
+    double w[NW], xo[NX], a, b, acc0, acc1, si, r[4], q = 0.0;
     int i, n, j, c, ok = 1;
     locate(s->vs, &i, &a, &c);
     s->outside += c;
@@ -183,13 +215,20 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
                 q += z[j] * si * z[n];
             }
         }
-        for (n = 0; n < NX; ++n) {
+        for (n = 0; n + 1 < NX; n += 2) {
+            dot4(M + ((long)(i) * NX + n) * NW, M + ((long)(i + 1) * NX + n) * NW,
+                 M + ((long)(i) * NX + n + 1) * NW, M + ((long)(i + 1) * NX + n + 1) * NW,
+                 w, NW, r);
+            s->x[n] = xo[n] + (b * r[0] + a * r[1]);
+            s->x[n + 1] = xo[n + 1] + (b * r[2] + a * r[3]);
+        }
+        for (; n < NX; ++n) {
             dot2(M + ((long)(i) * NX + n) * NW, M + ((long)(i + 1) * NX + n) * NW, w, NW,
                  &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
     } else {                                   /* prediction only */
-        for (n = 0; n < NX; ++n) {
+        for (n = 0; n < NX; ++n) {         /* (rare: dot2, so that dot4 stays inlined) */
             dot2(A + ((long)(i) * NX + n) * NX, A + ((long)(i + 1) * NX + n) * NX, w, NX,
                  &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
