@@ -77,6 +77,90 @@ _DEFINES = """#define NX FOWTFD_SCHED_NX
 #define NW (NX + NU + NY)
 """
 
+_DOT2 = """
+/* r0 = m0 . w and r1 = m1 . w over len entries (two rows of the fused tables, one pass over w).
+ * On SIMD targets of GCC/Clang: GNU C vectors of the target's width, four chains per product
+ * (the sums are regrouped by lanes: within 1e-15 relative of the row-order sum); elsewhere
+ * the plain loop. */
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__SSE2__) || defined(__ARM_NEON)) \\
+    && !defined(FOWTFD_SCALAR)
+#if defined(__AVX__)
+typedef double fowtfd_vd __attribute__((vector_size(32)));
+#else
+typedef double fowtfd_vd __attribute__((vector_size(16)));
+#endif
+#define VL ((int)(sizeof(fowtfd_vd) / sizeof(double)))
+static void dot2(const double *m0, const double *m1, const double *w, int len, double *r0,
+                 double *r1) {
+    fowtfd_vd a0 = {0}, a1 = {0}, a2 = {0}, a3 = {0}, b0 = {0}, b1 = {0}, b2 = {0}, b3 = {0};
+    fowtfd_vd w0, w1, w2, w3, t;
+    double s0 = 0.0, s1 = 0.0;
+    int j = 0, l;
+    for (; j + 4 * VL <= len; j += 4 * VL) {
+        memcpy(&w0, w + j, sizeof w0);
+        memcpy(&w1, w + j + VL, sizeof w1);
+        memcpy(&w2, w + j + 2 * VL, sizeof w2);
+        memcpy(&w3, w + j + 3 * VL, sizeof w3);
+        memcpy(&t, m0 + j, sizeof t); a0 += t * w0;
+        memcpy(&t, m0 + j + VL, sizeof t); a1 += t * w1;
+        memcpy(&t, m0 + j + 2 * VL, sizeof t); a2 += t * w2;
+        memcpy(&t, m0 + j + 3 * VL, sizeof t); a3 += t * w3;
+        memcpy(&t, m1 + j, sizeof t); b0 += t * w0;
+        memcpy(&t, m1 + j + VL, sizeof t); b1 += t * w1;
+        memcpy(&t, m1 + j + 2 * VL, sizeof t); b2 += t * w2;
+        memcpy(&t, m1 + j + 3 * VL, sizeof t); b3 += t * w3;
+    }
+    for (; j < len; ++j) { s0 += m0[j] * w[j]; s1 += m1[j] * w[j]; }
+    a0 += a1 + (a2 + a3);
+    b0 += b1 + (b2 + b3);
+    for (l = 0; l < VL; ++l) { s0 += a0[l]; s1 += b0[l]; }
+    *r0 = s0;
+    *r1 = s1;
+}
+/* The same for four rows (two state rows at the two grid points): each w vector is loaded once
+ * for four products, two chains each. */
+static void dot4(const double *m0, const double *m1, const double *m2, const double *m3,
+                 const double *w, int len, double r[4]) {
+    fowtfd_vd a0 = {0}, a1 = {0}, a2 = {0}, a3 = {0}, c0 = {0}, c1 = {0}, c2 = {0}, c3 = {0};
+    fowtfd_vd w0, w1, t;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    int j = 0, l;
+    for (; j + 2 * VL <= len; j += 2 * VL) {
+        memcpy(&w0, w + j, sizeof w0);
+        memcpy(&w1, w + j + VL, sizeof w1);
+        memcpy(&t, m0 + j, sizeof t); a0 += t * w0;
+        memcpy(&t, m1 + j, sizeof t); a1 += t * w0;
+        memcpy(&t, m2 + j, sizeof t); a2 += t * w0;
+        memcpy(&t, m3 + j, sizeof t); a3 += t * w0;
+        memcpy(&t, m0 + j + VL, sizeof t); c0 += t * w1;
+        memcpy(&t, m1 + j + VL, sizeof t); c1 += t * w1;
+        memcpy(&t, m2 + j + VL, sizeof t); c2 += t * w1;
+        memcpy(&t, m3 + j + VL, sizeof t); c3 += t * w1;
+    }
+    for (; j < len; ++j) {
+        s0 += m0[j] * w[j]; s1 += m1[j] * w[j]; s2 += m2[j] * w[j]; s3 += m3[j] * w[j];
+    }
+    a0 += c0; a1 += c1; a2 += c2; a3 += c3;
+    for (l = 0; l < VL; ++l) { s0 += a0[l]; s1 += a1[l]; s2 += a2[l]; s3 += a3[l]; }
+    r[0] = s0; r[1] = s1; r[2] = s2; r[3] = s3;
+}
+#else
+static void dot2(const double *m0, const double *m1, const double *w, int len, double *r0,
+                 double *r1) {
+    double s0 = 0.0, s1 = 0.0;
+    int j;
+    for (j = 0; j < len; ++j) { s0 += m0[j] * w[j]; s1 += m1[j] * w[j]; }
+    *r0 = s0;
+    *r1 = s1;
+}
+static void dot4(const double *m0, const double *m1, const double *m2, const double *m3,
+                 const double *w, int len, double r[4]) {
+    dot2(m0, m1, w, len, r, r + 1);
+    dot2(m2, m3, w, len, r + 2, r + 3);
+}
+#endif
+"""
+
 _BODY = """
 #if NONLINEAR
 /* What the linear model misses: r = f(x_s, [pitch, wind, torque], d) - (Acs dx + Bcs du), the
@@ -148,9 +232,9 @@ void fowtfd_sched_init(fowtfd_sched_state *s, double wind0) {
 int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[NY],
                       double y_hat[NY], double z[NY], double *d2, double *wind_hat, double *g,
                       int *alarm) {
-    double w[NW], xo[NX], a, b, acc0, acc1, si, q = 0.0;
+    double w[NW], xo[NX], a, b, acc0, acc1, si, r[4], q = 0.0;
 #if NONLINEAR
-    double r[NS];
+    double rn[NS], g0, g1;
     int nlon = 0;
 #endif
     int i, n, j, c, ok = 1;
@@ -183,33 +267,44 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
         }
 #if NONLINEAR
         /* beyond the gate, or where the model leaves its range: the linear observer's step */
-        nlon = q <= NLGATE && !residual(s->x, u, w, i, a, r);
+        nlon = q <= NLGATE && !residual(s->x, u, w, i, a, rn);
 #endif
-        for (n = 0; n < NX; ++n) {
-            acc0 = 0.0;
-            acc1 = 0.0;
-            for (j = 0; j < NW; ++j) {
-                acc0 += M[((long)(i) * NX + n) * NW + j] * w[j];
-                acc1 += M[((long)(i + 1) * NX + n) * NW + j] * w[j];
-            }
+        for (n = 0; n + 1 < NX; n += 2) {
+            dot4(M + ((long)(i) * NX + n) * NW, M + ((long)(i + 1) * NX + n) * NW,
+                 M + ((long)(i) * NX + n + 1) * NW, M + ((long)(i + 1) * NX + n + 1) * NW,
+                 w, NW, r);
 #if NONLINEAR
             if (nlon) {
-                for (j = 0; j < NS; ++j) {
-                    acc0 += GAM[((long)(i) * NX + n) * NS + j] * r[j];
-                    acc1 += GAM[((long)(i + 1) * NX + n) * NS + j] * r[j];
-                }
+                dot2(GAM + ((long)(i) * NX + n) * NS, GAM + ((long)(i + 1) * NX + n) * NS, rn,
+                     NS, &g0, &g1);
+                r[0] += g0;
+                r[1] += g1;
+                dot2(GAM + ((long)(i) * NX + n + 1) * NS, GAM + ((long)(i + 1) * NX + n + 1) * NS,
+                     rn, NS, &g0, &g1);
+                r[2] += g0;
+                r[3] += g1;
+            }
+#endif
+            s->x[n] = xo[n] + (b * r[0] + a * r[1]);
+            s->x[n + 1] = xo[n + 1] + (b * r[2] + a * r[3]);
+        }
+        for (; n < NX; ++n) {
+            dot2(M + ((long)(i) * NX + n) * NW, M + ((long)(i + 1) * NX + n) * NW, w, NW,
+                 &acc0, &acc1);
+#if NONLINEAR
+            if (nlon) {
+                dot2(GAM + ((long)(i) * NX + n) * NS, GAM + ((long)(i + 1) * NX + n) * NS, rn,
+                     NS, &g0, &g1);
+                acc0 += g0;
+                acc1 += g1;
             }
 #endif
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
     } else {                                   /* prediction only */
-        for (n = 0; n < NX; ++n) {
-            acc0 = 0.0;
-            acc1 = 0.0;
-            for (j = 0; j < NX; ++j) {
-                acc0 += A[((long)(i) * NX + n) * NX + j] * w[j];
-                acc1 += A[((long)(i + 1) * NX + n) * NX + j] * w[j];
-            }
+        for (n = 0; n < NX; ++n) {         /* (rare: dot2, so that dot4 stays inlined) */
+            dot2(A + ((long)(i) * NX + n) * NX, A + ((long)(i + 1) * NX + n) * NX, w, NX,
+                 &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
         for (j = 0; j < NY; ++j) z[j] = 0.0;
@@ -275,8 +370,8 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000)
             ("EXCC", h["exc_C"]), ("EXCD", h["exc_D"])))
         casadi = embedded_source(f, prefix="fowtfd_sched_sf_")
     src = ('/* fowtfd: the scheduled wind-estimating observer with its CUSUM (generated). */\n'
-           '#include <math.h>\n#include "fowtfd_sched.h"\n' + casadi + _DEFINES + consts + tables
-           + _BODY)
+           '#include <math.h>\n#include <string.h>\n#include "fowtfd_sched.h"\n' + casadi
+           + _DEFINES + consts + tables + _DOT2 + _BODY)
     files = {"fowtfd_sched.h": head, "fowtfd_sched.c": src}
     for name, text in files.items():
         with atomic_path(out / name) as tmp:
