@@ -156,3 +156,24 @@ def test_stays_finite_after_a_fault(setup):
     assert np.all(np.isfinite(o["x_hat"])) and np.all(np.isfinite(o["d2"][k:]))
     assert o["nonlinear_dropped"] > 100 and np.median(o["d2"][k + 600:]) > 57
     assert np.max(o["d2"][k + 600:]) < 1e8
+
+
+def test_absurd_inputs_restart_not_poison(setup, tmp_path):
+    """Finite but absurd inputs (a pitch of 1e200 rad) would leave the state at 1e193 for
+    thousands of steps: the C library restarts at the operating point instead (status 3, the
+    CUSUM holds) and Python does the same; the state stays finite and sane and both agree."""
+    from fowtfd.fd.cusum import CusumParams
+    from fowtfd.observer.codegen_scheduled import build_scheduled
+    config, sobs, plant = setup
+    run = plant.run(wind=16.0, duration_s=100.0)
+    U, Y = _signals(run, sobs, config)
+    U[500, 0] = 1e200
+    cus = CusumParams(p=3, variance_ratio=4.0, threshold=20.0, target_mtbfa_s=1.0, beta=1.0,
+                      u=0.0, rate_above_u_per_s=0.0, healthy_seconds=0.0, excursions=0,
+                      extrapolation_factor=0.0, max_healthy=0.0)
+    c = build_scheduled(sobs, cus, tmp_path).run(U, Y, 16.0)
+    o = sobs.run(U, Y, wind0=16.0)
+    assert np.any(c["status"][500:503] == 3) and np.sum(c["status"] == 3) <= 2
+    assert np.all(np.isfinite(o["x_hat"])) and np.max(np.abs(c["wind_hat"] - 16.0)) < 5
+    assert np.max(np.abs(c["wind_hat"] - o["wind_hat"])) < 1e-9 * 20
+    assert np.array_equal(np.isnan(o["d2"]), (c["status"] == 1) | (c["status"] == 3))

@@ -7,7 +7,10 @@ globals that change, a caller-owned state struct, and the step of
 :mod:`fowtfd.fd.cusum` (active from ``settle_steps`` on, as the study's).  A measurement or input
 that is not finite skips the update (prediction only, ``status`` 1; the CUSUM holds); with the
 nonlinear prediction, a step whose ``d2`` is beyond the gate or whose structural model is not
-finite is the linear observer's (``status`` 2; see :mod:`.scheduled`).  API::
+finite is the linear observer's (``status`` 2; see :mod:`.scheduled`); an update that
+overflows or whose ``d2`` exceeds ``RESET_D2`` (1e12: absurd finite inputs, no model error) restarts
+the state at the operating point of the scheduling wind without an update (``status`` 3; the
+CUSUM holds), so the state is never non-finite nor absurd.  API::
 
     void fowtfd_sched_init(fowtfd_sched_state *s, double wind0);
     int  fowtfd_sched_step(fowtfd_sched_state *s, const double u[3], const double y[3],
@@ -33,7 +36,10 @@ from ..codegen import compile_library, embedded_source
 from ..io import atomic_path
 from .codegen import STRICT
 
-__all__ = ["generate_scheduled", "build_scheduled", "CompiledScheduled"]
+__all__ = ["generate_scheduled", "build_scheduled", "CompiledScheduled", "RESET_D2"]
+
+#: a whitened residual beyond any fault's (a line break's stays below 1e8): the inputs are absurd
+RESET_D2 = 1e12
 
 
 def _arr(name: str, a: np.ndarray) -> str:
@@ -265,6 +271,9 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
                 q += z[j] * si * z[n];
             }
         }
+        if (!(q <= RESET_D2)) ok = -1;         /* a residual no model error explains */
+    }
+    if (ok > 0) {
 #if NONLINEAR
         /* beyond the gate, or where the model leaves its range: the linear observer's step */
         nlon = q <= NLGATE && !residual(s->x, u, w, i, a, rn);
@@ -301,7 +310,7 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
 #endif
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
-    } else {                                   /* prediction only */
+    } else if (ok == 0) {                      /* prediction only */
         for (n = 0; n < NX; ++n) {         /* (rare: dot2, so that dot4 stays inlined) */
             dot2(A + ((long)(i) * NX + n) * NX, A + ((long)(i + 1) * NX + n) * NX, w, NX,
                  &acc0, &acc1);
@@ -309,9 +318,25 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
         }
         for (j = 0; j < NY; ++j) z[j] = 0.0;
     }
+    for (n = 0; n < NX && isfinite(s->x[n]); ++n) {}
+    if (ok < 0 || n < NX) {          /* absurd finite inputs: restart at the operating point */
+        for (n = 0; n < NX; ++n) s->x[n] = xo[n];
+        s->x[NX - 1] = s->vs;
+        *d2 = q;
+        *g = s->g;
+        *alarm = s->g > THRESHOLD;
+        s->k += 1;
+        return 3;
+    }
     *d2 = q;
     s->vs += BETA * (s->x[NX - 1] - s->vs);
-    if (ok && s->k >= SETTLE) {
+    if (ok == 0) {
+        *g = s->g;
+        *alarm = s->g > THRESHOLD;
+        s->k += 1;
+        return 1;
+    }
+    if (ok > 0 && s->k >= SETTLE) {
         s->g += C1 * q - C0;
         if (s->g < 0.0) s->g = 0.0;
     }
@@ -319,9 +344,9 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
     *alarm = s->g > THRESHOLD;
     s->k += 1;
 #if NONLINEAR
-    if (ok && !nlon) return 2;
+    if (!nlon) return 2;
 #endif
-    return ok ? 0 : 1;
+    return 0;
 }
 
 void fowtfd_sched_run(fowtfd_sched_state *s, long n, const double *u, const double *y,
@@ -350,7 +375,8 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000)
               f"static const double C1 = {float(0.5 * (1 - 1 / r)).hex()};\n"
               f"static const double C0 = {float(0.5 * p * math.log(r)).hex()};\n"
               f"static const double THRESHOLD = {float(cusum_params.threshold).hex()};\n"
-              f"static const long SETTLE = {int(settle_steps)};\n")
+              f"static const long SETTLE = {int(settle_steps)};\n"
+              f"static const double RESET_D2 = {RESET_D2.hex()};\n")
     tables = "".join(_arr(k, v) for k, v in (
         ("W", sobs.winds), ("XOP", sobs.x_op), ("UOP", sobs.u_op), ("YOP", sobs.y_op),
         ("CM", sobs.C), ("SINV", sobs.S_inv), ("A", sobs.A), ("M", sobs.fused())))

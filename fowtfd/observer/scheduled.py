@@ -66,6 +66,7 @@ import scipy.linalg
 from scipy.integrate import quad
 
 from ..errors import FowtfdError, InputError
+from .codegen_scheduled import RESET_D2
 from . import DEFAULT_TUNING, ObserverTuning
 
 __all__ = ["WindModel", "rews_wind_model", "ScheduledObserver", "design_scheduled_observer",
@@ -161,7 +162,7 @@ class ScheduledObserver:
             self.meta["lib"] = build_scheduled(self, none)
         v = float(np.median(self.winds) if wind0 is None else wind0)
         c = self.meta["lib"].run(U, Y, v)
-        d2 = np.where(c["status"] == 0, c["d2"], np.nan)
+        d2 = np.where((c["status"] == 0) | (c["status"] == 2), c["d2"], np.nan)
         return {"z": c["z"], "d2": d2, "wind_hat": c["wind_hat"],
                 "outside_envelope": c["outside"],
                 "nonlinear_dropped": int(np.sum(c["status"] == 2))}
@@ -227,7 +228,13 @@ class ScheduledObserver:
             du = U[k] - (b * self.u_op[i] + a * self.u_op[i + 1])
             if np.all(np.isfinite(zk)) and np.all(np.isfinite(du)):
                 Si = b * self.S_inv[i] + a * self.S_inv[i + 1]
-                z[k], d2[k] = zk, zk @ Si @ zk
+                with np.errstate(over="ignore", invalid="ignore"):
+                    z[k], d2[k] = zk, zk @ Si @ zk
+                if not d2[k] <= RESET_D2:       # absurd inputs: restart (the C's status 3)
+                    d2[k] = np.nan
+                    x = xo.copy()
+                    x[self.wind_state] = vs
+                    continue
                 w = np.concatenate([dx, du, zk + self.C @ dx])
                 dxn = b * (M[i] @ w) + a * (M[i + 1] @ w)
                 if nl and d2[k] <= self.nl_gate:   # what the linear model misses, held
@@ -247,6 +254,11 @@ class ScheduledObserver:
                 d2[k] = np.nan
                 dx = b * (self.A[i] @ dx) + a * (self.A[i + 1] @ dx)
             x = xo + dx
+            if not np.all(np.isfinite(x)):      # an absurd input overflowed it: restart
+                x = xo.copy()
+                x[self.wind_state] = vs
+                d2[k] = np.nan
+                continue
             vs += beta * (x[self.wind_state] - vs)
         return {"z": z, "d2": d2, "wind_hat": wind_hat, "wind_sched": wind_sched,
                 "outside_envelope": int(outside), "nonlinear_dropped": int(dropped), "x_hat": X}
