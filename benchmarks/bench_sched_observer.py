@@ -31,14 +31,14 @@ HARNESS = r"""
 int main(int argc, char **argv) {
     long n = argc > 1 ? atol(argv[1]) : 100000, k;
     fowtfd_sched_state s;
-    double u[FOWTFD_SCHED_NU] = {0.2, 4.2e3, 0.0}, y[FOWTFD_SCHED_NY] = {1.0, 68.0, 0.02};
+    double u[FOWTFD_SCHED_NU] = {@U0@}, y[FOWTFD_SCHED_NY] = {@Y0@};
     double yh[FOWTFD_SCHED_NY], z[FOWTFD_SCHED_NY], d2, w, g, acc = 0;
     int alarm;
     clock_t t0;
     fowtfd_sched_init(&s, 16.0);
     t0 = clock();
     for (k = 0; k < n; ++k) {
-        u[2] = 0.5 * ((k % 70) - 35) / 35.0; y[1] = 68.0 + 1e-3 * (k % 5);
+        u[2] = 0.5 * ((k % 70) - 35) / 35.0; y[1] = @Y1@ + 1e-3 * (k % 5);
         fowtfd_sched_step(&s, u, y, yh, z, &d2, &w, &g, &alarm);
         acc += w;
     }
@@ -59,7 +59,13 @@ def main():
     work = Path(tempfile.mkdtemp(prefix="fowtfd_sched_bench_"))
     t0 = time.perf_counter()
     generate_scheduled(sobs, cus, work)
-    (work / "bench.c").write_text(HARNESS)
+    # the 16 m/s operating point with a wave-like preview: innovations of the healthy size, so
+    # that the nonlinear term is evaluated at every step (as in operation)
+    j = int(list(sobs.winds).index(16.0))
+    u0, y0 = sobs.u_op[j], sobs.y_op[j]
+    (work / "bench.c").write_text(HARNESS.replace("@U0@", ", ".join(repr(float(v)) for v in u0))
+                                  .replace("@Y0@", ", ".join(repr(float(v)) for v in y0))
+                                  .replace("@Y1@", repr(float(y0[1]))))
     res = {}
     for label, flags in (("O2", ["-O2"]), ("O3_native", ["-O3", "-march=native"])):
         exe = work / f"bench_{label}"
