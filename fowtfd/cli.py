@@ -241,7 +241,8 @@ def _cmd_platform(args) -> dict:
     from .models.hydro.database import load_database
     from .models.platform import platform_report
 
-    out = platform_report(load_config(args.config), load_database(args.hydro))
+    cfg = load_config(args.config)
+    out = platform_report(cfg, load_database(args.hydro) if args.hydro else None)
     if not args.json:
         mb, T = out["mass_budget"], out["natural_periods_s"]
         rows = [f"{it['name']:28s} {it['mass_kg'] / 1e3:10.1f} t   z_G {it['cog_m'][2]:8.2f} m"
@@ -256,9 +257,9 @@ def _cmd_platform(args) -> dict:
 
 def _cmd_identify(args) -> dict:
     from .identify import identify
-    from .models.hydro.database import load_database
+    from .models.hydro.database import database_for, load_database
 
-    db = load_database(args.hydro)
+    db = load_database(args.hydro) if args.hydro else database_for(load_config(args.config))
     print(f"[identify] {db.n_frequencies} frequencies from {args.hydro or 'the shipped database'}",
           file=sys.stderr)
     result = identify(db, radiation_r2=args.radiation_r2, excitation_r2=args.excitation_r2)
@@ -534,6 +535,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .cli_campaign import add_campaign_parser       # fowtfd campaign run / report
     add_campaign_parser(sub)
+    from .cli_import import add_import_parser           # fowtfd import openfast
+    add_import_parser(sub)
     return parser
 
 

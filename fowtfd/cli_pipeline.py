@@ -9,7 +9,7 @@ from pathlib import Path
 
 from .config import load_config
 from .errors import InputError
-from .models.hydro.database import load_database
+from .models.hydro.database import database_for, load_database
 
 def _cmd_simulate(args) -> dict:
     from .models.mooring import parse_fault
@@ -73,7 +73,7 @@ def _cmd_linearize(args) -> dict:
 
     t0 = time.perf_counter()
     cfg = load_config(args.config)
-    db = load_database(args.hydro)
+    db = load_database(args.hydro) if args.hydro else database_for(cfg)
     lin = linearize(cfg, args.wind, ident=args.ident, db=db, closed_loop=args.closed_loop)
     lin.to_hdf5(args.out)
     out = lin.summary()
@@ -103,7 +103,7 @@ def _cmd_sweep(args) -> dict:
     from .linearize.sweep import plot_bode, plot_campbell
 
     cfg = load_config(args.config)
-    db = load_database(args.hydro)
+    db = load_database(args.hydro) if args.hydro else database_for(cfg)
     from .identify import load_identification
     ident = None if args.ident is None else load_identification(args.ident, db)
     res = sweep(cfg, args.wind, ident=ident, db=db, closed_loop=args.closed_loop, progress=True)

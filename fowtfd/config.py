@@ -143,6 +143,7 @@ class DrivetrainConfig:
     gearbox_ratio: float = 50.0
     generator_inertia_hss_kg_m2: float = 1500.5
     hub_inertia_kg_m2: float = 325700.0
+    blade_mass_file: str = ""      # "" = the DTU 10MW blade's st file; else a CSV span_m, mass_kg_m
 
     def __post_init__(self):
         _check("drivetrain.gearbox_ratio", self.gearbox_ratio, 0.0, lo_open=True)
@@ -166,6 +167,7 @@ class ControllerConfig:
     optimal_torque_gain_Nm_s2: float = 0.0
     torque_pi_kp_Nm_s: float = 70.84e6
     torque_pi_ki_Nm: float = 15.9e6
+    torque_ramp_slope_Nm_s: float = 0.0   # slope of the region-2.5 ramp; 0 = torque_pi_kp_Nm_s
     speed_filter_frequency_Hz: float = 0.4
     speed_filter_damping: float = 0.7
     pitch_natural_frequency_rad_s: float = 0.10
@@ -193,6 +195,7 @@ class ControllerConfig:
         _check("controller.optimal_torque_gain_Nm_s2", self.optimal_torque_gain_Nm_s2, 0.0)
         _check("controller.torque_pi_kp_Nm_s", self.torque_pi_kp_Nm_s, 0.0, lo_open=True)
         _check("controller.torque_pi_ki_Nm", self.torque_pi_ki_Nm, 0.0, lo_open=True)
+        _check("controller.torque_ramp_slope_Nm_s", self.torque_ramp_slope_Nm_s, 0.0)
         _check("controller.speed_filter_frequency_Hz", self.speed_filter_frequency_Hz, 0.0,
                lo_open=True)
         _check("controller.speed_filter_damping", self.speed_filter_damping, 0.0, lo_open=True)
@@ -236,10 +239,48 @@ class PlatformConfig:
     nacelle_inertia_kg_m2: tuple[float, float, float] = (410600.0, 4106000.0, 4106000.0)
     hub_mass_kg: float = 105520.0
     tower_top_height_m: float = 115.63
+    # an imported deck (fowtfd import openfast): the platform as one rigid mass, its own tower and
+    # hydrodynamic database, and HydroDyn's additional loads; the defaults keep the TripleSpar budget
+    mass_model: str = "budget"     # "budget" (TripleSpar, item by item) or "rigid" (the fields below)
+    platform_mass_kg: float = 0.0
+    platform_cog_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    platform_inertia_kg_m2: tuple[float, float, float] = (0.0, 0.0, 0.0)   # roll, pitch, yaw about CoG
+    yaw_bearing_mass_kg: float = 0.0
+    tower_mass_file: str = ""      # "" = the DTU 10MW tower's st file; else a CSV height_m, mass_kg_m
+    hydro_database_file: str = ""  # "" = the shipped TripleSpar database
+    additional_preload: tuple[float, ...] = ()            # HydroDyn AddF0 (6) [N, N m]
+    additional_stiffness: tuple[tuple[float, ...], ...] = ()         # AddCLin (6x6)
+    additional_linear_damping: tuple[tuple[float, ...], ...] = ()    # AddBLin (6x6)
+    additional_quadratic_damping: tuple[tuple[float, ...], ...] = ()  # AddBQuad (6x6)
 
     def __post_init__(self):
         object.__setattr__(self, "nacelle_inertia_kg_m2",
                            tuple(float(v) for v in self.nacelle_inertia_kg_m2))
+        if self.mass_model not in ("budget", "rigid"):
+            raise InputError("platform.mass_model", self.mass_model, "'budget' or 'rigid'")
+        for name in ("platform_cog_m", "platform_inertia_kg_m2"):
+            v = tuple(float(x) for x in getattr(self, name))
+            if len(v) != 3:
+                raise InputError(f"platform.{name}", v, "three numbers")
+            object.__setattr__(self, name, v)
+        if self.mass_model == "rigid":
+            _check("platform.platform_mass_kg", self.platform_mass_kg, 0.0, lo_open=True)
+            for v in self.platform_inertia_kg_m2:
+                _check("platform.platform_inertia_kg_m2", v, 0.0)
+        _check("platform.yaw_bearing_mass_kg", self.yaw_bearing_mass_kg, 0.0)
+        pre = tuple(float(x) for x in self.additional_preload)
+        if len(pre) not in (0, 6):
+            raise InputError("platform.additional_preload", pre, "empty or six numbers")
+        object.__setattr__(self, "additional_preload", pre)
+        for name in ("additional_stiffness", "additional_linear_damping",
+                     "additional_quadratic_damping"):
+            m = tuple(tuple(float(x) for x in row) for row in getattr(self, name))
+            if m and (len(m) != 6 or any(len(r) != 6 for r in m)):
+                raise InputError(f"platform.{name}", m, "empty or a 6x6 matrix (six rows of six)")
+            for row in m:
+                for x in row:
+                    _check(f"platform.{name}", x)
+            object.__setattr__(self, name, m)
         for name in ("column_radius_m", "draft_m", "displacement_m3", "concrete_density_kg_m3",
                      "column_wall_thickness_m", "ballast_density_kg_m3", "nacelle_mass_kg",
                      "tower_top_height_m"):
@@ -426,16 +467,26 @@ def _build(data: dict, origin: str) -> Config:
         raise ConfigError(f"{origin}: {exc}") from None
 
 
+#: Fields naming a file: a relative path in a configuration file is relative to that file.
+_PATH_FIELDS = (("rotor", "tables_file"), ("drivetrain", "blade_mass_file"),
+                ("platform", "tower_mass_file"), ("platform", "hydro_database_file"))
+
+
 def load_config(path: str | Path | None = None) -> Config:
     """Load the default configuration, overlaid with ``path`` if given.
 
-    Fields missing from ``path`` keep their default values.  Raises :class:`ConfigError` for a
+    Fields missing from ``path`` keep their default values.  File names in ``path``
+    (:data:`_PATH_FIELDS`) are taken relative to its directory.  Raises :class:`ConfigError` for a
     missing or malformed file, an unknown field, or a value out of range.
     """
     data = _read_toml(default_config_path())
     origin = "built-in default"
     if path is not None:
         user = _read_toml(Path(path))
+        for sec, key in _PATH_FIELDS:
+            value = user.get(sec, {}).get(key) if isinstance(user.get(sec), dict) else None
+            if isinstance(value, str) and value and not Path(value).is_absolute():
+                user[sec][key] = str(Path(path).resolve().parent / value)
         for name, section in user.items():
             if isinstance(section, dict) and isinstance(data.get(name), dict):
                 data[name] = {**data[name], **section}

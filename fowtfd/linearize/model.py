@@ -228,12 +228,12 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     identification of ``db``, cached); ``db``: the hydrodynamic database (default: shipped).
     ``faults``: mooring faults applied (a faulted linear model, e.g. to study detectability)."""
     from ..identify import identification_for, load_identification
-    from ..models.hydro.database import load_database
+    from ..models.hydro.database import database_for
     from ..models.mooring.faults import fault_parameters
 
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
-    db = db if db is not None else load_database()
+    db = db if db is not None else database_for(config)
     if ident is None:
         ident = identification_for(db)
     elif isinstance(ident, (str, Path)):

@@ -89,11 +89,11 @@ def sweep(config: Config | None = None, wind_speeds=(), *, ident=None, db=None,
           closed_loop: bool = False, outputs=PAPER_OUTPUTS, progress: bool = False) -> SweepResult:
     """Linearize at each of ``wind_speeds`` and track the modes (module docstring)."""
     from ..identify import identification_for
-    from ..models.hydro.database import load_database
+    from ..models.hydro.database import database_for
 
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
-    db = db if db is not None else load_database()
+    db = db if db is not None else database_for(config)
     ident = ident if ident is not None else identification_for(db)
     winds, models, failures = [], [], []
     for k, u in enumerate(np.atleast_1d(np.asarray(wind_speeds, float))):

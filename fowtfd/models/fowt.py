@@ -50,16 +50,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import casadi as ca
 import numpy as np
 
 from ..config import Config
-from .hydro.database import HydroDatabase, load_database
+from .hydro.database import HydroDatabase, database_for
 from .kinematics import angular_velocity, point_velocity, rotation_matrix
 from .mooring.system import line_set, mooring_loads
-from .platform import MassBudget, buoyancy_load, gravity_load, mass_budget
+from .platform import MassBudget, additional_loads, buoyancy_load, gravity_load, mass_budget
 from .rotor.aero import aero_loads, hub_relative_wind
 from .rotor.controller import controller_ode
 from .rotor.operating import rotor_model
@@ -294,6 +293,9 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
          + ca.vertcat(f_thrust, m_rotor) + d[0:6] - d[6:12])
     if drag_coefficient > 0:
         F += _drag_load(config, pose, rate, drag_coefficient)
+    extra = additional_loads(config, pose, rate)
+    if extra is not None:
+        F += extra
     acc = rb(pose, rate, F)[0]
     domega = (q_aero - tau * q_gen) / dtr.total_inertia_kg_m2
     xdot = ca.vertcat(domega, acc, rate)
@@ -339,7 +341,7 @@ def fowt_model(config: Config, *, closed_loop: bool = False, db: HydroDatabase |
                added_mass_inf_correction: np.ndarray | None = None) -> FowtModel:
     """Build (or fetch from the cache) the nonlinear model of ``config``.
 
-    ``db``: the hydrodynamic database (default: the shipped TripleSpar one).
+    ``db``: the hydrodynamic database (default: the configuration's, ``database_for``).
     ``aerodynamics=False``: a parked rotor in still air (no aerodynamic load).
     ``drag=False``: no Morison drag (else ``config.plant.drag_coefficient``).
     ``added_mass_inf_correction``: added to ``A_inf`` (the identification's correction, which the
@@ -347,10 +349,5 @@ def fowt_model(config: Config, *, closed_loop: bool = False, db: HydroDatabase |
     cd = config.plant.drag_coefficient if drag else 0.0
     corr = None if added_mass_inf_correction is None else tuple(
         np.asarray(added_mass_inf_correction, float).ravel())
-    return _cached(config, closed_loop, db if db is not None else _shipped(), aerodynamics, cd,
-                   corr)
-
-
-@lru_cache(maxsize=1)
-def _shipped() -> HydroDatabase:
-    return load_database()
+    return _cached(config, closed_loop, db if db is not None else database_for(config),
+                   aerodynamics, cd, corr)

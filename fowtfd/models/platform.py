@@ -113,8 +113,12 @@ def _solid_cylinder(m, R, L):
 
 def _tower(config: Config) -> MassItem:
     p = config.platform
-    st = read_st(data_dir() / "DTU_10MW_RWT_Tower_st.dat")
-    z_land, m_land = st[:, 0], st[:, 1]
+    if p.tower_mass_file:
+        from .rotor.drivetrain import mass_distribution
+        z_land, m_land = mass_distribution(p.tower_mass_file, "tower")
+    else:
+        st = read_st(data_dir() / "DTU_10MW_RWT_Tower_st.dat")
+        z_land, m_land = st[:, 0], st[:, 1]
     # the floating tower is the land tower's part above tower_base_height_m, heights unchanged
     # the st file has duplicated stations at wall-thickness steps: the trapezoid rule over the
     # stations as listed integrates the step exactly
@@ -143,6 +147,8 @@ def mass_budget(config: Config, mooring_vertical_force_N: float | None = None) -
                                  p.tower_top_height_m + p.nacelle_cog_above_tower_top_m]),
                        np.diag(p.nacelle_inertia_kg_m2))
     tower = _tower(config)
+    if p.mass_model == "rigid":
+        return _rigid_budget(config, [rotor, nacelle, tower], mooring_vertical_force_N)
     R, t, T = p.column_radius_m, p.column_wall_thickness_m, p.draft_m
     H = T + p.column_height_above_swl_m
     ri = R - t
@@ -185,6 +191,41 @@ def mass_budget(config: Config, mooring_vertical_force_N: float | None = None) -
                       details={"ballast_mass_kg": ballast, "structure_mass_kg": structure,
                                "turbine_mass_kg": rotor.mass_kg + nacelle.mass_kg + tower.mass_kg,
                                "hull_mass_kg": 3 * (m_shell + m_slab + m_cap)})
+
+
+def _rigid_budget(config: Config, turbine: list, mooring_vertical_force_N: float) -> MassBudget:
+    """``mass_model = "rigid"`` (an imported deck): the turbine items plus the platform as one
+    rigid mass (ElastoDyn's PtfmMass, CoG and inertias about it) and the yaw bearing at the tower
+    top.  Nothing closes the vertical balance: a residual moves the mean heave, as in OpenFAST."""
+    p = config.platform
+    items = list(turbine)
+    items.append(MassItem("platform", p.platform_mass_kg, np.array(p.platform_cog_m, float),
+                          np.diag(p.platform_inertia_kg_m2)))
+    if p.yaw_bearing_mass_kg > 0:
+        items.append(MassItem("yaw bearing", p.yaw_bearing_mass_kg,
+                              np.array([0.0, 0.0, p.tower_top_height_m]), np.zeros((3, 3))))
+    return MassBudget(items=tuple(items), mooring_vertical_force_N=mooring_vertical_force_N,
+                      ballast_fill_height_m=0.0,
+                      details={"turbine_mass_kg": sum(i.mass_kg for i in turbine),
+                               "mass_model": "rigid"})
+
+
+def additional_loads(config: Config, pose, rate):
+    """HydroDyn's additional preload, linear stiffness, linear and quadratic damping
+    (``AddF0 - AddCLin q - AddBLin q' - AddBQuad |q'| q'``, DOF coordinates), or ``None`` when the
+    configuration has none (the default)."""
+    p = config.platform
+    if not (p.additional_preload or p.additional_stiffness or p.additional_linear_damping
+            or p.additional_quadratic_damping):
+        return None
+    out = ca.DM(p.additional_preload) if p.additional_preload else ca.DM.zeros(6)
+    if p.additional_stiffness:
+        out = out - ca.mtimes(ca.DM(p.additional_stiffness), pose)
+    if p.additional_linear_damping:
+        out = out - ca.mtimes(ca.DM(p.additional_linear_damping), rate)
+    if p.additional_quadratic_damping:
+        out = out - ca.mtimes(ca.DM(p.additional_quadratic_damping), ca.fabs(rate) * rate)
+    return out
 
 
 def gravity_load(budget: MassBudget, g: float, pose):
@@ -283,15 +324,17 @@ def natural_periods_with_added_mass(M_rb: np.ndarray, K: np.ndarray, db, n_iter:
 
 def platform_report(config: Config, db=None) -> dict:
     """Mass budget, restoring stiffness (buoyancy, gravity, mooring) and natural periods."""
-    from .hydro.database import load_database
+    from .hydro.database import database_for
     from .mooring import MooringSystem
 
-    db = db if db is not None else load_database()
+    db = db if db is not None else database_for(config)
     moor = MooringSystem(config).evaluate()
     budget = mass_budget(config, -float(moor.force_6dof[2]))
     g = config.environment.gravity_m_s2
     K_grav = gravity_stiffness(budget, g)
     K = db.hydrostatic_stiffness + K_grav + moor.stiffness_6x6
+    if config.platform.additional_stiffness:
+        K = K + np.array(config.platform.additional_stiffness)
     M = budget.rigid_body_mass_matrix()
     rho = config.environment.water_density_kg_m3
     buoyancy = rho * g * config.platform.displacement_m3

@@ -67,7 +67,7 @@ from ..errors import InputError
 from ..io import atomic_path, provenance
 from .fowt import FowtModel, fowt_model, unit_of
 from .inflow.turbulence import WindField
-from .hydro.database import HydroDatabase, load_database
+from .hydro.database import HydroDatabase, database_for
 from .mooring.faults import Fault
 from .mooring.faults import fault_parameters
 from .steady import steady_state
@@ -119,7 +119,7 @@ class Plant:
                  aerodynamics: bool = True, chunk: int = 100, closed_loop: bool = True,
                  mooring_per_stage: bool = False):
         self.config = config
-        self.db = db if db is not None else load_database()
+        self.db = db if db is not None else database_for(config)
         self.model: FowtModel = fowt_model(config, closed_loop=closed_loop, db=db,
                                            aerodynamics=aerodynamics, drag=drag)
         pc = config.plant

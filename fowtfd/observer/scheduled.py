@@ -196,13 +196,13 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     ``2 sigma_R^2 dt / tau``."""
     from ..identify import identification_for
     from ..linearize import linearize
-    from ..models.hydro.database import load_database
+    from ..models.hydro.database import database_for
     winds = np.asarray(sorted(float(w) for w in winds))
     if len(winds) < 2 or np.any(np.diff(winds) <= 0):
         raise InputError("scheduling winds", winds.tolist(), "at least two increasing speeds")
     if not 0 < schedule_filter_s <= 600:
         raise InputError("schedule_filter_s", schedule_filter_s, "(0, 600] s")
-    db = db if db is not None else load_database()
+    db = db if db is not None else database_for(config)
     ident = ident if ident is not None else identification_for(db)
     stacks = {k: [] for k in ("A", "B", "L", "S_inv", "x_op", "u_op", "y_op")}
     models, C, lin = [], None, None

@@ -188,7 +188,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     wind_file: str | None = None, observer_wind: str = "rews") -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
-    from ..models.hydro.database import load_database
+    from ..models.hydro.database import database_for
     from ..models.simulate import Plant
     from ..observer import design_observer
 
@@ -221,7 +221,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
 
-    db = load_database()
+    db = database_for(config)
     _log("identification (cached after the first run)", progress)
     ident = identification_for(db)
     _log(f"linearizing at {wind} m/s", progress)

@@ -119,7 +119,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     global _CTX
     from ..identify import identification_for
     from ..linearize import linearize
-    from ..models.hydro.database import load_database
+    from ..models.hydro.database import database_for
     from ..models.simulate import Plant
     from ..observer import design_observer
     from ..observer.scheduled import design_scheduled_observer
@@ -143,7 +143,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
             raise InputError("--preview", preview, "perfect, radar or none")
         config = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
                                                                           wave_preview=preview))
-    db = load_database()
+    db = database_for(config)
     ident = identification_for(db)
     plant = Plant(config, db=db)
     s = config.sensors

@@ -49,7 +49,7 @@ def run_turbulence_baseline(config: Config | None = None, out_dir: str | Path = 
                             far: float = 0.01, progress: bool = True) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
-    from ..models.hydro.database import load_database
+    from ..models.hydro.database import database_for
     from ..models.inflow.wind import run_wind
     from ..models.simulate import Plant
     from ..observer import design_observer
@@ -62,7 +62,7 @@ def run_turbulence_baseline(config: Config | None = None, out_dir: str | Path = 
             raise InputError("--classes", c, "IEC classes among A+, A, B, C")
     if not (math.isfinite(duration_s) and settle_s < duration_s <= 36000):
         raise InputError("--duration", duration_s, f"in ({settle_s}, 36000] s")
-    db = load_database()
+    db = database_for(config)
     ident = identification_for(db)
     plant = Plant(config, db=db)
     k0 = int(round(settle_s / plant.dt))

@@ -33,7 +33,8 @@ import numpy as np
 from ...errors import ConfigError
 from ...io import atomic_path, provenance
 
-__all__ = ["HydroDatabase", "DOF_NAMES", "default_database_path", "load_database"]
+__all__ = ["HydroDatabase", "DOF_NAMES", "default_database_path", "load_database",
+           "database_for"]
 
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
@@ -189,3 +190,15 @@ def default_database_path() -> Path:
 def load_database(path: str | Path | None = None) -> HydroDatabase:
     """A database file, or the shipped TripleSpar database."""
     return HydroDatabase.from_hdf5(path or default_database_path())
+
+
+_BY_PATH: dict = {}
+
+
+def database_for(config) -> HydroDatabase:
+    """The database of ``config`` (``[platform] hydro_database_file``; "" = the shipped one),
+    read once per file."""
+    path = str(config.platform.hydro_database_file or default_database_path())
+    if path not in _BY_PATH:
+        _BY_PATH[path] = load_database(path)
+    return _BY_PATH[path]

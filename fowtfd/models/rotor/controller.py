@@ -90,6 +90,7 @@ class ControllerDesign:
     min_pitch_wind_m_s: tuple[float, ...] = ()   # minimum-pitch table: wind speed ...
     min_pitch_table_rad: tuple[float, ...] = ()  # ... and minimum pitch (empty: pitch_min_rad)
     wind_filter_s: float = 12.5           # time constant of the wind filter of that schedule
+    ramp_slope_Nm_s: float = 0.0          # slope of the region-2.5 ramp (0: torque_kp_Nm_s)
 
 
 def min_pitch(d: ControllerDesign, wind):
@@ -111,8 +112,9 @@ def torque_upper(d: ControllerDesign, omega):
     speed, and the derivative there is the above-rated law's (``min``/``max`` of three equal
     branches would leave it to chance)."""
     above = d.rated_mech_power_W / omega if d.constant_power else d.rated_torque_Nm
+    slope = d.ramp_slope_Nm_s or d.torque_kp_Nm_s
     below = ca.fmax(ca.fmin(d.optimal_gain_Nm_s2 * omega**2, d.rated_torque_Nm),
-                    d.rated_torque_Nm + d.torque_kp_Nm_s * (omega - d.omega_rated_rad_s))
+                    d.rated_torque_Nm + slope * (omega - d.omega_rated_rad_s))
     return ca.if_else(omega >= d.omega_rated_rad_s, above, below)
 
 

@@ -37,9 +37,27 @@ class Drivetrain:
         return self.rotor_inertia_kg_m2 + self.gearbox_ratio**2 * self.generator_inertia_hss_kg_m2
 
 
+def mass_distribution(path: str, what: str) -> tuple[np.ndarray, np.ndarray]:
+    """A two-column CSV (``#`` comments; position [m], mass per length [kg/m]), as
+    ``fowtfd import openfast`` writes for a deck's blade and tower."""
+    from ...errors import ConfigError
+    try:
+        data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"{what} mass file {path}: {exc}") from None
+    if data.shape[1] != 2 or len(data) < 2 or np.any(np.diff(data[:, 0]) < 0) \
+            or not np.all(np.isfinite(data)) or np.any(data[:, 1] < 0):
+        raise ConfigError(f"{what} mass file {path}: needs >= 2 rows of (position, mass per "
+                          "length >= 0), positions increasing")
+    return data[:, 0], data[:, 1]
+
+
 def drivetrain(config: Config) -> Drivetrain:
-    st = read_st(data_dir() / "DTU_10MW_RWT_Blade_st.dat")
-    s, m = st[:, 0], st[:, 1]
+    if config.drivetrain.blade_mass_file:
+        s, m = mass_distribution(config.drivetrain.blade_mass_file, "blade")
+    else:
+        st = read_st(data_dir() / "DTU_10MW_RWT_Blade_st.dat")
+        s, m = st[:, 0], st[:, 1]
     rot = config.rotor
     arm = (rot.hub_radius_m + s) * np.cos(np.radians(rot.cone_deg))
     j_blade = float(np.trapezoid(m * arm**2, s))

@@ -219,7 +219,8 @@ def rotor_model(config: Config) -> RotorModel:
         filter_rad_s=2 * math.pi * c.speed_filter_frequency_Hz,
         filter_damping=c.speed_filter_damping,
         natural_frequency_rad_s=c.pitch_natural_frequency_rad_s,
-        damping_ratio=c.pitch_damping_ratio, wind_filter_s=c.min_pitch_wind_filter_s)
+        damping_ratio=c.pitch_damping_ratio, wind_filter_s=c.min_pitch_wind_filter_s,
+        ramp_slope_Nm_s=c.torque_ramp_slope_Nm_s)
     d = _min_pitch_schedule(aero, d, c)
     steady = steady_function(aero, d)
     winds = np.linspace(c.cut_in_wind_m_s, c.cut_out_wind_m_s, 43)

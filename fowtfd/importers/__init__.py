@@ -1,0 +1,1 @@
+"""Importers of other tools' model files into a fowtfd configuration (``fowtfd import ...``)."""

@@ -1,0 +1,195 @@
+"""A reader of MoorDyn input files (v1 and v2 layouts), written by hand: ``weio`` reads MoorDyn v1
+only (it takes the v2 deck for "not a FAST input file"), and no other reader in the venv reads it.
+
+Sections by their header line (``---- NAME ----``): line types (v2 ``LINE TYPES``, v1
+``LINE DICTIONARY``), points (v2 ``POINTS``, v1 ``CONNECTION PROPERTIES`` / ``NODE PROPERTIES``),
+lines (``LINES`` / ``LINE PROPERTIES``), solver options (``OPTIONS``).  Each table has two header
+rows (names, units) and then one row per entry; v1 tables are preceded by a count row.  Bodies and
+rods (v2 ``BODIES`` / ``RODS`` with entries) are reported as unsupported: fowtfd's platform is one
+rigid body and its lines run from anchor to fairlead.  Every error names the file and line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import InputError
+
+__all__ = ["MoorDynLineType", "MoorDynPoint", "MoorDynLine", "MoorDynFile", "read_moordyn"]
+
+
+@dataclass(frozen=True)
+class MoorDynLineType:
+    name: str
+    diameter_m: float
+    mass_per_length_kg_m: float
+    axial_stiffness_N: float
+    line: int
+
+
+@dataclass(frozen=True)
+class MoorDynPoint:
+    id: int
+    kind: str             # "fixed", "vessel" or "free"
+    xyz_m: tuple[float, float, float]
+    line: int
+
+
+@dataclass(frozen=True)
+class MoorDynLine:
+    id: int
+    line_type: str
+    point_a: int
+    point_b: int
+    unstretched_length_m: float
+    n_segments: int
+    line: int
+
+
+@dataclass(frozen=True)
+class MoorDynFile:
+    path: Path
+    line_types: dict
+    points: dict
+    lines: tuple
+    options: dict = field(default_factory=dict)
+    version: int = 2
+
+
+_TYPES = ("LINE TYPES", "LINE DICTIONARY")
+_POINTS = ("POINTS", "CONNECTION PROPERTIES", "NODE PROPERTIES", "CONNECTIONS")
+_LINES = ("LINES", "LINE PROPERTIES")
+_UNSUPPORTED = ("BODIES", "BODY LIST", "RODS", "ROD TYPES", "ROD LIST", "FAILURE")
+
+
+def _section(line: str) -> str | None:
+    s = line.strip()
+    if not s.startswith("--"):
+        return None
+    return s.strip("-").strip().upper()
+
+
+def _num(path, n, tok, what):
+    try:
+        return float(tok.replace("D", "E").replace("d", "e"))
+    except ValueError:
+        raise InputError(f"{path}:{n}", tok, f"a number ({what})") from None
+
+
+def read_moordyn(path: str | Path) -> MoorDynFile:
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise InputError("MooringFile", str(path), "an existing MoorDyn input file") from None
+    sections: dict[str, list[tuple[int, list[str]]]] = {}
+    current = None
+    for n, raw in enumerate(text.splitlines(), 1):
+        name = _section(raw)
+        if name is not None:
+            current = name
+            sections.setdefault(current, [])
+            continue
+        if current is not None and raw.strip():
+            sections[current].append((n, raw.split()))
+    found = {k: v for k, v in sections.items()}
+
+    def table(names):
+        for key, rows in found.items():
+            if any(key.startswith(nm) for nm in names):
+                return key, rows
+        return None, None
+
+    for key, rows in found.items():
+        if any(key.startswith(u) for u in _UNSUPPORTED):
+            body = _data_rows(rows)
+            if body:
+                raise InputError(f"{path}:{body[0][0]} ({key})", " ".join(body[0][1]),
+                                 "no MoorDyn bodies, rods or failures: fowtfd's platform is one "
+                                 "rigid body and its lines run from anchor to fairlead")
+    key, rows = table(_TYPES)
+    if rows is None:
+        raise InputError(str(path), "no LINE TYPES section", "a MoorDyn input file")
+    version = 2 if key.startswith("LINE TYPES") else 1
+    types = {}
+    for n, tok in _data_rows(rows, v1=version == 1, path=path):
+        if len(tok) < 4:
+            raise InputError(f"{path}:{n}", " ".join(tok), "a line type: Name Diam MassDen EA ...")
+        types[tok[0]] = MoorDynLineType(tok[0], _num(path, n, tok[1], "Diam"),
+                                        _num(path, n, tok[2], "MassDen"),
+                                        _num(path, n, tok[3], "EA"), n)
+    key, rows = table(_POINTS)
+    if rows is None:
+        raise InputError(str(path), "no POINTS section", "a MoorDyn input file")
+    points = {}
+    for n, tok in _data_rows(rows, v1=version == 1, path=path):
+        if len(tok) < 5:
+            raise InputError(f"{path}:{n}", " ".join(tok), "a point: ID Type X Y Z ...")
+        kind = tok[1].lower()
+        kind = {"fix": "fixed", "connect": "free"}.get(kind, kind)
+        if kind.startswith("body") or kind.startswith("turbine"):
+            raise InputError(f"{path}:{n}", tok[1], "Fixed, Vessel or Free points",
+                             "points on MoorDyn bodies or turbines are not supported")
+        points[int(_num(path, n, tok[0], "ID"))] = MoorDynPoint(
+            int(_num(path, n, tok[0], "ID")), kind,
+            tuple(_num(path, n, t, "coordinate") for t in tok[2:5]), n)
+    key, rows = table(_LINES)
+    if rows is None:
+        raise InputError(str(path), "no LINES section", "a MoorDyn input file")
+    lines = []
+    for n, tok in _data_rows(rows, v1=version == 1, path=path):
+        if len(tok) < 6:
+            raise InputError(f"{path}:{n}", " ".join(tok),
+                             "a line: ID LineType AttachA AttachB UnstrLen NumSegs ...")
+        ln = MoorDynLine(int(_num(path, n, tok[0], "ID")), tok[1], int(_num(path, n, tok[2], "A")),
+                         int(_num(path, n, tok[3], "B")), _num(path, n, tok[4], "UnstrLen"),
+                         int(_num(path, n, tok[5], "NumSegs")), n)
+        if ln.line_type not in types:
+            raise InputError(f"{path}:{n} LineType", ln.line_type, f"one of {sorted(types)}")
+        for pid in (ln.point_a, ln.point_b):
+            if pid not in points:
+                raise InputError(f"{path}:{n} Attach", pid, f"a point ID in {sorted(points)}")
+        lines.append(ln)
+    options = {}
+    for key, rows in found.items():
+        if key.startswith("SOLVER OPTIONS") or key == "OPTIONS":
+            for n, tok in rows:
+                if len(tok) >= 2:
+                    try:
+                        options[tok[1]] = float(tok[0])
+                    except ValueError:
+                        pass
+    return MoorDynFile(path=path, line_types=types, points=points, lines=tuple(lines),
+                       options=options, version=version)
+
+
+def _data_rows(rows, v1: bool = False, path=None):
+    """The entries of a table: its rows holding two numbers or more (the names and units header
+    rows hold none).  A v1 table starts with a count row (one integer), checked against them."""
+    body = list(rows)
+    count = count_line = None
+    if v1 and body and sum(_is_number(t) for t in body[0][1]) == 1 and _is_int(body[0][1][0]):
+        count, count_line = int(body[0][1][0]), body[0][0]
+        body = body[1:]
+    out = [(n, tok) for n, tok in body if sum(_is_number(t) for t in tok) >= 2]
+    if count is not None and len(out) != count:
+        raise InputError(f"{path}:{count_line}", count, f"the number of rows that follow "
+                         f"({len(out)})", "a table shorter or longer than its count")
+    return out
+
+
+def _is_number(tok: str) -> bool:
+    try:
+        float(tok)
+        return True
+    except ValueError:
+        return False
+
+
+def _is_int(tok: str) -> bool:
+    try:
+        int(tok)
+        return True
+    except ValueError:
+        return False

@@ -1,0 +1,616 @@
+"""``fowtfd import openfast MODEL.fst --out DIR``: an OpenFAST deck as a fowtfd configuration.
+
+What is read (files by the ``.fst``'s own names, relative paths as OpenFAST resolves them):
+
+* ``.fst``: gravity, air and water density, water depth, which modules are on;
+* ElastoDyn (+ blade and tower files): blade count, hub radius, precone, shaft tilt, overhang and
+  tower-top-to-shaft height (hub height as ElastoDyn places the apex), hub, nacelle, yaw-bearing
+  and platform masses and inertias, the platform CoG, the tower's and blades' mass per length,
+  generator inertia and gearbox ratio;
+* AeroDyn15 (+ blade file and polars): chord, twist and the polar of every node, for the BEM table
+  (:func:`fowtfd.models.rotor.compute_tables`);
+* HydroDyn: ``PotFile`` (WAMIT ``.1``, ``.3``, ``.hst`` with ``WAMITULEN``) into the hydrodynamic
+  database, ``PtfmVol0`` and the centre of buoyancy, ``AddF0``, ``AddCLin``, ``AddBLin``,
+  ``AddBQuad``;
+* MoorDyn: line types, points and lines (:mod:`.moordyn_file`) into the catenary model;
+* ServoDyn + ROSCO ``DISCON.IN`` (and the ROSCO tuning ``.yaml`` beside it, for the pitch loop's
+  natural frequency and damping): into fowtfd's baseline controller.  ROSCO's compiled DISCON is
+  not used: fowtfd's plant is a CasADi ODE that is linearized, code-generated and observed, which a
+  black-box DLL with its own discrete states is not.
+
+The output folder holds ``fowtfd.toml`` (every value annotated with the deck file and key it came
+from, or its derivation), ``rotor_tables.h5``, ``hydro.h5``, ``blade_mass.csv``, ``tower_mass.csv``
+and ``import.json`` (files read, readers used, warnings).  It is built in a temporary folder beside
+``DIR`` and renamed into place: a failed import writes nothing.
+
+What the model cannot hold is an error (BeamDyn, SubDyn, several WAMIT bodies, MoorDyn bodies or
+rods, a downwind rotor, lines that are not one identical radial set) or a recorded warning (flexible
+tower and blades, second-order wave forces, ROSCO features without a counterpart).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from .deck import DeckFile, line_of, read_discon, read_fast, read_matrix, resolve
+from .moordyn_file import read_moordyn
+
+__all__ = ["import_openfast", "StationPolars", "aerodyn_blade"]
+
+
+class _Toml:
+    """Sections of ``key = value  # source`` lines, written in order."""
+
+    def __init__(self):
+        self.sections: dict[str, list[tuple[str, object, str]]] = {}
+
+    def set(self, section: str, key: str, value, source: str) -> None:
+        self.sections.setdefault(section, []).append((key, value, source))
+
+    def text(self, header: str) -> str:
+        out = [header.rstrip(), ""]
+        for name, rows in self.sections.items():
+            out.append(f"[{name}]")
+            for key, value, source in rows:
+                out.append(f"{key} = {_toml_value(value)}")
+                out.append(f"    # {source}")
+            out.append("")
+        return "\n".join(out)
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(type(v))
+
+
+class StationPolars:
+    """Polars given per blade station (AeroDyn's ``BlAFID``), on one angle-of-attack grid: the
+    union of every polar's angles, so that linear interpolation on it is each polar's own.  The
+    same interface as :class:`fowtfd.models.rotor.blade.PolarSet` for the BEM."""
+
+    def __init__(self, alpha_rad, cl, cd, names):
+        self.alpha_rad, self.cl, self.cd, self.names = alpha_rad, cl, cd, tuple(names)
+
+    def section_tables(self, t_c):
+        return self.cl, self.cd
+
+
+def _polar(path: Path, warnings: list) -> np.ndarray:
+    f = read_fast(path, "AeroDyn airfoil polar")
+    n_tabs = int(f.number("NumTabs"))
+    if n_tabs != 1:
+        warnings.append(f"{f.where('NumTabs')} = {n_tabs}: only the first table (Reynolds "
+                        "number / control setting) is used")
+    n_alf = int(f.number("NumAlf"))
+    tab = np.asarray(f["AFCoeff"], float)
+    if tab.ndim != 2 or tab.shape[0] != n_alf or tab.shape[1] < 3:
+        raise InputError(f.where("NumAlf"), n_alf, f"the number of rows of the table "
+                         f"({tab.shape[0] if tab.ndim == 2 else 0} read)",
+                         "a table shorter than its count")
+    if np.any(np.diff(tab[:, 0]) <= 0):
+        raise InputError(f.where("NumAlf"), "alpha", "strictly increasing angles of attack")
+    return tab
+
+
+def aerodyn_blade(ad_blade: DeckFile, polars: list[np.ndarray], hub_radius_m: float,
+                  n_blades: int, cone_rad: float, tilt_rad: float, af_names: list[str]):
+    """A :class:`fowtfd.models.rotor.blade.Blade` from AeroDyn's blade table and polars."""
+    from ..models.rotor.blade import Blade
+
+    n = int(ad_blade.number("NumBlNds"))
+    tab = np.asarray(ad_blade["BldAeroNodes"], float)
+    if tab.ndim != 2 or tab.shape[0] != n or tab.shape[1] < 7:
+        raise InputError(ad_blade.where("NumBlNds"), n, "the number of rows of the blade table "
+                         f"({tab.shape[0] if tab.ndim == 2 else 0} read)",
+                         "a table shorter than its count")
+    af = tab[:, 6].astype(int)
+    if np.any(af < 1) or np.any(af > len(polars)):
+        raise InputError(ad_blade.where("NumBlNds") + " BlAFID", af.tolist(),
+                         f"airfoil numbers in 1..{len(polars)} (NumAFfiles)")
+    alpha = np.unique(np.concatenate([np.radians(p[:, 0]) for p in polars]))
+    cl = np.array([np.interp(alpha, np.radians(polars[k - 1][:, 0]), polars[k - 1][:, 1])
+                   for k in af])
+    cd = np.array([np.interp(alpha, np.radians(polars[k - 1][:, 0]), polars[k - 1][:, 2])
+                   for k in af])
+    return Blade(span_m=tab[:, 0], chord_m=tab[:, 5], t_c=np.zeros(n),
+                 twist_rad=np.radians(tab[:, 4]), hub_radius_m=hub_radius_m, n_blades=n_blades,
+                 cone_rad=cone_rad, tilt_rad=tilt_rad,
+                 polars=StationPolars(alpha, cl, cd, [af_names[k - 1] for k in af]))
+
+
+def _table(f: DeckFile, count_key: str, table_key: str, min_cols: int) -> np.ndarray:
+    n = int(f.number(count_key))
+    tab = np.asarray(f[table_key], float)
+    if tab.ndim != 2 or tab.shape[0] != n or tab.shape[1] < min_cols:
+        raise InputError(f.where(count_key), n, f"the number of rows of {table_key} "
+                         f"({tab.shape[0] if tab.ndim == 2 else 0} read)",
+                         "a table shorter than its count")
+    return tab
+
+
+def _write_csv(path: Path, header: str, x, y) -> None:
+    with open(path, "w") as fh:
+        fh.write(header.rstrip() + "\n")
+        for a, b in zip(x, y):
+            fh.write(f"{float(a)!r},{float(b)!r}\n")
+
+
+def _mooring(md, depth: float, toml: _Toml, name: str) -> None:
+    """MoorDyn lines as fowtfd's spread mooring of identical radial lines (or an error)."""
+    if not md.lines:
+        raise InputError(f"{name} LINES", 0, "at least one line")
+    first = md.lines[0]
+    lt = md.line_types[first.line_type]
+    anchors, fairs, heads = [], [], []
+    for ln in md.lines:
+        where = f"{name}:{ln.line}"
+        if ln.line_type != first.line_type or abs(ln.unstretched_length_m
+                                                  - first.unstretched_length_m) > 1e-6:
+            raise InputError(where, f"line {ln.id}", f"the line type and length of line "
+                             f"{first.id}", "fowtfd's catenary model holds identical lines")
+        pa, pb = md.points[ln.point_a], md.points[ln.point_b]
+        kinds = {pa.kind, pb.kind}
+        if kinds != {"fixed", "vessel"}:
+            raise InputError(where, f"line {ln.id}: {pa.kind}-{pb.kind}",
+                             "a line from a Fixed anchor to a Vessel fairlead",
+                             "free points (clump weights, buoys) are not modelled")
+        anc, fl = (pa, pb) if pa.kind == "fixed" else (pb, pa)
+        ha, hf = math.atan2(anc.xyz_m[1], anc.xyz_m[0]), math.atan2(fl.xyz_m[1], fl.xyz_m[0])
+        if abs(math.remainder(ha - hf, 2 * math.pi)) > math.radians(0.01):
+            raise InputError(f"{name}:{fl.line}", f"point {fl.id}",
+                             "a fairlead on the radial line of its anchor (same heading)")
+        anchors.append((math.hypot(*anc.xyz_m[:2]), -anc.xyz_m[2], anc.line))
+        fairs.append((math.hypot(*fl.xyz_m[:2]), fl.xyz_m[2], fl.line))
+        heads.append(math.degrees(ha) % 360.0)
+    for what, vals in (("anchor", anchors), ("fairlead", fairs)):
+        for r, z, n in vals:
+            if abs(r - vals[0][0]) > 1e-3 or abs(z - vals[0][1]) > 1e-3:
+                raise InputError(f"{name}:{n}", f"{what} at radius {r:.3f} m, z {z:.3f} m",
+                                 f"every {what} at one radius and height",
+                                 "fowtfd's mooring has identical radial lines")
+    if anchors[0][1] > depth + 1e-6:
+        raise InputError(f"{name}:{anchors[0][2]}", anchors[0][1],
+                         f"an anchor depth <= the water depth {depth} m")
+    pts = ", ".join(str(ln.point_a) + "-" + str(ln.point_b) for ln in md.lines)
+    toml.set("mooring", "line_angles_deg", [round(h, 9) for h in heads],
+             f"{name} POINTS: heading atan2(Y, X) of each line's Fixed point (lines {pts})")
+    toml.set("mooring", "upwind_heading_deg", 0.0, "derivation: line_angles_deg are the "
+             "headings themselves")
+    toml.set("mooring", "anchor_radius_m", anchors[0][0], f"{name}:{anchors[0][2]} POINTS, "
+             "Fixed point: hypot(X, Y)")
+    toml.set("mooring", "anchor_depth_m", anchors[0][1], f"{name}:{anchors[0][2]} POINTS, "
+             "Fixed point: -Z")
+    toml.set("mooring", "fairlead_radius_m", fairs[0][0], f"{name}:{fairs[0][2]} POINTS, "
+             "Vessel point: hypot(X, Y)")
+    toml.set("mooring", "fairlead_height_m", fairs[0][1], f"{name}:{fairs[0][2]} POINTS, "
+             "Vessel point: Z")
+    toml.set("mooring", "unstretched_length_m", first.unstretched_length_m,
+             f"{name}:{first.line} LINES UnstrLen")
+    toml.set("mooring", "diameter_m", lt.diameter_m, f"{name}:{lt.line} LINE TYPES Diam "
+             "(volume-equivalent, as MoorDyn reads it)")
+    toml.set("mooring", "mass_per_length_kg_m", lt.mass_per_length_kg_m,
+             f"{name}:{lt.line} LINE TYPES MassDen")
+    toml.set("mooring", "axial_stiffness_N", lt.axial_stiffness_N, f"{name}:{lt.line} "
+             "LINE TYPES EA")
+    toml.set("mooring", "seabed_friction", 0.0, f"{name}: MoorDyn's seabed (kbot, cbot) has "
+             "no friction")
+
+
+def _yaml_tuning(discon: Path, warnings: list) -> dict:
+    """ROSCO's tuning file beside the DISCON.IN (``*_ROSCO.yaml``), if any."""
+    cands = sorted(discon.parent.glob("*ROSCO*.yaml")) + sorted(discon.parent.glob("*tuning*.yaml"))
+    if not cands:
+        warnings.append(f"{discon.name}: no ROSCO tuning .yaml beside it; the pitch loop's "
+                        "natural frequency and damping keep fowtfd's defaults")
+        return {}
+    import yaml
+    try:
+        data = yaml.safe_load(cands[0].read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise InputError(cands[0].name, "YAML", f"a readable ROSCO tuning file ({exc})") from None
+    return {"file": cands[0].name, **data}
+
+
+def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
+                    tsr=None, pitch_rad=None, log=None) -> dict:
+    """Read the deck of ``fst`` and write the configuration folder ``out`` (see the module)."""
+    from ..models.hydro.wamit import read_wamit
+    from ..models.rotor import BEMSettings, compute_tables, save_tables
+    from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR
+
+    fst, out = Path(fst).resolve(), Path(out)
+    if out.exists() and any(out.iterdir()) and not force:
+        raise InputError("--out", str(out), "a new or empty folder", "add --force to replace it")
+    warnings: list[str] = []
+    say = log or (lambda m: None)
+    t = _Toml()
+    main = read_fast(fst, "OpenFAST main (.fst)")
+    files = {"fst": str(fst)}
+
+    # --- modules ------------------------------------------------------------------------
+    checks = {"CompElast": (1, "BeamDyn blades (CompElast = 2) are not supported: fowtfd's rotor "
+                               "is rigid; use ElastoDyn blades"),
+              "CompSub": (0, "SubDyn (CompSub /= 0) is not supported: the platform is one rigid "
+                             "body"),
+              "CompHydro": (1, "HydroDyn is required (CompHydro = 1)"),
+              "CompAero": (2, "AeroDyn15 is required (CompAero = 2)"),
+              "CompServo": (1, "ServoDyn is required (CompServo = 1)"),
+              "CompMooring": (3, "only MoorDyn (CompMooring = 3) is read")}
+    for key, (want, why) in checks.items():
+        v = int(main.number(key))
+        if v != want:
+            raise InputError(main.where(key), v, f"{want}", why)
+    if int(main.number("MHK", 0)) != 0:
+        raise InputError(main.where("MHK"), main["MHK"], "0", "marine turbines are not modelled")
+    g = main.number("Gravity", lo=0.1)
+    rho_w = main.number("WtrDens", lo=1.0)
+    depth = main.number("WtrDpth", lo=0.1)
+    rho_air = main.number("AirDens", lo=0.01)
+    t.set("environment", "water_density_kg_m3", rho_w, f"{fst.name} WtrDens")
+    t.set("environment", "gravity_m_s2", g, f"{fst.name} Gravity")
+    t.set("environment", "water_depth_m", depth, f"{fst.name} WtrDpth")
+
+    # --- ElastoDyn ----------------------------------------------------------------------
+    ed = read_fast(main.file("EDFile"), "ElastoDyn")
+    files["ElastoDyn"] = str(ed.path)
+    edn = ed.path.name
+    nb = int(ed.number("NumBl"))
+    cones = [ed.number(f"PreCone({k})") for k in range(1, nb + 1)]
+    if max(cones) - min(cones) > 1e-9:
+        raise InputError(ed.where("PreCone(1)"), cones, "one precone for every blade")
+    tilt_ed, overhang = ed.number("ShftTilt"), ed.number("OverHang")
+    if overhang > 0:
+        raise InputError(ed.where("OverHang"), overhang, "<= 0 (an upwind rotor)",
+                         "a downwind rotor is not modelled")
+    tip_r, hub_r = ed.number("TipRad", lo=0.0), ed.number("HubRad", lo=0.0)
+    tower_ht, twr2shft = ed.number("TowerHt"), ed.number("Twr2Shft")
+    hub_h = tower_ht + twr2shft + overhang * math.sin(math.radians(tilt_ed))
+    for key in ("FlapDOF1", "FlapDOF2", "EdgeDOF", "TwFADOF1", "TwFADOF2", "TwSSDOF1",
+                "TwSSDOF2", "DrTrDOF"):
+        if str(ed.get(key, "False")).lower() in ("true", "t"):
+            warnings.append(f"{ed.where(key)} = True: fowtfd's turbine is rigid (no blade, "
+                            "tower or drivetrain flexibility); the DOF is not modelled")
+    if str(ed.get("YawDOF", "False")).lower() in ("true", "t"):
+        warnings.append(f"{ed.where('YawDOF')} = True: the nacelle yaw is fixed in fowtfd")
+    if abs(ed.number("PtfmRefzt", 0.0)) > 1e-9:
+        raise InputError(ed.where("PtfmRefzt"), ed.number("PtfmRefzt"), "0 (the platform "
+                         "reference point at the still-water level)")
+    t.set("rotor", "n_blades", nb, f"{edn} NumBl")
+    t.set("rotor", "hub_radius_m", hub_r, f"{edn} HubRad")
+    t.set("rotor", "cone_deg", -cones[0], f"{edn} PreCone(1), sign flipped (ElastoDyn: negative "
+          "= upwind)")
+    t.set("rotor", "tilt_deg", -tilt_ed, f"{edn} ShftTilt, sign flipped (ElastoDyn: negative = "
+          "rotor tilted up)")
+    t.set("rotor", "hub_height_m", hub_h, f"{edn}: TowerHt + Twr2Shft + OverHang sin(ShftTilt) "
+          "(the rotor apex)")
+    t.set("rotor", "hub_overhang_m", -overhang, f"{edn} OverHang, sign flipped (along the "
+          "shaft from the yaw axis, upwind)")
+    t.set("rotor", "tables_file", "rotor_tables.h5", "BEM over AeroDyn15's blade and polars "
+          "(fowtfd import openfast)")
+
+    # blades' mass per length
+    bl_file = ed.file("BldFile1")
+    for k in range(2, nb + 1):
+        if ed.file(f"BldFile{k}").resolve() != bl_file.resolve():
+            raise InputError(ed.where(f"BldFile{k}"), ed[f"BldFile{k}"], "the same file as "
+                             "BldFile1", "fowtfd's rotor has identical blades")
+    edb = read_fast(bl_file, "ElastoDyn blade")
+    files["ElastoDyn blade"] = str(edb.path)
+    bprop = _table(edb, "NBlInpSt", "BldProp", 4)
+    span = bprop[:, 0] * (tip_r - hub_r)
+    mden = bprop[:, 3] * edb.number("AdjBlMs", 1.0)
+
+    # tower's mass per length
+    edt = read_fast(ed.file("TwrFile"), "ElastoDyn tower")
+    files["ElastoDyn tower"] = str(edt.path)
+    tprop = _table(edt, "NTwInpSt", "TowProp", 2)
+    tower_bs = ed.number("TowerBsHt")
+    zt = tower_bs + tprop[:, 0] * (tower_ht - tower_bs)
+    mt = tprop[:, 1] * edt.number("AdjTwMa", 1.0)
+
+    gb = ed.number("GBRatio", lo=1e-6)
+    if abs(ed.number("GBoxEff", 100.0) - 100.0) > 1e-9:
+        warnings.append(f"{ed.where('GBoxEff')}: gearbox losses are not modelled (only the "
+                        "generator efficiency)")
+    t.set("drivetrain", "gearbox_ratio", gb, f"{edn} GBRatio")
+    t.set("drivetrain", "generator_inertia_hss_kg_m2", ed.number("GenIner"), f"{edn} GenIner")
+    t.set("drivetrain", "hub_inertia_kg_m2", ed.number("HubIner"), f"{edn} HubIner")
+    t.set("drivetrain", "blade_mass_file", "blade_mass.csv", f"{edb.path.name} BldProp: BlFract "
+          "x (TipRad - HubRad), BMassDen x AdjBlMs")
+
+    # --- AeroDyn15 ----------------------------------------------------------------------
+    ad = read_fast(main.file("AeroFile"), "AeroDyn15")
+    files["AeroDyn15"] = str(ad.path)
+    rho_ad = ad.number("AirDens", rho_air)
+    n_af = int(ad.number("NumAFfiles"))
+    names = list(ad["AFNames"])
+    if len(names) != n_af:
+        raise InputError(ad.where("NumAFfiles"), n_af, f"the number of AFNames ({len(names)})")
+    polars = []
+    for k, nm in enumerate(names):
+        p = resolve(ad, "AFNames", nm)
+        polars.append(_polar(p, warnings))
+    files["AeroDyn15 polars"] = f"{n_af} files, {Path(resolve(ad, 'AFNames', names[0])).parent}"
+    adb_path = ad.file("ADBlFile(1)")
+    adb = read_fast(adb_path, "AeroDyn15 blade")
+    files["AeroDyn15 blade"] = str(adb.path)
+    blade = aerodyn_blade(adb, polars, hub_r, nb, math.radians(-cones[0]),
+                          math.radians(-tilt_ed), [Path(str(n).strip('"')).name for n in names])
+    t.set("rotor", "air_density_kg_m3", rho_ad, f"{ad.path.name} AirDens"
+          + (f" (default: {fst.name} AirDens)" if str(ad.get("AirDens")).strip('"').lower()
+             == "default" else ""))
+
+    # --- platform and nacelle (ElastoDyn) -----------------------------------------------
+    nac_m = ed.number("NacMass", lo=0.0)
+    ncx, ncy, ncz = ed.number("NacCMxn"), ed.number("NacCMyn"), ed.number("NacCMzn")
+    if abs(ncy) > 1e-9:
+        warnings.append(f"{ed.where('NacCMyn')} = {ncy}: the lateral nacelle CoG offset is "
+                        "dropped")
+    nac_yaw_cg = ed.number("NacYIner") - nac_m * (ncx**2 + ncy**2)
+    if abs(ed.number("HubCM", 0.0)) > 1e-9:
+        warnings.append(f"{ed.where('HubCM')}: the hub mass is placed at the rotor apex")
+    p = "platform"
+    t.set(p, "mass_model", "rigid", "fowtfd import openfast: ElastoDyn's rigid platform (the "
+          "TripleSpar geometry fields keep their defaults and are unused)")
+    t.set(p, "platform_mass_kg", ed.number("PtfmMass", lo=0.0), f"{edn} PtfmMass")
+    t.set(p, "platform_cog_m", [ed.number("PtfmCMxt"), ed.number("PtfmCMyt"),
+                                ed.number("PtfmCMzt")], f"{edn} PtfmCMxt, PtfmCMyt, PtfmCMzt")
+    t.set(p, "platform_inertia_kg_m2", [ed.number("PtfmRIner"), ed.number("PtfmPIner"),
+                                        ed.number("PtfmYIner")],
+          f"{edn} PtfmRIner, PtfmPIner, PtfmYIner (about the platform CoG)")
+    for key in ("PtfmXYIner", "PtfmYZIner", "PtfmXZIner"):
+        if abs(ed.number(key, 0.0)) > 0:
+            warnings.append(f"{ed.where(key)}: platform products of inertia are dropped")
+    t.set(p, "yaw_bearing_mass_kg", ed.number("YawBrMass", 0.0), f"{edn} YawBrMass (at the "
+          "tower top)")
+    t.set(p, "nacelle_mass_kg", nac_m, f"{edn} NacMass")
+    t.set(p, "nacelle_cog_downwind_m", ncx, f"{edn} NacCMxn")
+    t.set(p, "nacelle_cog_above_tower_top_m", ncz, f"{edn} NacCMzn")
+    t.set(p, "nacelle_inertia_kg_m2", [0.0, 0.0, nac_yaw_cg], f"{edn}: ElastoDyn's nacelle has "
+          "only a yaw inertia, NacYIner about the yaw axis, here moved to the nacelle CoG: "
+          "NacYIner - NacMass (NacCMxn^2 + NacCMyn^2)")
+    t.set(p, "hub_mass_kg", ed.number("HubMass"), f"{edn} HubMass")
+    t.set(p, "tower_top_height_m", tower_ht, f"{edn} TowerHt")
+    t.set(p, "tower_base_height_m", tower_bs, f"{edn} TowerBsHt")
+    t.set(p, "tower_mass_file", "tower_mass.csv", f"{edt.path.name} TowProp: TowerBsHt + HtFract"
+          " x (TowerHt - TowerBsHt), TMassDen x AdjTwMa")
+
+    # --- HydroDyn -----------------------------------------------------------------------
+    hd = read_fast(main.file("HydroFile"), "HydroDyn")
+    files["HydroDyn"] = str(hd.path)
+    hdn = hd.path.name
+    if int(hd.number("PotMod")) != 1:
+        raise InputError(hd.where("PotMod"), hd["PotMod"], "1 (WAMIT potential flow)")
+    if int(hd.number("NBody", 1)) != 1:
+        raise InputError(hd.where("NBody"), hd["NBody"], "1", "a multi-body HydroDyn is not "
+                         "modelled: the platform is one rigid body")
+    for key in ("PtfmRefxt", "PtfmRefyt", "PtfmRefzt", "PtfmRefztRot"):
+        if abs(hd.number(key, 0.0)) > 1e-9:
+            raise InputError(hd.where(key), hd[key], "0 (the WAMIT body at the reference point)")
+    for key in ("MnDrift", "NewmanApp", "DiffQTF", "SumQTF"):
+        if int(hd.number(key, 0)) != 0:
+            warnings.append(f"{hd.where(key)} = {int(hd.number(key))}: second-order wave forces "
+                            "are not in fowtfd's plant yet (the slow drift is missing)")
+    if int(hd.number("NMembers", 0)) > 0:
+        warnings.append(f"{hd.where('NMembers')} = {int(hd.number('NMembers'))}: HydroDyn's "
+                        "strip-theory members (Morison drag) are not imported")
+    ulen = hd.number("WAMITULEN", 1.0, lo=1e-9)
+    rho_h = hd.number("WtrDens", rho_w)
+    depth_h = hd.number("WtrDpth", depth)
+    heading = hd.number("WaveDir", 0.0)
+    pot = resolve(hd, "PotFile", str(hd["PotFile"]).strip('"') + ".1")
+    base = pot.with_suffix("")
+    for suf in (".3", ".hst"):
+        resolve(hd, "PotFile", str(base) + suf)
+    from ..errors import ConfigError
+    try:
+        db = read_wamit(base, rho=rho_h, g=g, water_depth=depth_h, ulen=ulen,
+                        wave_heading_deg=heading)
+    except ConfigError as exc:
+        raise InputError(f"{hd.where('PotFile')}", str(base), f"readable WAMIT files ({exc})") \
+            from None
+    import dataclasses
+    vol = hd.number("PtfmVol0", lo=0.0)
+    cob = (hd.number("PtfmCOBxt", 0.0), hd.number("PtfmCOByt", 0.0), float("nan"))
+    db = dataclasses.replace(db, displaced_volume_m3=vol, center_of_buoyancy=cob,
+                             waterplane_area_m2=float(db.hydrostatic_stiffness[2, 2]
+                                                      / (rho_h * g)),
+                             metadata={**db.metadata, "source": f"WAMIT {base.name}.1/.3/.hst "
+                                       f"via {hdn} PotFile, WAMITULEN {ulen}, WaveDir {heading}",
+                                       "PtfmVol0": vol})
+    files["WAMIT"] = str(base) + ".1/.3/.hst"
+    t.set(p, "displacement_m3", vol, f"{hdn} PtfmVol0")
+    t.set(p, "hydro_database_file", "hydro.h5", f"{hdn} PotFile (WAMIT .1, .3 at WaveDir = "
+          f"{heading} deg, .hst; WAMITULEN = {ulen})")
+    f0 = read_matrix(hd.path, "AddF0", 6)
+    t.set(p, "additional_preload", [r[0] for r in f0], f"{hdn} AddF0")
+    for key, label in (("additional_stiffness", "AddCLin"),
+                       ("additional_linear_damping", "AddBLin"),
+                       ("additional_quadratic_damping", "AddBQuad")):
+        m = read_matrix(hd.path, label, 6)
+        if any(len(r) < 6 for r in m):
+            raise InputError(f"{hdn}:{line_of(hd.path, label)} {label}", None, "six rows of six")
+        t.set(p, key, [list(r[:6]) for r in m], f"{hdn} {label}")
+
+    # --- MoorDyn ------------------------------------------------------------------------
+    md_path = main.file("MooringFile")
+    md = read_moordyn(md_path)
+    files["MoorDyn"] = str(md_path)
+    _mooring(md, depth, t, md_path.name)
+
+    # --- ServoDyn + ROSCO ---------------------------------------------------------------
+    sd = read_fast(main.file("ServoFile"), "ServoDyn")
+    files["ServoDyn"] = str(sd.path)
+    if int(sd.number("PCMode")) != 5 or int(sd.number("VSContrl")) != 5:
+        raise InputError(sd.where("PCMode"), (sd["PCMode"], sd["VSContrl"]), "5 and 5 (a "
+                         "Bladed-style DLL, ROSCO)", "only a ROSCO DISCON.IN is read")
+    dc = read_discon(sd.file("DLL_InFile"))
+    files["DISCON"] = str(dc.path)
+    dcn = dc.path.name
+    tune = _yaml_tuning(dc.path, warnings)
+    cp = tune.get("controller_params", {}) if tune else {}
+    tp = tune.get("turbine_params", {}) if tune else {}
+    c = "controller"
+    eff = dc.number("VS_GenEff") / 100.0
+    t.set(c, "rated_power_W", dc.number("VS_RtPwr"), f"{dcn} VS_RtPwr (electrical: VS_RtTq = "
+          "VS_RtPwr / (VS_GenEff VS_RefSpd))")
+    t.set(c, "generator_efficiency", eff, f"{dcn} VS_GenEff / 100")
+    t.set(c, "min_rotor_speed_rpm", dc.number("VS_MinOMSpd") / gb * 30 / math.pi,
+          f"{dcn} VS_MinOMSpd / GBRatio")
+    t.set(c, "rated_rotor_speed_rpm", dc.number("PC_RefSpd") / gb * 30 / math.pi,
+          f"{dcn} PC_RefSpd / GBRatio")
+    vmin, vmax = float(tp.get("v_min", 3.0)), float(tp.get("v_max", 25.0))
+    src = tune.get("file", "assumption")
+    t.set(c, "cut_in_wind_m_s", vmin, f"{src} turbine_params.v_min")
+    t.set(c, "cut_out_wind_m_s", vmax, f"{src} turbine_params.v_max")
+    pmin = math.degrees(dc.number("PC_MinPit"))
+    t.set(c, "min_pitch_deg", pmin, f"{dcn} PC_MinPit")
+    pmax = math.degrees(dc.number("PC_MaxPit"))
+    pitch_grid = np.asarray(pitch_rad if pitch_rad is not None else DEFAULT_PITCH_RAD)
+    table_top = math.degrees(float(pitch_grid[-1])) - 2.0
+    if pmax > table_top:
+        warnings.append(f"{dc.where('PC_MaxPit')} = {pmax:.1f} deg: limited to {table_top:.1f} "
+                        "deg, 2 deg inside the rotor table")
+    t.set(c, "max_pitch_deg", min(pmax, table_top), f"{dcn} PC_MaxPit, limited to the rotor "
+          "table's pitch range less 2 deg")
+    t.set(c, "above_rated", "constant_power" if int(dc.number("VS_ConstPower")) else
+          "constant_torque", f"{dcn} VS_ConstPower")
+    vs_mode = int(dc.number("VS_ControlMode"))
+    if vs_mode not in (1, 2, 3):
+        raise InputError(dc.where("VS_ControlMode"), vs_mode, "1, 2 or 3 (k omega^2 or TSR "
+                         "tracking below rated)")
+    tsr_opt = dc.number("VS_TSRopt", lo=0.1) if vs_mode == 2 else None
+    if vs_mode != 2:
+        t.set(c, "optimal_torque_gain_Nm_s2", dc.number("VS_Rgn2K") * gb**3,
+              f"{dcn} VS_Rgn2K x GBRatio^3 (low-speed shaft)")
+    t.set(c, "torque_pi_kp_Nm_s", abs(dc.number("VS_KP")) * gb**2, f"{dcn} |VS_KP| x GBRatio^2 "
+          "(ROSCO's gains are negative on the speed error)")
+    t.set(c, "torque_pi_ki_Nm", abs(dc.number("VS_KI")) * gb**2, f"{dcn} |VS_KI| x GBRatio^2")
+    if vs_mode == 2:
+        t.set(c, "torque_ramp_slope_Nm_s", 100 * abs(dc.number("VS_KP")) * gb**2,
+              f"derivation: VS_ControlMode = 2 tracks the optimal tip-speed ratio up to rated "
+              f"speed (no region 2.5): 100 x |VS_KP| keeps fowtfd's ramp to rated torque within "
+              f"1 % of rated speed")
+    if int(dc.number("F_LPFType")) != 2:
+        warnings.append(f"{dc.where('F_LPFType')}: a first-order speed filter is taken as "
+                        "fowtfd's second-order one at the same corner frequency")
+    t.set(c, "speed_filter_frequency_Hz", dc.number("F_LPFCornerFreq") / (2 * math.pi),
+          f"{dcn} F_LPFCornerFreq / 2 pi")
+    t.set(c, "speed_filter_damping", dc.number("F_LPFDamping", 0.7), f"{dcn} F_LPFDamping")
+    if "omega_pc" in cp:
+        om = cp["omega_pc"]
+        om = float(om[0] if isinstance(om, list) else om)
+        ze = cp.get("zeta_pc", 0.7)
+        ze = float(ze[0] if isinstance(ze, list) else ze)
+        t.set(c, "pitch_natural_frequency_rad_s", om, f"{src} controller_params.omega_pc "
+              "(ROSCO's tuning; fowtfd designs its scheduled gains from it, DISCON.IN's "
+              "PC_GS_KP/KI are not used)")
+        t.set(c, "pitch_damping_ratio", ze, f"{src} controller_params.zeta_pc")
+    if int(dc.number("PS_Mode", 0)) > 0:
+        ws = np.atleast_1d(np.asarray(dc["PS_WindSpeeds"], float))
+        th = np.degrees(np.atleast_1d(np.asarray(dc["PS_BldPitchMin"], float)))
+        n_ps = int(dc.number("PS_BldPitchMin_N"))
+        if len(ws) != n_ps or len(th) != n_ps:
+            raise InputError(dc.where("PS_BldPitchMin_N"), n_ps, f"the lengths of PS_WindSpeeds "
+                             f"and PS_BldPitchMin ({len(ws)}, {len(th)})")
+        t.set(c, "min_pitch_table_wind_m_s", ws.tolist(), f"{dcn} PS_WindSpeeds")
+        t.set(c, "min_pitch_table_deg", np.clip(th, pmin, None).tolist(),
+              f"{dcn} PS_BldPitchMin (peak shaving and Cp-maximising minimum pitch)")
+        t.set(c, "min_pitch_max_cp_near_rated", False, f"{dcn} PS_Mode = "
+              f"{int(dc.number('PS_Mode'))}: ROSCO's own minimum-pitch table is used")
+    else:
+        t.set(c, "min_pitch_table_wind_m_s", [], f"{dcn} PS_Mode = 0")
+        t.set(c, "min_pitch_table_deg", [], f"{dcn} PS_Mode = 0")
+    t.set(c, "min_pitch_wind_filter_s", 1.0 / dc.number("F_WECornerFreq", 0.2),
+          f"{dcn} 1 / F_WECornerFreq (ROSCO's wind-speed-estimate low-pass)")
+    for key, ok, what in (("Fl_Mode", 0, "floating feedback (nacelle velocity to pitch)"),
+                          ("SS_Mode", 0, "set-point smoothing"),
+                          ("IPC_ControlMode", 0, "individual pitch control"),
+                          ("Y_ControlMode", 0, "yaw control"),
+                          ("PA_Mode", 0, "pitch actuator model"),
+                          ("Flp_Mode", 0, "flap control")):
+        v = int(dc.number(key, 0))
+        if v != ok:
+            warnings.append(f"{dc.where(key)} = {v}: ROSCO's {what} has no counterpart in "
+                            "fowtfd's baseline controller and is left out")
+    if int(dc.number("WE_Mode", 0)) != 0:
+        warnings.append(f"{dc.where('WE_Mode')} = {int(dc.number('WE_Mode'))}: the minimum-pitch "
+                        "schedule reads the filtered rotor-effective wind, not ROSCO's estimate")
+
+    # --- plant and sensors --------------------------------------------------------------
+    t.set("plant", "drag_coefficient", 0.0, f"{hdn}: the hull's viscous drag is AddBQuad "
+          "(platform.additional_quadratic_damping); the TripleSpar column drag is off")
+    t.set("plant", "radiation_memory_s", hd.number("RdtnTMax", 60.0), f"{hdn} RdtnTMax")
+    rated_hss = dc.number("VS_RtTq")
+    t.set("sensors", "generator_torque_std_Nm", 0.005 * rated_hss, f"assumption as the default's: "
+          f"0.5 % of the rated generator torque {dcn} VS_RtTq")
+
+    # --- compute and write --------------------------------------------------------------
+    say(f"[import] BEM rotor table over {len(blade.span_m)} AeroDyn nodes")
+    tables = compute_tables(blade, np.asarray(tsr if tsr is not None else DEFAULT_TSR),
+                            pitch_grid, BEMSettings(air_density_kg_m3=rho_ad), log=say,
+                            source=f"BEM over {adb.path.name} and {n_af} polars of {ad.path.name}")
+    if tsr_opt is not None:
+        from ..models.rotor.tables import aero_interpolants
+        fine = math.radians(dc.number("PC_FinePit", 0.0))
+        cp_opt = float(aero_interpolants(tables)["cp"]([tsr_opt, fine]))
+        R = tables.rotor_radius_m
+        t.set(c, "optimal_torque_gain_Nm_s2", 0.5 * rho_ad * math.pi * R**5 * cp_opt / tsr_opt**3,
+              f"{dcn} VS_ControlMode = 2 (TSR tracking) at VS_TSRopt = {tsr_opt}: the k omega^2 "
+              f"law with the same steady state, k = rho/2 pi R^5 Cp(VS_TSRopt, PC_FinePit) / "
+              f"VS_TSRopt^3 on the imported rotor table (Cp = {cp_opt:.4f}; DISCON's VS_Rgn2K is "
+              "for modes 1 and 3)")
+    summary = {"deck": str(fst), "out": str(out), "files_read": files, "warnings": warnings,
+               "readers": {"weio FASTInputFile": ".fst, ElastoDyn (+blade, tower), AeroDyn15 "
+                           "(+blade, polars), HydroDyn, ServoDyn",
+                           "weio ROSCODISCONFile": "DISCON.IN",
+                           "fowtfd (hand-written)": "MoorDyn v2 (weio reads v1 only), HydroDyn "
+                           "AddF0/AddCLin/AddBLin/AddBQuad blocks, WAMIT .1/.3/.hst "
+                           "(fowtfd.models.hydro.wamit)", "PyYAML": "ROSCO tuning .yaml"},
+               "rotor_radius_m": tables.rotor_radius_m, "cp_max": float(tables.cp.max()),
+               "hub_height_m": hub_h}
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        save_tables(tmp / "rotor_tables.h5", tables)
+        db.to_hdf5(tmp / "hydro.h5")
+        _write_csv(tmp / "blade_mass.csv", f"# span_m, mass_kg_m: {edb.path.name} BldProp",
+                   span, mden)
+        _write_csv(tmp / "tower_mass.csv", f"# height_m, mass_kg_m: {edt.path.name} TowProp",
+                   zt, mt)
+        header = (f"# fowtfd configuration imported from the OpenFAST deck {fst.name}\n"
+                  f"# by `fowtfd import openfast` (fowtfd.importers.openfast).  Each value is "
+                  f"followed by the deck file\n# and key it came from.  Warnings: import.json.")
+        (tmp / "fowtfd.toml").write_text(t.text(header))
+        (tmp / "import.json").write_text(json.dumps(summary, indent=2) + "\n")
+        from ..config import load_config
+        load_config(tmp / "fowtfd.toml")               # what is written must load
+        if out.exists():
+            old = out.with_name(f".{out.name}.old.{os.getpid()}")
+            os.replace(out, old)
+            os.replace(tmp, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, out)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+    summary["config"] = str(out / "fowtfd.toml")
+    return summary
