@@ -101,9 +101,31 @@ def read_fast(path: Path, role: str) -> DeckFile:
     try:
         data = FASTInputFile(str(path))
     except Exception as exc:                 # noqa: BLE001  (weio raises bare Exceptions)
-        raise InputError(f"{path.name}", type(exc).__name__,
-                         f"a readable {role} file ({str(exc).splitlines()[0][:200]})") from None
+        msg = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
+        raise InputError(_where_count(path, msg), type(exc).__name__,
+                         f"a readable {role} file ({msg})") from None
     return DeckFile(path, data, role)
+
+
+def _where_count(path: Path, msg: str) -> str:
+    """``file:line KEY`` of the count a short table announces (weio says "... lines instead of
+    N"), else the file's name."""
+    import re
+    m = re.search(r"instead of (\d+)", msg)
+    if m:
+        for n, raw in enumerate(path.read_text(errors="replace").splitlines(), 1):
+            tok = raw.split()
+            if len(tok) >= 2 and tok[0] == m.group(1) and not _isnum(tok[1]):
+                return f"{path.name}:{n} {tok[1]}"
+    return path.name
+
+
+def _isnum(tok: str) -> bool:
+    try:
+        float(tok)
+        return True
+    except ValueError:
+        return False
 
 
 def read_discon(path: Path) -> DeckFile:

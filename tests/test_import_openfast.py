@@ -1,0 +1,300 @@
+"""``fowtfd import openfast`` on the IEA 15 MW / VolturnUS-S deck (tests/data/iea15mw, README there).
+
+Checked against what fowtfd did not write: the deck's own numbers (each value of the TOML), the
+published rotor performance of the IEA 15 MW (fowtfd/data/iea15mw/rotor_performance.csv), the
+VolturnUS-S natural periods (natural_periods.csv) and a MoorPy force balance on the deck's MoorDyn
+file.  The BEM table is computed on a coarse grid (1 in tip-speed ratio, 2 deg in pitch: the
+steady pitch at 4-25 m/s is within 0.02 deg of the default 0.25 x 0.5 deg grid's).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fowtfd.config import load_config
+from fowtfd.errors import InputError
+
+DECK = Path(__file__).parent / "data" / "iea15mw" / "OpenFAST"
+SEMI = DECK / "IEA-15-240-RWT-UMaineSemi"
+FST = SEMI / "IEA-15-240-RWT-UMaineSemi.fst"
+DATA = Path(__file__).parent.parent / "fowtfd" / "data" / "iea15mw"
+TSR = np.arange(2.0, 16.0 + 1e-9, 1.0)
+PITCH = np.radians(np.arange(-4.0, 32.0 + 1e-9, 2.0))
+
+
+def _import(fst, out, **kw):
+    from fowtfd.importers.openfast import import_openfast
+    return import_openfast(fst, out, tsr=TSR, pitch_rad=PITCH, **kw)
+
+
+@pytest.fixture(scope="module")
+def imported(tmp_path_factory):
+    out = tmp_path_factory.mktemp("iea15") / "cfg"
+    summary = _import(FST, out)
+    return out, summary
+
+
+@pytest.fixture(scope="module")
+def cfg(imported):
+    return load_config(imported[0] / "fowtfd.toml")
+
+
+def _csv(path):
+    rows = [r for r in Path(path).read_text().splitlines() if r and not r.startswith("#")]
+    names = rows[0].split(",")
+    cols = list(zip(*(r.split(",") for r in rows[1:])))
+    out = {}
+    for n, col in zip(names, cols):
+        try:
+            out[n] = np.array([float(v) for v in col])
+        except ValueError:
+            out[n] = list(col)
+    return out
+
+
+# --- the import and a round trip of every file it writes --------------------------------------
+
+def test_import_writes_the_folder_and_every_value_has_its_source(imported):
+    out, s = imported
+    assert sorted(p.name for p in out.iterdir()) == ["blade_mass.csv", "fowtfd.toml", "hydro.h5",
+                                                    "import.json", "rotor_tables.h5",
+                                                    "tower_mass.csv"]
+    lines = (out / "fowtfd.toml").read_text().splitlines()
+    for k, line in enumerate(lines):
+        if "=" in line and not line.startswith("#") and not line.startswith(" "):
+            assert lines[k + 1].strip().startswith("# "), line     # the source follows
+    assert not list(out.parent.glob(".cfg.*"))                     # no temporary left
+    assert any("DiffQTF" in w for w in s["warnings"])
+    assert any("Fl_Mode" in w for w in s["warnings"])
+    assert any("TwFADOF1" in w for w in s["warnings"])
+    assert json.loads((out / "import.json").read_text())["warnings"] == s["warnings"]
+
+
+def test_toml_round_trip_against_the_deck(imported, cfg):
+    data = tomllib.loads((imported[0] / "fowtfd.toml").read_text())
+    assert cfg.environment.water_depth_m == 200.0 and cfg.environment.gravity_m_s2 == 9.81
+    assert cfg.rotor.n_blades == 3 and cfg.rotor.hub_radius_m == 3.97
+    assert cfg.rotor.cone_deg == 4.0 and cfg.rotor.tilt_deg == 6.0
+    # ElastoDyn's apex: TowerHt + Twr2Shft + OverHang sin(ShftTilt) = 150 m (the report's hub)
+    assert cfg.rotor.hub_height_m == pytest.approx(150.0, abs=0.01)
+    assert cfg.platform.platform_mass_kg == 1.7838e7
+    assert cfg.platform.platform_cog_m == (0.0, 0.0, -14.4)
+    assert cfg.platform.platform_inertia_kg_m2 == (1.2507e10, 1.2507e10, 2.3667e10)
+    assert cfg.platform.displacement_m3 == 20206.34889
+    assert cfg.platform.additional_quadratic_damping[0][0] == 9.23e5
+    assert cfg.platform.additional_quadratic_damping[4][0] == -8.92e6
+    assert cfg.platform.additional_quadratic_damping[5][5] == 4.80e10
+    m = cfg.mooring
+    assert (m.anchor_radius_m, m.anchor_depth_m, m.fairlead_radius_m, m.fairlead_height_m) == \
+        pytest.approx((837.6, 200.0, 58.0, -14.0), abs=1e-3)
+    assert m.headings_rad() == pytest.approx(np.radians([180.0, 60.0, 300.0]))
+    assert (m.unstretched_length_m, m.diameter_m, m.mass_per_length_kg_m,
+            m.axial_stiffness_N) == (850.0, 0.333, 685.0, 3.27e9)
+    c = cfg.controller
+    assert c.rated_power_W == 15e6 and c.generator_efficiency == pytest.approx(0.95756)
+    assert c.rated_rotor_speed_rpm == pytest.approx(0.79168 * 30 / math.pi)
+    assert c.min_rotor_speed_rpm == pytest.approx(0.5236 * 30 / math.pi)
+    assert c.min_pitch_table_deg[-1] == pytest.approx(math.degrees(0.301))
+    assert data["drivetrain"]["gearbox_ratio"] == 1.0
+
+
+def test_data_files_round_trip(imported, cfg):
+    from weio.fast_input_file import FASTInputFile
+
+    from fowtfd.models.hydro.database import HydroDatabase
+    from fowtfd.models.hydro.wamit import read_wamit
+    from fowtfd.models.rotor.drivetrain import drivetrain, mass_distribution
+    from fowtfd.models.rotor.tables import load_tables
+
+    out = imported[0]
+    # hydro.h5 == the WAMIT files read directly (WAMITULEN 1, rho 1025, g 9.81)
+    db = HydroDatabase.from_hdf5(out / "hydro.h5")
+    ref = read_wamit(SEMI / "HydroData" / "IEA-15-240-RWT-UMaineSemi", rho=1025.0, g=9.81,
+                     water_depth=200.0)
+    for key in ("omega", "added_mass", "radiation_damping", "added_mass_inf", "excitation",
+                "hydrostatic_stiffness"):
+        np.testing.assert_array_equal(getattr(db, key), getattr(ref, key))
+    assert db.displaced_volume_m3 == 20206.34889
+    # the .hst's C33 = rho g A_wp
+    assert db.waterplane_area_m2 == pytest.approx(db.hydrostatic_stiffness[2, 2] / (1025 * 9.81))
+    # rotor table: grid and radius as asked, coefficients finite, Cp max of a modern rotor
+    t = load_tables(out / "rotor_tables.h5")
+    np.testing.assert_array_equal(t.tsr, TSR)
+    assert t.rotor_radius_m == pytest.approx(120.97 * math.cos(math.radians(4.0)))
+    assert 0.45 < t.cp.max() < 0.52
+    # mass files == the ElastoDyn tables
+    bl = FASTInputFile(str(DECK / "IEA-15-240-RWT" / "IEA-15-240-RWT_ElastoDyn_blade.dat"))
+    s, mden = mass_distribution(str(out / "blade_mass.csv"), "blade")
+    np.testing.assert_allclose(s, bl["BldProp"][:, 0] * (120.97 - 3.97), rtol=1e-15)
+    np.testing.assert_array_equal(mden, bl["BldProp"][:, 3])
+    tw = FASTInputFile(str(SEMI / "IEA-15-240-RWT-UMaineSemi_ElastoDyn_tower.dat"))
+    z, mt = mass_distribution(str(out / "tower_mass.csv"), "tower")
+    assert z[0] == 15.0 and z[-1] == pytest.approx(144.386)
+    np.testing.assert_array_equal(mt, tw["TowProp"][:, 1])
+    # the drivetrain integrates that table: blade mass = trapezoid of BMassDen over the span
+    assert drivetrain(cfg).blade_mass_kg == pytest.approx(np.trapezoid(mden, s), rel=1e-12)
+
+
+# --- the model on the imported configuration against published values ------------------------
+
+def test_steady_operating_points_against_the_published_table(cfg):
+    """Pitch within 1 deg, rotor speed within 0.1 rpm above rated, thrust within 5 % of the IEA
+    15 MW's published table at 4-25 m/s, except where the deck's ROSCO does what the table (WISDEM,
+    power-maximising, no peak shaving) does not: ROSCO's 80 % peak shaving raises the minimum
+    pitch at 9.5-10.7 m/s (pitch up to +2.9 deg, thrust down to -18 %), and its minimum pitch
+    table holds 3.44 deg below 4.3 m/s where WISDEM's optimum is 3.71 (thrust +6.4 % at 4.07)."""
+    from fowtfd.models.rotor import operating_points
+
+    pub = _csv(DATA / "rotor_performance.csv")
+    keep = (pub["wind_m_s"] >= 4.0) & (pub["wind_m_s"] <= 25.0)
+    u = pub["wind_m_s"][keep]
+    ops = operating_points(cfg, u)
+    pitch = np.array([math.degrees(o.blade_pitch_rad) for o in ops])
+    rpm = np.array([o.rotor_speed_rad_s * 30 / math.pi for o in ops])
+    thrust = np.array([o.thrust_N for o in ops]) / 1e6
+    dp = pitch - pub["pitch_deg"][keep]
+    dt = thrust / pub["thrust_MN"][keep] - 1
+    shaving = (u > 9.5) & (u < 10.7)
+    assert np.all(np.abs(dp[~shaving]) < 1.0), dp
+    above = u > 11.0
+    assert np.all(np.abs(rpm[above] - pub["rotor_speed_rpm"][keep][above]) < 0.1)
+    ok = ~shaving & (u > 4.1)
+    assert np.all(np.abs(dt[ok]) < 0.05), dt
+    assert abs(dt[np.argmin(u)]) < 0.07                  # 4.07 m/s: +6.4 %, see the docstring
+    assert np.all(dt[shaving] < 0) and np.all(dp[shaving] > 0)     # the peak is shaved
+    region2 = (u > 7.2) & (u < 9.5)                      # TSR tracking: speed within 0.05 rpm
+    assert np.all(np.abs(rpm[region2] - pub["rotor_speed_rpm"][keep][region2]) < 0.05)
+
+
+def test_natural_periods_against_the_volturnus_s_report(cfg):
+    from fowtfd.models.platform import platform_report
+
+    tab = _csv(DATA / "natural_periods.csv")
+    ref = dict(zip(tab["dof"], tab["period_s"]))
+    T = platform_report(cfg)["natural_periods_s"]
+    for dof in ("heave", "roll", "pitch", "yaw"):
+        assert T[dof] == pytest.approx(ref[dof], rel=0.05), dof
+    # surge: 135.2 s against 142.9 s = 1/0.007 Hz, a frequency given to one digit (133-154 s)
+    assert 133.0 < T["surge"] < 154.0 and T["surge"] == pytest.approx(ref["surge"], rel=0.06)
+
+
+def test_mean_offset_at_16_m_s_against_moorpy(cfg):
+    """fowtfd's steady state against MoorPy's own catenaries and statics (its System read from the
+    deck's MoorDyn file), with the same mass, hydrostatics and rotor load: surge and pitch within
+    10 % (measured: 0.3 % and 0.1 %)."""
+    mp = pytest.importorskip("moorpy")
+    from fowtfd.models.fowt import fowt_model
+    from fowtfd.models.hydro.database import database_for
+    from fowtfd.models.steady import steady_state
+
+    model = fowt_model(cfg)
+    ss = steady_state(model, 16.0)
+    db, env = database_for(cfg), cfg.environment
+    rho, g = env.water_density_kg_m3, env.gravity_m_s2
+    C = db.hydrostatic_stiffness
+    T = float(ss.y[model.output_index("thrust")])
+    tilt = math.radians(cfg.rotor.tilt_deg)
+    e = np.array([math.cos(tilt), 0.0, -math.sin(tilt)])
+    F = T * e
+    M = np.cross(np.array(cfg.rotor.hub_position_body_m()), F) + ss.u_open[2] * e
+    ms = mp.System(file=str(SEMI / "IEA-15-240-RWT-UMaineSemi_MoorDyn.dat"),
+                   depth=env.water_depth_m, rho=rho, g=g)
+    body = ms.addBody(0, np.zeros(6), m=model.budget.total_mass_kg, v=db.displaced_volume_m3,
+                      rCG=model.budget.cog_m, AWP=C[2, 2] / (rho * g),
+                      rM=[0, 0, C[4, 4] / (rho * g * db.displaced_volume_m3)], f6Ext=np.r_[F, M])
+    for p in ms.pointList:
+        if p.type == -1:                                 # MoorDyn's Vessel points
+            rel = np.array(p.r, float)
+            p.type = 1
+            body.attachPoint(p.number, rel)
+    ms.initialize()
+    ms.solveEquilibrium(tol=1e-6)
+    surge, pitch = ss.pose()[0], ss.pose()[4]
+    assert 5.0 < surge < 30.0
+    assert surge == pytest.approx(body.r6[0], rel=0.10)
+    assert pitch == pytest.approx(body.r6[4], rel=0.10)
+
+
+def test_simulate_on_the_imported_model(cfg):
+    """The closed-loop plant on the VolturnUS-S stays at its steady state in calm water and wind."""
+    from fowtfd.models.simulate import Plant
+
+    res = Plant(cfg).run(wind=16.0, duration_s=30.0, hs=0.0, seed=1)
+    assert res.status == "ok"
+    surge = res.outputs["surge"]
+    assert np.all(np.isfinite(surge))
+    assert np.ptp(surge) < 0.05 and np.ptp(res.outputs["rotor_speed"]) < 1e-3
+
+
+# --- bad decks ----------------------------------------------------------------------------------
+
+def _copy_deck(tmp_path) -> Path:
+    dst = tmp_path / "OpenFAST"
+    shutil.copytree(DECK, dst)
+    return dst / "IEA-15-240-RWT-UMaineSemi" / "IEA-15-240-RWT-UMaineSemi.fst"
+
+
+def _edit(path: Path, old: str, new: str) -> None:
+    text = path.read_text()
+    assert old in text, old
+    path.write_text(text.replace(old, new, 1))
+
+
+def test_missing_file_names_the_key_and_line_and_writes_nothing(tmp_path):
+    fst = _copy_deck(tmp_path)
+    (fst.parent / "IEA-15-240-RWT-UMaineSemi_MoorDyn.dat").unlink()
+    out = tmp_path / "cfg"
+    with pytest.raises(InputError, match=r"IEA-15-240-RWT-UMaineSemi\.fst:\d+ MooringFile"):
+        _import(fst, out)
+    assert not out.exists() and not list(tmp_path.glob(".cfg.*"))
+
+
+def test_table_shorter_than_its_count(tmp_path):
+    fst = _copy_deck(tmp_path)
+    blade = fst.parent.parent / "IEA-15-240-RWT" / "IEA-15-240-RWT_AeroDyn15_blade.dat"
+    lines = blade.read_text().splitlines()
+    blade.write_text("\n".join(lines[:-3]) + "\n")              # 3 of 50 nodes cut off
+    with pytest.raises(InputError, match=r"IEA-15-240-RWT_AeroDyn15_blade\.dat:4 NumBlNds"):
+        _import(fst, tmp_path / "cfg")
+    assert not (tmp_path / "cfg").exists()
+
+
+@pytest.mark.parametrize("edit, match", [
+    (("IEA-15-240-RWT-UMaineSemi.fst", "      1   CompElast", "      2   CompElast"),
+     r"\.fst:\d+ CompElast .*BeamDyn"),
+    (("IEA-15-240-RWT-UMaineSemi.fst", "      0   CompSub", "      1   CompSub"),
+     r"\.fst:\d+ CompSub .*SubDyn"),
+    (("IEA-15-240-RWT-UMaineSemi_HydroDyn.dat", "\t   1     NBody", "\t   2     NBody"),
+     r"HydroDyn\.dat:\d+ NBody .*multi-body"),
+    (("IEA-15-240-RWT-UMaineSemi_MoorDyn.dat", "---------------------- SOLVER OPTIONS",
+      "---------------------- BODIES ----\nID Attachment X0 Y0 Z0 r0 p0 y0 Mass CG* I* Volume "
+      "CdA* Ca*\n(#) (word) (m) (m) (m) (deg) (deg) (deg) (kg) (m) (kg-m^2) (m^3) (m^2) (-)\n"
+      "1 coupled 0 0 0 0 0 0 0 0 0 0 0 0\n---------------------- SOLVER OPTIONS"),
+     r"MoorDyn\.dat:\d+ \(BODIES\).*bodies"),
+    (("IEA-15-240-RWT-UMaineSemi_MoorDyn.dat", "3     main       6         5     850.00",
+      "3     main       6         5     860.00"), r"MoorDyn\.dat:\d+ .*identical"),
+])
+def test_unsupported_features_are_errors_naming_file_and_line(tmp_path, edit, match):
+    fst = _copy_deck(tmp_path)
+    name, old, new = edit
+    _edit(fst.parent / name, old, new)
+    with pytest.raises(InputError, match=match):
+        _import(fst, tmp_path / "cfg")
+    assert not (tmp_path / "cfg").exists()
+
+
+def test_cli_import_json(tmp_path, capsys):
+    from fowtfd.cli import main
+
+    fst = _copy_deck(tmp_path)
+    (fst.parent / "IEA-15-240-RWT-UMaineSemi_HydroDyn.dat").unlink()
+    assert main(["import", "openfast", str(fst), "--out", str(tmp_path / "c"), "--json"]) == 2
+    err = json.loads(capsys.readouterr().out)
+    assert err["error_type"] == "InputError" and "HydroFile" in err["error"]
