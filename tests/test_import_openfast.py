@@ -298,3 +298,39 @@ def test_cli_import_json(tmp_path, capsys):
     assert main(["import", "openfast", str(fst), "--out", str(tmp_path / "c"), "--json"]) == 2
     err = json.loads(capsys.readouterr().out)
     assert err["error_type"] == "InputError" and "HydroFile" in err["error"]
+
+
+def test_openfast_state_space_files_read_and_their_conventions():
+    """OpenFAST's own radiation (.ss, 60 states) and excitation (.ssexctn, 38 states, t_c 12 s)
+    models, read by hand and compared with the WAMIT data they were fitted to: the .ss output is
+    the radiation force -mu (R^2 of -H against K above 0.94 for every DOF, below 0 for +H), the
+    .ssexctn response times e^{jw t_c} follows X in heave and -X in surge and pitch."""
+    from fowtfd.identify.radiation import retardation_frf
+    from fowtfd.identify.vectfit import r2_complex
+    from fowtfd.importers.openfast_ss import read_ss_excitation, read_ss_radiation
+    from fowtfd.models.hydro.wamit import read_wamit
+
+    base = SEMI / "HydroData" / "IEA-15-240-RWT-UMaineSemi"
+    db = read_wamit(base, rho=1025.0, g=9.81, water_depth=200.0)
+    rad, exc = read_ss_radiation(base.with_suffix(".ss")), read_ss_excitation(
+        base.with_suffix(".ssexctn"))
+    assert rad.states == 60 and rad.states_per_dof == (14, 14, 6, 10, 10, 6)
+    assert exc.states == 38 and exc.time_offset_s == 12.0
+    assert np.all(np.linalg.eigvals(rad.A).real < 0) and np.all(np.linalg.eigvals(exc.A).real < 0)
+    K, H = retardation_frf(db), rad.frequency_response(db.omega)
+    for d in range(6):
+        assert r2_complex(K[:, d, d], -H[:, d, d]) > 0.94
+        assert r2_complex(K[:, d, d], H[:, d, d]) < 0
+    X, Hx = db.excitation, exc.frequency_response(db.omega)[:, :, 0]
+    assert r2_complex(X[:, 2], Hx[:, 2]) > 0.85
+    assert r2_complex(X[:, 0], -Hx[:, 0]) > 0.8 and r2_complex(X[:, 4], -Hx[:, 4]) > 0.85
+
+
+def test_short_state_space_file_names_its_line(tmp_path):
+    from fowtfd.importers.openfast_ss import read_ss_radiation
+
+    lines = (SEMI / "HydroData" / "IEA-15-240-RWT-UMaineSemi.ss").read_text().splitlines()
+    bad = tmp_path / "short.ss"
+    bad.write_text("\n".join(lines[:-2]) + "\n")               # C loses its last two rows
+    with pytest.raises(InputError, match=r"short\.ss:129 .*6 rows of a matrix \(4 read\)"):
+        read_ss_radiation(bad)
