@@ -68,6 +68,14 @@ class MooringConfig:
     axial_stiffness_N: float = 2.76696e9
     seabed_friction: float = 0.0
     max_strain: float = 0.2
+    # the MoorDyn plant's line hydrodynamics and seabed (fowtfd.models.mooring.moordyn)
+    moordyn_cd: float = 1.333
+    moordyn_ca: float = 1.0
+    moordyn_cd_axial: float = 0.64
+    moordyn_ca_axial: float = 0.5
+    moordyn_internal_damping: float = -1.0   # BA [N s], negative: -zeta (fraction of critical)
+    moordyn_seabed_stiffness_Pa_m: float = 3.0e6
+    moordyn_seabed_damping_Pa_s_m: float = 3.0e5
 
     def __post_init__(self):
         object.__setattr__(self, "line_angles_deg", tuple(float(a) for a in self.line_angles_deg))
@@ -87,6 +95,10 @@ class MooringConfig:
         _check("mooring.axial_stiffness_N", self.axial_stiffness_N, 0.0, lo_open=True)
         _check("mooring.seabed_friction", self.seabed_friction, 0.0)
         _check("mooring.max_strain", self.max_strain, 0.0, 1.0, lo_open=True)
+        for name in ("moordyn_cd", "moordyn_ca", "moordyn_cd_axial", "moordyn_ca_axial",
+                     "moordyn_seabed_stiffness_Pa_m", "moordyn_seabed_damping_Pa_s_m"):
+            _check(f"mooring.{name}", getattr(self, name), 0.0)
+        _check("mooring.moordyn_internal_damping", self.moordyn_internal_damping)
 
     @property
     def n_lines(self) -> int:

@@ -97,6 +97,9 @@ def test_toml_round_trip_against_the_deck(imported, cfg):
     assert m.headings_rad() == pytest.approx(np.radians([180.0, 60.0, 300.0]))
     assert (m.unstretched_length_m, m.diameter_m, m.mass_per_length_kg_m,
             m.axial_stiffness_N) == (850.0, 0.333, 685.0, 3.27e9)
+    assert (m.moordyn_cd, m.moordyn_ca, m.moordyn_cd_axial, m.moordyn_ca_axial,
+            m.moordyn_internal_damping) == (2.0, 0.82, 0.4, 0.27, -1.0)
+    assert (m.moordyn_seabed_stiffness_Pa_m, m.moordyn_seabed_damping_Pa_s_m) == (3.0e6, 3.0e5)
     c = cfg.controller
     assert c.rated_power_W == 15e6 and c.generator_efficiency == pytest.approx(0.95756)
     assert c.rated_rotor_speed_rpm == pytest.approx(0.79168 * 30 / math.pi)

@@ -26,6 +26,11 @@ class MoorDynLineType:
     mass_per_length_kg_m: float
     axial_stiffness_N: float
     line: int
+    internal_damping: float | None = None      # BA/-zeta
+    cd: float | None = None
+    ca: float | None = None
+    cd_axial: float | None = None
+    ca_axial: float | None = None
 
 
 @dataclass(frozen=True)
@@ -116,9 +121,12 @@ def read_moordyn(path: str | Path) -> MoorDynFile:
     for n, tok in _data_rows(rows, v1=version == 1, path=path):
         if len(tok) < 4:
             raise InputError(f"{path}:{n}", " ".join(tok), "a line type: Name Diam MassDen EA ...")
+        extra = [_num(path, n, t, "line-type coefficient") for t in tok[4:10]] \
+            if len(tok) >= 10 else [None] * 6
         types[tok[0]] = MoorDynLineType(tok[0], _num(path, n, tok[1], "Diam"),
                                         _num(path, n, tok[2], "MassDen"),
-                                        _num(path, n, tok[3], "EA"), n)
+                                        _num(path, n, tok[3], "EA"), n, extra[0], extra[2],
+                                        extra[3], extra[4], extra[5])
     key, rows = table(_POINTS)
     if rows is None:
         raise InputError(str(path), "no POINTS section", "a MoorDyn input file")

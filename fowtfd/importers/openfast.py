@@ -211,6 +211,17 @@ def _mooring(md, depth: float, toml: _Toml, name: str) -> None:
              "LINE TYPES EA")
     toml.set("mooring", "seabed_friction", 0.0, f"{name}: MoorDyn's seabed (kbot, cbot) has "
              "no friction")
+    for key, val, col in (("moordyn_internal_damping", lt.internal_damping, "BA/-zeta"),
+                          ("moordyn_cd", lt.cd, "Cd"), ("moordyn_ca", lt.ca, "Ca"),
+                          ("moordyn_cd_axial", lt.cd_axial, "CdAx"),
+                          ("moordyn_ca_axial", lt.ca_axial, "CaAx")):
+        if val is not None:
+            toml.set("mooring", key, val, f"{name}:{lt.line} LINE TYPES {col}")
+    for key, opt in (("moordyn_seabed_stiffness_Pa_m", "kbot"),
+                     ("moordyn_seabed_damping_Pa_s_m", "cbot")):
+        v = {k.lower(): x for k, x in md.options.items()}.get(opt)
+        if v is not None:
+            toml.set("mooring", key, v, f"{name} OPTIONS {opt}")
 
 
 def _yaml_tuning(discon: Path, warnings: list) -> dict:

@@ -52,6 +52,7 @@ from .system import line_set
 
 __all__ = ["MoorDynMooring", "moordyn_available", "CHAIN", "ANCHOR_FAULT_MODES"]
 
+#: The default chain coefficients (``[mooring] moordyn_*`` in the configuration, default.toml).
 CHAIN = {"Cd": 1.333, "Ca": 1.0, "CdAx": 0.64, "CaAx": 0.5, "BA": -1.0}
 ANCHOR_FAULT_MODES = ("grounded", "whole-line")     # see drag_anchor
 
@@ -167,7 +168,8 @@ class MoorDynMooring:
                 "TypeName Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx",
                 "(name) (m) (kg/m) (N) (N-s/-) (N-m^2) (-) (-) (-) (-)",
                 f"chain {c.diameter_m} {c.mass_per_length_kg_m} {c.axial_stiffness_N} "
-                f"{CHAIN['BA']} 0 {CHAIN['Cd']} {CHAIN['Ca']} {CHAIN['CdAx']} {CHAIN['CaAx']}",
+                f"{c.moordyn_internal_damping} 0 {c.moordyn_cd} {c.moordyn_ca} "
+                f"{c.moordyn_cd_axial} {c.moordyn_ca_axial}",
                 "---------------------- POINTS ------------------------------------------",
                 "ID Attachment X Y Z Mass Volume CdA Ca",
                 "(#) (-) (m) (m) (m) (kg) (m^3) (m^2) (-)"]
@@ -195,7 +197,8 @@ class MoorDynMooring:
         rows += ["---------------------- OPTIONS -----------------------------------------",
                  f"{self.dt_internal} dtM", f"{env.gravity_m_s2} g",
                  f"{env.water_density_kg_m3} WtrDnsty", f"{env.water_depth_m} WtrDpth",
-                 "3.0e6 kBot", "3.0e5 cBot", f"{self.dt_ic} dtIC", f"{self.tmax_ic} TmaxIC",
+                 f"{c.moordyn_seabed_stiffness_Pa_m} kBot", f"{c.moordyn_seabed_damping_Pa_s_m} cBot",
+                 f"{self.dt_ic} dtIC", f"{self.tmax_ic} TmaxIC",
                  "1e-4 threshIC", "0 writeLog",
                  "------------------------- need this line -------------------------------"]
         return "\n".join(rows) + "\n"
