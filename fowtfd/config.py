@@ -320,6 +320,8 @@ class PlantConfig:
     output_step_s: float = 0.1
     substeps: int = 2
     wave_ramp_s: float = 60.0
+    second_order: str = "none"    # "none" or "newman" (slow drift from mean_drift_file)
+    mean_drift_file: str = ""
 
     def __post_init__(self):
         _check("plant.drag_coefficient", self.drag_coefficient, 0.0, 5.0)
@@ -331,6 +333,11 @@ class PlantConfig:
         _check("plant.wave_ramp_s", self.wave_ramp_s, 0.0, 1000.0)
         if not isinstance(self.substeps, int) or not 1 <= self.substeps <= 64:
             raise InputError("plant.substeps", self.substeps, "an integer in [1, 64]")
+        if self.second_order not in ("none", "newman"):
+            raise InputError("plant.second_order", self.second_order, "'none' or 'newman'")
+        if self.second_order == "newman" and not self.mean_drift_file:
+            raise InputError("plant.mean_drift_file", self.mean_drift_file,
+                             "a mean-drift CSV when second_order = 'newman'")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -481,7 +488,8 @@ def _build(data: dict, origin: str) -> Config:
 
 #: Fields naming a file: a relative path in a configuration file is relative to that file.
 _PATH_FIELDS = (("rotor", "tables_file"), ("drivetrain", "blade_mass_file"),
-                ("platform", "tower_mass_file"), ("platform", "hydro_database_file"))
+                ("platform", "tower_mass_file"), ("platform", "hydro_database_file"),
+                ("plant", "mean_drift_file"))
 
 
 def load_config(path: str | Path | None = None) -> Config:

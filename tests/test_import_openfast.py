@@ -64,8 +64,8 @@ def _csv(path):
 def test_import_writes_the_folder_and_every_value_has_its_source(imported):
     out, s = imported
     assert sorted(p.name for p in out.iterdir()) == ["blade_mass.csv", "fowtfd.toml", "hydro.h5",
-                                                    "import.json", "rotor_tables.h5",
-                                                    "tower_mass.csv"]
+                                                    "import.json", "mean_drift.csv",
+                                                    "rotor_tables.h5", "tower_mass.csv"]
     lines = (out / "fowtfd.toml").read_text().splitlines()
     for k, line in enumerate(lines):
         if "=" in line and not line.startswith("#") and not line.startswith(" "):
@@ -141,6 +141,15 @@ def test_data_files_round_trip(imported, cfg):
     z, mt = mass_distribution(str(out / "tower_mass.csv"), "tower")
     assert z[0] == 15.0 and z[-1] == pytest.approx(144.386)
     np.testing.assert_array_equal(mt, tw["TowProp"][:, 1])
+    # mean_drift.csv == the .12d diagonal (heading 0) x rho g ULEN^m, read back
+    from fowtfd.models.hydro.qtf import load_mean_drift, read_wamit_mean_drift
+    assert cfg.plant.second_order == "newman"
+    d = load_mean_drift(cfg.plant.mean_drift_file)
+    ref = read_wamit_mean_drift(SEMI / "HydroData" / "IEA-15-240-RWT-UMaineSemi.12d", rho=1025.0,
+                                g=9.81)
+    np.testing.assert_array_equal(d.omega, ref.omega)
+    np.testing.assert_array_equal(d.coefficient, ref.coefficient)
+    assert len(d.omega) == 46 and d.coefficient[0, 0] == pytest.approx(1025 * 9.81 * 4.01132e-1)
     # the drivetrain integrates that table: blade mass = trapezoid of BMassDen over the span
     assert drivetrain(cfg).blade_mass_kg == pytest.approx(np.trapezoid(mden, s), rel=1e-12)
 
@@ -337,3 +346,26 @@ def test_short_state_space_file_names_its_line(tmp_path):
     bad.write_text("\n".join(lines[:-2]) + "\n")               # C loses its last two rows
     with pytest.raises(InputError, match=r"short\.ss:129 .*6 rows of a matrix \(4 read\)"):
         read_ss_radiation(bad)
+
+
+def test_newman_slow_drift_of_a_regular_wave_is_its_mean_drift(cfg):
+    """One component of amplitude a: Newman's load is the constant a^2 T(w) (no sum frequency);
+    two components beat at their difference frequency with the mean of both."""
+    from fowtfd.models.hydro.qtf import load_mean_drift, slow_drift_record
+    from fowtfd.models.waves import WaveComponents
+
+    d = load_mean_drift(cfg.plant.mean_drift_file)
+    rec = 200.0
+    w = 2 * math.pi * np.array([25, 27]) / rec                   # 0.785, 0.848 rad/s
+    one = WaveComponents(omega=w[:1], amplitude=np.array([1.5]), phase=np.array([0.3]),
+                         record_s=rec, hs_m=0.0, tp_s=0.0, gamma=1.0, seed=0)
+    F = slow_drift_record(one, d, 0.05)
+    np.testing.assert_allclose(F.mean(axis=0), 1.5**2 * d.at(w[:1])[0], rtol=1e-12)
+    assert np.all(F.std(axis=0) <= 1e-9 * (1 + np.abs(F.mean(axis=0))))
+    two = WaveComponents(omega=w, amplitude=np.array([1.0, 1.0]), phase=np.array([0.0, 1.0]),
+                         record_s=rec, hs_m=0.0, tp_s=0.0, gamma=1.0, seed=0)
+    F2 = slow_drift_record(two, d, 0.05)[:, 0]
+    T = d.at(w)[:, 0]
+    np.testing.assert_allclose(F2.mean(), T.sum(), rtol=1e-9)
+    spec = np.abs(np.fft.rfft(F2 - F2.mean()))
+    assert np.argmax(spec) == 2                                  # the 27 - 25 beat, 2 / 200 s

@@ -415,10 +415,21 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     for key in ("PtfmRefxt", "PtfmRefyt", "PtfmRefzt", "PtfmRefztRot"):
         if abs(hd.number(key, 0.0)) > 1e-9:
             raise InputError(hd.where(key), hd[key], "0 (the WAMIT body at the reference point)")
-    for key in ("MnDrift", "NewmanApp", "DiffQTF", "SumQTF"):
-        if int(hd.number(key, 0)) != 0:
-            warnings.append(f"{hd.where(key)} = {int(hd.number(key))}: second-order wave forces "
-                            "are not in fowtfd's plant yet (the slow drift is missing)")
+    drift_src = None
+    for key in ("NewmanApp", "DiffQTF", "MnDrift"):
+        v = int(hd.number(key, 0))
+        if v == 12 and drift_src is None:
+            drift_src = key
+            if key != "NewmanApp":
+                warnings.append(f"{hd.where(key)} = 12: fowtfd's plant takes the slow drift by "
+                                "Newman's approximation from the .12d file's diagonal"
+                                + (" (the full QTF is not used)" if key == "DiffQTF" else
+                                   " (slowly varying, not only the mean)"))
+        elif v != 0:
+            warnings.append(f"{hd.where(key)} = {v}: only WAMIT file 12 (.12d) is read for "
+                            "second-order forces; this one is left out")
+    if int(hd.number("SumQTF", 0)) != 0:
+        warnings.append(f"{hd.where('SumQTF')}: sum-frequency forces are not modelled")
     if int(hd.number("NMembers", 0)) > 0:
         warnings.append(f"{hd.where('NMembers')} = {int(hd.number('NMembers'))}: HydroDyn's "
                         "strip-theory members (Morison drag) are not imported")
@@ -447,6 +458,16 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
                                        f"via {hdn} PotFile, WAMITULEN {ulen}, WaveDir {heading}",
                                        "PtfmVol0": vol})
     files["WAMIT"] = str(base) + ".1/.3/.hst"
+    drift = None
+    if drift_src is not None:
+        from ..models.hydro.qtf import read_wamit_mean_drift
+        qtf = resolve(hd, "PotFile", str(hd["PotFile"]).strip('"') + ".12d")
+        drift = read_wamit_mean_drift(qtf, rho=rho_h, g=g, ulen=ulen, heading_deg=heading)
+        files["WAMIT QTF"] = str(qtf)
+        t.set("plant", "second_order", "newman", f"{hdn} {drift_src} = 12: Newman's "
+              "approximation from the mean-drift coefficients")
+        t.set("plant", "mean_drift_file", "mean_drift.csv", f"WAMIT {qtf.name}: rows PER_i = "
+              f"PER_j at heading {heading} deg (the QTF's diagonal), x rho g ULEN^m")
     t.set(p, "displacement_m3", vol, f"{hdn} PtfmVol0")
     t.set(p, "hydro_database_file", "hydro.h5", f"{hdn} PotFile (WAMIT .1, .3 at WaveDir = "
           f"{heading} deg, .hst; WAMITULEN = {ulen})")
@@ -604,6 +625,9 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
         db.to_hdf5(tmp / "hydro.h5")
         _write_csv(tmp / "blade_mass.csv", f"# span_m, mass_kg_m: {edb.path.name} BldProp",
                    span, mden)
+        if drift is not None:
+            drift.to_csv(tmp / "mean_drift.csv", f"{files['WAMIT QTF']} diagonal, heading "
+                         f"{heading} deg")
         _write_csv(tmp / "tower_mass.csv", f"# height_m, mass_kg_m: {edt.path.name} TowProp",
                    zt, mt)
         header = (f"# fowtfd configuration imported from the OpenFAST deck {fst.name}\n"

@@ -291,6 +291,11 @@ class Plant:
             eta_fine, F_fine = excitation_record(waves, self.db, dt / (2 * ns))
             ramp = wave_ramp(np.arange(n_fine) * dt / (2 * ns), self.config.plant.wave_ramp_s)
             eta_fine, F_fine = eta_fine[:n_fine] * ramp, F_fine[:n_fine] * ramp[:, None]
+            if self.config.plant.second_order == "newman":      # slow drift ~ amplitude^2
+                from .hydro.qtf import load_mean_drift, slow_drift_record
+                drift = slow_drift_record(waves, load_mean_drift(self.config.plant.mean_drift_file),
+                                          dt / (2 * ns))
+                F_fine = F_fine + drift[:n_fine] * (ramp**2)[:, None]
         else:
             F_fine = np.asarray(wave_force, float)
             if F_fine.shape != (n_fine, 6):
