@@ -330,14 +330,14 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     observer at it, ``run(..., wind0=...)``, and the wind state stays there)."""
     from ..identify import identification_for
     from ..linearize import linearize
-    from ..models.hydro.database import load_database
+    from ..models.hydro.database import database_for
     near_rated_scale = accel_scale if near_rated_scale is None else near_rated_scale
     winds = np.asarray(sorted(float(w) for w in winds))
     if len(winds) < 2 or np.any(np.diff(winds) <= 0):
         raise InputError("scheduling winds", winds.tolist(), "at least two increasing speeds")
     if not 0 < schedule_filter_s <= 600:
         raise InputError("schedule_filter_s", schedule_filter_s, "(0, 600] s")
-    db = db if db is not None else load_database()
+    db = db if db is not None else database_for(config)
     ident = ident if ident is not None else identification_for(db)
     stacks = {k: [] for k in ("A", "B", "L", "S_inv", "x_op", "u_op", "y_op", "Acs", "Bcs",
                               "Gam")}
