@@ -1,0 +1,393 @@
+r"""After an alarm: which line, which fault, how large, since when (isolation and identification).
+
+**Method: a bank of fault hypotheses with a generalized likelihood ratio** (Willsky & Jones,
+*IEEE TAC* 21(1), 1976, the GLR for abrupt changes in a Kalman-filtered linear system;
+Basseville & Nikiforov 1993, section 7.2.2).  The isolation observer (the paper's Kalman
+predictor on the chosen measurements, :func:`fowtfd.fd.isolability.fault_model`) runs over the
+record; a fault ``h`` with size ``theta`` and onset ``k0`` adds ``Phi(k - k0) g_h(theta)`` to its
+innovation (:mod:`fowtfd.fd.isolability`).  Whitened by the healthy residual covariance
+``Sigma`` and its colour ``gamma`` (:func:`calibrate`), the log-likelihood ratio of ``(h, theta,
+k0)`` against no fault over the window ``[k0, k_end)`` is ``-J/2`` with
+
+.. math::  J(g; k_0) = g^T H(k_0)\, g - 2\, b(k_0)^T g,\qquad
+           H = \sum_m \tilde\Phi(m)^T \tilde\Phi(m),\quad b = \sum_m \tilde\Phi(m)^T \tilde z(k_0+m),
+
+the same quadratic form for every hypothesis.  ``J`` is minimised over the onset (every sample
+of ``onset_span_s`` before the alarm), the size (a 1 m grid of the exact, nonlinear ``g(theta)``
+on 0-400 m, then 0.05 m around the best) and, per hypothesis, kept as ``J_h``.
+
+**Decision** (the isolability table's two criteria, :data:`~.isolability.D_MIN`,
+:data:`~.isolability.EPS_MODEL`, applied to the data).  ``E = -J_best`` is the fault energy the best
+hypothesis explains; a competitor ``h`` stays a *candidate* unless ``J_h - J_best >= d_min^2``
+(noise) and ``(J_h - J_best) / E >= eps^2`` (model error).  One candidate: *isolated*; candidates
+that share the line (or the kind): that part is reported and the rest *undetermined*; ``E <
+d_min^2``: no fault signature, *undetermined*.  The size of a drag: the profile likelihood's 95 %
+interval ``J(theta) - J(theta_hat) <= 3.84``; if it reaches the top of the grid the line has gone
+slack and the data give only a lower bound (size undetermined).  The onset: the best ``k0``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from .isolability import (D_MIN, EPS_MODEL, HYPOTHESES, FaultModel, _whitener,
+                          hypothesis_name, innovation_responses)
+
+__all__ = ["Calibration", "IsolationResult", "calibrate", "isolate", "model_calibration",
+           "synthetic_record"]
+
+THETA_MAX = 400.0
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """Healthy residual statistics of the isolation observer: mean, covariance, colour."""
+
+    z_mean: np.ndarray
+    sigma: np.ndarray
+    gamma: float               # variance of signature projections / the white value (>= 1)
+    gamma_per_hypothesis: dict
+    samples: int
+    source: str
+
+    def to_dict(self) -> dict:
+        return {"z_mean": self.z_mean.tolist(), "sigma": self.sigma.tolist(),
+                "gamma": self.gamma, "gamma_per_hypothesis": self.gamma_per_hypothesis,
+                "samples": self.samples, "source": self.source}
+
+
+def model_calibration(fm: FaultModel) -> Calibration:
+    """The white-noise idealisation: the model's innovation covariance, ``gamma = 1``."""
+    return Calibration(z_mean=np.zeros(len(fm.outputs)), sigma=fm.S, gamma=1.0,
+                       gamma_per_hypothesis={}, samples=0, source="model")
+
+
+def _signature_set(fm: FaultModel, n_steps: int, W: np.ndarray) -> dict:
+    Phi = np.einsum("ij,mjq->miq", W, innovation_responses(fm, n_steps)).reshape(-1, fm.q)
+    out = {}
+    for line, kind in HYPOTHESES:
+        for theta in ((None,) if kind == "fairlead" else (50.0, 150.0)):
+            s = Phi @ fm.g(line, kind, theta or 0.0)
+            if np.linalg.norm(s) > 0:
+                out[f"{line}:{kind}" + (f":{theta:g}" if theta else "")] = s / np.linalg.norm(s)
+    return out
+
+
+def calibrate(fm: FaultModel, residuals: list, *, window_s: float = 60.0,
+              stride_s: float = 1.0) -> Calibration:
+    """Mean and covariance of healthy innovations (list of (N_i, p), settled) and their colour:
+    for every hypothesis' unit signature ``s`` over ``window_s``, the variance of ``s . z_w`` over
+    the healthy windows ``z_w`` (whitened, every ``stride_s``) is ``gamma_h`` (1 if the residual
+    were white); ``gamma`` is the largest (conservative)."""
+    from . import calibrate as residual_stats
+    st = residual_stats(residuals)
+    W = _whitener(st.sigma)
+    n = int(round(window_s / fm.dt))
+    sig = _signature_set(fm, n, W)
+    stride = max(1, int(round(stride_s / fm.dt)))
+    proj = {k: [] for k in sig}
+    for r in residuals:
+        Zt = (np.asarray(r, float) - st.z_mean) @ W.T
+        for k0 in range(0, len(Zt) - n, stride):
+            w = Zt[k0:k0 + n].ravel()
+            for k, s in sig.items():
+                proj[k].append(float(s @ w))
+    if not proj or min(len(v) for v in proj.values()) < 10:
+        raise InputError("healthy residuals", f"{len(residuals)} runs",
+                         f"at least 10 windows of {window_s} s in all")
+    g = {k: float(np.mean(np.square(v))) for k, v in proj.items()}
+    return Calibration(z_mean=st.z_mean, sigma=st.sigma, gamma=max(1.0, max(g.values())),
+                       gamma_per_hypothesis=g, samples=st.samples, source="healthy runs")
+
+
+@dataclass
+class IsolationResult:
+    status: str                         # "isolated" | "partial" | "undetermined"
+    line: int | None
+    kind: str | None
+    theta_m: float | None               # anchor drag estimate
+    theta_std_m: float | None
+    theta_interval_m: list | None       # 95 % profile-likelihood interval (upper None: unbounded)
+    onset_time_s: float | None
+    candidates: list
+    reason: str
+    J: dict                             # per hypothesis: min J (whitened, gamma units)
+    explained: float                    # E = -J_best
+    unexplained_fraction: float         # (J_best - J_free) / -J_free: misfit of the best
+    window_s: float
+    seconds: float
+    detail: dict = field(default_factory=dict)
+
+    @property
+    def confident(self) -> bool:
+        return self.status == "isolated"
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def _drag_grid(fm: FaultModel):
+    key = "theta_grid"
+    if key not in fm.cache:
+        thetas = np.arange(0.0, THETA_MAX + 0.5, 1.0)
+        fm.cache[key] = (thetas, {line: fm.g_grid(line, thetas)
+                                  for line in range(1, fm.n_lines + 1)})
+    return fm.cache[key]
+
+
+def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alarm_index: int,
+            *, window_s: float = 60.0, onset_span_s: float = 30.0, x0: np.ndarray | None = None,
+            d_min: float = D_MIN, eps: float = EPS_MODEL, time0_s: float = 0.0,
+            observed: dict | None = None, refine: bool = True) -> IsolationResult:
+    """Isolate and size the fault behind an alarm at sample ``alarm_index`` of the record
+    ``U`` (N, 4: blade pitch, wind, generator torque, previewed elevation) and ``Y`` (N, p: the
+    fault model's outputs), physical units, sampled at the observer's step.  Uses the samples up
+    to ``alarm_index + window_s``; the onset is searched over ``onset_span_s`` before the alarm.
+    ``observed``: the isolation observer's output over the record (``fm.obs.run(U, Y)``) if
+    already computed (else it is run here, from ``x0``, default the operating point).
+    ``refine``: size a drag again with the fault's load along the platform's pose
+    (:func:`_refine_size`).  ``time0_s``: the time of sample 0."""
+    t_start = time.perf_counter()
+    U, Y = np.asarray(U, float), np.asarray(Y, float)
+    N, p = len(Y), len(fm.outputs)
+    if Y.ndim != 2 or Y.shape[1] != p or len(U) != N:
+        raise InputError("measurements", f"U {U.shape}, Y {Y.shape}",
+                         f"U (N, {fm.obs.B.shape[1]}) and Y (N, {p}: {', '.join(fm.outputs)})")
+    if not (isinstance(alarm_index, (int, np.integer)) and 0 < alarm_index < N):
+        raise InputError("alarm index", alarm_index, f"a sample in 1..{N - 1}")
+    if not (math.isfinite(window_s) and 1.0 <= window_s <= 600.0):
+        raise InputError("window", window_s, "[1, 600] s after the alarm")
+    if not (math.isfinite(onset_span_s) and 0.0 <= onset_span_s <= 300.0):
+        raise InputError("onset span", onset_span_s, "[0, 300] s before the alarm")
+    dt = fm.dt
+    k_end = min(N, alarm_index + int(round(window_s / dt)))
+    k_lo = max(0, alarm_index - int(round(onset_span_s / dt)))
+    if observed is None:
+        observed = fm.obs.run(U[:k_end], Y[:k_end], x0=x0)
+    z = observed["z"]
+    W = _whitener(cal.sigma) / math.sqrt(cal.gamma)
+    Zt = (np.asarray(z[:k_end], float) - cal.z_mean) @ W.T
+    Zt[~np.all(np.isfinite(Zt), axis=1)] = 0.0
+    M = k_end - k_lo
+    Pt = np.einsum("ij,mjq->miq", W, innovation_responses(fm, M))      # (M, p, q)
+    Hcum = np.cumsum(np.einsum("mpq,mpr->mqr", Pt, Pt), axis=0)         # H of windows 1..M long
+    onsets = np.arange(k_lo, alarm_index + 1)
+    Hs = np.stack([Hcum[k_end - k0 - 1] for k0 in onsets])              # (K, q, q)
+    bs = np.stack([np.einsum("mpq,mp->q", Pt[:k_end - k0], Zt[k0:k_end]) for k0 in onsets])
+    # the unconstrained fit (any load and output change): how much a fault could explain
+    free = [j for j in range(fm.q) if j < 6 or fm.outputs[j - 6].startswith("fairlead")]
+    J_free = np.array([-b[free] @ np.linalg.lstsq(H[np.ix_(free, free)], b[free],
+                                                   rcond=1e-13)[0] for H, b in zip(Hs, bs)])
+    thetas, grids = _drag_grid(fm)
+    J, best = {}, {}
+    for line, kind in HYPOTHESES:
+        name = hypothesis_name(line, kind)
+        G = fm.g(line, kind)[None] if kind == "fairlead" else grids[line]      # (T, q)
+        Jk = np.einsum("tq,kqr,tr->kt", G, Hs, G) - 2 * bs @ G.T                # (K, T)
+        ik, it = np.unravel_index(int(np.argmin(Jk)), Jk.shape)
+        J[name] = float(Jk[ik, it])
+        best[name] = (int(ik), int(it), Jk[ik])
+    order = sorted(J, key=J.get)
+    h1 = order[0]
+    E = -J[h1]
+    ik, it, prof = best[h1]
+    line1, kind1 = int(h1.split(":")[0]), h1.split(":")[1]
+    unexpl = float((J[h1] - J_free[ik]) / max(-J_free[ik], 1e-12))
+    detail = {"onset_search_s": [float(time0_s + k_lo * dt), float(time0_s + alarm_index * dt)],
+              "window_end_s": float(time0_s + k_end * dt),
+              "delta_J": {h: J[h] - J[h1] for h in order}}
+    cands = [h for h in order if h == h1 or not (J[h] - J[h1] >= d_min ** 2
+                                                and (J[h] - J[h1]) >= eps ** 2 * E)]
+    theta = theta_std = interval = None
+    onset = float(time0_s + onsets[ik] * dt)
+    if E < d_min ** 2:
+        status, reason = "undetermined", (f"no fault signature beyond the noise: the best "
+                                          f"hypothesis explains {E:.1f} < d_min^2 = {d_min ** 2:.1f}")
+        line = kind = None
+        onset = None
+    else:
+        lines_c = {int(h.split(":")[0]) for h in cands}
+        kinds_c = {h.split(":")[1] for h in cands}
+        line = lines_c.pop() if len(lines_c) == 1 else None
+        kind = kinds_c.pop() if len(kinds_c) == 1 else None
+        if len(cands) == 1:
+            status, reason = "isolated", "one hypothesis explains the data"
+        else:
+            status = "partial" if (line or kind) else "undetermined"
+            reason = ("the data cannot tell apart " + ", ".join(cands) + " (" + "; ".join(
+                f"{h}: delta J {J[h] - J[h1]:.1f}, rel {math.sqrt(max(J[h] - J[h1], 0) / E):.2f}"
+                for h in cands[1:]) + f"; needed delta J >= {d_min ** 2:.1f} and rel >= {eps})")
+        if kind1 == "anchor" and h1 in cands and kind == "anchor":
+            theta, theta_std, interval, note = _size(fm, line1, Hs[ik], bs[ik], thetas, prof)
+            detail["theta_linear_m"] = theta
+            if refine:
+                detail["theta_linear_interval_m"] = interval
+                th2, std2, interval, note = _refine_size(
+                    fm, line1, onsets[ik], k_end, Zt, Pt, Y, observed["x_hat"], theta,
+                    slack=interval[1] is None)
+                detail["theta_noise_std_m"] = std2
+                # the spread between the linear and the pose-corrected fits stands for the
+                # model's error (the noise alone would claim a fraction of a metre)
+                spread = abs(th2 - theta) if interval[1] is not None else 0.0
+                theta = th2
+                theta_std = None if interval[1] is None else math.sqrt((std2 or 0.0) ** 2
+                                                                        + spread ** 2)
+                if theta_std is not None:
+                    interval = [max(0.0, theta - 1.96 * theta_std), theta + 1.96 * theta_std]
+            if note:
+                reason += "; " + note
+    return IsolationResult(status=status, line=line, kind=kind, theta_m=theta,
+                           theta_std_m=theta_std, theta_interval_m=interval, onset_time_s=onset,
+                           candidates=cands, reason=reason, J=J, explained=float(E),
+                           unexplained_fraction=unexpl, window_s=float((k_end - alarm_index) * dt),
+                           seconds=time.perf_counter() - t_start, detail=detail)
+
+
+def _size(fm, line, H, b, thetas, prof):
+    """Refined drag estimate, its 1-sigma (curvature) and 95 % profile interval."""
+    it = int(np.argmin(prof))
+    lo, hi = max(0.0, thetas[it] - 1.0), min(THETA_MAX, thetas[it] + 1.0)
+    fine = np.linspace(lo, hi, 41)
+    G = fm.g_grid(line, fine)
+    Jf = np.einsum("tq,qr,tr->t", G, H, G) - 2 * G @ b
+    j = int(np.argmin(Jf))
+    th, Jmin = float(fine[j]), min(float(Jf[j]), float(prof.min()))
+    inside = np.append(thetas[prof - Jmin <= 3.84], th)
+    upper = float(inside.max()) if inside.max() < THETA_MAX else None
+    interval = [float(inside.min()), upper]
+    # curvature by the exact derivative of g: J'' = 2 g'^T H g' (Gauss-Newton)
+    gp = fm.dg_dtheta(line, th)
+    curv = 2.0 * float(gp @ H @ gp)
+    std = math.sqrt(2.0 / curv) if curv > 0 else None
+    note = ""
+    if upper is None:
+        note = (f"anchor drag of at least {interval[0]:g} m: beyond that the line is slack and "
+                "its load no longer changes (size undetermined)")
+        std = None
+    return th, std, interval, note
+
+
+def synthetic_record(fm: FaultModel, line: int, kind: str, theta_m: float = 0.0, *,
+                     onset_s: float = 300.0, duration_s: float = 400.0, seed: int = 0,
+                     wave_std_m: float = 0.7):
+    """A record with a known answer: the isolation observer's own discretized linear model,
+    driven by a random previewed elevation (white, ``wave_std_m``), the tuning's process noise
+    on the velocities and the ``[sensors]`` measurement noise, with the fault's exact input
+    ``g(theta)`` switched on at ``onset_s``.  Returns ``(U, Y)`` in physical units; its
+    innovations are white with covariance ``fm.S`` (``gamma = 1``)."""
+    obs = fm.obs
+    rng = np.random.default_rng(seed)
+    n = int(round(duration_s / fm.dt))
+    k0 = int(round(onset_s / fm.dt))
+    g = fm.g(line, kind, theta_m) if kind is not None else np.zeros(fm.q)
+    tun = obs.tuning
+    acc = np.concatenate([[tun.rotor_accel_std], np.asarray(tun.platform_accel_std, float)])
+    r_std = tun.measurement_std(fm.outputs)
+    du = np.zeros((n, obs.B.shape[1]))
+    du[:, -1] = wave_std_m * rng.standard_normal(n)
+    x = np.zeros(obs.n)
+    Y = np.empty((n, len(fm.outputs)))
+    for k in range(n):
+        on = k >= k0
+        Y[k] = obs.C @ x + obs.y_op + (g[6:] if on else 0.0) + r_std * rng.standard_normal(len(r_std))
+        x = obs.A @ x + obs.B @ du[k] + (fm.B_Fd @ g[:6] if on else 0.0)
+        x[0:7] += acc * fm.dt * rng.standard_normal(7)
+    return du + obs.u_op, Y
+
+
+def _pose_track(fm: FaultModel, Y, x_hat, k0: int, k_end: int, g: np.ndarray) -> np.ndarray:
+    """The platform's pose over ``[k0, k_end)`` (L, 6) under a hypothesis with input ``g``: the
+    measured DOFs from ``Y``; the others from the observer's estimate plus the part of the
+    fault's motion it misses (:func:`~.isolability.pose_error_responses`)."""
+    from ..models.fowt import DOFS
+    from .isolability import pose_error_responses
+    L = k_end - k0
+    P = np.asarray(x_hat, float)[k0:k_end, 7:13] + fm.lin.x_op[7:13]
+    P = P + pose_error_responses(fm, L) @ g
+    for j, d in enumerate(DOFS):
+        if d in fm.outputs:
+            P[:, j] = Y[k0:k_end, fm.outputs.index(d)]
+    return P
+
+
+def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray) -> np.ndarray:
+    """The fault input along a pose track (L, q): the faulted mooring's load and tensions at
+    each pose minus what the healthy linear model gives there (its operating point and
+    stiffness), so that the linear model plus this input has the exact faulted mooring."""
+    L = len(poses)
+    key = ("moor_map", L)
+    if key not in fm.cache:
+        fm.cache[key] = fm.mooring.map(L)
+        f0, t0, k0 = (np.asarray(v) for v in fm.mooring(fm.pose_op, fm.p0))
+        fm.cache["moor_op"] = (f0.ravel(), t0.ravel(), k0)
+    f0, t0, K0 = fm.cache["moor_op"]
+    p = fm.p_vector(line, "anchor", theta)
+    F, T, _ = (np.asarray(v) for v in fm.cache[key](poses.T, np.tile(p[:, None], (1, L))))
+    dpose = poses - fm.pose_op
+    w = np.zeros((L, fm.q))
+    w[:, :6] = F.T - f0 - dpose @ K0.T
+    for j, o in enumerate(fm.outputs):
+        if o.startswith("fairlead_tension_"):
+            i = int(o.rsplit("_", 1)[1]) - 1
+            w[:, 6 + j] = T[i] - t0[i] - dpose @ fm.lin.C[j, 7:13]
+    return w
+
+
+def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, slack: bool):
+    """Drag size with the faulted mooring's load along the platform's pose (:func:`_pose_input`):
+    the innovation signature is the convolution of the error system's impulse response with that
+    input.  ``J(theta)`` on a grid (around the linear fit ``theta0``, or up to ``THETA_MAX`` if
+    that fit found the line slack), then golden section.  Returns the estimate, its noise
+    standard deviation (curvature), the 95 % interval (upper None if the line is slack beyond
+    it) and a note."""
+    k0, k_end = int(k0), int(k_end)
+    L = k_end - k0
+    Psi = np.diff(Pt[:L], axis=0, prepend=0.0)             # impulse responses, whitened
+    nfft = 1 << (2 * L - 1).bit_length()
+    Psi_f = np.fft.rfft(Psi, nfft, axis=0)                  # (F, p, q)
+    z = Zt[k0:k_end]
+    memo = {}
+
+    def J(th):
+        th = float(min(max(th, 0.0), THETA_MAX))
+        if th not in memo:
+            poses = _pose_track(fm, Y, x_hat, k0, k_end, fm.g(line, "anchor", th))
+            w = _pose_input(fm, line, th, poses)
+            s = np.fft.irfft(np.einsum("fpq,fq->fp", Psi_f, np.fft.rfft(w, nfft, axis=0)),
+                             nfft, axis=0)[:L]
+            memo[th] = float(np.sum(s * s) - 2 * np.sum(s * z))
+        return memo[th]
+
+    hi0 = THETA_MAX if slack else min(THETA_MAX, 1.6 * theta0 + 2.0)
+    grid = np.linspace(0.4 * theta0 if not slack else 0.3 * theta0, hi0, 17)
+    vals = np.array([J(t) for t in grid])
+    i = int(np.argmin(vals))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    gr = (math.sqrt(5) - 1) / 2
+    c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
+    for _ in range(16):
+        if J(c) < J(d):
+            hi, d = d, c
+            c = hi - gr * (hi - lo)
+        else:
+            lo, c = c, d
+            d = lo + gr * (hi - lo)
+    th = 0.5 * (lo + hi)
+    Jmin = min(J(th), float(vals.min()))
+    h = max(0.5, 0.01 * th)
+    curv = (J(th + h) - 2 * J(th) + J(max(th - h, 0.0))) / h ** 2
+    std = math.sqrt(2.0 / curv) if curv > 0 else None
+    inside = [t for t in list(grid) + [th] if J(t) - Jmin <= 3.84]
+    upper_open = J(THETA_MAX) - Jmin <= 3.84
+    interval = [float(min(inside)), None if upper_open else float(max(inside))]
+    note = ""
+    if upper_open:
+        note = (f"anchor drag of at least {interval[0]:.0f} m: beyond that the line is slack "
+                "and its load no longer changes (size undetermined)")
+        std = None
+    return th, std, interval, note
