@@ -170,6 +170,7 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
     if observed is None:
         observed = fm.obs.run(U[:k_end], Y[:k_end], x0=x0)
     z = observed["z"]
+    k_end = min(k_end, len(z))
     W = _whitener(cal.sigma) / math.sqrt(cal.gamma)
     Zt = (np.asarray(z[:k_end], float) - cal.z_mean) @ W.T
     Zt[~np.all(np.isfinite(Zt), axis=1)] = 0.0
@@ -227,18 +228,9 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             detail["theta_linear_m"] = theta
             if refine:
                 detail["theta_linear_interval_m"] = interval
-                th2, std2, interval, note = _refine_size(
+                theta, theta_std, interval, note = _refine_size(
                     fm, line1, onsets[ik], k_end, Zt, Pt, Y, observed["x_hat"], theta,
-                    slack=interval[1] is None)
-                detail["theta_noise_std_m"] = std2
-                # the spread between the linear and the pose-corrected fits stands for the
-                # model's error (the noise alone would claim a fraction of a metre)
-                spread = abs(th2 - theta) if interval[1] is not None else 0.0
-                theta = th2
-                theta_std = None if interval[1] is None else math.sqrt((std2 or 0.0) ** 2
-                                                                        + spread ** 2)
-                if theta_std is not None:
-                    interval = [max(0.0, theta - 1.96 * theta_std), theta + 1.96 * theta_std]
+                    interval[0], slack=interval[1] is None)
             if note:
                 reason += "; " + note
     return IsolationResult(status=status, line=line, kind=kind, theta_m=theta,
@@ -315,36 +307,51 @@ def _pose_track(fm: FaultModel, Y, x_hat, k0: int, k_end: int, g: np.ndarray) ->
     return P
 
 
-def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray) -> np.ndarray:
+def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
+                stride: int = 10) -> np.ndarray:
     """The fault input along a pose track (L, q): the faulted mooring's load and tensions at
     each pose minus what the healthy linear model gives there (its operating point and
-    stiffness), so that the linear model plus this input has the exact faulted mooring."""
+    stiffness), so that the linear model plus this input has the exact faulted mooring.  The
+    catenaries are solved every ``stride`` samples (1 s) and the load carried to the samples in
+    between by its exact stiffness there (as the plant does within a step); the tensions are
+    interpolated."""
     L = len(poses)
-    key = ("moor_map", L)
+    idx = np.arange(0, L, stride)
+    key = ("moor_map", len(idx))
     if key not in fm.cache:
-        fm.cache[key] = fm.mooring.map(L)
+        fm.cache[key] = fm.mooring.map(len(idx))
+    if "moor_op" not in fm.cache:
         f0, t0, k0 = (np.asarray(v) for v in fm.mooring(fm.pose_op, fm.p0))
         fm.cache["moor_op"] = (f0.ravel(), t0.ravel(), k0)
     f0, t0, K0 = fm.cache["moor_op"]
     p = fm.p_vector(line, "anchor", theta)
-    F, T, _ = (np.asarray(v) for v in fm.cache[key](poses.T, np.tile(p[:, None], (1, L))))
+    F, T, K = (np.asarray(v) for v in fm.cache[key](poses[idx].T,
+                                                    np.tile(p[:, None], (1, len(idx)))))
+    near = np.minimum(np.arange(L) // stride, len(idx) - 1)          # the last solved sample
+    K = K.reshape(6, len(idx), 6)                                       # K[:, i, :] = dF/dpose
+    step = poses - poses[idx][near]
+    Fj = F.T[near] + np.einsum("rim,im->ir", K[:, near, :], step)
     dpose = poses - fm.pose_op
     w = np.zeros((L, fm.q))
-    w[:, :6] = F.T - f0 - dpose @ K0.T
+    w[:, :6] = Fj - f0 - dpose @ K0.T
     for j, o in enumerate(fm.outputs):
         if o.startswith("fairlead_tension_"):
             i = int(o.rsplit("_", 1)[1]) - 1
-            w[:, 6 + j] = T[i] - t0[i] - dpose @ fm.lin.C[j, 7:13]
+            Ti = np.interp(np.arange(L), idx, T[i])
+            w[:, 6 + j] = Ti - t0[i] - dpose @ fm.lin.C[j, 7:13]
     return w
 
 
-def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, slack: bool):
+def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack: bool):
     """Drag size with the faulted mooring's load along the platform's pose (:func:`_pose_input`):
     the innovation signature is the convolution of the error system's impulse response with that
-    input.  ``J(theta)`` on a grid (around the linear fit ``theta0``, or up to ``THETA_MAX`` if
-    that fit found the line slack), then golden section.  Returns the estimate, its noise
-    standard deviation (curvature), the 95 % interval (upper None if the line is slack beyond
-    it) and a note."""
+    input.  ``J(theta)`` on a grid (around the linear fit ``theta0``, or from its lower bound
+    ``theta_lo`` up to ``THETA_MAX`` if that fit found the line slack), then golden section.
+    The interval: the sizes whose ``J`` is within ``3.84 max(1, RSS/n) + max(RSS - n, 0)`` of
+    the best (``RSS`` the whitened misfit over ``n`` numbers: the noise's 95 % level scaled by the
+    reduced chi-square, plus the misfit beyond the noise, the model's error in this case).
+    Returns the estimate, a standard deviation (the interval's half-width / 1.96), the interval
+    (upper None: the line is slack beyond it) and a note."""
     k0, k_end = int(k0), int(k_end)
     L = k_end - k0
     Psi = np.diff(Pt[:L], axis=0, prepend=0.0)             # impulse responses, whitened
@@ -363,31 +370,43 @@ def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, slack: bool):
             memo[th] = float(np.sum(s * s) - 2 * np.sum(s * z))
         return memo[th]
 
-    hi0 = THETA_MAX if slack else min(THETA_MAX, 1.6 * theta0 + 2.0)
-    grid = np.linspace(0.4 * theta0 if not slack else 0.3 * theta0, hi0, 17)
+    grid = (np.linspace(0.4 * theta_lo, THETA_MAX, 25) if slack
+            else np.linspace(0.4 * theta0, min(THETA_MAX, 1.6 * theta0 + 2.0), 17))
     vals = np.array([J(t) for t in grid])
     i = int(np.argmin(vals))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
     gr = (math.sqrt(5) - 1) / 2
     c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
-    for _ in range(16):
+    for _ in range(14):
         if J(c) < J(d):
             hi, d = d, c
             c = hi - gr * (hi - lo)
         else:
             lo, c = c, d
             d = lo + gr * (hi - lo)
-    th = 0.5 * (lo + hi)
-    Jmin = min(J(th), float(vals.min()))
-    h = max(0.5, 0.01 * th)
-    curv = (J(th + h) - 2 * J(th) + J(max(th - h, 0.0))) / h ** 2
-    std = math.sqrt(2.0 / curv) if curv > 0 else None
-    inside = [t for t in list(grid) + [th] if J(t) - Jmin <= 3.84]
-    upper_open = J(THETA_MAX) - Jmin <= 3.84
-    interval = [float(min(inside)), None if upper_open else float(max(inside))]
+    th = 0.5 * (lo + hi) if J(0.5 * (lo + hi)) <= vals[i] else float(grid[i])
+    Jmin = J(th)
+    # the misfit beyond the noise is the model's error in this case: sizes whose signatures
+    # differ from the best by less than it (plus the noise's 95 % level) are not told apart
+    rss, n = float(np.sum(z * z)) + Jmin, z.size
+    thr = 3.84 * max(1.0, rss / n) + max(rss - n, 0.0)
+
+    def crossing(a, b):             # J(a) - Jmin <= thr < J(b) - Jmin: bisection
+        for _ in range(12):
+            m = 0.5 * (a + b)
+            a, b = (m, b) if J(m) - Jmin <= thr else (a, m)
+        return 0.5 * (a + b)
+    below = [t for t in grid if t < th and J(t) - Jmin > thr]
+    lower = crossing(th, max(below)) if below else (0.0 if J(0.0) - Jmin <= thr
+                                                      else crossing(th, 0.0))
+    upper_open = J(THETA_MAX) - Jmin <= thr
+    above = [t for t in grid if t > th and J(t) - Jmin > thr]
+    upper = None if upper_open else (crossing(th, min(above)) if above
+                                     else crossing(th, THETA_MAX))
+    interval = [float(lower), None if upper is None else float(upper)]
+    std = None if upper is None else 0.5 * (upper - lower) / 1.96
     note = ""
     if upper_open:
         note = (f"anchor drag of at least {interval[0]:.0f} m: beyond that the line is slack "
                 "and its load no longer changes (size undetermined)")
-        std = None
     return th, std, interval, note
