@@ -150,6 +150,9 @@ def _cmd_study(args) -> dict:
         return run_turbulence_baseline(cfg, args.out or "results/turbulence_baseline",
                                        winds=args.winds, classes=tuple(args.classes.split(",")),
                                        seed=args.seed, duration_s=args.duration, far=args.far)
+    if args.name == "isolation":
+        from .cli_isolation import cmd_study_isolation
+        return cmd_study_isolation(args, cfg)
     args.out = args.out or "results"
     if args.name == "all":
         return {"studies": {k: f(cfg, args.out, plot=not args.no_plot) for k, f in runs.items()}}
@@ -316,9 +319,11 @@ def build_parser() -> argparse.ArgumentParser:
                        "(classes C, B, A at 12, 16, 20 m/s) and the false alarms of the paper's "
                        "detector, calibrated in constant wind, with the observer given the true "
                        "rotor-effective wind, the nacelle anemometer or the mean wind "
-                       "(results/turbulence_baseline: summary.md/.json, results.h5, a PNG).")
-    p.add_argument("name", choices=["paper", "turbulence", "turbulence-baseline", "all",
-                                    "mooring", "rotor"], help="which study")
+                       "(results/turbulence_baseline: summary.md/.json, results.h5, a PNG). "
+                       "'isolation': after the alarm, which line, which fault, how large "
+                       "(results/isolation; docs/isolation.md).")
+    p.add_argument("name", choices=["paper", "turbulence", "turbulence-baseline", "isolation",
+                                    "all", "mooring", "rotor"], help="which study")
     p.add_argument("--out", default=None, help="output directory (default: results, or "
                    "results/paper for 'paper')")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG figure")
@@ -370,6 +375,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="mean winds [m/s] (12,16,20)")
     g.add_argument("--classes", default="C,B,A", help="IEC turbulence classes (C,B,A)")
     g.add_argument("--duration", type=float, default=1600.0, help="run length [s] (1600)")
+    from .cli_isolation import add_isolability_parser, add_study_options
+    add_study_options(p)            # 'isolation': after the alarm, which line, which fault
     _common(p)
     p.set_defaults(func=_cmd_study)
 
@@ -534,6 +541,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .cli_campaign import add_campaign_parser       # fowtfd campaign run / report
     add_campaign_parser(sub)
+    add_isolability_parser(sub, _common)                # fowtfd isolability
     return parser
 
 
