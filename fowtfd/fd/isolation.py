@@ -120,7 +120,8 @@ class IsolationResult:
     explained: float                    # E = -J_best
     unexplained_fraction: float         # (J_best - J_free) / -J_free: misfit of the best
     window_s: float
-    seconds: float
+    seconds: float                      # wall
+    cpu_seconds: float = 0.0            # this process's CPU time (one core)
     detail: dict = field(default_factory=dict)
 
     @property
@@ -152,7 +153,7 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
     already computed (else it is run here, from ``x0``, default the operating point).
     ``refine``: size a drag again with the fault's load along the platform's pose
     (:func:`_refine_size`).  ``time0_s``: the time of sample 0."""
-    t_start = time.perf_counter()
+    t_start, c_start = time.perf_counter(), time.process_time()
     U, Y = np.asarray(U, float), np.asarray(Y, float)
     N, p = len(Y), len(fm.outputs)
     if Y.ndim != 2 or Y.shape[1] != p or len(U) != N:
@@ -237,7 +238,8 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
                            theta_std_m=theta_std, theta_interval_m=interval, onset_time_s=onset,
                            candidates=cands, reason=reason, J=J, explained=float(E),
                            unexplained_fraction=unexpl, window_s=float((k_end - alarm_index) * dt),
-                           seconds=time.perf_counter() - t_start, detail=detail)
+                           seconds=time.perf_counter() - t_start,
+                           cpu_seconds=time.process_time() - c_start, detail=detail)
 
 
 def _size(fm, line, H, b, thetas, prof):

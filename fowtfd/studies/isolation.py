@@ -131,15 +131,14 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
                         row.update(wind_m_s=wind, inflow=inflow, sensors=s, seed=s_run)
                         rows.append(row)
                         if row["seconds_60"] is not None:
-                            timings.append(row["seconds_60"])
+                            timings.append((row["seconds_60"], row["cpu_seconds_60"]))
                 _log(f"  {wind:g} m/s {inflow}: case {line}:{kind}"
                      + (f":{theta:g}" if kind == "anchor" else "") + " done", progress)
     summary = _summarise(rows, sensors, window_s)
     summary.update(winds_m_s=list(winds), inflows=list(inflows), lines=list(lines),
                    drags_m=list(drags), seeds=seeds, seed=seed, window_s=window_s,
                    fault_time_s=fault_time_s, far=far, sea=SEA,
-                   isolation_seconds={"median": float(np.median(timings)) if timings else None,
-                                      "max": float(np.max(timings)) if timings else None},
+                   isolation_seconds=_timing(timings),
                    seconds=time.perf_counter() - t_start)
     summary = json.loads(json.dumps(summary, default=_plain))      # numpy scalars -> JSON
     out = Path(out_dir)
@@ -152,6 +151,14 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
         tmp.write_text(json.dumps(summary, indent=2))
     _summary_md(out / "summary.md", summary)
     return summary
+
+
+def _timing(t) -> dict:
+    if not t:
+        return {"median": None, "max": None, "cpu_median": None, "cpu_max": None}
+    w, c = np.array(t, float).T
+    return {"median": float(np.median(w)), "max": float(w.max()),
+            "cpu_median": float(np.median(c)), "cpu_max": float(c.max())}
 
 
 def _plain(o):
@@ -184,7 +191,8 @@ def _one_case(fm, cal, det, run, s_run, i_case, k_fault, dt, window_s, steps, ma
            "status": "not detected", "answer": None, "correct": False,
            "confident_wrong": False, "theta_hat_m": None, "theta_std_m": None,
            "theta_interval_m": None, "onset_error_s": None, "time_to_isolation_s": None,
-           "candidates": [], "reason": "", "seconds_60": None}
+           "candidates": [], "reason": "", "seconds_60": None,
+           "cpu_seconds_60": None}
     if td is None or td > max_delay_s:
         row["reason"] = "no alarm within the allowed delay"
         return row
@@ -203,6 +211,7 @@ def _one_case(fm, cal, det, run, s_run, i_case, k_fault, dt, window_s, steps, ma
                confident_wrong=bool(res.status == "isolated" and ans != truth),
                theta_hat_m=res.theta_m, theta_std_m=res.theta_std_m,
                theta_interval_m=res.theta_interval_m, seconds_60=res.seconds,
+               cpu_seconds_60=res.cpu_seconds,
                onset_error_s=None if res.onset_time_s is None
                else res.onset_time_s - k_fault * dt,
                truth_in_candidates=truth in res.candidates)
@@ -261,7 +270,8 @@ def _write(out: Path, rows, tables, summary) -> None:
         g = h.create_group("cases")
         str_keys = ("kind", "truth", "status", "answer", "reason", "inflow", "sensors")
         num_keys = ("line", "theta_m", "detection_s", "theta_hat_m", "theta_std_m",
-                    "onset_error_s", "time_to_isolation_s", "seconds_60", "wind_m_s", "seed")
+                    "onset_error_s", "time_to_isolation_s", "seconds_60", "cpu_seconds_60",
+                    "wind_m_s", "seed")
         bool_keys = ("distinguishable", "detectable", "slack_at_theta", "size_identifiable",
                      "correct", "confident_wrong")
         for k in str_keys:
@@ -273,7 +283,8 @@ def _write(out: Path, rows, tables, summary) -> None:
         for k in bool_keys:
             g.create_dataset(k, data=np.array([bool(r.get(k)) for r in rows]))
         g["theta_m"].attrs["units"] = g["theta_hat_m"].attrs["units"] = "m"
-        for k in ("detection_s", "onset_error_s", "time_to_isolation_s", "seconds_60"):
+        for k in ("detection_s", "onset_error_s", "time_to_isolation_s", "seconds_60",
+                  "cpu_seconds_60"):
             g[k].attrs["units"] = "s"
         g["wind_m_s"].attrs["units"] = "m/s"
         g.attrs["candidates"] = json.dumps([r["candidates"] for r in rows])
@@ -348,9 +359,9 @@ def _summary_md(path: Path, s: dict) -> None:
                      f" | {v['confident_wrong_total']} | {v['size']['within_15_percent']}/"
                      f"{v['size']['cases']} | {'-' if tti is None else f'{tti:g}'} |")
     it = s["isolation_seconds"]
-    lines += ["", f"Isolation of {s['window_s']:g} s of data: median "
-              f"{it['median'] if it['median'] is None else round(it['median'], 2)} s, max "
-              f"{it['max'] if it['max'] is None else round(it['max'], 2)} s. "
-              f"Total {s['seconds']:.0f} s."]
+    fmt = lambda v: "-" if v is None else f"{v:.2f}"
+    lines += ["", f"Isolation of {s['window_s']:g} s of data: wall median {fmt(it['median'])} s, "
+              f"max {fmt(it['max'])} s; CPU median {fmt(it['cpu_median'])} s, max "
+              f"{fmt(it['cpu_max'])} s. Total {s['seconds']:.0f} s."]
     with atomic_path(path) as tmp:
         tmp.write_text("\n".join(lines) + "\n")
