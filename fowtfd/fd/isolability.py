@@ -293,7 +293,10 @@ def _competitor_distance(fm, s_a, line_b, kind_b, Phi, thetas):
     ``Phi`` the whitened stacked responses (N p, q)."""
     if kind_b == "fairlead":
         return float(np.linalg.norm(s_a - Phi @ fm.g(line_b, kind_b))), None
-    S_b = fm.g_grid(line_b, thetas) @ Phi.T               # (T, N p)
+    key = ("table_grid", line_b, len(thetas), float(thetas[-1]))
+    if key not in fm.cache:
+        fm.cache[key] = fm.g_grid(line_b, thetas)
+    S_b = fm.cache[key] @ Phi.T                           # (T, N p)
     dist = np.linalg.norm(S_b - s_a[None], axis=1)
     k = int(np.argmin(dist))
     return float(dist[k]), float(thetas[k])
