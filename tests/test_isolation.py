@@ -172,3 +172,18 @@ def test_plant_anchor_drag_isolated_and_sized():
     quiet = isolate(fm, cal, U[:3900], Y[:3900], 3300, observed={k: v[:3900] for k, v in
                                                                  o.items() if k != "x_final"})
     assert quiet.status != "isolated"
+
+
+def test_cli_isolability_prints_one_json_object(tmp_path, capsys):
+    import json
+
+    from fowtfd.cli import main
+    assert main(["isolability", "--wind", "16", "--sensors", "paper", "--drags", "100",
+                 "--no-plot", "--json", "--out", str(tmp_path)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["outputs"] == ["rotor_speed", "surge", "pitch"]
+    row = next(r for r in out["faults"] if (r["line"], r["kind"]) == (2, "fairlead"))
+    assert not row["distinguishable"] and row["nearest"] == "3:fairlead"
+    assert json.loads((tmp_path / "isolability.json").read_text())["sensors"] == "paper"
+    assert main(["isolability", "--drags", "0", "--json", "--out", str(tmp_path)]) == 2
+    assert "--drags" in json.loads(capsys.readouterr().out)["error"]
