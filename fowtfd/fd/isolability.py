@@ -31,9 +31,10 @@ or kind; its own size fitted, ``min_theta_b``):
 * ``d_ab = min ||s_a - s_b(theta_b)||``: for two Gaussian hypotheses this separation gives an error
   probability ``Phi_N(-d/2)``; the criterion ``d >= d_min = 4.65`` is an error below 1 %;
 * ``rel_ab = d_ab / ||s_a||``: the part of the fault's signature the competitor cannot explain.
-  The linear model is not the plant (``rel`` of the plant's own fault response against the
-  linear model's is ~0.1-0.3 in the cases measured, ``docs/isolation.md``); a difference below
-  ``eps = 0.3`` of the signature is not trusted, whatever the noise.
+  The linear model is not the plant: ``rel`` of the plant's own fault response against the
+  linear model's signature is 0.01-0.03 for lines 2 and 3 and up to 0.31 for line 1 over 60 s
+  (12, 16, 20 m/s, ``docs/isolation.md``); a difference below ``eps = 0.3`` of the signature is
+  not trusted, whatever the noise.
 
 A pair is **distinguishable** if ``d >= d_min`` and ``rel >= eps``; a fault is **detectable** if
 ``||s_a|| >= d_min``.  ``gamma`` is the residual's colour: healthy plant residuals are not white,
