@@ -38,7 +38,8 @@ from ..errors import InputError
 from .isolability import (D_MIN, EPS_MODEL, HYPOTHESES, FaultModel, _whitener,
                           hypothesis_name, innovation_responses)
 
-__all__ = ["Calibration", "IsolationResult", "calibrate", "isolate", "model_calibration",
+__all__ = ["Calibration", "IsolationResult", "calibrate", "isolate", "isolate_sequential",
+           "model_calibration",
            "synthetic_record"]
 
 THETA_MAX = 400.0
@@ -144,7 +145,8 @@ def _drag_grid(fm: FaultModel):
 def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alarm_index: int,
             *, window_s: float = 60.0, onset_span_s: float = 30.0, x0: np.ndarray | None = None,
             d_min: float = D_MIN, eps: float = EPS_MODEL, time0_s: float = 0.0,
-            observed: dict | None = None, refine: bool = True) -> IsolationResult:
+            observed: dict | None = None, refine: bool = True,
+            size_of: tuple | None = None) -> IsolationResult:
     """Isolate and size the fault behind an alarm at sample ``alarm_index`` of the record
     ``U`` (N, 4: blade pitch, wind, generator torque, previewed elevation) and ``Y`` (N, p: the
     fault model's outputs), physical units, sampled at the observer's step.  Uses the samples up
@@ -152,7 +154,8 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
     ``observed``: the isolation observer's output over the record (``fm.obs.run(U, Y)``) if
     already computed (else it is run here, from ``x0``, default the operating point).
     ``refine``: size a drag again with the fault's load along the platform's pose
-    (:func:`_refine_size`).  ``time0_s``: the time of sample 0."""
+    (:func:`_refine_size`).  ``size_of``: ``(line, "anchor")`` to size that hypothesis whatever
+    the decision (:func:`isolate_sequential`).  ``time0_s``: the time of sample 0."""
     t_start, c_start = time.perf_counter(), time.process_time()
     U, Y = np.asarray(U, float), np.asarray(Y, float)
     N, p = len(Y), len(fm.outputs)
@@ -224,22 +227,72 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             reason = ("the data cannot tell apart " + ", ".join(cands) + " (" + "; ".join(
                 f"{h}: delta J {J[h] - J[h1]:.1f}, rel {math.sqrt(max(J[h] - J[h1], 0) / E):.2f}"
                 for h in cands[1:]) + f"; needed delta J >= {d_min ** 2:.1f} and rel >= {eps})")
-        if kind1 == "anchor" and h1 in cands and kind == "anchor":
-            theta, theta_std, interval, note = _size(fm, line1, Hs[ik], bs[ik], thetas, prof)
+        if size_of is None and kind1 == "anchor" and h1 in cands and kind == "anchor":
+            size_of = (line1, "anchor")
+        if size_of is not None and size_of[1] == "anchor":
+            ls = int(size_of[0])
+            iks, _, prof_s = best[hypothesis_name(ls, "anchor")]
+            theta, theta_std, interval, note = _size(fm, ls, Hs[iks], bs[iks], thetas, prof_s)
             detail["theta_linear_m"] = theta
             if refine:
                 detail["theta_linear_interval_m"] = interval
                 theta, theta_std, interval, note = _refine_size(
-                    fm, line1, onsets[ik], k_end, Zt, Pt, Y, observed["x_hat"], theta,
+                    fm, ls, onsets[iks], k_end, Zt, Pt, Y, observed["x_hat"], theta,
                     interval[0], slack=interval[1] is None)
             if note:
                 reason += "; " + note
+                detail["size_note"] = note
     return IsolationResult(status=status, line=line, kind=kind, theta_m=theta,
                            theta_std_m=theta_std, theta_interval_m=interval, onset_time_s=onset,
                            candidates=cands, reason=reason, J=J, explained=float(E),
                            unexplained_fraction=unexpl, window_s=float((k_end - alarm_index) * dt),
                            seconds=time.perf_counter() - t_start,
                            cpu_seconds=time.process_time() - c_start, detail=detail)
+
+
+def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int, *,
+                       windows=(10.0, 20.0, 30.0, 45.0, 60.0), observed: dict | None = None,
+                       **options) -> IsolationResult:
+    """The decision as it runs after an alarm: :func:`isolate` on the data up to each of
+    ``windows`` after the alarm, stopping at the first *isolated* answer (the linear model is
+    closest to the plant early on, while the platform is still near its operating point: its
+    error grows from ~0.06 of the signature at 20 s to ~0.3 at 60 s for line 1, docs); a drag
+    found so is then sized on the longest window (the pose-corrected fit).  If no window
+    isolates, the answer of the longest.  ``detail["time_to_isolation_s"]``: the window that
+    decided; the CPU and wall seconds are those of the whole sequence."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    windows = sorted(float(w) for w in windows)
+    if not windows:
+        raise InputError("windows", windows, "at least one window after the alarm [s]")
+    if observed is None:
+        k_end = min(len(Y), alarm_index + int(round(windows[-1] / fm.dt)))
+        observed = fm.obs.run(np.asarray(U, float)[:k_end], np.asarray(Y, float)[:k_end],
+                              x0=options.pop("x0", None))
+    decided = None
+    for w in windows:
+        r = isolate(fm, cal, U, Y, alarm_index, window_s=w, observed=observed, refine=False,
+                    **options)
+        if r.status == "isolated":
+            decided = r
+            break
+    if decided is None:
+        r = isolate(fm, cal, U, Y, alarm_index, window_s=windows[-1], observed=observed,
+                    **options)
+        r.detail["time_to_isolation_s"] = None
+    else:
+        if decided.kind == "anchor":
+            sized = isolate(fm, cal, U, Y, alarm_index, window_s=windows[-1], observed=observed,
+                            size_of=(decided.line, "anchor"), **options)
+            decided.theta_m, decided.theta_std_m = sized.theta_m, sized.theta_std_m
+            decided.theta_interval_m = sized.theta_interval_m
+            decided.detail.update({k: v for k, v in sized.detail.items() if k.startswith("theta")})
+            if sized.detail.get("size_note"):
+                decided.reason += "; " + sized.detail["size_note"]
+            decided.detail["size_window_s"] = sized.window_s
+        r = decided
+        r.detail["time_to_isolation_s"] = r.window_s
+    r.seconds, r.cpu_seconds = time.perf_counter() - t0, time.process_time() - c0
+    return r
 
 
 def _size(fm, line, H, b, thetas, prof):

@@ -13,7 +13,9 @@ measurement set (:data:`fowtfd.fd.isolability.SENSOR_SETS`):
    (wave and turbulence seed ``seed + i``), fault at ``fault_time_s``; the alarm is the
    detector's first exceedance from the fault on (within ``max_delay_s``); the isolator
    (:func:`fowtfd.fd.isolation.isolate`) on the data up to ``window_s`` after the alarm, and at
-   shorter windows (``steps_s``) for the time from alarm to isolation.
+   shorter windows (``steps_s``): :func:`fowtfd.fd.isolation.isolate_sequential` stops at the
+   first window that isolates (the time from alarm to isolation) and sizes a drag on the
+   longest.
 
 The instruments are ``[sensors]`` with noise; the observer is given the rotor-effective wind and
 the previewed elevation (the paper's assumptions, :func:`fowtfd.studies.paper.measured`).
@@ -53,12 +55,12 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
                         *, winds=(12.0, 16.0, 20.0), inflows=("constant", "B"), lines=(1, 2, 3),
                         drags=(50.0, 100.0, 150.0, 250.0), seeds: int = 1, seed: int = 1,
                         sensors=("platform6", "paper"), window_s: float = 60.0,
-                        steps_s=(10.0, 20.0, 30.0), fault_time_s: float = 400.0,
+                        steps_s=(10.0, 20.0, 30.0, 45.0), fault_time_s: float = 400.0,
                         max_delay_s: float = 30.0, calibration_s: float = 1000.0,
                         settle_s: float = 200.0, far: float = 0.01,
                         progress: bool = True) -> dict:
     from ..fd.isolability import SENSOR_SETS, fault_model, isolability_table
-    from ..fd.isolation import calibrate, isolate
+    from ..fd.isolation import calibrate, isolate_sequential as isolate
     from ..identify import identification_for
     from ..models.hydro.database import load_database
     from ..models.inflow.wind import run_wind
@@ -197,14 +199,8 @@ def _one_case(fm, cal, det, run, s_run, i_case, k_fault, dt, window_s, steps, ma
         row["reason"] = "no alarm within the allowed delay"
         return row
     ka = k_fault + int(round(td / dt))
-    res = None
-    for w in steps:                         # sequential: the first window that isolates
-        final = w == steps[-1]
-        r = isolate(fm, cal, U, Y, ka, window_s=w, observed=obs_out, refine=final)
-        if r.status == "isolated" and row["time_to_isolation_s"] is None:
-            row["time_to_isolation_s"] = w
-        if final:
-            res = r
+    res = isolate(fm, cal, U, Y, ka, windows=steps, observed=obs_out)
+    row["time_to_isolation_s"] = res.detail.get("time_to_isolation_s")
     ans = None if res.line is None or res.kind is None else f"{res.line}:{res.kind}"
     row.update(status=res.status, answer=ans, candidates=res.candidates, reason=res.reason,
                correct=bool(res.status == "isolated" and ans == truth),
