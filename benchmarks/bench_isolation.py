@@ -4,8 +4,9 @@ Prints one JSON object.  Run: ``.venv/bin/python benchmarks/bench_isolation.py``
 threaded (the BLAS thread count is set to 1 before numpy loads).  The fault model (linearization,
 isolation observer, fault inputs) is built once per operating point before any alarm, as a
 supervisory computer would at start-up; the timed call is what runs after the alarm: the
-isolation observer over the record (460 s) and :func:`fowtfd.fd.isolation.isolate` (onset search
-over 30 s, six hypotheses, size by the pose-corrected fit), for a line-1 anchor drag of 50 m at
+isolation observer over the record (460 s) and :func:`fowtfd.fd.isolation.isolate_sequential`
+(windows of 10-60 s after the alarm until one isolates, onset search over 30 s, six hypotheses,
+a drag sized on 60 s by the pose-corrected fit), for a line-1 anchor drag of 50 m at
 16 m/s on the plant with sensor noise.  Wall and CPU (process) seconds; target 10 s.
 """
 
@@ -22,7 +23,7 @@ import time          # noqa: E402
 def main():
     from fowtfd.config import load_config
     from fowtfd.fd.isolability import fault_model
-    from fowtfd.fd.isolation import calibrate, isolate
+    from fowtfd.fd.isolation import calibrate, isolate_sequential
     from fowtfd.models.mooring.faults import Fault, FaultKind
     from fowtfd.models.simulate import Plant
     from fowtfd.studies.paper import SEA, measured
@@ -44,7 +45,7 @@ def main():
         walls, cpus = [], []
         for _ in range(3):
             w0, c0 = time.perf_counter(), time.process_time()
-            r = isolate(fm, cal, U, Y, 4020)
+            r = isolate_sequential(fm, cal, U, Y, 4020)
             walls.append(time.perf_counter() - w0)
             cpus.append(time.process_time() - c0)
         out[sensors] = {"fault_model_build_s": t_build, "isolate_wall_s": walls,

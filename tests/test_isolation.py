@@ -13,7 +13,8 @@ import pytest
 from fowtfd.errors import InputError
 from fowtfd.fd.isolability import (fault_model, innovation_responses, isolability_table,
                                    static_shift)
-from fowtfd.fd.isolation import isolate, model_calibration, synthetic_record
+from fowtfd.fd.isolation import (isolate, isolate_sequential, model_calibration,
+                                 synthetic_record)
 
 WIND = 16.0
 ONSET = 300.0
@@ -85,6 +86,16 @@ def test_synthetic_known_answer_platform6(fm6, line, kind, theta):
         assert abs(r.theta_m - theta) <= 0.02 * theta
         lo, hi = r.theta_interval_m
         assert lo <= theta <= hi
+
+
+def test_sequential_decides_early_and_sizes_on_the_longest_window(fm6):
+    U, Y = synthetic_record(fm6, 1, "anchor", 80.0, onset_s=ONSET, duration_s=ONSET + 70,
+                            seed=5)
+    r = isolate_sequential(fm6, model_calibration(fm6), U, Y, int(round((ONSET + 2) / fm6.dt)),
+                           refine=False)
+    assert (r.status, r.line, r.kind) == ("isolated", 1, "anchor")
+    assert r.detail["time_to_isolation_s"] == 10.0 and r.detail["size_window_s"] == 60.0
+    assert abs(r.theta_m - 80.0) <= 0.02 * 80.0
 
 
 def test_synthetic_slack_drag_gives_a_lower_bound_only(fm6):
@@ -165,7 +176,7 @@ def test_plant_anchor_drag_isolated_and_sized():
     d = fd.mahalanobis(o["z"], det.z_mean, det.sigma_inv)
     td = fd.detect(d, det.threshold, 4000, 0.1)
     assert td is not None and td < 10.0
-    r = isolate(fm, cal, U, Y, 4000 + int(round(td / 0.1)), observed=o)
+    r = isolate_sequential(fm, cal, U, Y, 4000 + int(round(td / 0.1)), observed=o)
     assert (r.status, r.line, r.kind) == ("isolated", 1, "anchor"), r.reason
     assert abs(r.theta_m - 50.0) <= 7.5
     assert r.theta_interval_m[0] <= 50.0 <= r.theta_interval_m[1]

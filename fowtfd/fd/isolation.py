@@ -268,6 +268,7 @@ def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int,
         k_end = min(len(Y), alarm_index + int(round(windows[-1] / fm.dt)))
         observed = fm.obs.run(np.asarray(U, float)[:k_end], np.asarray(Y, float)[:k_end],
                               x0=options.pop("x0", None))
+    refine = options.pop("refine", True)
     decided = None
     for w in windows:
         r = isolate(fm, cal, U, Y, alarm_index, window_s=w, observed=observed, refine=False,
@@ -277,12 +278,12 @@ def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int,
             break
     if decided is None:
         r = isolate(fm, cal, U, Y, alarm_index, window_s=windows[-1], observed=observed,
-                    **options)
+                    refine=refine, **options)
         r.detail["time_to_isolation_s"] = None
     else:
         if decided.kind == "anchor":
             sized = isolate(fm, cal, U, Y, alarm_index, window_s=windows[-1], observed=observed,
-                            size_of=(decided.line, "anchor"), **options)
+                            size_of=(decided.line, "anchor"), refine=refine, **options)
             decided.theta_m, decided.theta_std_m = sized.theta_m, sized.theta_std_m
             decided.theta_interval_m = sized.theta_interval_m
             decided.detail.update({k: v for k, v in sized.detail.items() if k.startswith("theta")})
