@@ -88,13 +88,13 @@ def test_synthetic_known_answer_platform6(fm6, line, kind, theta):
         assert lo <= theta <= hi
 
 
-def test_sequential_decides_early_and_sizes_on_the_longest_window(fm6):
+def test_sequential_decides_early_and_sizes_on_30_s(fm6):
     U, Y = synthetic_record(fm6, 1, "anchor", 80.0, onset_s=ONSET, duration_s=ONSET + 70,
                             seed=5)
     r = isolate_sequential(fm6, model_calibration(fm6), U, Y, int(round((ONSET + 2) / fm6.dt)),
                            refine=False)
     assert (r.status, r.line, r.kind) == ("isolated", 1, "anchor")
-    assert r.detail["time_to_isolation_s"] == 10.0 and r.detail["size_window_s"] == 60.0
+    assert r.detail["time_to_isolation_s"] == 10.0 and r.detail["size_window_s"] == 30.0
     assert abs(r.theta_m - 80.0) <= 0.02 * 80.0
 
 

@@ -227,6 +227,7 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             reason = ("the data cannot tell apart " + ", ".join(cands) + " (" + "; ".join(
                 f"{h}: delta J {J[h] - J[h1]:.1f}, rel {math.sqrt(max(J[h] - J[h1], 0) / E):.2f}"
                 for h in cands[1:]) + f"; needed delta J >= {d_min ** 2:.1f} and rel >= {eps})")
+        detail["decision_reason"] = reason
         if size_of is None and kind1 == "anchor" and h1 in cands and kind == "anchor":
             size_of = (line1, "anchor")
         if size_of is not None and size_of[1] == "anchor":
@@ -251,14 +252,16 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
 
 
 def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int, *,
-                       windows=(10.0, 20.0, 30.0, 45.0, 60.0), observed: dict | None = None,
-                       **options) -> IsolationResult:
+                       windows=(10.0, 20.0, 30.0, 45.0, 60.0), size_window_s: float = 30.0,
+                       observed: dict | None = None, **options) -> IsolationResult:
     """The decision as it runs after an alarm: :func:`isolate` on the data up to each of
     ``windows`` after the alarm, stopping at the first *isolated* answer (the linear model is
     closest to the plant early on, while the platform is still near its operating point: its
     error grows from ~0.06 of the signature at 20 s to ~0.3 at 60 s for line 1, docs); a drag
-    found so is then sized on the longest window (the pose-corrected fit).  If no window
-    isolates, the answer of the longest.  ``detail["time_to_isolation_s"]``: the window that
+    found so is then sized on ``size_window_s`` (or the longest window if shorter) by the
+    pose-corrected fit: long enough for the drift to show the drag's size, short enough for
+    the model to hold (at 12 m/s a 50 m drag is sized 48 m on 30 s, 44 m on 60 s).  If no
+    window isolates, the answer of the longest.  ``detail["time_to_isolation_s"]``: the window that
     decided; the CPU and wall seconds are those of the whole sequence."""
     t0, c0 = time.perf_counter(), time.process_time()
     windows = sorted(float(w) for w in windows)
@@ -281,9 +284,13 @@ def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int,
                     refine=refine, **options)
         r.detail["time_to_isolation_s"] = None
     else:
+        decided.reason = decided.detail.get("decision_reason", decided.reason)
+        for k in [k for k in decided.detail if k.startswith("theta") or k == "size_note"]:
+            decided.detail.pop(k)
         if decided.kind == "anchor":
-            sized = isolate(fm, cal, U, Y, alarm_index, window_s=windows[-1], observed=observed,
-                            size_of=(decided.line, "anchor"), refine=refine, **options)
+            sized = isolate(fm, cal, U, Y, alarm_index, window_s=min(size_window_s, windows[-1]),
+                            observed=observed, size_of=(decided.line, "anchor"), refine=refine,
+                            **options)
             decided.theta_m, decided.theta_std_m = sized.theta_m, sized.theta_std_m
             decided.theta_interval_m = sized.theta_interval_m
             decided.detail.update({k: v for k, v in sized.detail.items() if k.startswith("theta")})
