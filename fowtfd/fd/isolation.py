@@ -236,10 +236,23 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             theta, theta_std, interval, note = _size(fm, ls, Hs[iks], bs[iks], thetas, prof_s)
             detail["theta_linear_m"] = theta
             if refine:
+                lin_theta, lin_interval = theta, interval
                 detail["theta_linear_interval_m"] = interval
                 theta, theta_std, interval, note = _refine_size(
                     fm, ls, onsets[iks], k_end, Zt, Pt, Y, observed["x_hat"], theta,
                     interval[0], slack=interval[1] is None)
+                detail["theta_refined_interval_m"] = interval
+                # the two models bracket the size: the interval is their envelope, and where
+                # the linear fit finds the line slack only a lower bound is claimed (at 12 m/s
+                # the pose-corrected fit alone put 100-250 m drags at 83-92 m, bounded)
+                if lin_interval[1] is None or interval[1] is None:
+                    interval = [min(interval[0], lin_interval[0]), None]
+                    theta_std = None
+                    note = (f"anchor drag of at least {interval[0]:.0f} m: beyond that the line "
+                            "is slack and its load no longer changes (size undetermined)")
+                else:
+                    interval = [min(interval[0], lin_theta), max(interval[1], lin_theta)]
+                    theta_std = 0.5 * (interval[1] - interval[0]) / 1.96
             if note:
                 reason += "; " + note
                 detail["size_note"] = note
