@@ -221,11 +221,11 @@ def _summarise(rows, sensors, window_s) -> dict:
         alarmed = [r for r in rs if r["status"] != "not detected"]
         dist = [r for r in alarmed if r["distinguishable"]]
         nd = [r for r in alarmed if not r["distinguishable"]]
-        sized = [r for r in dist if r["kind"] == "anchor" and r["size_identifiable"]
-                 and r["correct"] and r["theta_hat_m"] is not None]
+        drag = [r for r in dist if r["kind"] == "anchor" and r["correct"]]
+        taut = [r for r in drag if r["size_identifiable"]]
+        sized = [r for r in taut if r["theta_std_m"] is not None]      # a bounded size given
         errs = [(r["theta_hat_m"] - r["theta_m"]) / r["theta_m"] for r in sized]
-        cover = [abs(r["theta_hat_m"] - r["theta_m"]) <= 1.96 * r["theta_std_m"]
-                 for r in sized if r["theta_std_m"]]
+        cover = [abs(r["theta_hat_m"] - r["theta_m"]) <= 1.96 * r["theta_std_m"] for r in sized]
         conf = {t: {a: 0 for a in LABELS + ("partial", "undetermined")} for t in LABELS}
         for r in alarmed:
             a = r["answer"] if r["status"] == "isolated" else r["status"]
@@ -246,7 +246,10 @@ def _summarise(rows, sensors, window_s) -> dict:
             "confident_wrong_total": sum(r["confident_wrong"] for r in alarmed),
             "truth_in_candidates_when_not_isolated": sum(
                 1 for r in alarmed if r["status"] != "isolated" and r.get("truth_in_candidates")),
-            "size": {"cases": len(sized),
+            "size": {"taut_cases": len(taut), "cases": len(sized),
+                     "lower_bound_only": len(taut) - len(sized),
+                     "bounded_where_slack": sum(1 for r in drag if not r["size_identifiable"]
+                                                and r["theta_std_m"] is not None),
                      "within_15_percent": sum(abs(e) <= 0.15 for e in errs),
                      "median_abs_rel_error": float(np.median(np.abs(errs))) if errs else None,
                      "max_abs_rel_error": float(np.max(np.abs(errs))) if errs else None,
@@ -344,7 +347,7 @@ def _summary_md(path: Path, s: dict) -> None:
              f"{s['drags_m']} m, {s['seeds']} seed(s), window {s['window_s']:g} s after the "
              f"alarm, JONSWAP Hs {SEA['hs']} m, Tp {SEA['tp']} s.", "",
              "| sensors | alarmed | distinguishable | right line+kind | confident in "
-             "not-distinguishable | confident wrong | sizes within 15 % | median time to "
+             "not-distinguishable | confident wrong | taut drags sized within 15 % | median time to "
              "isolation [s] |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for k, v in s["by_sensors"].items():
         frac = "-" if v["correct_fraction"] is None else f"{100 * v['correct_fraction']:.1f} %"
@@ -353,7 +356,8 @@ def _summary_md(path: Path, s: dict) -> None:
                      f"{v['correct_in_distinguishable']} ({frac}) | "
                      f"{v['confident_in_not_distinguishable']}/{v['not_distinguishable_cases']}"
                      f" | {v['confident_wrong_total']} | {v['size']['within_15_percent']}/"
-                     f"{v['size']['cases']} | {'-' if tti is None else f'{tti:g}'} |")
+                     f"{v['size']['taut_cases']} ({v['size']['lower_bound_only']} lower bound only) | "
+                     f"{'-' if tti is None else f'{tti:g}'} |")
     it = s["isolation_seconds"]
     fmt = lambda v: "-" if v is None else f"{v:.2f}"
     lines += ["", f"Isolation of {s['window_s']:g} s of data: wall median {fmt(it['median'])} s, "
