@@ -207,6 +207,8 @@ def _one_case(fm, cal, det, run, s_run, i_case, k_fault, dt, window_s, steps, ma
                confident_wrong=bool(res.status == "isolated" and ans != truth),
                theta_hat_m=res.theta_m, theta_std_m=res.theta_std_m,
                theta_interval_m=res.theta_interval_m, seconds_60=res.seconds,
+               theta_lower_m=None if res.theta_interval_m is None else res.theta_interval_m[0],
+               theta_upper_m=None if res.theta_interval_m is None else res.theta_interval_m[1],
                cpu_seconds_60=res.cpu_seconds,
                onset_error_s=None if res.onset_time_s is None
                else res.onset_time_s - k_fault * dt,
@@ -250,6 +252,10 @@ def _summarise(rows, sensors, window_s) -> dict:
                      "lower_bound_only": len(taut) - len(sized),
                      "bounded_where_slack": sum(1 for r in drag if not r["size_identifiable"]
                                                 and r["theta_std_m"] is not None),
+                     "lower_bound_above_truth": sum(
+                         1 for r in drag if r["theta_std_m"] is None
+                         and r.get("theta_lower_m") is not None
+                         and r["theta_lower_m"] > r["theta_m"]),
                      "within_15_percent": sum(abs(e) <= 0.15 for e in errs),
                      "median_abs_rel_error": float(np.median(np.abs(errs))) if errs else None,
                      "max_abs_rel_error": float(np.max(np.abs(errs))) if errs else None,
@@ -269,6 +275,7 @@ def _write(out: Path, rows, tables, summary) -> None:
         g = h.create_group("cases")
         str_keys = ("kind", "truth", "status", "answer", "reason", "inflow", "sensors")
         num_keys = ("line", "theta_m", "detection_s", "theta_hat_m", "theta_std_m",
+                    "theta_lower_m", "theta_upper_m",
                     "onset_error_s", "time_to_isolation_s", "seconds_60", "cpu_seconds_60",
                     "wind_m_s", "seed")
         bool_keys = ("distinguishable", "detectable", "slack_at_theta", "size_identifiable",
@@ -281,7 +288,9 @@ def _write(out: Path, rows, tables, summary) -> None:
                                                for r in rows]))
         for k in bool_keys:
             g.create_dataset(k, data=np.array([bool(r.get(k)) for r in rows]))
-        g["theta_m"].attrs["units"] = g["theta_hat_m"].attrs["units"] = "m"
+        for k in ("theta_m", "theta_hat_m", "theta_std_m", "theta_lower_m", "theta_upper_m"):
+            g[k].attrs["units"] = "m"
+        g["theta_upper_m"].attrs["description"] = "NaN: no upper bound (the line is slack)"
         for k in ("detection_s", "onset_error_s", "time_to_isolation_s", "seconds_60",
                   "cpu_seconds_60"):
             g[k].attrs["units"] = "s"
