@@ -145,12 +145,13 @@ def _cmd_codegen(args) -> dict:
     import time
 
     from .linearize import linearize
+    from .linearize.reduce import observer_model
     from .observer import design_observer
     from .observer.codegen import generate
 
     t0 = time.perf_counter()
     cfg = load_config(args.config)
-    obs = design_observer(linearize(cfg, args.wind))
+    obs = design_observer(observer_model(linearize(cfg, args.wind), cfg))
     t_cal = 0.0
     if not args.no_detector:
         from . import fd

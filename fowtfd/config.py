@@ -18,7 +18,7 @@ from pathlib import Path
 from .errors import ConfigError, InputError
 
 __all__ = ["Environment", "MooringConfig", "RotorConfig", "DrivetrainConfig", "ControllerConfig",
-           "PlatformConfig", "PlantConfig", "InflowConfig", "SensorsConfig", "Config", "load_config", "default_config_path"]
+           "PlatformConfig", "PlantConfig", "InflowConfig", "SensorsConfig", "ObserverConfig", "Config", "load_config", "default_config_path"]
 
 
 def _check(name: str, value: float, lo: float | None = None, hi: float | None = None,
@@ -348,6 +348,20 @@ class SensorsConfig:
 
 
 @dataclass(frozen=True, kw_only=True)
+class ObserverConfig:
+    """The observer's model (:func:`fowtfd.linearize.reduce.observer_model`): ``states = 0`` the
+    full linear model, ``n`` its balanced truncation to ``n`` states."""
+
+    states: int = 0
+
+    def __post_init__(self):
+        if not (isinstance(self.states, int) and not isinstance(self.states, bool)
+                and 0 <= self.states <= 10000):
+            raise InputError("observer.states", self.states,
+                             "0 (the full model) or a number of states in [1, 10000]")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Config:
     """The whole configuration: one object handed down to every builder."""
 
@@ -360,6 +374,7 @@ class Config:
     plant: PlantConfig = field(default_factory=PlantConfig)
     inflow: InflowConfig = field(default_factory=InflowConfig)
     sensors: SensorsConfig = field(default_factory=SensorsConfig)
+    observer: ObserverConfig = field(default_factory=ObserverConfig)
     source: str = "built-in default"
 
     def __post_init__(self):
@@ -382,7 +397,7 @@ class Config:
 _SECTIONS = {"environment": Environment, "mooring": MooringConfig, "rotor": RotorConfig,
              "drivetrain": DrivetrainConfig, "controller": ControllerConfig,
              "platform": PlatformConfig, "plant": PlantConfig, "inflow": InflowConfig,
-             "sensors": SensorsConfig}
+             "sensors": SensorsConfig, "observer": ObserverConfig}
 
 
 def default_config_path() -> Path:

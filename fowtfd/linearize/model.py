@@ -70,6 +70,7 @@ class LinearModel:
     closed_loop: bool = False
     blocks: dict = field(default_factory=dict)     # name -> slice of the state vector
     meta: dict = field(default_factory=dict)
+    noise_input: np.ndarray | None = None          # (n, 7) process noise; None: states 0..6
 
     @property
     def n_states(self) -> int:
@@ -113,9 +114,8 @@ class LinearModel:
                 "n_states": self.n_states, "delay_s": self.delay_s,
                 "closed_loop": self.closed_loop, "operating_point": self.operating_point,
                 "modes": [m for m in self.modes() if m["name"] not in ("excitation", "radiation")],
-                "radiation_states": self.blocks["radiation"].stop - self.blocks["radiation"].start,
-                "excitation_states": self.blocks["excitation"].stop
-                - self.blocks["excitation"].start,
+                **{f"{b}_states": self.blocks[b].stop - self.blocks[b].start
+                   for b in ("radiation", "excitation", "balanced") if b in self.blocks},
                 "stable": bool(np.all(np.linalg.eigvals(self.A).real < 0))}
 
     # ---------------------------------------------------------------- files
@@ -124,6 +124,8 @@ class LinearModel:
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
             for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op"):
                 h.create_dataset(k, data=getattr(self, k))
+            if self.noise_input is not None:
+                h.create_dataset("noise_input", data=self.noise_input)
             for k, names in (("state_names", self.state_names), ("input_names", self.input_names),
                              ("output_names", self.output_names)):
                 h.create_dataset(k, data=np.array(names, dtype=h5py.string_dtype()))
@@ -142,6 +144,8 @@ class LinearModel:
         import h5py
         with h5py.File(path, "r") as h:
             arr = {k: h[k][()] for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op")}
+            if "noise_input" in h:
+                arr["noise_input"] = h["noise_input"][()]
             names = {k: tuple(v.decode() if isinstance(v, bytes) else str(v) for v in h[k][()])
                      for k in ("state_names", "input_names", "output_names")}
             a = dict(h.attrs)

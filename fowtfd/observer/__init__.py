@@ -179,10 +179,14 @@ def design_observer(lin, dt: float = 0.1, tuning: ObserverTuning = DEFAULT_TUNIN
     C = lin.C
     n, p = Ad.shape[0], C.shape[0]
     R = np.diag(tuning.measurement_std(lin.output_names) ** 2)
-    q = np.full(n, tuning.state_floor)
     acc = np.concatenate([[tuning.rotor_accel_std], np.asarray(tuning.platform_accel_std, float)])
-    q[0:7] = (acc * dt) ** 2
-    Q = np.diag(q)
+    if getattr(lin, "noise_input", None) is None:
+        q = np.full(n, tuning.state_floor)
+        q[0:7] = (acc * dt) ** 2
+        Q = np.diag(q)
+    else:               # a reduced model (fowtfd.linearize.reduce): the noise's input matrix
+        E = lin.noise_input
+        Q = E @ np.diag((acc * dt) ** 2) @ E.T + tuning.state_floor * np.eye(n)
     try:
         P = scipy.linalg.solve_discrete_are(Ad.T, C.T, Q, R)
     except (np.linalg.LinAlgError, ValueError) as exc:

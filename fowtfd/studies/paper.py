@@ -188,6 +188,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     wind_file: str | None = None, observer_wind: str = "rews") -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
+    from ..linearize.reduce import observer_model
     from ..models.hydro.database import load_database
     from ..models.simulate import Plant
     from ..observer import design_observer
@@ -225,7 +226,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     _log("identification (cached after the first run)", progress)
     ident = identification_for(db)
     _log(f"linearizing at {wind} m/s", progress)
-    lin = linearize(config, wind, ident=ident, db=db)
+    lin = observer_model(linearize(config, wind, ident=ident, db=db), config)
     obs = design_observer(lin, dt=config.plant.output_step_s)
     _log("building the plant (compiled once, cached)", progress)
     if mooring == "moordyn":
