@@ -153,3 +153,31 @@ def test_unreachable_target_is_reported():
     res = identify(load_database(), radiation_r2=0.9, excitation_r2=0.99999)
     t = res.summary()["targets"]
     assert not t["met"] and t["missed"] and all(m.startswith("excitation") for m in t["missed"])
+
+
+@pytest.mark.slow
+def test_database_truncated_at_1p6_rad_s_fitted_passive():
+    """A database as users' often are: Capytaine, 600 panels, computed only to 1.6 rad/s
+    (``fowtfd hydro compute --panels 600 --omega-max 1.6``, tests/data), where the kernels are
+    still at a quarter to a third of their peaks and the surge-pitch damping is of rank one to
+    1e-5.  Every pair reaches R^2 0.99 over the band it has (pair fits with their own poles,
+    made passive as a block: surge 0.978, sway 0.964) and the model is passive as a MIMO kernel
+    out to ten times 1.6 rad/s, checked here on a grid of its own."""
+    from pathlib import Path
+
+    from fowtfd.models.hydro.database import load_database
+    db = load_database(Path(__file__).parent / "data" / "triplespar_600panels_to_1p6.h5")
+    assert db.omega[-1] == pytest.approx(1.6)
+    model = fit_radiation(db)
+    assert model.stable and model.passive
+    assert {(0, 0), (2, 2), (4, 4), (0, 4)} <= set(model.pair_r2)
+    assert all(v >= 0.99 for v in model.pair_r2.values()), model.pair_r2
+    grid = np.concatenate([np.linspace(1e-3, 1.6, 600), np.geomspace(1.6, 16.0, 300)])
+    H = model.frequency_response(grid)
+    for g in ([0, 4], [1, 3]):
+        S = np.diag(1 / np.sqrt(np.abs(retardation_frf(db)[:, g, g]).max(axis=0)))
+        worst = min(np.linalg.eigvalsh(S @ (0.5 * (h + h.conj().T))[np.ix_(g, g)] @ S)[0]
+                    for h in H)
+        assert worst >= -1e-6, (g, worst)
+    assert np.abs(model.C @ np.linalg.solve(model.A, model.B)).max() \
+        < 1e-9 * np.abs(retardation_frf(db)).max()

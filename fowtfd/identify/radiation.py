@@ -151,7 +151,8 @@ def _fit_pair(omega, k, pair, target_r2, max_order, joint_a_inf=False) -> PairFi
 
 def fit_radiation(db, *, target_r2: float = 0.99, max_order: int = 12,
                   coupling_threshold: float = 0.05, reduce: bool = True,
-                  reduce_keep: float | None = 1e-3) -> RadiationModel:
+                  reduce_keep: float | None = 1e-3,
+                  common_basis: bool = False) -> RadiationModel:
     """Fit every significant pair and assemble the MIMO model (module docstring); with
     ``reduce``, balanced truncation of each coupled group, made passive, to the lowest order that
     keeps every pair's fit within ``reduce_keep`` of its SISO fit (:func:`_reduce_groups`).
@@ -159,7 +160,13 @@ def fit_radiation(db, *, target_r2: float = 0.99, max_order: int = 12,
     On the shipped database: 60 fitted states, 55 after reduction and passivity with the default
     ``reduce_keep = 1e-3`` (the linear model's wave response within 3.7 % over 0.5-1.2 rad/s);
     ``reduce_keep=None`` (every pair only at the target) gives 35 passive states, but the pitch
-    response is then off by up to 10 % at 0.6 rad/s, near the peak of the paper's sea."""
+    response is then off by up to 10 % at 0.6 rad/s, near the peak of the paper's sea.
+    ``common_basis=True`` reduces every coupled group from one basis for its block
+    (:func:`_common_basis`): 35 passive states with every pair's R^2 at or above its SISO fit's
+    (surge 0.9964, pitch 0.9999, surge-pitch 0.9996), the linear model's wave response 4.9 %
+    from the exact-kernel solution over 0.5-1.2 rad/s (the 55-state model: 5.2 %) but up to 6 %
+    from the 55-state model's; by default the common basis is used only where a group's own
+    passive model misses the target (a database that stops at 1.6 rad/s: surge 0.978 -> 0.9998)."""
     if db.n_frequencies < 20:
         raise InputError("hydrodynamic database", db.n_frequencies,
                          ">= 20 frequencies for a radiation fit")
@@ -191,7 +198,7 @@ def fit_radiation(db, *, target_r2: float = 0.99, max_order: int = 12,
         # the data the pair fits were judged on: K minus the joint A_inf term where one was fitted
         K_fit = K - 1j * db.omega[:, None, None] * correction[None]
         A, B, C, final_r2 = _reduce_groups(A, B, C, fits, db.omega, K_fit, target_r2,
-                                           reduce_keep)
+                                           reduce_keep, common_basis)
     else:
         final_r2 = {p: f.r2 for p, f in fits.items()}
     model = RadiationModel(A=A, B=B, C=C, fits=fits, added_mass_inf_correction=correction,
@@ -289,14 +296,47 @@ def _enforce_passivity_mimo(A, B, C, omega, max_iter: int = 20, data=None,
     return C1
 
 
-def _reduce_groups(A, B, C, fits, omega, K, target_r2, keep=None):
+def _common_basis(Ag, Bg, omega, Kg, mask):
+    """The group's realization with every input driving its own copy of all the group's pair
+    poles, ``(kron(I_m, Ag), kron(I_m, b))``: every entry ``K_ij`` then has the same basis (the
+    common-pole structure of Gustavsen's MIMO vector fitting), and ``C`` is the least-squares
+    fit of each significant entry to the data with ``K_ij(0) = 0`` (the others zero).
+
+    Why: the TripleSpar's surge-pitch (and sway-roll) damping is of rank one to 1e-5
+    (``B11 B55 = B15^2``: the columns radiate as one body), so the Hermitian part of pair fits
+    with their own poles, which agree in the band, goes indefinite beyond it, where passivity is
+    enforced out to ten times the last frequency.  On a database that stops where the kernel is
+    still large (600 panels to 1.6 rad/s) restoring it cost the fit R^2 0.978 (surge) and 0.964
+    (sway); with one basis for the block the extrapolations stay consistent and the passive
+    model keeps 0.9998."""
+    m = Bg.shape[1]
+    b = Bg.sum(axis=1)                         # each state is driven by exactly one input
+    k = len(Ag)
+    X = np.array([np.linalg.solve(1j * w * np.eye(k) - Ag, b) for w in omega])   # (N, k)
+    q, _ = np.linalg.qr(np.linalg.solve(Ag, b)[:, None], mode="complete")
+    M = X @ q[:, 1:]                           # the basis with K(0) = -c Ag^-1 b = 0 built in
+    Mr = np.vstack([M.real, M.imag])
+    C = np.zeros((m, m * k))
+    for i in range(m):
+        for j in range(m):
+            if mask[i, j]:
+                y = Kg[:, i, j]
+                sol = np.linalg.lstsq(Mr, np.concatenate([y.real, y.imag]), rcond=None)[0]
+                C[i, j * k:(j + 1) * k] = q[:, 1:] @ sol
+    return np.kron(np.eye(m), Ag), np.kron(np.eye(m), b[:, None]), C
+
+
+def _reduce_groups(A, B, C, fits, omega, K, target_r2, keep=None, common=False):
     """Balanced truncation of each group of coupled DOFs (surge-pitch, sway-roll, heave, yaw):
     the SISO pair fits of a group repeat nearly the same poles, which one realization of the
     group's 2x2 block shares.  Per group, the lowest order at which every pair keeps
     ``min(target, its own fit's R^2)`` (with ``keep``: at least its own fit's R^2 less ``keep``)
     after passivity enforcement (:func:`_enforce_passivity_mimo`) is
     taken, inputs and outputs scaled per DOF so that surge forces and pitch moments weigh alike; a
-    group that cannot be reduced keeps its blocks (made passive)."""
+    group that cannot be reduced keeps its blocks (made passive).  A coupled group whose passive
+    model misses ``min(target, its own fit's R^2)`` on some pair is reduced again from the
+    common basis (:func:`_common_basis`) and the better of the two kept; ``common=True`` takes
+    the common basis for every coupled group."""
     groups = []
     for (i, j) in fits:
         hit = [g for g in groups if i in g or j in g]
@@ -308,41 +348,15 @@ def _reduce_groups(A, B, C, fits, omega, K, target_r2, keep=None):
         pairs = [p for p in fits if p[0] in g]
         rows = np.flatnonzero(np.any(C[dofs] != 0, axis=0) | np.any(B[:, dofs] != 0, axis=1))
         Ag, Bg, Cg = A[np.ix_(rows, rows)], B[np.ix_(rows, dofs)], C[np.ix_(dofs, rows)]
-        sc = np.sqrt(np.abs(K[:, dofs, dofs]).max(axis=0))
-        Lc, Lo, U, s, Vt = _balanced_truncation(Ag, Bg / sc, Cg / sc[:, None])
-        need = {p: min(target_r2, fits[p].r2) if keep is None else
-                max(min(target_r2, fits[p].r2), fits[p].r2 - keep) for p in pairs}
-
-        Kg = K[:, dofs][:, :, dofs] / np.outer(sc, sc)[None]
-        mask = np.array([[(a, b) in fits for b in dofs] for a in dofs])
-
-        def candidate(Ar, Br, Cr):
-            Cr = _enforce_passivity_mimo(Ar, Br / sc, Cr / sc[:, None], omega, data=Kg,
-                                         mask=mask) * sc[:, None]
-            H = np.array([Cr @ np.linalg.solve(1j * w * np.eye(len(Ar)) - Ar, Br) for w in omega])
-            r2 = {p: r2_complex(K[:, p[0], p[1]], H[:, dofs.index(p[0]), dofs.index(p[1])])
-                  for p in pairs}
-            return Ar, Br, Cr, r2
-
-        chosen = None
-        for k in range(1, len(rows)):
-            if s[k - 1] <= 1e-12 * s[0]:
-                break
-            S = np.diag(s[:k] ** -0.5)
-            T, Ti = Lc @ Vt[:k].T @ S, S @ U[:, :k].T @ Lo.T
-            Ar, Br, Cr = Ti @ Ag @ T, Ti @ Bg, Cg @ T
-            if np.any(np.linalg.eigvals(Ar).real >= 0):
-                continue
-            H = np.array([Cr @ np.linalg.solve(1j * w * np.eye(k) - Ar, Br) for w in omega])
-            if not all(r2_complex(K[:, p[0], p[1]], H[:, dofs.index(p[0]), dofs.index(p[1])])
-                       >= need[p] for p in pairs):
-                continue
-            cand = candidate(Ar, Br, Cr)              # passive, then the fit checked again
-            if all(cand[3][p] >= need[p] for p in pairs):
-                chosen = cand
-                break
-        if chosen is None:
-            chosen = candidate(Ag, Bg, Cg)
+        chosen = _reduce_group(Ag, Bg, Cg, dofs, pairs, fits, omega, K, target_r2, keep)
+        floor = {p: min(target_r2, fits[p].r2) for p in pairs}
+        if len(dofs) > 1 and (common or any(chosen[3][p] < floor[p] for p in pairs)):
+            Ac, Bc, Cc = _common_basis(Ag, Bg, omega, K[:, dofs][:, :, dofs],
+                                       np.array([[(a, b) in fits for b in dofs] for a in dofs]))
+            alt = _reduce_group(Ac, Bc, Cc, dofs, pairs, fits, omega, K, target_r2, keep)
+            deficit = lambda c: sum(max(floor[p] - c[3][p], 0.0) for p in pairs)
+            if common or deficit(alt) < deficit(chosen):
+                chosen = alt
         blocks.append((dofs, chosen))
         final.update(chosen[3])
     n = sum(c[0].shape[0] for _, c in blocks)
@@ -355,3 +369,45 @@ def _reduce_groups(A, B, C, fits, omega, K, target_r2, keep=None):
         C2[np.ix_(dofs, range(k, k + m))] = Cr
         k += m
     return A2, B2, C2, final
+
+
+def _reduce_group(Ag, Bg, Cg, dofs, pairs, fits, omega, K, target_r2, keep):
+    """One group's realization ``(Ag, Bg, Cg)`` balanced-truncated and made passive
+    (:func:`_reduce_groups`): ``(Ar, Br, Cr, {pair: R^2})``."""
+    rows = np.arange(len(Ag))
+    sc = np.sqrt(np.abs(K[:, dofs, dofs]).max(axis=0))
+    Lc, Lo, U, s, Vt = _balanced_truncation(Ag, Bg / sc, Cg / sc[:, None])
+    need = {p: min(target_r2, fits[p].r2) if keep is None else
+            max(min(target_r2, fits[p].r2), fits[p].r2 - keep) for p in pairs}
+
+    Kg = K[:, dofs][:, :, dofs] / np.outer(sc, sc)[None]
+    mask = np.array([[(a, b) in fits for b in dofs] for a in dofs])
+
+    def candidate(Ar, Br, Cr):
+        Cr = _enforce_passivity_mimo(Ar, Br / sc, Cr / sc[:, None], omega, data=Kg,
+                                     mask=mask) * sc[:, None]
+        H = np.array([Cr @ np.linalg.solve(1j * w * np.eye(len(Ar)) - Ar, Br) for w in omega])
+        r2 = {p: r2_complex(K[:, p[0], p[1]], H[:, dofs.index(p[0]), dofs.index(p[1])])
+              for p in pairs}
+        return Ar, Br, Cr, r2
+
+    chosen = None
+    for k in range(1, len(rows)):
+        if s[k - 1] <= 1e-12 * s[0]:
+            break
+        S = np.diag(s[:k] ** -0.5)
+        T, Ti = Lc @ Vt[:k].T @ S, S @ U[:, :k].T @ Lo.T
+        Ar, Br, Cr = Ti @ Ag @ T, Ti @ Bg, Cg @ T
+        if np.any(np.linalg.eigvals(Ar).real >= 0):
+            continue
+        H = np.array([Cr @ np.linalg.solve(1j * w * np.eye(k) - Ar, Br) for w in omega])
+        if not all(r2_complex(K[:, p[0], p[1]], H[:, dofs.index(p[0]), dofs.index(p[1])])
+                   >= need[p] for p in pairs):
+            continue
+        cand = candidate(Ar, Br, Cr)              # passive, then the fit checked again
+        if all(cand[3][p] >= need[p] for p in pairs):
+            chosen = cand
+            break
+    if chosen is None:
+        chosen = candidate(Ag, Bg, Cg)
+    return chosen

@@ -71,6 +71,7 @@ class LinearModel:
     blocks: dict = field(default_factory=dict)     # name -> slice of the state vector
     meta: dict = field(default_factory=dict)
     noise_input: np.ndarray | None = None          # (n, 7) process noise; None: states 0..6
+    noise_floor_shape: np.ndarray | None = None    # (n, n) the state floor's shape; None: I
 
     @property
     def n_states(self) -> int:
@@ -124,8 +125,9 @@ class LinearModel:
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
             for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op"):
                 h.create_dataset(k, data=getattr(self, k))
-            if self.noise_input is not None:
-                h.create_dataset("noise_input", data=self.noise_input)
+            for k in ("noise_input", "noise_floor_shape"):
+                if getattr(self, k) is not None:
+                    h.create_dataset(k, data=getattr(self, k))
             for k, names in (("state_names", self.state_names), ("input_names", self.input_names),
                              ("output_names", self.output_names)):
                 h.create_dataset(k, data=np.array(names, dtype=h5py.string_dtype()))
@@ -144,8 +146,9 @@ class LinearModel:
         import h5py
         with h5py.File(path, "r") as h:
             arr = {k: h[k][()] for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op")}
-            if "noise_input" in h:
-                arr["noise_input"] = h["noise_input"][()]
+            for k in ("noise_input", "noise_floor_shape"):
+                if k in h:
+                    arr[k] = h[k][()]
             names = {k: tuple(v.decode() if isinstance(v, bytes) else str(v) for v in h[k][()])
                      for k in ("state_names", "input_names", "output_names")}
             a = dict(h.attrs)

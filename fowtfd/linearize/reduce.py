@@ -19,7 +19,11 @@ internal coordinates.  :func:`reduce_model` keeps that map with fewer states:
 
 The result is a :class:`~fowtfd.linearize.LinearModel` whose states are balanced coordinates
 (``balanced_1..``; ``x_op`` zero: deviations only) and whose ``noise_input`` is the process
-noise's input matrix, which :func:`fowtfd.observer.design_observer` uses for its ``Q``.  The
+noise's input matrix and ``noise_floor_shape`` ``W W^T`` (``x_r = W x``: the full model's state
+floor in the new coordinates), from which :func:`fowtfd.observer.design_observer` builds the
+projection of the full model's ``Q``, ``W Q W^T``: a truncated observer is the full one with
+fewer states, not a differently tuned one (with ``state_floor I`` instead, the 30-70-state
+observers detected cases 2 and 3 after 1.6 and 2.8 s instead of the full model's 1.9 and 3.8).  The
 Hankel singular values are in ``meta["hankel_singular_values"]`` (scaled system; the sum of the
 discarded ones, doubled, bounds the scaled ``H_inf`` error of the stable part).
 """
@@ -97,10 +101,12 @@ def reduce_model(lin, states: int, *, tuning=None, margin: float = 1e-9):
     Br = np.vstack([Pi @ Bn[:k], Bn[k:]]) * gain         # the columns' scales undone
     Cr = np.hstack([Ct[:, :k] @ P, Ct[:, k:]]) * sy[:, None]
     m = lin.B.shape[1]
+    # x_r = W x: the full model's state floor seen in the reduced coordinates (W floor W^T)
+    W = np.vstack([Pi @ Ti[:k], Ti[k:]])
     names = tuple(f"balanced_{i + 1}" for i in range(states))
     return dataclasses.replace(
         lin, A=Ar, B=Br[:, :m], C=Cr, state_names=names, x_op=np.zeros(states),
-        noise_input=Br[:, m:] / acc, blocks={"balanced": slice(0, states)},
+        noise_input=Br[:, m:] / acc, noise_floor_shape=W @ W.T, blocks={"balanced": slice(0, states)},
         meta={**lin.meta, "reduced_from_states": n, "unstable_states_kept": n_unstable,
               "hankel_singular_values": s.tolist(),
               "discarded_hsv_bound": float(2 * s[r:].sum())})

@@ -25,6 +25,9 @@ Kalman gain: ``L = A P C^T (C P C^T + R)^-1`` from the discrete algebraic Riccat
   ``tests/test_observer.py``);
 * a floor of 1e-10 on every other state's variance so that the Riccati equation is well posed
   (the identified radiation and excitation states are stable, but not driven by noise).
+* on a balanced truncation of the model (:mod:`fowtfd.linearize.reduce`, ``[observer] states``)
+  the same ``Q`` projected onto the reduced states, ``W Q W^T`` (``noise_input``,
+  ``noise_floor_shape`` of the reduced :class:`~fowtfd.linearize.LinearModel`).
 
 The closed loop ``A - L C`` is checked to be stable (spectral radius < 1) or a
 :class:`~fowtfd.errors.FowtfdError` is raised.
@@ -184,9 +187,12 @@ def design_observer(lin, dt: float = 0.1, tuning: ObserverTuning = DEFAULT_TUNIN
         q = np.full(n, tuning.state_floor)
         q[0:7] = (acc * dt) ** 2
         Q = np.diag(q)
-    else:               # a reduced model (fowtfd.linearize.reduce): the noise's input matrix
-        E = lin.noise_input
-        Q = E @ np.diag((acc * dt) ** 2) @ E.T + tuning.state_floor * np.eye(n)
+    else:               # a reduced model (fowtfd.linearize.reduce): W Q W^T of the full one
+        # full Q = E S E^T + floor (I - E E^T) with E = [I_7; 0], projected: W E = noise_input
+        E, f = lin.noise_input, tuning.state_floor
+        F = np.eye(n) if lin.noise_floor_shape is None else lin.noise_floor_shape
+        Q = E @ np.diag((acc * dt) ** 2 - f) @ E.T + f * F
+        Q = 0.5 * (Q + Q.T)
     try:
         P = scipy.linalg.solve_discrete_are(Ad.T, C.T, Q, R)
     except (np.linalg.LinAlgError, ValueError) as exc:
