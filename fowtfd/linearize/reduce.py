@@ -108,7 +108,7 @@ def reduce_model(lin, states: int, *, tuning=None, margin: float = 1e-9):
         lin, A=Ar, B=Br[:, :m], C=Cr, state_names=names, x_op=np.zeros(states),
         noise_input=Br[:, m:] / acc, noise_floor_shape=W @ W.T, blocks={"balanced": slice(0, states)},
         meta={**lin.meta, "reduced_from_states": n, "unstable_states_kept": n_unstable,
-              "hankel_singular_values": s.tolist(),
+              "hankel_singular_values": s.tolist(), "column_gains": gain.tolist(),
               "discarded_hsv_bound": float(2 * s[r:].sum())})
 
 
