@@ -100,8 +100,11 @@ def _figure(rows, path):
     import matplotlib.pyplot as plt
     n = [r["states"] for r in rows]
     fig, (a, b) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    a.semilogy(n, [100 * r["frf_error_pointwise_max"] for r in rows], "o-", label="pointwise max")
-    a.semilogy(n, [100 * r["frf_error_of_peak_max"] for r in rows], "s-", label="of the peak")
+    red = [r for r in rows if r["frf_error_pointwise_max"] > 0]        # not the full model
+    a.semilogy([r["states"] for r in red], [100 * r["frf_error_pointwise_max"] for r in red],
+               "o-", label="pointwise max")
+    a.semilogy([r["states"] for r in red], [100 * r["frf_error_of_peak_max"] for r in red],
+               "s-", label="of the peak")
     a.axhline(3, color="k", ls=":", lw=1)
     a.set_ylabel("FRF error vs full [%]\n(wind, wave -> outputs, 0.3-1.5 rad/s)")
     a.legend(fontsize=8)
