@@ -54,7 +54,7 @@ def test_reduced_observer_and_configuration(lin16, tmp_path):
     assert obs.n == 45 and obs.spectral_radius < 1
     assert reduce_model(lin16, lin16.n_states) is lin16
     cfg = load_config()
-    assert cfg.observer.states == 0 and observer_model(lin16, cfg) is lin16
+    assert cfg.observer.states == 45 and observer_model(lin16, cfg).n_states == 45
     for bad in (0, lin16.n_states + 1, 2.5):
         with pytest.raises(InputError, match="observer states"):
             reduce_model(lin16, bad)
@@ -62,5 +62,5 @@ def test_reduced_observer_and_configuration(lin16, tmp_path):
     f.write_text("[observer]\nstates = -3\n")
     with pytest.raises(ConfigError, match="observer.states"):
         load_config(f)
-    f.write_text("[observer]\nstates = 45\n")
-    assert observer_model(lin16, load_config(f)).n_states == 45
+    f.write_text("[observer]\nstates = 0\n")
+    assert observer_model(lin16, load_config(f)) is lin16
