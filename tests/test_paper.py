@@ -123,6 +123,10 @@ def test_turbulence_study_short(config, tmp_path):
     assert abs(rows["L2 anchor 250 m"]["fairlead_tension_change_kN"]) < 20
     assert abs(rows["L1 fairlead"]["fairlead_tension_change_kN"]) > 1000
     assert s["cusum"]["extrapolation_factor"] > 1000 and s["healthy_hours"] > 0.1
+    # the same observer told the true REWS: calibrated likewise, finds the breaks too
+    assert "rews" in s["cusum_given_wind"] and "cusum_rews" in s["false_alarms"]
+    for f in ("L1 fairlead", "L2 fairlead", "L3 fairlead"):
+        assert rows[f]["cusum_rews"]["detected"] == 1, f
     for pc in s["paper_conditions"].values():          # wind estimated, wind given
         assert pc["healthy_false_alarms"] == 0
         assert all(pc[f"case_{c}"]["detection_s"] is not None for c in (1, 2, 3))

@@ -141,6 +141,11 @@ def test_wind_given_stays_given(setup):
     assert np.max(np.abs(ok["wind_hat"] - 16.0)) < 1e-9
     assert np.std(oe["wind_hat"][1000:]) > 1e-3
     assert np.mean(ok["d2"][1000:]) < 4.0
+    # a wind given per sample (the study's "told the wind"): Python and the C library agree
+    wind = 16.0 + 0.5 * np.sin(np.arange(len(U)) * 0.01)
+    pw, cw = known.run(U, Y, wind0=16.0, wind=wind), known.run_compiled(U, Y, 16.0, wind=wind)
+    assert np.max(np.abs(pw["wind_hat"] - wind)) < 1e-12
+    assert np.max(np.abs(cw["d2"] - pw["d2"])) < 1e-9 * np.max(pw["d2"])
 
 
 def test_stays_finite_after_a_fault(setup):

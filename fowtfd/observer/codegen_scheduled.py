@@ -415,7 +415,10 @@ class CompiledScheduled:
         self._lib = ctypes.CDLL(str(self.library))
         self._state = ctypes.create_string_buffer(8 * (self.n + 4) + 64)
 
-    def run(self, U, Y, wind0: float) -> dict:
+    def run(self, U, Y, wind0: float, wind=None) -> dict:
+        """The library over ``U``, ``Y`` from ``fowtfd_sched_init(wind0)``; ``wind``: a given
+        wind per sample, written into the caller-owned state's wind before each step (for an
+        observer designed with ``wind_known``: the wind is then an input, not an estimate)."""
         U = np.ascontiguousarray(U, np.float64)
         Y = np.ascontiguousarray(Y, np.float64)
         N, p = len(U), Y.shape[1]
@@ -425,9 +428,21 @@ class CompiledScheduled:
         alarm, status = np.empty(N, np.intc), np.empty(N, np.intc)
         dp = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))     # noqa: E731
         ip = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_int))        # noqa: E731
-        self._lib.fowtfd_sched_run(self._state, ctypes.c_long(N), dp(U), dp(Y), dp(out["y_hat"]),
-                                   dp(out["z"]), dp(out["d2"]), dp(out["wind_hat"]),
-                                   dp(out["g"]), ip(alarm), ip(status))
+        if wind is None:
+            self._lib.fowtfd_sched_run(self._state, ctypes.c_long(N), dp(U), dp(Y),
+                                       dp(out["y_hat"]), dp(out["z"]), dp(out["d2"]),
+                                       dp(out["wind_hat"]), dp(out["g"]), ip(alarm), ip(status))
+        else:
+            wind = np.ascontiguousarray(wind, np.float64)
+            if wind.shape != (N,):
+                raise ValueError(f"wind: {wind.shape}, expected ({N},)")
+            w_state = ctypes.c_double.from_buffer(self._state, 8 * (self.n - 1))
+            step = self._lib.fowtfd_sched_step
+            for k in range(N):            # the state's wind is the caller's to set
+                w_state.value = wind[k]
+                status[k] = step(self._state, dp(U[k]), dp(Y[k]), dp(out["y_hat"][k]),
+                                 dp(out["z"][k]), dp(out["d2"][k:]), dp(out["wind_hat"][k:]),
+                                 dp(out["g"][k:]), ip(alarm[k:]))
         out.update(alarm=alarm, status=status)
         # fowtfd_sched_state: x[NX], vs, g (doubles), then long k, long outside
         off = 8 * (self.n + 2) + ctypes.sizeof(ctypes.c_long)

@@ -146,7 +146,8 @@ class ScheduledObserver:
             self.meta["f_nl"] = structural_dynamics(*self.model_source)
         return self.meta["f_nl"]
 
-    def run_compiled(self, U: np.ndarray, Y: np.ndarray, wind0: float | None = None) -> dict:
+    def run_compiled(self, U: np.ndarray, Y: np.ndarray, wind0: float | None = None,
+                     wind: np.ndarray | None = None) -> dict:
         """:meth:`run` through the generated C library (:mod:`.codegen_scheduled`; built once per
         process, cached by its source's hash): ``z``, ``d2`` (NaN where the update was skipped),
         ``wind_hat``, ``outside_envelope``; agrees with :meth:`run` to 1e-12
@@ -161,7 +162,7 @@ class ScheduledObserver:
                                extrapolation_factor=0.0, max_healthy=0.0)
             self.meta["lib"] = build_scheduled(self, none)
         v = float(np.median(self.winds) if wind0 is None else wind0)
-        c = self.meta["lib"].run(U, Y, v)
+        c = self.meta["lib"].run(U, Y, v, wind=wind)
         d2 = np.where((c["status"] == 0) | (c["status"] == 2), c["d2"], np.nan)
         return {"z": c["z"], "d2": d2, "wind_hat": c["wind_hat"],
                 "outside_envelope": c["outside"],
@@ -193,10 +194,13 @@ class ScheduledObserver:
                 [self.A - self.L @ self.C, self.B, self.L], axis=2)
         return self.meta["fused"]
 
-    def run(self, U: np.ndarray, Y: np.ndarray, wind0: float | None = None) -> dict:
+    def run(self, U: np.ndarray, Y: np.ndarray, wind0: float | None = None,
+            wind: np.ndarray | None = None) -> dict:
         """Run over inputs ``U`` (N, 3: blade pitch, generator torque, previewed elevation) and
         measurements ``Y`` (N, p); start at the steady state of ``wind0`` (default: the middle
-        of the grid).  Returns ``z``, ``d2``, ``wind_hat`` (the estimated REWS), ``wind_sched``
+        of the grid); ``wind``: a wind given per sample, set as the wind state before each
+        step (for an observer designed with ``wind_known``).  Returns ``z``, ``d2``,
+        ``wind_hat`` (the estimated REWS), ``wind_sched``
         (the scheduling wind), ``outside_envelope`` (samples clipped to the grid), ``x_hat``."""
         U, Y = np.asarray(U, float), np.asarray(Y, float)
         if U.shape[1] != len(self.input_names) or Y.shape[1] != len(self.output_names):
@@ -218,6 +222,8 @@ class ScheduledObserver:
         X = np.empty((N, self.n))
         outside = dropped = 0
         for k in range(N):
+            if wind is not None:
+                x[self.wind_state] = wind[k]
             i, a, out = self._at(vs)
             outside += out
             b = 1 - a

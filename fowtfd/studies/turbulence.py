@@ -10,7 +10,11 @@ Chebyshev threshold, calibrated on two constant-wind runs) given the true REWS, 
 anemometer, or nothing but the mean wind (a fault found while that detector was already
 alarming in the 10 s before counts as not detected).  The wave preview is the radar-like
 prediction of :mod:`fowtfd.models.sensors` by default (``preview``; ``none``: no preview, the
-excitation model then runs as a disturbance model).
+excitation model then runs as a disturbance model).  The new detector is also run told the
+wind (the true REWS, or the nacelle anemometer corrected by its steady nacelle transfer
+function): the same observer designed with ``wind_known``, its wind state set to the given wind
+each step, its own CUSUM threshold from the same calibration runs (or "not calibratable" when
+its healthy CUSUM does not keep returning to zero).
 
 Runs (all class ``turbulence_class``, JONSWAP Hs 2.66 m, Tp 7.42 s, the configured sensors):
 
@@ -41,7 +45,8 @@ import numpy as np
 from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
-from ..fd.cusum import SECONDS_PER_YEAR, calibrate_cusum, cusum, first_alarm
+from ..fd.cusum import (SECONDS_PER_YEAR, calibrate_cusum, cusum, excursion_maxima,
+                        first_alarm)
 from ..io import atomic_path, provenance
 from ..models.mooring.faults import Fault, FaultKind
 from .paper import SEA, calibration_residuals, measured
@@ -54,6 +59,9 @@ FAULTS = (("L1 fairlead", 1, "fairlead", 0.0), ("L2 fairlead", 2, "fairlead", 0.
           ("L3 fairlead", 3, "fairlead", 0.0), ("L1 anchor 150 m", 1, "anchor", 150.0),
           ("L2 anchor 250 m", 2, "anchor", 250.0))
 PAPER_SOURCES = ("rews", "anemometer", "mean")
+#: the new detector is also run with the wind given (its wind state then an input): the true
+#: REWS, or the nacelle anemometer calibrated by its steady nacelle transfer function
+GIVEN_SOURCES = ("rews", "anemometer-ntf")
 
 _CTX = None            # what a forked worker inherits: plant, observers (not picklable)
 
@@ -79,11 +87,15 @@ def _one(spec):
     Y = np.column_stack([m[n] for n in sobs.output_names])
     o = sobs.run_compiled(U, Y, wind0=wind)          # the generated C library
     k0 = c["k_settle"]
+    given = {}
+    for src in GIVEN_SOURCES:                        # the same observer told the wind
+        wv = measured(run, c["paper_obs"][wind], seed, run_id, True, src)[0][:, 1]
+        given[src] = c["sobs_given"].run_compiled(U, Y, wind0=wind, wind=wv)["d2"]
     out = {"spec": {k: v for k, v in spec.items() if k != "fault"}, "status": run.status,
            "fault": str(fault) if fault else "", "d2": o["d2"].astype(np.float64),
            "outside_envelope": o["outside_envelope"],
            "wind_error_std": float(np.std(o["wind_hat"][k0:] - run.wind[k0:])),
-           "rews_std": float(np.std(run.wind[k0:])), "paper": {}}
+           "rews_std": float(np.std(run.wind[k0:])), "paper": {}, "new_given": given}
     obs = c["paper_obs"][wind]
     for src in PAPER_SOURCES:
         Up, Yp = measured(run, obs, seed, run_id, True, src)
@@ -161,8 +173,15 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                                      ident=ident, db=db, preview_error_std_m=math.sqrt(var_e),
                                      preview_error_scale=10.0, nonlinear=not linear,
                                      near_rated_scale=10.0 if linear else None)
-    _log("generating and compiling its C library (cached)", progress)
-    sobs.run_compiled(np.zeros((1, 3)), np.zeros((1, 3)))     # built before the workers fork
+    _log("the same observer told the wind (no wind state noise), and their C libraries", progress)
+    sobs_given = design_scheduled_observer(config, winds=schedule_winds,
+                                           turbulence_class=turbulence_class, ident=ident, db=db,
+                                           preview_error_std_m=math.sqrt(var_e),
+                                           preview_error_scale=10.0, nonlinear=not linear,
+                                           near_rated_scale=10.0 if linear else None,
+                                           wind_known=True)
+    for so in (sobs, sobs_given):                 # built before the workers start
+        so.run_compiled(np.zeros((1, 3)), np.zeros((1, 3)))
     paper_obs, tension = {}, {}
     from ..models.steady import steady_state
     for w in winds:
@@ -175,7 +194,8 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         tension[w] = [float(st.y[plant.model.output_index(f"fairlead_tension_{i + 1}")])
                       for i in range(config.mooring.n_lines)]
     k_settle = int(round(settle_s / plant.dt))
-    _CTX = {"config": config, "plant": plant, "sobs": sobs, "paper_obs": paper_obs,
+    _CTX = {"config": config, "plant": plant, "sobs": sobs, "sobs_given": sobs_given,
+            "paper_obs": paper_obs,
             "duration_s": duration_s, "class": turbulence_class, "k_settle": k_settle,
             "tension": tension}
     try:
@@ -186,6 +206,21 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                               target_mtbfa_s=target_years * SECONDS_PER_YEAR)
         _log(f"CUSUM threshold {cus.threshold:.2f} nats for one false alarm per "
              f"{target_years:g} year(s) (extrapolated x{cus.extrapolation_factor:.0f})", progress)
+        cus_given, given_notes = {}, {}
+        for src in GIVEN_SOURCES:
+            try:
+                cus_given[src] = calibrate_cusum(
+                    [r["new_given"][src][k_settle:] for r in cal], plant.dt,
+                    len(sobs.output_names), target_mtbfa_s=target_years * SECONDS_PER_YEAR)
+            except InputError:            # its healthy CUSUM does not come back: no budget
+                d2c = np.concatenate([r["new_given"][src][k_settle:] for r in cal])
+                n_exc = sum(len(excursion_maxima(cusum(r["new_given"][src][k_settle:],
+                                                       len(sobs.output_names))))
+                            for r in cal)
+                given_notes[src] = (f"not calibratable for a false-alarm budget: {n_exc} CUSUM "
+                                    f"excursions in {len(d2c) * plant.dt / 3600:.1f} healthy "
+                                    f"hours (mean d2 {np.nanmean(d2c):.3g}; healthy: 3)")
+                _log(f"the new observer given {src}: {given_notes[src]}", progress)
         specs = [{"wind": w, "seed": seed + 10000 + 100 * j + i, "run_id": 10000 + i,
                   "kind": "healthy"} for j, w in enumerate(winds) for i in range(healthy_runs)]
         for j, w in enumerate(winds):
@@ -201,7 +236,8 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         results = list(_pool(specs, jobs, progress, "test runs"))
     finally:
         _CTX = None
-    summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, duration_s, settle_s)
+    summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, duration_s, settle_s,
+                        cus_given)
     _log("the paper's conditions: constant 16 m/s, perfect preview, cases 1-4", progress)
     summary["paper_conditions"] = _paper_conditions(config, plant, cus, ident, db, seed,
                                                     not linear)
@@ -209,6 +245,8 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                     "seed": seed, "duration_s": duration_s, "settle_s": settle_s,
                     "wave_preview": s.wave_preview, "preview_error_std_m": math.sqrt(var_e),
                     "cusum": cus.to_dict(), "target_years": target_years,
+                    "cusum_given_wind": {k: v.to_dict() for k, v in cus_given.items()},
+                    "given_wind_notes": given_notes,
                     "calibration_hours": cus.healthy_seconds / 3600,
                     "scheduled_observer": {"winds": sobs.winds.tolist(), "states": sobs.n,
                                            "inputs": list(sobs.input_names),
@@ -266,10 +304,12 @@ def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True):
     return out
 
 
-def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
+def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s, cus_given=None):
+    cus_given = cus_given or {}
     healthy_h = 0.0
     rows = {}
-    fa = {"cusum": 0, **{f"paper_{s}": 0 for s in PAPER_SOURCES}}
+    fa = {"cusum": 0, **{f"cusum_{s}": 0 for s in cus_given},
+          **{f"paper_{s}": 0 for s in PAPER_SOURCES}}
     delays: dict = {}
     outside = 0
     per_wind: dict = {}
@@ -279,6 +319,10 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
         g = np.zeros(len(r["d2"]))              # the CUSUM starts when the observer has settled
         g[k0:] = cusum(r["d2"][k0:], cus.p, cus.variance_ratio)
         r["g"] = g
+        gg = {}
+        for src, cg in cus_given.items():
+            gg[src] = np.zeros(len(g))
+            gg[src][k0:] = cusum(r["new_given"][src][k0:], cg.p, cg.variance_ratio)
         thr_p = paper_obs[w].detector.threshold
         outside += r["outside_envelope"]
         if kind == "healthy":
@@ -296,15 +340,22 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
                     first_alarm(g, cus.threshold, k0) * dt)})
             for s in PAPER_SOURCES:
                 fa[f"paper_{s}"] += fd.false_alarms(r["paper"][s], thr_p, start_index=k0)
+            for src, cg in cus_given.items():
+                fa[f"cusum_{src}"] += fd.false_alarms(gg[src], cg.threshold, start_index=k0)
             continue
         kf = int(round(sp["fault_time"] / dt))
         rec = delays.setdefault((kind, w), {"cusum": [], **{f"paper_{s}": []
                                                              for s in PAPER_SOURCES},
+                                            **{f"cusum_{s}": [] for s in cus_given},
                                             "cusum_false_before": 0, "tension_change_N": []})
         a = first_alarm(g, cus.threshold, kf)
         early = first_alarm(g, cus.threshold, k0)
         rec["cusum_false_before"] += int(early is not None and early < kf)
         rec["cusum"].append(np.inf if a is None else (a - kf) * dt)
+        for src, cg in cus_given.items():    # alarming in the 10 s before: not detected
+            busy = bool(np.any(gg[src][max(k0, kf - 100):kf] > cg.threshold))
+            ag = None if busy else first_alarm(gg[src], cg.threshold, kf)
+            rec[f"cusum_{src}"].append(np.inf if ag is None else (ag - kf) * dt)
         for s in PAPER_SOURCES:           # already alarming in the 10 s before: no detection
             busy = np.any(r["paper"][s][max(k0, kf - 100):kf] > thr_p)
             t = None if busy else fd.detect(r["paper"][s], thr_p, kf, dt)
@@ -316,7 +367,8 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s):
                "cusum_false_alarms_before_fault": rec["cusum_false_before"],
                "fairlead_tension_change_kN": float(np.mean(rec["tension_change_N"]) / 1e3)
                if rec["tension_change_N"] else None}
-        for key in ("cusum", *(f"paper_{s}" for s in PAPER_SOURCES)):
+        for key in ("cusum", *(f"cusum_{s}" for s in cus_given),
+                    *(f"paper_{s}" for s in PAPER_SOURCES)):
             d = np.array(rec[key])
             det = d[np.isfinite(d)]
             row[key] = {"detected": int(len(det)),            # delays of the detected runs
@@ -355,16 +407,22 @@ def _write(out, s, results, cus, k0):
              f"{s['target_years']:g} year(s), from {s['calibration_hours']:.1f} calibration hours "
              f"(extrapolated x{s['cusum']['extrapolation_factor']:.0f}; tail scale "
              f"{s['cusum']['beta']:.2f} nats; 90 % interval of the threshold "
-             f"{s['cusum']['threshold_90'][0]:.1f}-{s['cusum']['threshold_90'][1]:.1f} nats).", "",
+             f"{s['cusum']['threshold_90'][0]:.1f}-{s['cusum']['threshold_90'][1]:.1f} nats)."
+             + "".join(f" Given the wind ({k}): {v['threshold']:.2f} nats." for k, v in
+                       s.get("cusum_given_wind", {}).items()), "",
              f"## False alarms in {s['healthy_hours']:.1f} healthy hours "
              f"({', '.join(f'{w:g}' for w in s['winds_m_s'])} m/s)", "",
              "| detector | false alarms | per hour |", "| --- | --- | --- |"]
     names = {"cusum": "new: estimated wind, scheduled, CUSUM",
+             "cusum_rews": "new, given the true REWS",
+             "cusum_anemometer-ntf": "new, given the anemometer (NTF-corrected)",
              "paper_rews": "paper's, given the true REWS",
              "paper_anemometer": "paper's, given the anemometer",
              "paper_mean": "paper's, given the mean wind"}
     for k, v in fa.items():
         lines.append(f"| {names[k]} | {v['count']} | {v['per_hour']:.3g} |")
+    for src, note in s.get("given_wind_notes", {}).items():
+        lines.append(f"| {names['cusum_' + src]} | - | {note} |")
     lines += ["", "| wind [m/s] | healthy hours | new: false alarms | largest healthy CUSUM [nats] |",
               "| --- | --- | --- | --- |"]
     for w, v in s.get("healthy_per_wind", {}).items():
@@ -372,8 +430,9 @@ def _write(out, s, results, cus, k0):
                      f"{v['cusum_max_nats']:.1f} |")
     lines += ["", "## Detection delays [s] (median / 95th percentile / worst of the detected runs; "
               "detected of runs)",
-              "", "| fault | wind | line tension change [kN] | new (CUSUM) | paper, true REWS | "
-              "paper, anemometer | paper, mean wind |", "| --- | --- | --- | --- | --- | --- | --- |"]
+              "", "| fault | wind | line tension change [kN] | new (CUSUM) | new, true REWS | "
+              "new, anemometer (NTF) | paper, true REWS | paper, anemometer | paper, mean wind |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 
     def cell(c, n):
         if not c["detected"]:
@@ -384,8 +443,9 @@ def _write(out, s, results, cus, k0):
         tc = "-" if r["fairlead_tension_change_kN"] is None else \
             f"{r['fairlead_tension_change_kN']:.0f}"
         lines.append(f"| {r['fault']} | {r['wind_m_s']:g} | {tc} | " + " | ".join(
-            cell(r[k], r["runs"]) for k in ("cusum", "paper_rews", "paper_anemometer",
-                                            "paper_mean")) + " |")
+            cell(r[k], r["runs"]) if k in r else "not calibratable"
+            for k in ("cusum", "cusum_rews", "cusum_anemometer-ntf", "paper_rews",
+                      "paper_anemometer", "paper_mean")) + " |")
     pc = s.get("paper_conditions", {})
     if pc:
         lines += ["", "## The paper's conditions (constant 16 m/s, perfect preview, faults at "
