@@ -144,7 +144,8 @@ def _cmd_study(args) -> dict:
                                     duration_s=args.duration, healthy_runs=healthy,
                                     calibration_runs=args.calibration_runs_turb,
                                     fault_seeds=args.seeds, target_years=args.target_years,
-                                    preview=args.preview, jobs=args.jobs)
+                                    preview=args.preview, jobs=args.jobs,
+                                    scheduler=args.scheduler)
     if args.name == "turbulence-baseline":
         from .studies.turbulence_baseline import run_turbulence_baseline
         return run_turbulence_baseline(cfg, args.out or "results/turbulence_baseline",
@@ -347,11 +348,15 @@ def build_parser() -> argparse.ArgumentParser:
                    "rotor-effective wind (rews, the paper's assumption), the nacelle anemometer "
                    "as read or with its steady induction bias removed (anemometer-ntf), or the "
                    "constant mean of its operating point")
-    g.add_argument("--jobs", type=int, default=None, metavar="N", help="plant runs in N "
-                   "processes at once (default: one per CPU); the results do not depend on N")
+    g.add_argument("--jobs", type=int, default=None, metavar="N", help="plant runs on a dask "
+                   "LocalCluster of N worker processes (default: one per CPU; 1: in this "
+                   "process, no dask); the results do not depend on N")
+    g.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="run the plant "
+                   "runs on this dask scheduler's workers instead (docs/campaign.md)")
     g.add_argument("--no-c-check", action="store_true",
                    help="skip comparing the generated C observer with the Python one")
-    g = p.add_argument_group("turbulence study (also --seed, --far, --jobs, --duration)")
+    g = p.add_argument_group("turbulence study (also --seed, --far, --jobs, --scheduler, "
+                            "--duration)")
     g.add_argument("--class", dest="turbulence_class", default="B", choices=["A+", "A", "B", "C"],
                    help="IEC turbulence class of every run (B)")
     g.add_argument("--hours", type=float, default=4.0, help="healthy test hours in all, spread "

@@ -138,7 +138,7 @@ def _cmd_study_paper(args) -> dict:
                            anchor_fault=args.anchor_fault, jobs=args.jobs,
                            turbulence=args.turbulence, turbulence_seed=args.turbulence_seed,
                            ti=args.ti, wind_file=args.wind_file,
-                           observer_wind=args.observer_wind)
+                           observer_wind=args.observer_wind, scheduler=args.scheduler)
 
 
 def _cmd_codegen(args) -> dict:

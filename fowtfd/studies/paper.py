@@ -24,7 +24,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import multiprocessing as mp
 import os
 import sys
 import time
@@ -124,9 +123,6 @@ def _observe(run, obs, seed: int, run_id: int, sensor_noise: bool, wind_source: 
     return U, Y, obs.run(U, Y)
 
 
-_POOL_PLANT = None      # the plant a forked worker inherits (compiled code is not picklable)
-
-
 def _run_one(plant, spec):
     wind, duration_s, s, faults, inflow = spec
     field = None
@@ -140,33 +136,26 @@ def _run_one(plant, spec):
                      faults=faults, **SEA)
 
 
-def _pool_run(spec):
-    return _run_one(_POOL_PLANT, spec)
-
-
-def _plant_runs(plant, specs: dict, wind: float, duration_s: float, jobs: int, progress: bool,
+def _plant_runs(engine, specs: dict, wind: float, duration_s: float, progress: bool,
                 inflow: dict | None = None):
     """Every plant run of the study, ``{key: (seed, faults)}``, yielded in order as
-    ``SimulationResult``s (a generator, so that a long Monte Carlo is not held in memory), on
-    ``jobs`` forked processes.  Each run is seeded, so the results do not depend on ``jobs``;
-    the workers inherit the compiled plant, which cannot be pickled."""
-    global _POOL_PLANT
+    ``SimulationResult``s (a generator, so that a long Monte Carlo is not held in memory), on the
+    campaign engine (:class:`fowtfd.studies.campaign.runs.Engine`: in this process, or on dask
+    workers, each with its own compiled plant).  The runs are submitted now, so that the workers
+    run them while this process designs the observer.  Each run is seeded, so the results do not
+    depend on the number of workers.  Closing the generator closes the engine."""
     keys = list(specs)
     args = [(wind, duration_s, specs[k][0], tuple(specs[k][1]), inflow) for k in keys]
-    jobs = max(1, min(jobs, len(keys)))
-    if jobs == 1 or "fork" not in mp.get_all_start_methods():
-        for i, (k, a) in enumerate(zip(keys, args)):
-            _log(f"plant run {i + 1}/{len(keys)}: {k}", progress)
-            yield _run_one(plant, a)
-        return
-    _POOL_PLANT = plant
-    try:
-        with mp.get_context("fork").Pool(jobs) as pool:
-            for i, (k, res) in enumerate(zip(keys, pool.imap(_pool_run, args))):
-                _log(f"plant run {i + 1}/{len(keys)} done ({jobs} processes): {k}", progress)
+    results = engine.map(_run_one, args)
+
+    def ordered():
+        try:
+            for i, (k, res) in enumerate(zip(keys, results)):
+                _log(f"plant run {i + 1}/{len(keys)} done ({engine.where}): {k}", progress)
                 yield res
-    finally:
-        _POOL_PLANT = None
+        finally:                    # consumed, closed or collected: the cluster goes
+            engine.close()
+    return ordered()
 
 
 def _log(msg: str, progress: bool) -> None:
@@ -185,12 +174,13 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                     grounded_m: float = 250.0, anchor_fault: str = "grounded",
                     jobs: int | None = None, turbulence: str | None = None,
                     turbulence_seed: int | None = None, ti: float | None = None,
-                    wind_file: str | None = None, observer_wind: str = "rews") -> dict:
+                    wind_file: str | None = None, observer_wind: str = "rews",
+                    scheduler: str | None = None) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
-    from ..models.simulate import Plant
     from ..observer import design_observer
+    from .campaign.runs import Engine, PlantSpec
 
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
@@ -202,9 +192,12 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
         raise InputError("--healthy-runs", healthy_runs, "an integer in [0, 1000]")
     if not (isinstance(calibration_runs, int) and 1 <= calibration_runs <= 100):
         raise InputError("calibration runs", calibration_runs, "an integer in [1, 100]")
+    if scheduler is not None and jobs is not None:
+        raise InputError("--jobs", jobs, "not with --scheduler (the cluster's workers are "
+                         "started by dask worker or dask-jobqueue)")
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
-    if not (isinstance(jobs, int) and jobs >= 1):
-        raise InputError("--jobs", jobs, "an integer >= 1")
+    if not (isinstance(jobs, int) and 1 <= jobs <= 1024):
+        raise InputError("--jobs", jobs, "an integer in [1, 1024]")
     cases = load_cases(list(lines), theta, config.mooring.n_lines)
     if observer_wind not in WIND_SOURCES:
         raise InputError("--observer-wind", observer_wind, f"one of {', '.join(WIND_SOURCES)}")
@@ -218,28 +211,15 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
         probe = dict(inflow)
         probe.pop("study_seed")
         run_wind(config, wind=wind, duration_s=duration_s, **probe)
+    if mooring not in ("quasi-static", "moordyn"):
+        raise InputError("--mooring", mooring, "'quasi-static' or 'moordyn'")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-
-    db = load_database()
-    _log("identification (cached after the first run)", progress)
-    ident = identification_for(db)
-    _log(f"linearizing at {wind} m/s", progress)
-    lin = linearize(config, wind, ident=ident, db=db)
-    obs = design_observer(lin, dt=config.plant.output_step_s)
-    _log("building the plant (compiled once, cached)", progress)
-    if mooring == "moordyn":
-        from ..models.simulate_moordyn import MoorDynPlant
-        plant = MoorDynPlant(config, db=db, segments=segments, dt_internal=moordyn_dt,
-                             grounded_m=grounded_m, anchor_fault=anchor_fault)
-    elif mooring == "quasi-static":
-        plant = Plant(config, db=db)
-    else:
-        raise InputError("--mooring", mooring, "'quasi-static' or 'moordyn'")
-    dt = plant.dt
+    dt = config.plant.output_step_s
     k_settle, k_fault = int(round(settle_s / dt)), int(round(fault_time_s / dt))
 
-    # --- every plant run (seeded: the results do not depend on how many processes run them)
+    # --- every plant run (seeded: the results do not depend on how many processes run them),
+    # submitted first: the workers start and run them while this process designs the observer
     faults = {}
     for c in cases:
         kind = FaultKind.FAIRLEAD if c["fault"] == "fairlead" else FaultKind.ANCHOR
@@ -251,7 +231,21 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     specs.update({f"case {c}: {flt}": (seed, (flt,)) for c, flt in faults.items()})
     specs.update({f"Monte Carlo {i + 1} (seed {seed + 2000 + i})": (seed + 2000 + i, ())
                   for i in range(healthy_runs)})
-    results = _plant_runs(plant, specs, wind, duration_s, jobs, progress, inflow)
+    options = dict(segments=segments, dt_internal=moordyn_dt, grounded_m=grounded_m,
+                   anchor_fault=anchor_fault) if mooring == "moordyn" else {}
+    workers = None if scheduler is not None else max(1, min(jobs, len(specs)))
+    _log("the plant runs: " + ("in this process (the plant compiled once, cached)"
+                               if workers == 1 else "starting dask workers"), progress)
+    engine = Engine(PlantSpec.of(config, mooring, **options), workers=workers,
+                    scheduler=scheduler)
+    results = _plant_runs(engine, specs, wind, duration_s, progress, inflow)
+
+    db = load_database()
+    _log("identification (cached after the first run)", progress)
+    ident = identification_for(db)
+    _log(f"linearizing at {wind} m/s", progress)
+    lin = linearize(config, wind, ident=ident, db=db)
+    obs = design_observer(lin, dt=dt)
 
     # --- calibration
     stats = fd.calibrate([_observe(next(results), obs, seed, 1000 + i, sensor_noise,
@@ -300,6 +294,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
               "empirical_rate": exceed / total, "design_rate": far,
               "chebyshev_bound": far, "false_alarms_per_run": per_run,
               "note": "the Chebyshev bound is the design rate: P(d - mu_d >= alpha S_d) <= far"}
+    results.close()                 # every run consumed: the workers are stopped
 
     # --- generated C agrees with the Python detector
     c_check = None
@@ -320,7 +315,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     seconds = time.perf_counter() - t0
     summary = {
         "wind_speed_m_s": wind, "seed": seed, "far": far, "threshold": thr, "method": method,
-        "mooring": mooring,
+        "mooring": mooring, "plant_runs_on": engine.where,
         **({"moordyn": {"segments": segments, "dt_internal_s": moordyn_dt,
                         "grounded_m": grounded_m, "anchor_fault": anchor_fault}}
            if mooring == "moordyn" else {}),

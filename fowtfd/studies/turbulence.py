@@ -30,7 +30,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import multiprocessing as mp
 import os
 import sys
 import time
@@ -55,7 +54,7 @@ FAULTS = (("L1 fairlead", 1, "fairlead", 0.0), ("L2 fairlead", 2, "fairlead", 0.
           ("L2 anchor 250 m", 2, "anchor", 250.0))
 PAPER_SOURCES = ("rews", "anemometer", "mean")
 
-_CTX = None            # what a forked worker inherits: plant, observers (not picklable)
+_CTX = None            # the context of the run in this process (:func:`_on_engine`)
 
 
 def _log(msg, progress):
@@ -95,18 +94,24 @@ def _one(spec):
     return out
 
 
-def _pool(specs, jobs, progress, label):
-    jobs = max(1, min(jobs, len(specs)))
-    if jobs == 1 or "fork" not in mp.get_all_start_methods():
-        for i, s in enumerate(specs):
-            yield _one(s)
-            _log(f"{label}: {i + 1}/{len(specs)}", progress and (i + 1) % 10 == 0)
-        return
-    with mp.get_context("fork").Pool(jobs) as pool:
-        for i, r in enumerate(pool.imap(_one, specs)):
-            _log(f"{label}: {i + 1}/{len(specs)} ({jobs} processes)",
-                 progress and ((i + 1) % 10 == 0 or i + 1 == len(specs)))
-            yield r
+def _on_engine(plant, spec, ctx):
+    """One run on the campaign engine (in this process or on a dask worker): :func:`_one` with
+    the study's context (shipped once per worker) and this process's plant."""
+    global _CTX
+    _CTX = {**ctx, "plant": plant}
+    try:
+        return _one(spec)
+    finally:
+        _CTX = None
+
+
+def _pool(engine, ctx, specs, progress, label):
+    """:func:`_one` of every spec, in order, on the campaign engine
+    (:class:`fowtfd.studies.campaign.runs.Engine`); seeded, so independent of the workers."""
+    for i, r in enumerate(engine.map(_on_engine, specs, ctx)):
+        _log(f"{label}: {i + 1}/{len(specs)} ({engine.where})",
+             progress and ((i + 1) % 10 == 0 or i + 1 == len(specs)))
+        yield r
 
 
 def run_turbulence_study(config: Config | None = None, out_dir="results/turbulence", *,
@@ -115,14 +120,14 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                          calibration_runs: int = 4, healthy_runs: int = 4, fault_seeds: int = 2,
                          target_years: float = 1.0, far: float = 0.01, jobs: int | None = None,
                          preview: str | None = "radar", schedule_winds=range(8, 26),
-                         progress: bool = True) -> dict:
-    global _CTX
+                         progress: bool = True, scheduler: str | None = None) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import load_database
     from ..models.simulate import Plant
     from ..observer import design_observer
     from ..observer.scheduled import design_scheduled_observer
+    from .campaign.runs import Engine, PlantSpec
 
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
@@ -137,7 +142,12 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                         healthy_runs, 0), ("--fault-seeds", fault_seeds, 0)):
         if not (isinstance(v, int) and lo <= v <= 10000):
             raise InputError(name, v, f"an integer in [{lo}, 10000]")
+    if scheduler is not None and jobs is not None:
+        raise InputError("--jobs", jobs, "not with --scheduler (the cluster's workers are "
+                         "started by dask worker or dask-jobqueue)")
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
+    if not (isinstance(jobs, int) and 1 <= jobs <= 1024):
+        raise InputError("--jobs", jobs, "an integer in [1, 1024]")
     if preview is not None:
         if preview not in ("perfect", "radar", "none"):
             raise InputError("--preview", preview, "perfect, radar or none")
@@ -168,13 +178,16 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         tension[w] = [float(st.y[plant.model.output_index(f"fairlead_tension_{i + 1}")])
                       for i in range(config.mooring.n_lines)]
     k_settle = int(round(settle_s / plant.dt))
-    _CTX = {"config": config, "plant": plant, "sobs": sobs, "paper_obs": paper_obs,
-            "duration_s": duration_s, "class": turbulence_class, "k_settle": k_settle,
-            "tension": tension}
+    n_runs = len(winds) * (calibration_runs + healthy_runs + len(FAULTS) * fault_seeds)
+    engine = Engine(PlantSpec.of(config), local_plant=plant, scheduler=scheduler,
+                    workers=None if scheduler else max(1, min(jobs, n_runs)))
     try:
+        ctx = engine.share({"config": config, "sobs": sobs, "paper_obs": paper_obs,
+                            "duration_s": duration_s, "class": turbulence_class,
+                            "k_settle": k_settle, "tension": tension})
         cal_specs = [{"wind": w, "seed": seed + 5000 + 100 * j + i, "run_id": 5000 + i}
                      for j, w in enumerate(winds) for i in range(calibration_runs)]
-        cal = list(_pool(cal_specs, jobs, progress, "calibration runs"))
+        cal = list(_pool(engine, ctx, cal_specs, progress, "calibration runs"))
         cus = calibrate_cusum([r["d2"][k_settle:] for r in cal], plant.dt, len(sobs.output_names),
                               target_mtbfa_s=target_years * SECONDS_PER_YEAR)
         _log(f"CUSUM threshold {cus.threshold:.2f} nats for one false alarm per "
@@ -191,9 +204,9 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                                 FaultKind.ANCHOR, magnitude_m=drag, time_s=t_f)
                     specs.append({"wind": w, "seed": seed + 20000 + 100 * j + 10 * f_i + i,
                                   "run_id": rid, "kind": label, "fault": flt, "fault_time": t_f})
-        results = list(_pool(specs, jobs, progress, "test runs"))
+        results = list(_pool(engine, ctx, specs, progress, "test runs"))
     finally:
-        _CTX = None
+        engine.close()
     summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, duration_s, settle_s)
     _log("the paper's conditions: constant 16 m/s, perfect preview, cases 1-4", progress)
     summary["paper_conditions"] = _paper_conditions(config, plant, cus, ident, db, seed)

@@ -36,13 +36,20 @@ __all__ = ["run_campaign", "connect"]
 
 
 def connect(scheduler: str | None = None, workers: int | None = None,
-            connect_timeout: float = 10.0):
+            connect_timeout: float = 10.0, workers_flag: str = "--workers"):
     """``(client, cluster)``: a client of ``scheduler``, or of a new ``LocalCluster``
-    (``cluster`` is then to be closed by the caller; ``None`` for an existing scheduler)."""
-    from distributed import Client, LocalCluster
+    (``cluster`` is then to be closed by the caller; ``None`` for an existing scheduler).
+    ``workers_flag``: the option an error names for ``workers`` (``--jobs`` for the studies)."""
+    try:
+        import dask
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError(workers_flag if scheduler is None else "--scheduler",
+                         scheduler or workers, "1 (in this process): dask.distributed is not "
+                         "installed (pip install 'dask[distributed]')") from None
     if scheduler is not None:
         if workers is not None:
-            raise InputError("--workers", workers, "not with --scheduler (the cluster's workers "
+            raise InputError(workers_flag, workers, "not with --scheduler (the cluster's workers "
                              "are started by dask worker or dask-jobqueue)")
         if not (isinstance(connect_timeout, (int, float)) and connect_timeout > 0):
             raise InputError("--connect-timeout", connect_timeout, "a positive number of seconds")
@@ -54,10 +61,15 @@ def connect(scheduler: str | None = None, workers: int | None = None,
                              f"{type(exc).__name__}: {exc}") from None
     n = (os.cpu_count() or 1) if workers is None else workers
     if not (isinstance(n, int) and 1 <= n <= 1024):
-        raise InputError("--workers", workers, "an integer in [1, 1024]")
-    # on the loopback interface only, the HTTP server (and dashboard) on a free port
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
+        raise InputError(workers_flag, workers, "an integer in [1, 1024]")
+    # on the loopback interface only, the HTTP server (and dashboard) on a free port; without
+    # dask's MALLOC_TRIM_THRESHOLD_=65536 in the workers: a fixed trim threshold switches off
+    # glibc's adaptive mmap threshold, every large numpy array is then mapped and unmapped, and
+    # a plant run takes twice its CPU time (measured: 2.2 s against 1.1 s)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                               silence_logs=logging.ERROR)
     try:
         return Client(cluster, set_as_default=False), cluster
     except BaseException:

@@ -2,7 +2,7 @@
 its detector) ending in one row written atomically.
 
 Per worker process (a module-level cache, so per dask worker): the compiled plant of each
-(configuration hash, mooring model) is built once (its C library comes from fowtfd's on-disk
+(configuration hash, mooring model, plant options) is built once (its C library comes from fowtfd's on-disk
 cache, :mod:`fowtfd.codegen`) and kept; the last calibrations computed here are kept too.  A
 calibration (:func:`calibrate`) is a dask task of its own, one per calibration key in the whole
 campaign: its result, the observer and every detector's state, is shipped by dask to the workers
@@ -29,7 +29,7 @@ from .store import write_row
 __all__ = ["Calibration", "calibrate", "execute_task", "plant_for", "warm_plant",
            "clear_caches"]
 
-_PLANTS: dict = {}              # (config hash, mooring) -> Plant
+_PLANTS: dict = {}              # (config hash, mooring, options) -> Plant
 _CALIBRATIONS: dict = {}        # calibration key -> Calibration (the last few)
 _MAX_CALIBRATIONS = 16
 
@@ -62,23 +62,25 @@ def _worker_name() -> str:
         return "local"
 
 
-def plant_for(config, chash: str, mooring: str):
-    """The worker's plant of this configuration and mooring model (built on first use)."""
-    key = (chash, mooring)
+def plant_for(config, chash: str, mooring: str, options: tuple = ()):
+    """This process's plant of this configuration, mooring model and plant options (keyword
+    arguments of the plant's class as sorted ``(name, value)`` pairs; a campaign's tasks use
+    none), built on first use and kept."""
+    key = (chash, mooring, options)
     if key not in _PLANTS:
         if mooring == "moordyn":
             from ...models.simulate_moordyn import MoorDynPlant
-            _PLANTS[key] = MoorDynPlant(config)
+            _PLANTS[key] = MoorDynPlant(config, **dict(options))
         else:
             from ...models.simulate import Plant
-            _PLANTS[key] = Plant(config)
+            _PLANTS[key] = Plant(config, **dict(options))
     return _PLANTS[key]
 
 
-def warm_plant(config, chash: str, mooring: str) -> float:
+def warm_plant(config, chash: str, mooring: str, options: tuple = ()) -> float:
     """Build (load) the plant on this worker ahead of its first task; returns the seconds."""
     t0 = time.perf_counter()
-    plant_for(config, chash, mooring)
+    plant_for(config, chash, mooring, options)
     return time.perf_counter() - t0
 
 
