@@ -120,7 +120,10 @@ fault_size_m = 250
     ("[campaign]\nsettle = 100", "campaign.settle"),
     ("[campaign]\ncalibration_runs = 0", "campaign.calibration_runs"),
     ("[detectors.paper]\nfar = 2", "detectors.paper.far"),
-    ("[detectors.cusum]\nh = 5", "detectors.cusum"),
+    ("[detectors.glr]\nwindow = 5", "detectors.glr"),
+    ("[detectors.cusum]\nh = 5", "detectors.cusum.h"),
+    ("[detectors.cusum]\ntarget_years = 0", "detectors.cusum.target_years"),
+    ("[factors]\nmooring = 'moorpy'", "factors.mooring"),
     ("[sea]\nhs = 1", "design.sea"),
 ])
 def test_bad_designs_name_the_factor(text, parameter):
@@ -274,6 +277,115 @@ def test_results_do_not_depend_on_the_number_of_workers(two_workers, tmp_path):
             assert np.array_equal(x, y, equal_nan=True), c       # bit for bit
         else:
             assert list(x) == list(y), c
+
+
+TWO_DETECTORS = """
+[campaign]
+name = "two-detectors"
+settle_s = 100
+calibration_duration_s = 600
+[detectors.cusum]
+target_years = 1
+[factors]
+duration_s = 400
+fault_time_s = 300
+wave_seed = 3
+detector = ["paper", "cusum"]
+fault_kind = ["none", "fairlead"]
+fault_line = 2
+"""
+
+
+def test_cusum_detector_beside_the_papers(client, tmp_path, config):
+    """detector = ["paper", "cusum"]: one calibration for both; the CUSUM's threshold is
+    fd.cusum.calibrate_cusum's on the calibration runs whitened by their own statistics
+    (recomputed here), no false alarm in the healthy run (a one-year budget), line 2's break
+    found within the paper's 1.4 s ... 10 s, its row fields filled and consistent."""
+    from fowtfd import fd
+    from fowtfd.fd.cusum import SECONDS_PER_YEAR, calibrate_cusum
+    from fowtfd.linearize import linearize
+    from fowtfd.observer import design_observer
+    from fowtfd.studies.paper import calibration_residuals
+
+    d = parse_design(TWO_DETECTORS, name="test")
+    assert len(d.tasks) == 4 and len(d.calibrations) == 1
+    s = run_campaign(d, tmp_path / "c", client=client, progress=False)
+    assert s["ok"] == 4 and s["calibrations"] == 1
+    df = load_results(tmp_path / "c").set_index(["detector", "fault_kind"])
+    cu, pa = df.loc[("cusum", "none")], df.loc[("paper", "none")]
+    assert math.isnan(pa["cusum_max_nats"]) and math.isnan(cu["paper_d_mean"])
+    # the threshold, independently: the same calibration runs, whitened, calibrated
+    obs = design_observer(linearize(config, 16.0), dt=0.1)
+    z = calibration_residuals(config, obs, 16.0, seed=1, runs=2, duration_s=600.0,
+                              settle_s=100.0)
+    st = fd.calibrate(z)
+    d2 = [np.einsum("ki,ij,kj->k", r - st.z_mean, st.sigma_inv, r - st.z_mean) for r in z]
+    ref = calibrate_cusum(d2, 0.1, 3, target_mtbfa_s=SECONDS_PER_YEAR)
+    assert cu["threshold"] == pytest.approx(ref.threshold, rel=1e-9)
+    assert cu["cusum_extrapolation_factor"] == pytest.approx(SECONDS_PER_YEAR / 1000.0)
+    assert cu["cusum_calibration_hours"] == pytest.approx(1000.0 / 3600)
+    # the tail scale is 1 nat when the increments are the true LLR (Wald); d2 is nearly
+    # chi-square here, so near 1 (measured 0.97)
+    assert 0.5 < cu["cusum_beta_nats"] < 2
+    # healthy: below the threshold all along
+    assert cu["false_alarms_before_fault"] == 0 and cu["false_alarms_per_hour"] == 0.0
+    assert 0 < cu["cusum_max_nats"] < cu["threshold"] and math.isnan(cu["cusum_first_alarm_s"])
+    assert cu["d_max_before_fault"] == cu["cusum_max_nats"] and not cu["detected"]
+    # line 2 parted at 300 s: found, the first alarm is the detection
+    cf = df.loc[("cusum", "fairlead")]
+    assert cf["detected"] and 0 < cf["detection_time_s"] <= 10.0
+    assert cf["cusum_first_alarm_s"] == pytest.approx(300.0 + cf["detection_time_s"])
+    assert cf["d_max_after_fault"] > cf["threshold"] and cf["false_alarms_before_fault"] == 0
+    assert df.loc[("paper", "fairlead")]["detected"]
+
+
+def _seed_and_max(plant, spec, scale):
+    run = plant.run(wind=16.0, duration_s=60.0, hs=2.66, tp=7.42, seed=spec)
+    return spec, scale * run.outputs["surge"], run.outputs["pitch"]
+
+
+def test_engine_in_process_and_on_workers_bit_identical(client, config):
+    """The studies' engine: runs in this process (workers = 1, no dask) and on the dask
+    workers of a scheduler (the --scheduler path; each worker builds its own plant) give the
+    same results bit for bit, in the order of the specs, with a shared object shipped once."""
+    from fowtfd.studies.campaign.runs import Engine, PlantSpec
+    ps = PlantSpec.of(config)
+    with Engine(ps, workers=1) as local:
+        assert local.client is None and local.where == "in this process"
+        a = list(local.map(_seed_and_max, [5, 3, 4], local.share(2.0)))
+    with Engine(ps, scheduler=client.scheduler.address) as remote:
+        assert remote.workers == 2
+        b = list(remote.map(_seed_and_max, [5, 3, 4], remote.share(2.0)))
+    assert [r[0] for r in b] == [5, 3, 4]
+    for x, y in zip(a, b):
+        assert np.array_equal(x[1], y[1]) and np.array_equal(x[2], y[2])
+    assert not np.array_equal(a[0][1], a[1][1])           # the seeds differ
+    with pytest.raises(InputError, match="--jobs"):
+        Engine(ps, workers=2, scheduler=client.scheduler.address)
+
+
+MOORDYN = """
+[campaign]
+settle_s = 20
+calibration_runs = 1
+calibration_duration_s = 40
+[factors]
+mooring = "moordyn"
+duration_s = 40
+"""
+
+
+def test_moordyn_task(client, tmp_path):
+    """The mooring factor: a (short) task on MoorDyn's lumped-mass lines, plant built on the
+    worker, calibrated on MoorDyn runs too."""
+    pytest.importorskip("moordyn")
+    s = run_campaign(parse_design(MOORDYN, name="md"), tmp_path / "md", client=client,
+                     progress=False)
+    df = load_results(tmp_path / "md")
+    assert s["ok"] == 1, df["error"].tolist()
+    r = df.iloc[0]
+    assert r["mooring"] == "moordyn" and r["plant_status"] == "ok" and r["threshold"] > 0
+    assert r["false_alarms_per_hour"] >= 0 and math.isfinite(r["d_max_before_fault"])
 
 
 KILL = SMALL.replace("wave_seed = [1, 2]", "wave_seed = {{start = 1, stop = 4}}").replace(

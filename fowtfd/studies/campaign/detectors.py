@@ -13,15 +13,16 @@ the run to the detector named by the task's ``detector`` factor.  A detector
 * evaluates one run (:class:`RunContext`): :meth:`Detector.evaluate` returns its columns and the
   time series to save with ``save_series``.
 
-A second detector is one more subclass and one :func:`register` call::
+Two are registered: ``paper`` (:class:`PaperDetector`) and ``cusum`` (:class:`CusumDetector`).
+Another is one more subclass and one :func:`register` call::
 
-    class Cusum(Detector):
-        name = "cusum"
-        settings = {"h": (float, 5.0, 0.0, None), "drift": (float, 0.5, 0.0, None)}
-        columns = {"cusum_h": "float64"}
+    class Glr(Detector):
+        name = "glr"
+        settings = {"window": (int, 100, 1, None)}
+        columns = {"glr_max": "float64"}
         def calibrate(self, settings, data): ...
         def evaluate(self, settings, state, ctx): ...
-    register(Cusum())
+    register(Glr())
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ import numpy as np
 from ... import fd
 from ...errors import InputError
 
-__all__ = ["Detector", "PaperDetector", "DETECTORS", "register", "CalibrationData", "RunContext",
+__all__ = ["Detector", "PaperDetector", "CusumDetector", "DETECTORS", "register", "CalibrationData", "RunContext",
            "STANDARD_COLUMNS", "standard_columns"]
 
 #: the columns every detector fills (name -> type), see docs/campaign.md
@@ -159,6 +160,62 @@ class PaperDetector(Detector):
         return cols, {"d": d, "alarm": out["alarm"], "z": out["z"]}
 
 
+class CusumDetector(Detector):
+    """The sequential test of :mod:`fowtfd.fd.cusum` (Page's CUSUM of the covariance-change LLR,
+    Basseville & Nikiforov) on the task observer's residual whitened by the healthy calibration
+    runs' statistics (``d2 = (z - mu)^T Sigma^-1 (z - mu)``, the square of the paper detector's
+    ``d``), its threshold set for one false alarm per ``target_years`` of operation by
+    :func:`~fowtfd.fd.cusum.calibrate_cusum` from the same calibration runs (extrapolated; the
+    factor is in the row).  The CUSUM starts at ``settle_s``; an alarm is ``g > threshold``.
+
+    The scheduled wind-estimating observer of ``fowtfd study turbulence`` whitens with its own
+    innovation covariance instead; here the observer is the task's, as for ``paper``."""
+
+    name = "cusum"
+    settings = {"target_years": (float, 1.0, 1e-9, 1e6),
+                "variance_ratio": (float, 4.0, 1.000001, 1e6),
+                "tail_fraction": (float, 0.1, 1e-3, 1.0),
+                "min_tail": (int, 20, 2, 100000)}
+    columns = {"cusum_max_nats": "float64",           # largest g in [settle_s, end)
+               "cusum_first_alarm_s": "float64",      # first g > threshold after settle_s [s]
+               "cusum_beta_nats": "float64",          # the fitted exponential tail scale
+               "cusum_extrapolation_factor": "float64",   # budget / calibration time
+               "cusum_calibration_hours": "float64"}
+
+    def calibrate(self, settings, data):
+        from ...fd.cusum import SECONDS_PER_YEAR, calibrate_cusum
+        stats = fd.calibrate(list(data.residuals))
+        d2 = [np.einsum("ki,ij,kj->k", z - stats.z_mean, stats.sigma_inv, z - stats.z_mean)
+              for z in data.residuals]
+        params = calibrate_cusum(d2, data.dt, len(stats.z_mean),
+                                 variance_ratio=settings["variance_ratio"],
+                                 target_mtbfa_s=settings["target_years"] * SECONDS_PER_YEAR,
+                                 tail_fraction=settings["tail_fraction"],
+                                 min_tail=settings["min_tail"])
+        return stats, params
+
+    def evaluate(self, settings, state, ctx):
+        from ...fd.cusum import cusum, first_alarm
+        from ...observer import DetectorParams
+        stats, params = state
+        det = DetectorParams(z_mean=stats.z_mean, sigma_inv=stats.sigma_inv,
+                             threshold=float("inf"))
+        out = ctx.observer.with_detector(det).run(ctx.U, ctx.Y)
+        d2 = out["d"] ** 2
+        d2[out["status"] == 1] = np.nan           # no measurement update: the CUSUM holds
+        k0 = ctx.k_settle
+        g = np.zeros(len(d2))
+        g[k0:] = cusum(d2[k0:], params.p, params.variance_ratio)
+        cols = standard_columns(g, params.threshold, ctx)
+        first = first_alarm(g, params.threshold, k0)
+        cols.update(cusum_max_nats=float(np.max(g[k0:])) if len(g) > k0 else math.nan,
+                    cusum_first_alarm_s=math.nan if first is None else first * ctx.dt,
+                    cusum_beta_nats=params.beta,
+                    cusum_extrapolation_factor=params.extrapolation_factor,
+                    cusum_calibration_hours=params.healthy_seconds / 3600)
+        return cols, {"g": g, "d2": d2, "z": out["z"]}
+
+
 DETECTORS: dict[str, Detector] = {}
 
 
@@ -173,3 +230,4 @@ def register(detector: Detector) -> Detector:
 
 
 register(PaperDetector())
+register(CusumDetector())

@@ -68,11 +68,13 @@ def _call(fn, pspec: PlantSpec, spec, *shared):
 class Engine:
     """Where a study's runs go (module docstring); a context manager that closes its cluster.
 
-    ``local_plant``: the plant to use in this process (``workers = 1``), if the caller has built
-    it already (else :meth:`PlantSpec.plant`)."""
+    ``workers``: 1 for this process; ``None`` (one per core) or N for a LocalCluster; ``None``
+    with ``scheduler``.  ``local_plant``: the plant to use in this process (``workers = 1``), if
+    the caller has built it already (else :meth:`PlantSpec.plant`)."""
 
-    def __init__(self, plant: PlantSpec, *, workers: int | None = 1, scheduler: str | None = None,
-                 connect_timeout: float = 10.0, local_plant=None, window: int | None = None):
+    def __init__(self, plant: PlantSpec, *, workers: int | None = None,
+                 scheduler: str | None = None, connect_timeout: float = 10.0,
+                 local_plant=None, window: int | None = None):
         from .runner import connect
         self.pspec, self.client, self.cluster = plant, None, None
         self._local = local_plant
