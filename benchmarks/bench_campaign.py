@@ -16,10 +16,17 @@
   (sampled every 20 ms by psutil), the rows on disk, and the 1,000-row table in memory
   (pyarrow ``nbytes``) and the time to load it.
 
+* ``memory_short_runs``: 1,000 real tasks (plant, observer, detector, row), short ones (30 s
+  runs, 10 s settling; 250 wave seeds x healthy / line 1 parted x the paper and CUSUM
+  detectors) on a fresh 2-worker LocalCluster started by ``run_campaign`` as ``fowtfd campaign
+  run`` does: the resident memory of the client (with the scheduler and nannies) and of the two
+  worker processes, after 100 rows and at the end, peaks, and the growth per 1,000 tasks.
+
 ``machine_parallelism_*``: 2 x (a CPU loop alone) / (two at once), measured before and after: 2.0
 on two idle cores, less when other jobs share the machine (the speed-up cannot exceed it).
 
-Run: ``.venv/bin/python benchmarks/bench_campaign.py`` (about 3 minutes on 2 cores).
+Run: ``.venv/bin/python benchmarks/bench_campaign.py`` (about 4 minutes on 2 cores;
+``--parts memory`` for the short-run memory campaign alone, ``--parts paper,overhead`` without).
 Targets: speed-up >= 1.8x on 2 cores, overhead < 50 ms per task, bounded client memory.
 """
 
@@ -47,6 +54,22 @@ wave_seed = {start = 1, stop = 40}
 fault_kind = "fairlead"
 fault_line = 1
 fault_time_s = 1500
+"""
+
+#: 1,000 real but short tasks: 250 wave seeds x healthy / line 1 parted at 20 s x the two
+#: detectors, 30 s runs (10 s settling), one calibration of two 200 s runs for both detectors
+SHORT = """
+[campaign]
+name = "bench-short-1000"
+settle_s = 10
+calibration_duration_s = 200
+[factors]
+duration_s = 30
+wave_seed = {start = 1, stop = 250}
+detector = ["paper", "cusum"]
+fault_kind = ["none", "fairlead"]
+fault_line = 1
+fault_time_s = 20
 """
 
 TINY = """
@@ -85,6 +108,85 @@ class PeakRSS:
     def __exit__(self, *exc):
         self._stop.set()
         self._t.join()
+
+
+class TreeRSS:
+    """The resident memory of this process and of its children (the LocalCluster's worker
+    processes), and the rows written, every ``every`` seconds."""
+
+    def __init__(self, rows_dir: Path, every: float = 0.25):
+        import psutil
+        self.proc, self.rows_dir, self.every = psutil.Process(), rows_dir, every
+        self.samples = []           # (seconds, rows, client MB, workers MB, workers)
+        self._stop = threading.Event()
+        self._t = threading.Thread(target=self._run, daemon=True)
+        self.t0 = time.perf_counter()
+
+    def _sample(self):
+        import psutil
+        own = self.proc.memory_info().rss
+        kids = 0
+        procs = self.proc.children(recursive=True)
+        for c in procs:
+            try:
+                kids += c.memory_info().rss
+            except psutil.Error:
+                pass
+        rows = sum(1 for _ in os.scandir(self.rows_dir)) if self.rows_dir.is_dir() else 0
+        self.samples.append((time.perf_counter() - self.t0, rows, own / 2**20, kids / 2**20,
+                             len(procs)))
+
+    def _run(self):
+        while not self._stop.is_set():
+            self._sample()
+            time.sleep(self.every)
+
+    def __enter__(self):
+        self._t.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._t.join()
+        self._sample()
+
+    def at_rows(self, n: int):
+        """The first sample with at least ``n`` rows written."""
+        return next((s for s in self.samples if s[1] >= n), self.samples[-1])
+
+
+def memory_short_runs(tmp: Path) -> dict:
+    """1,000 real short tasks (:data:`SHORT`, no time series) on a fresh 2-worker LocalCluster
+    (:func:`fowtfd.studies.campaign.runner.connect`, as ``fowtfd campaign run``): the memory of
+    the client and of the workers after 100 rows and at the end, and their peaks."""
+    from fowtfd.studies.campaign import load_results, parse_design, run_campaign
+    design = parse_design(SHORT, name="bench")
+    out = tmp / "short"
+    with TreeRSS(out / "rows") as mem:
+        s = run_campaign(design, out, workers=2, progress=False)
+    df = load_results(out)
+    # the end: the first sample with every row written (before the cluster is closed)
+    early, last = mem.at_rows(100), mem.at_rows(len(design.tasks))
+    peak_c = max(x[2] for x in mem.samples)
+    peak_w = max(x[3] for x in mem.samples if x[4] > 0)
+    disk = sum(p.stat().st_size for p in (out / "rows").glob("*.parquet"))
+    return {"tasks": len(design.tasks), "ok": int((df["status"] == "ok").sum()),
+            "workers": 2, "wall_s": round(s["wall_s"], 1),
+            "task_wall_mean_ms": round(1e3 * float(df["wall_time_s"].mean()), 1),
+            "client_mb_before": round(mem.samples[0][2], 1),
+            "client_mb_after_100_rows": round(early[2], 1),
+            "client_mb_at_end": round(last[2], 1), "client_mb_peak": round(peak_c, 1),
+            "workers_mb_after_100_rows": round(early[3], 1),
+            "workers_mb_at_end": round(last[3], 1), "workers_mb_peak": round(peak_w, 1),
+            "growth_mb_per_1000_tasks_client": round(
+                (last[2] - early[2]) / max(last[1] - early[1], 1) * 1000, 1),
+            "growth_mb_per_1000_tasks_workers": round(
+                (last[3] - early[3]) / max(last[1] - early[1], 1) * 1000, 1),
+            "rows_on_disk_mb": round(disk / 2**20, 2),
+            "note": "real plant runs, 30 s each (10 s settling): the memory does not depend on "
+                    "the run length but on the number of tasks; the workers' figure is the sum "
+                    "of the two worker processes (each holds its compiled plant and the "
+                    "calibration)"}
 
 
 def _spin(n=6_000_000):
@@ -133,15 +235,23 @@ def task_phase(df):
     return (end.max() - start.min()).total_seconds()
 
 
-def main():
+def main(parts=("paper", "overhead", "memory")):
     from fowtfd.studies.campaign import load_results
     from fowtfd.studies.campaign.store import NONDETERMINISTIC
 
     tmp = Path(tempfile.mkdtemp(prefix="fowtfd_bench_campaign_"))
     res = {"benchmark": "campaign", "machine": platform.machine(), "cpus": os.cpu_count(),
-           "python": platform.python_version()}
+           "python": platform.python_version(), "parts": list(parts)}
     res["machine_parallelism_before"] = parallelism()
     res["load_average_before"] = os.getloadavg()[0]
+    if "memory" in parts:
+        res["memory_short_runs"] = memory_short_runs(tmp)
+    if "paper" not in parts and "overhead" not in parts:
+        res["machine_parallelism_after"] = parallelism()
+        res["load_average_after"] = os.getloadavg()[0]
+        shutil.rmtree(tmp, ignore_errors=True)
+        print(json.dumps(res, default=str))
+        return
     runs = {}
     for w in (1, 2):
         r = campaign(PAPER, tmp / f"paper_{w}", w)
@@ -204,4 +314,10 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    import argparse
+    ap = argparse.ArgumentParser(description="campaign benchmark (one JSON object on stdout)")
+    ap.add_argument("--parts", default="paper,overhead,memory",
+                    help="comma-separated: paper (40 runs on 1 and 2 workers, needs overhead "
+                    "too), overhead (1,000 trivial tasks), memory (1,000 short real tasks)")
+    a = ap.parse_args()
+    main(tuple(a.parts.split(",")))
