@@ -238,14 +238,17 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                                if workers == 1 else "starting dask workers"), progress)
     engine = Engine(PlantSpec.of(config, mooring, **options), workers=workers,
                     scheduler=scheduler)
-    results = _plant_runs(engine, specs, wind, duration_s, progress, inflow)
-
-    db = load_database()
-    _log("identification (cached after the first run)", progress)
-    ident = identification_for(db)
-    _log(f"linearizing at {wind} m/s", progress)
-    lin = linearize(config, wind, ident=ident, db=db)
-    obs = design_observer(lin, dt=dt)
+    try:        # once the runs are consumed, the generator closes the engine
+        results = _plant_runs(engine, specs, wind, duration_s, progress, inflow)
+        db = load_database()
+        _log("identification (cached after the first run)", progress)
+        ident = identification_for(db)
+        _log(f"linearizing at {wind} m/s", progress)
+        lin = linearize(config, wind, ident=ident, db=db)
+        obs = design_observer(lin, dt=dt)
+    except BaseException:
+        engine.close()
+        raise
 
     # --- calibration
     stats = fd.calibrate([_observe(next(results), obs, seed, 1000 + i, sensor_noise,
