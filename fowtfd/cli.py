@@ -349,8 +349,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "as read or with its steady induction bias removed (anemometer-ntf), or the "
                    "constant mean of its operating point")
     g.add_argument("--jobs", type=int, default=None, metavar="N", help="plant runs on a dask "
-                   "LocalCluster of N worker processes (default: one per CPU; 1: in this "
-                   "process, no dask); the results do not depend on N")
+                   "LocalCluster of N worker processes (1: in this process, no dask; default: "
+                   "one per CPU for 16 runs or more, else 1); the results do not depend on N")
     g.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="run the plant "
                    "runs on this dask scheduler's workers instead (docs/campaign.md)")
     g.add_argument("--no-c-check", action="store_true",

@@ -24,7 +24,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -180,7 +179,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     from ..linearize import linearize
     from ..models.hydro.database import load_database
     from ..observer import design_observer
-    from .campaign.runs import Engine, PlantSpec
+    from .campaign.runs import Engine, PlantSpec, default_workers
 
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
@@ -195,8 +194,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     if scheduler is not None and jobs is not None:
         raise InputError("--jobs", jobs, "not with --scheduler (the cluster's workers are "
                          "started by dask worker or dask-jobqueue)")
-    jobs = (os.cpu_count() or 1) if jobs is None else jobs
-    if not (isinstance(jobs, int) and 1 <= jobs <= 1024):
+    if jobs is not None and not (isinstance(jobs, int) and 1 <= jobs <= 1024):
         raise InputError("--jobs", jobs, "an integer in [1, 1024]")
     cases = load_cases(list(lines), theta, config.mooring.n_lines)
     if observer_wind not in WIND_SOURCES:
@@ -214,7 +212,6 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     if mooring not in ("quasi-static", "moordyn"):
         raise InputError("--mooring", mooring, "'quasi-static' or 'moordyn'")
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     dt = config.plant.output_step_s
     k_settle, k_fault = int(round(settle_s / dt)), int(round(fault_time_s / dt))
 
@@ -233,12 +230,14 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                   for i in range(healthy_runs)})
     options = dict(segments=segments, dt_internal=moordyn_dt, grounded_m=grounded_m,
                    anchor_fault=anchor_fault) if mooring == "moordyn" else {}
-    workers = None if scheduler is not None else max(1, min(jobs, len(specs)))
+    workers = None if scheduler is not None else \
+        default_workers(len(specs)) if jobs is None else max(1, min(jobs, len(specs)))
     _log("the plant runs: " + ("in this process (the plant compiled once, cached)"
                                if workers == 1 else "starting dask workers"), progress)
     engine = Engine(PlantSpec.of(config, mooring, **options), workers=workers,
                     scheduler=scheduler)
     try:        # once the runs are consumed, the generator closes the engine
+        out.mkdir(parents=True, exist_ok=True)
         results = _plant_runs(engine, specs, wind, duration_s, progress, inflow)
         db = load_database()
         _log("identification (cached after the first run)", progress)

@@ -30,7 +30,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -127,7 +126,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     from ..models.simulate import Plant
     from ..observer import design_observer
     from ..observer.scheduled import design_scheduled_observer
-    from .campaign.runs import Engine, PlantSpec
+    from .campaign.runs import Engine, PlantSpec, default_workers
 
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
@@ -145,8 +144,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     if scheduler is not None and jobs is not None:
         raise InputError("--jobs", jobs, "not with --scheduler (the cluster's workers are "
                          "started by dask worker or dask-jobqueue)")
-    jobs = (os.cpu_count() or 1) if jobs is None else jobs
-    if not (isinstance(jobs, int) and 1 <= jobs <= 1024):
+    if jobs is not None and not (isinstance(jobs, int) and 1 <= jobs <= 1024):
         raise InputError("--jobs", jobs, "an integer in [1, 1024]")
     if preview is not None:
         if preview not in ("perfect", "radar", "none"):
@@ -180,7 +178,8 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     k_settle = int(round(settle_s / plant.dt))
     n_runs = len(winds) * (calibration_runs + healthy_runs + len(FAULTS) * fault_seeds)
     engine = Engine(PlantSpec.of(config), local_plant=plant, scheduler=scheduler,
-                    workers=None if scheduler else max(1, min(jobs, n_runs)))
+                    workers=None if scheduler else default_workers(n_runs) if jobs is None
+                    else max(1, min(jobs, n_runs)))
     try:
         ctx = engine.share({"config": config, "sobs": sobs, "paper_obs": paper_obs,
                             "duration_s": duration_s, "class": turbulence_class,

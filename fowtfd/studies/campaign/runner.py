@@ -65,8 +65,11 @@ def connect(scheduler: str | None = None, workers: int | None = None,
     # on the loopback interface only, the HTTP server (and dashboard) on a free port; without
     # dask's MALLOC_TRIM_THRESHOLD_=65536 in the workers: a fixed trim threshold switches off
     # glibc's adaptive mmap threshold, every large numpy array is then mapped and unmapped, and
-    # a plant run takes twice its CPU time (measured: 2.2 s against 1.1 s)
-    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+    # a plant run takes twice its CPU time (measured: 2.2 s against 1.1 s); and without the
+    # workers' statistical profiler (a stack sample every 10 ms, the dashboard's "Profile"):
+    # it took 20 % of a plant run's CPU (1.8 s against 1.5 s on a busy machine)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+                          "distributed.worker.profile.enabled": False}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                host="127.0.0.1", dashboard_address="127.0.0.1:0",
                                silence_logs=logging.ERROR)

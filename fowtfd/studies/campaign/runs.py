@@ -38,7 +38,23 @@ from dataclasses import dataclass, field
 from .design import config_hash
 from .task import plant_for
 
-__all__ = ["PlantSpec", "Engine"]
+__all__ = ["PlantSpec", "Engine", "default_workers", "MIN_RUNS_FOR_CLUSTER"]
+
+#: below this many runs a study runs in its own process unless told otherwise (``--jobs``):
+#: starting a LocalCluster's workers (spawn, imports, each one's plant: ~2.5 s of CPU per
+#: worker, measured) costs more than spreading a few 1-2 s runs saves.  Measured on the
+#: (shared, busy) 2-core machine, ``fowtfd study paper`` (7 runs): 20.5-25.5 s in-process
+#: against 34-37 s on 2 workers (docs/campaign.md)
+MIN_RUNS_FOR_CLUSTER = 16
+
+
+def default_workers(runs: int) -> int:
+    """The studies' default ``--jobs``: 1 (this process) for fewer than
+    :data:`MIN_RUNS_FOR_CLUSTER` runs, else one worker per core (at most one per run)."""
+    import os
+    if runs < MIN_RUNS_FOR_CLUSTER:
+        return 1
+    return max(1, min(os.cpu_count() or 1, runs))
 
 
 @dataclass(frozen=True)
