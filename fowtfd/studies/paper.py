@@ -107,13 +107,21 @@ def calibration_residuals(config: Config, obs, wind: float, *, seed: int = 1, ru
     """Observer residuals of ``runs`` healthy plant runs (seeds ``seed + 1000 + i``)."""
     from ..models.simulate import Plant
     plant = plant if plant is not None else Plant(config)
-    k = int(round(settle_s / plant.dt))
     out = []
     for i in range(runs):
         _log(f"healthy calibration run {i + 1}/{runs} (seed {seed + 1000 + i})", progress)
-        run = plant.run(wind=wind, duration_s=duration_s, seed=seed + 1000 + i, **SEA)
-        out.append(_observe(run, obs, seed, 1000 + i, sensor_noise)[2]["z"][k:])
+        out.append(calibration_residual(plant, obs, wind, i, seed=seed, duration_s=duration_s,
+                                        settle_s=settle_s, sensor_noise=sensor_noise))
     return out
+
+
+def calibration_residual(plant, obs, wind: float, i: int, *, seed: int = 1,
+                         duration_s: float = 1600.0, settle_s: float = 200.0,
+                         sensor_noise: bool = True):
+    """The ``i``-th run of :func:`calibration_residuals` alone (its residual after settling)."""
+    run = plant.run(wind=wind, duration_s=duration_s, seed=seed + 1000 + i, **SEA)
+    k = int(round(settle_s / plant.dt))
+    return _observe(run, obs, seed, 1000 + i, sensor_noise)[2]["z"][k:]
 
 
 def _observe(run, obs, seed: int, run_id: int, sensor_noise: bool, wind_source: str = "rews"):

@@ -93,13 +93,10 @@ def calibrate(spec) -> Calibration:
     try:
         from ...linearize import linearize
         from ...observer import design_observer
-        from ..paper import calibration_residuals
         plant = plant_for(spec.config, spec.config_hash, spec.mooring)
         lin = linearize(spec.config, spec.wind_m_s)
         obs = design_observer(lin, dt=plant.dt)
-        z = calibration_residuals(spec.config, obs, spec.wind_m_s, seed=spec.seed,
-                                  runs=spec.runs, plant=plant, duration_s=spec.duration_s,
-                                  settle_s=spec.settle_s, sensor_noise=spec.sensor_noise)
+        z = _calibration_runs(spec, obs, plant)
         data = CalibrationData(observer=obs, residuals=tuple(z), dt=plant.dt)
         states = {(name, dset): DETECTORS[name].calibrate(dict(dset), data)
                   for name, dset in spec.detectors}
@@ -114,6 +111,31 @@ def calibrate(spec) -> Calibration:
             _CALIBRATIONS.pop(next(iter(_CALIBRATIONS)))
         _CALIBRATIONS[spec.key] = cal
     return cal
+
+
+def _calibration_run(spec, obs, i: int):
+    from ..paper import calibration_residual
+    plant = plant_for(spec.config, spec.config_hash, spec.mooring)
+    return calibration_residual(plant, obs, spec.wind_m_s, i, seed=spec.seed,
+                                duration_s=spec.duration_s, settle_s=spec.settle_s,
+                                sensor_noise=spec.sensor_noise)
+
+
+def _calibration_runs(spec, obs, plant) -> list:
+    """The calibration's healthy runs: on a dask worker spread over the cluster's workers (dask's
+    tasks-from-tasks pattern, ``worker_client``: the calibration is the serial part every task of
+    its key waits for), else one after another here.  The same residuals either way."""
+    try:
+        from distributed import get_worker, worker_client
+        get_worker()
+    except (ImportError, ValueError):
+        return [_calibration_run(spec, obs, i) for i in range(spec.runs)]
+    with worker_client() as client:
+        if spec.runs < 2 or len(client.nthreads()) < 2:
+            return [_calibration_run(spec, obs, i) for i in range(spec.runs)]
+        futures = [client.submit(_calibration_run, spec, obs, i, pure=False, priority=150)
+                   for i in range(spec.runs)]
+        return client.gather(futures)
 
 
 def _fault(task):
