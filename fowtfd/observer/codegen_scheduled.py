@@ -243,7 +243,7 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
     double rn[NS], g0, g1;
     int nlon = 0;
 #endif
-    int i, n, j, c, ok = 1;
+    int i, n, j, c, ok = 1, status = 0;
     locate(s->vs, &i, &a, &c);
     s->outside += c;
     b = 1.0 - a;
@@ -322,31 +322,26 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
     if (ok < 0 || n < NX) {          /* absurd finite inputs: restart at the operating point */
         for (n = 0; n < NX; ++n) s->x[n] = xo[n];
         s->x[NX - 1] = s->vs;
-        *d2 = q;
-        *g = s->g;
-        *alarm = s->g > THRESHOLD;
-        s->k += 1;
-        return 3;
+        status = 3;
+    } else {
+        s->vs += BETA * (s->x[NX - 1] - s->vs);
+        if (ok == 0) {
+            status = 1;
+        } else {
+            if (s->k >= SETTLE) {
+                s->g += C1 * q - C0;
+                if (s->g < 0.0) s->g = 0.0;
+            }
+#if NONLINEAR
+            if (!nlon) status = 2;
+#endif
+        }
     }
     *d2 = q;
-    s->vs += BETA * (s->x[NX - 1] - s->vs);
-    if (ok == 0) {
-        *g = s->g;
-        *alarm = s->g > THRESHOLD;
-        s->k += 1;
-        return 1;
-    }
-    if (ok > 0 && s->k >= SETTLE) {
-        s->g += C1 * q - C0;
-        if (s->g < 0.0) s->g = 0.0;
-    }
     *g = s->g;
     *alarm = s->g > THRESHOLD;
     s->k += 1;
-#if NONLINEAR
-    if (!nlon) return 2;
-#endif
-    return 0;
+    return status;
 }
 
 void fowtfd_sched_run(fowtfd_sched_state *s, long n, const double *u, const double *y,
@@ -362,11 +357,13 @@ void fowtfd_sched_run(fowtfd_sched_state *s, long n, const double *u, const doub
 
 def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000) -> dict:
     """Write ``fowtfd_sched.h`` and ``fowtfd_sched.c`` for ``sobs`` and its CUSUM
-    (:class:`fowtfd.fd.cusum.CusumParams`) into ``out_dir``."""
+    (:class:`fowtfd.fd.cusum.CusumParams`; None: the residuals only, never an alarm) into
+    ``out_dir``."""
     import math
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    r = cusum_params.variance_ratio
+    r = 4.0 if cusum_params is None else cusum_params.variance_ratio
+    threshold = 1e300 if cusum_params is None else cusum_params.threshold
     G, n, m = sobs.B.shape
     p = sobs.C.shape[0]
     head = (_HEADER.replace("@NX@", str(n)).replace("@NU@", str(m)).replace("@NY@", str(p))
@@ -374,7 +371,7 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000)
     consts = (f"static const double BETA = {float(sobs.dt / sobs.schedule_filter_s).hex()};\n"
               f"static const double C1 = {float(0.5 * (1 - 1 / r)).hex()};\n"
               f"static const double C0 = {float(0.5 * p * math.log(r)).hex()};\n"
-              f"static const double THRESHOLD = {float(cusum_params.threshold).hex()};\n"
+              f"static const double THRESHOLD = {float(threshold).hex()};\n"
               f"static const long SETTLE = {int(settle_steps)};\n"
               f"static const double RESET_D2 = {RESET_D2.hex()};\n")
     tables = "".join(_arr(k, v) for k, v in (

@@ -152,15 +152,9 @@ class ScheduledObserver:
         process, cached by its source's hash): ``z``, ``d2`` (NaN where the update was skipped),
         ``wind_hat``, ``outside_envelope``; agrees with :meth:`run` to 1e-12
         (``tests/test_scheduled_observer.py``) at a fifth of its time."""
-        from ..fd.cusum import CusumParams
         from .codegen_scheduled import build_scheduled
         if "lib" not in self.meta:          # the CUSUM is not used here: no threshold needed
-            none = CusumParams(p=len(self.output_names), variance_ratio=4.0,
-                               threshold=float(np.finfo(float).max), target_mtbfa_s=1.0,
-                               beta=1.0, u=0.0,
-                               rate_above_u_per_s=0.0, healthy_seconds=0.0, excursions=0,
-                               extrapolation_factor=0.0, max_healthy=0.0)
-            self.meta["lib"] = build_scheduled(self, none)
+            self.meta["lib"] = build_scheduled(self, None)
         v = float(np.median(self.winds) if wind0 is None else wind0)
         c = self.meta["lib"].run(U, Y, v, wind=wind)
         d2 = np.where((c["status"] == 0) | (c["status"] == 2), c["d2"], np.nan)
@@ -318,7 +312,8 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                               schedule_filter_s: float = 10.0,
                               preview_error_std_m: float = 0.0, preview_error_scale: float = 1.0,
                               nonlinear: bool = True, wind_known: bool = False,
-                              ident=None, db=None, progress=None) -> ScheduledObserver:
+                              ident=None, db=None, progress=None,
+                              linear_models: dict | None = None) -> ScheduledObserver:
     """Linearize at every wind of ``winds`` and design each point's wind-estimating Kalman
     predictor; ``nonlinear`` (default) adds the nonlinear prediction (module docstring).
 
@@ -333,7 +328,9 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     prediction, 3 everywhere holds the same runs below 10 nats (``docs/detection_turbulence.md``).
     The wind state's process noise is its shaping filter's, ``2 sigma_R^2 dt / tau``;
     ``wind_known``: none, for a constant wind that is given (the paper's conditions: start the
-    observer at it, ``run(..., wind0=...)``, and the wind state stays there)."""
+    observer at it, ``run(..., wind0=...)``, and the wind state stays there).
+    ``linear_models``: a dict that holds (and receives) the linear model of each grid wind, so
+    that designs of the same configuration on the same grid linearize once."""
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import database_for
@@ -351,7 +348,12 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     for v in winds:
         if progress:
             progress(f"linearizing at {v:g} m/s")
-        lin = linearize(config, float(v), ident=ident, db=db)
+        if linear_models is not None and float(v) in linear_models:
+            lin = linear_models[float(v)]
+        else:
+            lin = linearize(config, float(v), ident=ident, db=db)
+            if linear_models is not None:
+                linear_models[float(v)] = lin
         wm = rews_wind_model(config, float(v), turbulence_class)
         Ad, Bd, C, keep, Aa, Ba, Gam = _augment(lin, wm, dt)
         n = Ad.shape[0]

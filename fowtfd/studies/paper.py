@@ -78,7 +78,7 @@ def _ntf(config, wind: float) -> float:
 
 
 def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
-             wind_source: str = "rews"):
+             wind_source: str = "rews", m=None):
     """Observer inputs U (blade pitch, wind, generator torque, previewed elevation) and
     measurements Y (``obs.output_names``), all read from the configured instruments
     (:mod:`fowtfd.models.sensors`; noise-free with ``sensor_noise=False``).
@@ -87,12 +87,14 @@ def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
     wind (the paper's assumption), ``anemometer`` the nacelle anemometer as read,
     ``anemometer-ntf`` the same divided by the steady nacelle transfer function of the operating
     point (its mean induction bias removed, as a calibrated anemometer is), ``mean`` the constant
-    wind of the observer's operating point."""
+    wind of the observer's operating point.  ``m``: the run's readings if already taken (the
+    same seeds and preview horizon), not taken again."""
     from ..models.sensors import measure, noiseless
     if wind_source not in WIND_SOURCES:
         raise InputError("--observer-wind", wind_source, f"one of {', '.join(WIND_SOURCES)}")
-    s = run.config.sensors if sensor_noise else noiseless(run.config.sensors)
-    m = measure(run, s, seed=seed, run_id=run_id, preview_horizon_s=obs.delay_s)
+    if m is None:
+        s = run.config.sensors if sensor_noise else noiseless(run.config.sensors)
+        m = measure(run, s, seed=seed, run_id=run_id, preview_horizon_s=obs.delay_s)
     wind = {"rews": lambda: run.wind, "anemometer": lambda: m["anemometer"],
             "anemometer-ntf": lambda: m["anemometer"] / _ntf(run.config, float(obs.u_op[1])),
             "mean": lambda: np.full(len(run.time), obs.u_op[1])}[wind_source]()

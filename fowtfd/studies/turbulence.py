@@ -85,18 +85,19 @@ def _one(spec):
     Y = np.column_stack([m[n] for n in sobs.output_names])
     o = sobs.run_compiled(U, Y, wind0=wind)          # the generated C library
     k0 = c["k_settle"]
+    obs = c["paper_obs"][wind]
+    same = m if obs.delay_s == sobs.delay_s else None    # the readings, taken once
     given = {}
     for src in GIVEN_SOURCES:                        # the same observer told the wind
-        wv = measured(run, c["paper_obs"][wind], seed, run_id, True, src)[0][:, 1]
+        wv = measured(run, obs, seed, run_id, True, src, m=same)[0][:, 1]
         given[src] = c["sobs_given"].run_compiled(U, Y, wind0=wind, wind=wv)["d2"]
     out = {"spec": {k: v for k, v in spec.items() if k != "fault"}, "status": run.status,
            "fault": str(fault) if fault else "", "d2": o["d2"].astype(np.float64),
            "outside_envelope": o["outside_envelope"],
            "wind_error_std": float(np.std(o["wind_hat"][k0:] - run.wind[k0:])),
            "rews_std": float(np.std(run.wind[k0:])), "paper": {}, "new_given": given}
-    obs = c["paper_obs"][wind]
     for src in PAPER_SOURCES:
-        Up, Yp = measured(run, obs, seed, run_id, True, src)
+        Up, Yp = measured(run, obs, seed, run_id, True, src, m=same)
         out["paper"][src] = obs.run(Up, Yp)["d"].astype(np.float64)
     if fault and "tension" in c:
         i = fault.line - 1
@@ -177,18 +178,20 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     _log(f"designing the scheduled wind-estimating observer ({lo:g}-{hi:g} m/s, preview "
          f"'{s.wave_preview}', {observer_model} prediction)", progress)
     # the linear observer needs the cautious process noise near rated (design's docstring)
+    lins: dict = {}                      # linearized once for both designs
     sobs = design_scheduled_observer(config, winds=schedule_winds,
                                      turbulence_class=turbulence_class,
                                      ident=ident, db=db, preview_error_std_m=math.sqrt(var_e),
                                      preview_error_scale=10.0, nonlinear=not linear,
-                                     near_rated_scale=10.0 if linear else None)
+                                     near_rated_scale=10.0 if linear else None,
+                                     linear_models=lins)
     _log("the same observer told the wind (no wind state noise), and their C libraries", progress)
     sobs_given = design_scheduled_observer(config, winds=schedule_winds,
                                            turbulence_class=turbulence_class, ident=ident, db=db,
                                            preview_error_std_m=math.sqrt(var_e),
                                            preview_error_scale=10.0, nonlinear=not linear,
                                            near_rated_scale=10.0 if linear else None,
-                                           wind_known=True)
+                                           wind_known=True, linear_models=lins)
     for so in (sobs, sobs_given):                 # built before the workers start
         so.run_compiled(np.zeros((1, 3)), np.zeros((1, 3)))
     paper_obs, tension = {}, {}
@@ -285,8 +288,10 @@ def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True):
     from .paper import PAPER_CASES
     cfg = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
                                                                   wave_preview="perfect"))
+    lins: dict = {}
     variants = {v: design_scheduled_observer(cfg, winds=range(13, 20), ident=ident, db=db,
-                                             nonlinear=nonlinear, wind_known=v == "wind_known")
+                                             nonlinear=nonlinear, wind_known=v == "wind_known",
+                                             linear_models=lins)
                 for v in ("wind_estimated", "wind_known")}
     k0, kf = int(round(200.0 / plant.dt)), int(round(1500.0 / plant.dt))
     out = {}
