@@ -21,19 +21,24 @@ after every call.
 The step is the one of :meth:`fowtfd.observer.Observer.step_function`: ``y_hat = C x``,
 ``z = y - y_op - y_hat``, ``x+ = [A B L] [x; u - u_op; valid z]`` and the Mahalanobis distance of
 ``z``.  The tables are hexadecimal floating literals (the Python numbers bit for bit, or rounded
-once to float with ``float32``); ``[A B L]`` is stored in blocks of ``RB`` rows, column-major
-inside a block, so that the product is ``n + m + p`` updates of ``RB`` contiguous accumulators: a
-fixed-length loop without a reduction, which compilers vectorise at ``-O2`` with no fast-math
+once to float with ``float32``); ``[[A B L]; C [A B L]]`` is stored in blocks of ``RB`` rows
+(the last one 8 or 16), column-major inside a block and only the runs of columns that are not
+all zero in it, so that the product is one update of ``RB`` contiguous accumulators per column:
+a fixed-length loop without a reduction, which compilers vectorise at ``-O2`` with no fast-math
 (the summation order of every row is the plain column order, so a vectorised build and a scalar
-one, e.g. a Cortex-M4F's, give the same bits).  CasADi's SX code of the same function (one
-straight-line multiply-add per matrix entry, every entry an immediate) cost 3.4 instructions per
-multiply-add and would not fit a microcontroller's flash; ``benchmarks/bench_observer.py``
-measures this one.
+one, e.g. a Cortex-M4F's, give the same bits).  The product reads the state where it is (``x``)
+and the inputs' deviations and the residual from ``w``; the finiteness checks are sums (of
+``v * 0`` for the inputs and the residual, of the new state for the overflow reset), one branch
+each.  CasADi's SX code of the same function (one straight-line multiply-add per matrix entry,
+every entry an immediate) cost 3.4 instructions per multiply-add and would not fit a
+microcontroller's flash; ``benchmarks/bench_observer.py`` measures this one (1.90 at the
+shipped 45 states, docs/embedded.md).
 """
 
 from __future__ import annotations
 
 import ctypes
+import math
 import os
 import tempfile
 from dataclasses import dataclass
@@ -50,36 +55,56 @@ __all__ = ["generate", "CompiledObserver", "build"]
 STRICT = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2")
 
 
-#: rows per block of the state update: 16 accumulators (eight SSE2 / four AVX registers of
-#: doubles, sixteen of a Cortex-M4F's 32 single registers), a fixed-length axpy per column
-RB = 16
+#: rows per block of the state update: 24 accumulators (twelve of SSE2's sixteen registers of
+#: doubles, six AVX, three AVX-512; 24 of a Cortex-M4F's 32 single registers), a fixed-length
+#: axpy per column.  The rows are padded to a multiple of ``RALIGN`` (an AVX-512 vector of
+#: doubles), so the last block may have 8 or 16 rows.
+RB = 24
+RALIGN = 8
+
+
+def _runs(keep, n):
+    """The kept columns as runs ``(first, count)`` of consecutive columns, none crossing ``n``
+    (the state and ``[u - u_op; z]`` are separate arrays)."""
+    runs = []
+    for j in np.flatnonzero(keep):
+        j = int(j)
+        if runs and runs[-1][0] + runs[-1][1] == j and j != n:
+            runs[-1][1] += 1
+        else:
+            runs.append([j, 1])
+    return runs
 
 
 def _layout(obs):
     """``G = [[A B L]; C [A B L]]`` (``n + p`` rows: the new state and its predicted output),
-    padded with zero rows to ``NP``, a multiple of ``RB``; per block of ``RB`` rows the columns
-    that are not all zero (a third of ``[A B L]`` is exact zeros: the excitation and radiation
-    states' blocks), each as ``RB`` contiguous numbers.  Returns ``(NP, strips, cols, start)``."""
+    padded with zero rows to ``NP``, a multiple of ``RALIGN``, in blocks of ``RB`` rows (the
+    last one shorter); per block the runs of columns that are not all zero in it (a third of
+    the full model's ``[A B L]`` is exact zeros: the excitation and radiation states' blocks),
+    each column as the block's rows, contiguous.  Returns ``(NP, sizes, strips, runs, rstart)``."""
     n, m, p = obs.n, obs.B.shape[1], obs.C.shape[0]
     G = np.hstack([obs.A, obs.B, obs.L])
     rows = np.vstack([G, obs.C @ G])
-    nb = -(-(n + p) // RB)
-    full = np.zeros((nb * RB, n + m + p))
+    NP = -(-(n + p) // RALIGN) * RALIGN
+    full = np.zeros((NP, n + m + p))
     full[:n + p] = rows
-    strips, cols, start = [], [], [0]
-    for b in range(nb):
-        blk = full[b * RB:(b + 1) * RB]
-        keep = np.flatnonzero(np.any(blk != 0, axis=0))
-        strips.append(blk[:, keep].T)              # [column][row]
-        cols.extend(int(j) for j in keep)
-        start.append(len(cols))
-    return nb * RB, np.concatenate(strips), np.array(cols), np.array(start)
+    sizes = [RB] * (NP // RB) + ([NP % RB] if NP % RB else [])
+    strips, runs, rstart, r0 = [], [], [0], 0
+    for size in sizes:
+        blk = full[r0:r0 + size]
+        r0 += size
+        block_runs = _runs(np.any(blk != 0, axis=0), n) or [[0, 1]]     # zeros: one column
+        for j, c in block_runs:
+            strips.append(blk[:, j:j + c].T.ravel())          # [column][row]
+        runs.extend(block_runs)
+        rstart.append(len(runs))
+    return NP, sizes, np.concatenate(strips), np.array(runs).ravel(), np.array(rstart)
 
 
 def _tables(obs, float32: bool) -> str:
     p = obs.C.shape[0]
     det = obs.detector or DetectorParams.none(p)
-    NP, strips, cols, start = _layout(obs)
+    NP, _, strips, runs, rstart = _layout(obs)
     has_det = bool(np.isfinite(det.threshold))
     thr = float(det.threshold) if has_det else 0.0
     tab = lambda name, v: c_table(name, v, float32=float32)          # noqa: E731
@@ -91,58 +116,97 @@ def _tables(obs, float32: bool) -> str:
             + tab("FOWTFD_Z_MEAN", det.z_mean) + tab("FOWTFD_SIGMA_INV", det.sigma_inv)
             + tab("FOWTFD_THRESHOLD", [thr])
             + f"static const int FOWTFD_HAS_DETECTOR = {int(has_det)};\n"
-            + ints("FOWTFD_COL", cols, "unsigned short") + ints("FOWTFD_START", start, "int")
+            + "/* per block, runs of columns (first column of [x; u - u_op; z], count) */\n"
+            + ints("FOWTFD_RUN", runs, "unsigned short") + ints("FOWTFD_RSTART", rstart, "int")
             + tab("FOWTFD_G", strips))
 
 
-def _vector_kernel(nv: int, lanes: int) -> list:
-    """The block's accumulators as ``nv`` vectors of ``lanes`` numbers (GNU C vector types)."""
-    v = [f"v{i}" for i in range(nv)]
-    gs = [f"g{i}" for i in range(nv)]
-    out = ["        fowtfd_vec " + ", ".join(f"{x} = {{0}}" for x in v) + ", " + ", ".join(gs) + ";",
-           "        for (k = FOWTFD_START[b]; k < FOWTFD_START[b + 1]; ++k, g += RB) {",
-           "            const fowtfd_real wj = w[FOWTFD_COL[k]];"]
-    out += [f"            memcpy(&{gs[i]}, g + {i * lanes}, sizeof {gs[i]});" for i in range(nv)]
-    out += [f"            {v[i]} += {gs[i]} * wj;" for i in range(nv)]
-    out.append("        }")
-    out += [f"        memcpy(o + {i * lanes}, &{v[i]}, sizeof {v[i]});" for i in range(nv)]
+def _kernel(size: int, lanes: int) -> list:
+    """The block of ``size`` rows: its accumulators as ``size / lanes`` vectors of ``lanes``
+    numbers (GNU C vector types; ``lanes == 1``: scalars), one axpy per column of its runs, two
+    columns per iteration (the loop's own instructions halved; each row still adds its terms in
+    column order).  Adds the rows to ``*sum`` (the overflow check) and returns the next
+    block's table."""
+    nv = size // lanes
+    a = [f"a{i}" for i in range(nv)]
+    t = [f"t{i}" for i in range(nv)]
+
+    def axpy(w, off, indent):
+        return ([f"{indent}memcpy(&{t[i]}, g + {off + i * lanes}, sizeof {t[i]});"
+                 for i in range(nv)] + [f"{indent}{a[i]} += {t[i]} * {w};" for i in range(nv)])
+    out = [f"static const fowtfd_real *fowtfd_block{size}(const fowtfd_real *g, "
+           "const fowtfd_real *x, const fowtfd_real *v,",
+           "                                       int r, int r_end, fowtfd_real *o, "
+           "fowtfd_vec *sum) {",
+           "    fowtfd_vec " + ", ".join(f"{x} = {{0}}" for x in a) + ", " + ", ".join(t) + ";",
+           "    do {                                   /* every block has a run */",
+           "        const int j = FOWTFD_RUN[2 * r];",
+           "        const fowtfd_real *wp = j < NX ? x + j : v + (j - NX);",
+           "        const fowtfd_real *const we = wp + FOWTFD_RUN[2 * r + 1];",
+           f"        for (; wp + 1 < we; wp += 2, g += {2 * size}) {{",
+           "            const fowtfd_real wj = wp[0], wk = wp[1];",
+           *axpy("wj", 0, "            "), *axpy("wk", size, "            "),
+           "        }",
+           "        if (wp < we) {",
+           "            const fowtfd_real wj = *wp;",
+           *axpy("wj", 0, "            "),
+           f"            g += {size};",
+           "        }",
+           "    } while (++r < r_end);"]
+    out += [f"    memcpy(o + {i * lanes}, &{a[i]}, sizeof {a[i]});" for i in range(nv)]
+    k = 1                                   # the rows' sum, pairwise in the dead accumulators
+    while k < nv:
+        out += [f"    {a[i]} += {a[i + k]};" for i in range(0, nv - k, 2 * k)]
+        k *= 2
+    out += ["    *sum += a0;", "    return g;", "}"]
     return out
 
 
-def _product(float32: bool) -> str:
+def _product(obs, float32: bool) -> str:
     """The block loop of the state update.  On a SIMD target of GCC or Clang (SSE2, AVX, AVX-512,
-    NEON) the ``RB`` accumulators are vectors of the target's width (GNU C ``vector_size``: in
+    NEON) the accumulators are vectors of the target's width (GNU C ``vector_size``: in
     registers whatever the tables hold, not left to the auto-vectoriser's cost model); elsewhere
-    (a Cortex-M4F, other compilers) ``RB`` named scalar accumulators.  Both add each row's terms
-    in the same order: the same bits."""
-    acc = [f"a{r}" for r in range(RB)]
+    (a Cortex-M4F, other compilers) named scalar accumulators.  Both add each row's terms in
+    the same order: the same bits."""
+    _, sizes, _, _, _ = _layout(obs)
     size = 4 if float32 else 8
-    scalar = ["        fowtfd_real " + ", ".join(f"{a} = 0" for a in acc) + ";",
-              "        for (k = FOWTFD_START[b]; k < FOWTFD_START[b + 1]; ++k, g += RB) {",
-              "            const fowtfd_real wj = w[FOWTFD_COL[k]];"]
-    for r0 in range(0, RB, 4):
-        scalar.append("            " + " ".join(f"{acc[r]} += g[{r}] * wj;"
-                                                for r in range(r0, min(r0 + 4, RB))))
-    scalar.append("        }")
-    for r0 in range(0, RB, 4):
-        scalar.append("        " + " ".join(f"o[{r}] = {acc[r]};" for r in range(r0, min(r0 + 4, RB))))
-    head = ["static void fowtfd_product(const fowtfd_real *w, fowtfd_real *xn) {",
-            "    int b, k;",
-            "    for (b = 0; b < NP / RB; ++b) {",
-            "        const fowtfd_real *g = FOWTFD_G + (long)FOWTFD_START[b] * RB;",
-            "        fowtfd_real *o = xn + b * RB;"]
-    tail = ["    }", "}"]
-    lines = ["/* [x+; C x+] = G w: per block of RB rows, one axpy of RB accumulators per column that",
-             " * is not zero in the block */",
+    full = sizes.count(RB)
+    rest = sizes[-1] if sizes[-1] != RB else 0
+    step = math.gcd(*sizes)               # a vector's lanes divide every block's rows
+    lines = ["/* [x+; C x+] = G [x; v]: per block of rows, one axpy of its accumulators per column",
+             " * that is not zero in the block; returns the sum of [x+; C x+] (a NaN or inf",
+             " * anywhere reaches it) */",
              "#if (defined(__GNUC__) || defined(__clang__)) && (defined(__SSE2__) || "
              "defined(__ARM_NEON)) \\", "    && !defined(FOWTFD_SCALAR)"]
-    for k, (cond, vbytes) in enumerate((("defined(__AVX512F__)", 64), ("defined(__AVX__)", 32),
-                                        (None, 16))):
-        lines.append(("#if " if k == 0 else "#elif " if cond else "#else") + (cond or ""))
+    variants = []
+    for cond, vbytes in (("defined(__AVX512F__)", 64), ("defined(__AVX__)", 32), (None, 16)):
         lanes = vbytes // size
-        lines += [f"typedef fowtfd_real fowtfd_vec __attribute__((vector_size({vbytes})));",
-                  *head, *_vector_kernel(RB // lanes, lanes), *tail]
-    lines += ["#endif", "#else", *head, *scalar, *tail, "#endif", ""]
+        while step % lanes:                 # float on AVX-512: 16 lanes do not divide 8 or 24
+            lanes //= 2
+        variants.append((cond, lanes))
+
+    def body(lanes):
+        calls = ([f"    for (b = 0; b < {full}; ++b)",
+                  f"        g = fowtfd_block{RB}(g, x, v, FOWTFD_RSTART[b], FOWTFD_RSTART[b + 1], "
+                  f"xn + b * {RB}, &sum);"] if full else [])
+        if rest:
+            calls += [f"    g = fowtfd_block{rest}(g, x, v, FOWTFD_RSTART[{full}], "
+                      f"FOWTFD_RSTART[{full + 1}], xn + {full * RB}, &sum);"]
+        return ([f"typedef fowtfd_real fowtfd_vec __attribute__((vector_size({lanes * size})));"
+                 if lanes > 1 else "typedef fowtfd_real fowtfd_vec;"]
+                + [line for s in sorted(set(sizes), reverse=True) for line in _kernel(s, lanes)]
+                + ["static fowtfd_real fowtfd_product(const fowtfd_real *x, const fowtfd_real *v, "
+                   "fowtfd_real *xn) {",
+                   "    const fowtfd_real *g = FOWTFD_G;",
+                   "    fowtfd_vec sum = {0};",
+                   f"    fowtfd_real lane[{lanes}], q = 0;",
+                   "    int b;", *calls,
+                   "    memcpy(lane, &sum, sizeof sum);",
+                   f"    for (b = 0; b < {lanes}; ++b) q += lane[b];", "    return q;", "}"])
+    for k, (cond, lanes) in enumerate(variants):
+        lines.append(("#if " if k == 0 else "#elif " if cond else "#else") + (cond or ""))
+        lines += body(lanes)
+    lines += ["#endif", "#else", *body(1), "#endif", ""]
     return "\n".join(lines)
 
 
@@ -185,8 +249,9 @@ typedef {real} fowtfd_real;
 /* The caller owns this (stack, static or anywhere): state and work arrays. */
 typedef struct {{
     fowtfd_real x[FOWTFD_OBSERVER_NX];      /* state estimate, deviation from the operating point */
-    fowtfd_real w[FOWTFD_OBSERVER_SZ_W];    /* [x; u - u_op; z] of the step, then the new state
-                                               and C times it (the next y_hat); padding */
+    fowtfd_real w[FOWTFD_OBSERVER_SZ_W];    /* [unused NX; u - u_op; z] of the step, then the
+                                               new state and C times it (the next y_hat);
+                                               padding */
     long iw[FOWTFD_OBSERVER_SZ_IW];         /* unused (kept for the layout of earlier versions) */
     long steps;                             /* steps taken since init/reset */
 }} fowtfd_observer_t;
@@ -225,7 +290,6 @@ _API = r"""
 #define NU FOWTFD_OBSERVER_NU
 #define NY FOWTFD_OBSERVER_NY
 #define NW (NX + NU + NY)
-#define RB @RB@
 
 static int fowtfd_finite(fowtfd_real v) { return v == v && v - v == 0; }  /* not NaN, not inf */
 
@@ -244,40 +308,38 @@ unsigned long fowtfd_observer_size(void) { return (unsigned long)sizeof(fowtfd_o
 @PRODUCT@
 int fowtfd_observer_step(fowtfd_observer_t *s, const fowtfd_real u[NU], const fowtfd_real y[NY],
                          fowtfd_real y_hat[NY], fowtfd_real z[NY], fowtfd_real *d, int *alarm) {
-    fowtfd_real *w = s->w;                 /* [x; u - u_op; z (0 when not valid)] */
+    fowtfd_real *v = s->w + NX;            /* [u - u_op; z (0 when not valid)] */
     fowtfd_real *xn = s->w + NW;           /* NP: the new state, C times it, zero padding */
-    fowtfd_real e[NY], q = 0, dd = 0;
-    int i, j, valid = 1, status = FOWTFD_OBSERVER_OK, al = 0;
+    fowtfd_real e[NY], q, nf = 0, dd = 0;
+    int i, status = FOWTFD_OBSERVER_OK, al = 0;
+    /* v * 0 is +-0 for a finite v, NaN for a NaN or inf: their sum says if all are finite */
     for (i = 0; i < NU; ++i) {
-        w[NX + i] = u[i] - FOWTFD_U_OP[i];
-        if (!fowtfd_finite(w[NX + i])) return FOWTFD_OBSERVER_BAD_U;
+        v[i] = u[i] - FOWTFD_U_OP[i];
+        nf += v[i] * 0;
     }
-    for (i = 0; i < NX; ++i) w[i] = s->x[i];
+    if (nf != 0) return FOWTFD_OBSERVER_BAD_U;
     /* y_hat = C x + y_op (C x computed with the state, last step); z = (y - y_op) - C x */
     for (i = 0; i < NY; ++i) {
         const fowtfd_real yh = xn[NX + i];
         y_hat[i] = yh + FOWTFD_Y_OP[i];
         z[i] = (y[i] - FOWTFD_Y_OP[i]) - yh;
-        if (!fowtfd_finite(z[i])) valid = 0;
+        nf += z[i] * 0;
     }
-    if (valid) {                           /* the Mahalanobis distance of z */
+    if (nf == 0) {                         /* the Mahalanobis distance of z */
         for (i = 0; i < NY; ++i) e[i] = z[i] - FOWTFD_Z_MEAN[i];
-        for (i = 0; i < NY; ++i)
-            for (j = 0; j < NY; ++j) q += e[i] * FOWTFD_SIGMA_INV[i * NY + j] * e[j];
+@DISTANCE@
         dd = q > 0 ? @SQRT@(q) : 0;
         al = FOWTFD_HAS_DETECTOR && dd > FOWTFD_THRESHOLD[0];
-        for (i = 0; i < NY; ++i) w[NX + NU + i] = z[i];
+        for (i = 0; i < NY; ++i) v[NU + i] = z[i];
     } else {
-        for (i = 0; i < NY; ++i) z[i] = w[NX + NU + i] = 0;
+        for (i = 0; i < NY; ++i) z[i] = v[NU + i] = 0;
         status = FOWTFD_OBSERVER_BAD_Y;
     }
-    if (d) *d = dd;                        /* outputs first: nothing but the product is live */
-    if (alarm) *alarm = al;                /* across its loop (the vectoriser's choices stay */
-    s->steps++;                            /* the same whatever the tables hold) */
-    fowtfd_product(w, xn);                 /* [x+; C x+] = G w */
-    q = 0;
-    for (i = 0; i < NP; ++i) q += xn[i];   /* a NaN or inf anywhere reaches the sum */
-    if (!fowtfd_finite(q)) {                             /* overflow (absurd but finite inputs): start again */
+    if (d) *d = dd;
+    if (alarm) *alarm = al;
+    s->steps++;
+    q = fowtfd_product(s->x, v, xn);       /* [x+; C x+] = G [x; v], q their sum */
+    if (!fowtfd_finite(q)) {               /* overflow (absurd but finite inputs): start again */
         for (i = 0; i < NP; ++i) xn[i] = 0;
         status = FOWTFD_OBSERVER_RESET;
     }
@@ -298,11 +360,19 @@ void fowtfd_observer_run(fowtfd_observer_t *s, long n, const fowtfd_real *u, con
 """
 
 
+def _distance(p: int) -> str:
+    """``q = e' S^-1 e`` written out term by term (``p`` is a few outputs), in the order of the
+    double loop over ``i`` then ``j``."""
+    terms = [f"e[{i}] * FOWTFD_SIGMA_INV[{i * p + j}] * e[{j}]" for i in range(p) for j in range(p)]
+    return "\n".join(f"        q {'=' if k == 0 else '+='} {t};" for k, t in enumerate(terms))
+
+
 def _source(obs, float32: bool) -> str:
     return ("/* fowtfd observer: the step (generated by fowtfd; see fowtfd_observer.h). */\n"
             "#include <math.h>\n#include <string.h>\n#include \"fowtfd_observer.h\"\n\n" + _tables(obs, float32)
-            + _API.replace("@RB@", str(RB)).replace("@SQRT@", "sqrtf" if float32 else "sqrt")
-            .replace("@PRODUCT@", _product(float32)))
+            + _API.replace("@SQRT@", "sqrtf" if float32 else "sqrt")
+            .replace("@PRODUCT@", _product(obs, float32))
+            .replace("@DISTANCE@", _distance(obs.C.shape[0])))
 
 
 _MAIN = r"""/* Example: run the observer for a few samples at the operating point (built by make). */
