@@ -312,12 +312,12 @@ int fowtfd_observer_step(fowtfd_observer_t *s, const fowtfd_real u[NU], const fo
     fowtfd_real *xn = s->w + NW;           /* NP: the new state, C times it, zero padding */
     fowtfd_real e[NY], q, nf = 0, dd = 0;
     int i, status = FOWTFD_OBSERVER_OK, al = 0;
-    /* v * 0 is +-0 for a finite v, NaN for a NaN or inf: their sum says if all are finite */
+    /* v * 0 is +-0 for a finite v, NaN for a NaN or inf: their sum is finite iff all are */
     for (i = 0; i < NU; ++i) {
         v[i] = u[i] - FOWTFD_U_OP[i];
         nf += v[i] * 0;
     }
-    if (nf != 0) return FOWTFD_OBSERVER_BAD_U;
+    if (!fowtfd_finite(nf)) return FOWTFD_OBSERVER_BAD_U;
     /* y_hat = C x + y_op (C x computed with the state, last step); z = (y - y_op) - C x */
     for (i = 0; i < NY; ++i) {
         const fowtfd_real yh = xn[NX + i];
@@ -325,7 +325,7 @@ int fowtfd_observer_step(fowtfd_observer_t *s, const fowtfd_real u[NU], const fo
         z[i] = (y[i] - FOWTFD_Y_OP[i]) - yh;
         nf += z[i] * 0;
     }
-    if (nf == 0) {                         /* the Mahalanobis distance of z */
+    if (fowtfd_finite(nf)) {               /* the Mahalanobis distance of z */
         for (i = 0; i < NY; ++i) e[i] = z[i] - FOWTFD_Z_MEAN[i];
 @DISTANCE@
         dd = q > 0 ? @SQRT@(q) : 0;
