@@ -6,11 +6,14 @@ matrix-vector product); codegen and compile time.
 Builds: ``-O2`` (the Makefile's flags; instructions counted by valgrind's callgrind, stable on a
 noisy machine), ``-O3 -march=native`` (timed; callgrind cannot decode the AVX-512 this machine's
 native code uses, so its instructions are counted on ``-O3 -march=haswell``, AVX2, which valgrind
-runs) and the float32 library at ``-O2``.
+runs) and the float32 library at ``-O2``.  ``curve``: the same counts for the observer at other
+orders (``[observer] states``: 30, 60 and the full model, 0 = no truncation; ``--curve`` to
+choose, ``--curve ''`` for none), each beside numpy's fused product of its size.
 
 Prints one JSON object.  Run: ``.venv/bin/python benchmarks/bench_observer.py``.
 """
 
+import argparse
 import contextlib
 import io
 import json
@@ -72,7 +75,50 @@ def _measure(work: Path, label: str, flags, count: bool = True) -> dict:
     return {"flags": " ".join(flags), "ns_per_step": ns, "instructions_per_step": instr}
 
 
+def _numpy_fused_ns(n: int, width: int) -> float:
+    """The best numpy step: one fused product [A - LC, B, L] @ [x; u; y] of the same size."""
+    rng = np.random.default_rng(0)
+    M = rng.normal(size=(n, width)) * 1e-2
+    v = np.zeros(width)
+    best = np.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        for _ in range(20000):
+            v[:n] = M @ v
+        best = min(best, (time.perf_counter() - t) / 20000)
+    return best * 1e9
+
+
+def _curve_point(root: Path, states: int) -> dict:
+    """The artifact at ``[observer] states = states`` (0: the full model): -O2 and -O3 AVX2
+    counted, -O3 -march=native timed."""
+    work = root / f"n{states}"
+    work.mkdir(parents=True)
+    cfg = work / "observer.toml"
+    cfg.write_text(f"[observer]\nstates = {states}\n")
+    js = _codegen(work, "--config", str(cfg))
+    (work / "bench.c").write_text(HARNESS)
+    n, m, p = js["states"], len(js["inputs"]), len(js["outputs"])
+    macs = n * (n + m + p)
+    row = {"config_states": states, "states": n, "multiply_adds": macs}
+    for label, flags, count in (("O2", ["-O2"], True),
+                                ("O3_haswell", ["-O3", "-march=haswell"], True),
+                                ("O3_native", ["-O3", "-march=native"], False)):
+        r = _measure(work, label, flags, count=count)
+        row[f"{label}_ns_per_step"] = r["ns_per_step"]
+        if count:
+            row[f"{label}_instructions_per_step"] = r["instructions_per_step"]
+            row[f"{label}_instructions_per_multiply_add"] = (
+                None if r["instructions_per_step"] is None else r["instructions_per_step"] / macs)
+    row["numpy_fused_ns_per_step"] = _numpy_fused_ns(n, n + m + p)
+    return row
+
+
 def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--curve", default="30,60,0",
+                    help="observer orders ([observer] states; 0 = the full model) also counted")
+    args = ap.parse_args()
     root = Path(tempfile.mkdtemp(prefix="fowtfd_obs_bench_"))
     work, work32 = root / "f64", root / "f32"
     t0 = time.perf_counter()
@@ -95,16 +141,8 @@ def main():
     for b in builds.values():
         b["instructions_per_multiply_add"] = (None if b["instructions_per_step"] is None
                                               else b["instructions_per_step"] / macs)
-    # the best numpy step: one fused product [A - LC, B, L] @ [x; u; y] (same size)
-    rng = np.random.default_rng(0)
-    M = rng.normal(size=(n, n + m + p)) * 1e-2
-    v = np.zeros(n + m + p)
-    best = np.inf
-    for _ in range(5):
-        t = time.perf_counter()
-        for _ in range(20000):
-            v[:n] = M @ v
-        best = min(best, (time.perf_counter() - t) / 20000)
+    best = _numpy_fused_ns(n, n + m + p) * 1e-9
+    curve = [_curve_point(root, int(k)) for k in args.curve.split(",") if k.strip()]
     print(json.dumps({
         "benchmark": "observer_step", "artifact": "fowtfd codegen (detector included)",
         "states": n, "inputs": m, "outputs": p, "multiply_adds": macs,
@@ -115,7 +153,7 @@ def main():
         "target_instructions_per_multiply_add": 2.0,
         "numpy_fused_ns_per_step": best * 1e9,
         "fowtfd_codegen_seconds": t_codegen,     # linearize, calibrate on 2 plant runs, write
-        "make_seconds": t_make, "target_make_s": 10.0,
+        "make_seconds": t_make, "target_make_s": 10.0, "curve": curve,
         "library_c_bytes": (work / "fowtfd_observer.c").stat().st_size,
         "machine": platform.processor() or platform.machine(), "cpus": os.cpu_count()}))
     shutil.rmtree(root, ignore_errors=True)
