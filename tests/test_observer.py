@@ -137,6 +137,45 @@ def test_generated_files_build_strict_and_replay(obs, tmp_path):
     np.testing.assert_allclose(got[:, 3:6], ref["z"], rtol=1e-9, atol=1e-13)
 
 
+@pytest.mark.parametrize("n", [13, 22])
+def test_generated_c_block_layouts(obs, tmp_path, n):
+    """Orders whose rows end in a short block (13 states: one block of 16 rows; 22: 24 + 8) and
+    whose blocks have zero columns (runs of columns): the compiled C against the numpy observer,
+    and the scalar build (-DFOWTFD_SCALAR, the Cortex-M4F's code) against the vectorised one
+    bit for bit."""
+    import dataclasses
+    rng = np.random.default_rng(n)
+    A = rng.normal(size=(n, n)) * 0.3 / np.sqrt(n)
+    A[:, n // 3:n // 2] = 0
+    A[n // 2:, :n // 4] = 0
+    B = rng.normal(size=(n, 4)) * 1e-3
+    B[:, 1] = 0
+    C = rng.normal(size=(3, n))
+    C[:, n // 3:n // 2] = 0
+    L = rng.normal(size=(n, 3)) * 0.01
+    small = dataclasses.replace(obs, A=A, B=B, C=C, L=L, x_op=np.zeros(n))
+    assert np.max(np.abs(np.linalg.eigvals(A - L @ C))) < 0.5          # a stable error
+    U = obs.u_op + rng.normal(size=(300, 4)) * [0.01, 0.5, 1e3, 1.0]
+    Y = obs.y_op + rng.normal(size=(300, 3)) * [1e-3, 0.1, 1e-3]
+    Y[100, 1] = np.nan
+    ref = small.run(U, Y)
+    out = build(small).run(U, Y)
+    for k in ("y_hat", "z", "d"):
+        assert np.max(np.abs(out[k] - ref[k])) < 1e-10 * max(1.0, np.max(np.abs(ref[k]))), k
+    assert list(np.flatnonzero(out["status"])) == [100]
+    generate(small, tmp_path)
+    rows = "\n".join(" ".join(repr(float(v)) for v in np.r_[u, y]) for u, y in zip(U, Y))
+    got = []
+    for extra in ([], ["-DFOWTFD_SCALAR"]):
+        exe = tmp_path / f"replay{len(extra)}"
+        subprocess.run(["gcc", "-std=c99", "-O2", *extra, "-o", str(exe),
+                        str(tmp_path / "replay.c"), str(tmp_path / "fowtfd_observer.c"), "-lm"],
+                       check=True)
+        got.append(subprocess.run([str(exe)], input=rows, capture_output=True, text=True,
+                                  check=True).stdout)
+    assert got[0] == got[1] and got[0].count("\n") == 300
+
+
 def test_codegen_cli(tmp_path, capsys):
     from fowtfd.cli import main
     import json
