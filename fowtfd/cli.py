@@ -267,7 +267,9 @@ def _cmd_identify(args) -> dict:
     db = load_database(args.hydro) if args.hydro else database_for(load_config(args.config))
     print(f"[identify] {db.n_frequencies} frequencies from {args.hydro or 'the shipped database'}",
           file=sys.stderr)
-    result = identify(db, radiation_r2=args.radiation_r2, excitation_r2=args.excitation_r2)
+    method = args.method or db.metadata.get("identification", "default")
+    result = identify(db, radiation_r2=args.radiation_r2, excitation_r2=args.excitation_r2,
+                      method=method)
     result.to_hdf5(args.out)
     out = result.summary()
     if not out["targets"]["met"]:
@@ -462,9 +464,14 @@ def build_parser() -> argparse.ArgumentParser:
                        "ahead. Writes OUT (HDF5) and OUT with .png.")
     p.add_argument("--hydro", help="hydrodynamic database (default: the shipped TripleSpar one)")
     p.add_argument("--out", required=True, help="output HDF5 file, e.g. ident.h5")
-    p.add_argument("--radiation-r2", type=float, default=0.99, help="target fit per pair")
-    p.add_argument("--excitation-r2", type=float, default=0.995, help="target fit per DOF "
-                   "(0.995: the wave band within ~2 %% of the peak)")
+    p.add_argument("--radiation-r2", type=float, default=None, help="target fit per pair "
+                   "(default 0.99; compact 0.985)")
+    p.add_argument("--excitation-r2", type=float, default=None, help="target fit per DOF "
+                   "(default 0.995: the wave band within ~2 %% of the peak; compact 0.95)")
+    p.add_argument("--method", choices=("default", "compact"), default=None,
+                   help="compact: common-pole group fits balanced-truncated, frequency-domain "
+                   "excitation fits (docs/identify_compact.md); default: the database's choice "
+                   "(an imported OpenFAST deck asks for compact), else default")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     _common(p)
     p.set_defaults(func=_cmd_identify)

@@ -12,6 +12,13 @@ hydrodynamic database it was fitted to in the attribute ``hydro_fingerprint``
 
 :func:`identification_for` returns the identification of a database from a cache keyed by that
 fingerprint and the identification code's own hash (3 s the first time, milliseconds after).
+
+Two methods: ``"default"`` (pair fits, the paper's time-domain excitation procedure) and
+``"compact"`` (:mod:`.compact`: common-pole fits of each coupled group balanced-truncated and made
+passive, frequency-domain excitation fits with a delay chosen for the fewest states), which a
+database asks for with ``metadata["identification"] = "compact"`` (the OpenFAST importer writes
+it: on the IEA 15 MW deck it beats the deck's own state-space files with fewer states,
+docs/identify_compact.md).
 """
 
 from __future__ import annotations
@@ -26,11 +33,13 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..io import atomic_path, provenance
+from .compact import fit_excitation_compact, fit_radiation_compact
 from .excitation import ExcitationModel, fit_excitation
 from .radiation import RadiationModel, fit_radiation, retardation_frf
 
 __all__ = ["Identification", "identify", "fit_radiation", "fit_excitation", "RadiationModel",
-           "ExcitationModel", "load_identification", "identification_for"]
+           "ExcitationModel", "load_identification", "identification_for", "METHODS",
+           "fit_radiation_compact", "fit_excitation_compact"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +50,7 @@ class Identification:
     hydro_fingerprint: str = ""
     stored_summary: dict | None = None      # the summary of a loaded file (fits are not stored)
     targets: tuple = (0.99, 0.995)          # the radiation and excitation R^2 aimed at
+    method: str = "default"                 # or "compact" (module docstring)
 
     def summary(self) -> dict:
         if self.stored_summary is not None:
@@ -50,7 +60,8 @@ class Identification:
         missed = [f"radiation {i + 1}{j + 1}" for (i, j), f in r.fits.items()
                   if r.pair_r2.get((i, j), f.r2) < rt]
         missed += [f"excitation {k}" for k, v in e.fit_r2.items() if v < et]
-        return {"targets": {"radiation_r2": rt, "excitation_r2": et, "met": not missed,
+        return {"method": self.method,
+                "targets": {"radiation_r2": rt, "excitation_r2": et, "met": not missed,
                             "missed": missed},
                 "radiation": {"states": r.states, "states_before_reduction": r.fitted_states,
                               "pairs": {f"{i + 1}{j + 1}": {
@@ -133,17 +144,30 @@ class Identification:
         return Path(path)
 
 
-def identify(db, *, radiation_r2: float = 0.99, excitation_r2: float = 0.995) -> Identification:
-    """Radiation and excitation models of ``db``.  The excitation target is 0.995, above the
-    issue's 0.97: at 0.97 the surge and pitch fits are off by up to 7 % of their peak in the wave
-    band (the linear model's wave response by up to 25 % at single frequencies); at 0.995 by
-    2.4 %, for 9 more states (39)."""
+METHODS = {"default": (0.99, 0.995), "compact": (0.985, 0.95)}   # their default R^2 targets
+
+
+def identify(db, *, radiation_r2: float | None = None, excitation_r2: float | None = None,
+             method: str = "default", excitation_delay_s: float | None = None) -> Identification:
+    """Radiation and excitation models of ``db`` by ``method`` (module docstring); targets
+    ``None`` take the method's defaults (:data:`METHODS`).  The default method's excitation
+    target is 0.995, above the issue's 0.97: at 0.97 the surge and pitch fits are off by up to
+    7 % of their peak in the wave band (the linear model's wave response by up to 25 % at single
+    frequencies); at 0.995 by 2.4 %, for 9 more states (39).  ``excitation_delay_s`` fixes the
+    excitation model's preview (default: chosen by the method)."""
+    if method not in METHODS:
+        raise ConfigError(f"identification method {method!r}: expected one of {sorted(METHODS)}")
+    rt = METHODS[method][0] if radiation_r2 is None else radiation_r2
+    et = METHODS[method][1] if excitation_r2 is None else excitation_r2
     t0 = time.perf_counter()
-    rad = fit_radiation(db, target_r2=radiation_r2)
-    exc = fit_excitation(db, target_r2=excitation_r2)
+    if method == "compact":
+        rad = fit_radiation_compact(db, target_r2=rt)
+        exc = fit_excitation_compact(db, target_r2=et, delay_s=excitation_delay_s)
+    else:
+        rad = fit_radiation(db, target_r2=rt)
+        exc = fit_excitation(db, target_r2=et, delay_s=excitation_delay_s)
     return Identification(radiation=rad, excitation=exc, seconds=time.perf_counter() - t0,
-                          hydro_fingerprint=db.fingerprint(),
-                          targets=(radiation_r2, excitation_r2))
+                          hydro_fingerprint=db.fingerprint(), targets=(rt, et), method=method)
 
 
 def load_identification(path: str | Path, db=None) -> Identification:
@@ -169,7 +193,7 @@ def load_identification(path: str | Path, db=None) -> Identification:
                           f"{fp or 'missing'}, this database {db.fingerprint()}): run fowtfd "
                           "identify --hydro on this database")
     return Identification(radiation=rad, excitation=exc, seconds=0.0, hydro_fingerprint=fp,
-                          stored_summary=summary)
+                          stored_summary=summary, method=summary.get("method", "default"))
 
 
 def _code_hash() -> str:
@@ -180,16 +204,19 @@ def _code_hash() -> str:
     return h.hexdigest()[:12]
 
 
-def identification_for(db) -> Identification:
-    """The identification of ``db``, from the cache if this code fitted it before."""
+def identification_for(db, method: str | None = None) -> Identification:
+    """The identification of ``db``, from the cache if this code fitted it before; ``method``
+    ``None``: the one the database asks for (``metadata["identification"]``, else default)."""
     from ..codegen import cache_dir
-    path = cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}.h5"
+    method = method or db.metadata.get("identification", "default")
+    tag = "" if method == "default" else f"_{method}"
+    path = cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}{tag}.h5"
     if path.exists():
         try:
             return load_identification(path, db)
         except ConfigError:
             path.unlink(missing_ok=True)
-    result = identify(db)
+    result = identify(db, method=method)
     path.parent.mkdir(parents=True, exist_ok=True)
     result.to_hdf5(path)
     return result

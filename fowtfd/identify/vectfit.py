@@ -20,7 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RationalModel", "vector_fit", "enforce_passivity", "passivity_grid", "r2_complex"]
+__all__ = ["RationalModel", "vector_fit", "vector_fit_common", "enforce_passivity", "passivity_grid",
+           "r2_complex"]
 
 
 @dataclass(frozen=True)
@@ -227,3 +228,45 @@ def enforce_passivity(model: RationalModel, omega: np.ndarray, h: np.ndarray,
     c = _residue_ls(_basis(1j * np.asarray(omega), model.poles), np.asarray(h) / scale,
                     np.ones(len(omega)), dc, passive_rows=rows)
     return RationalModel(poles=model.poles, residues=scale * _residues_from_coefficients(model.poles, c))
+
+
+def vector_fit_common(omega: np.ndarray, H: np.ndarray, order: int, *, n_iter: int = 30,
+                      zero_at_dc: bool = False, weights: np.ndarray | None = None
+                      ) -> list[RationalModel]:
+    """Fit the columns of ``H`` (N, m) with one set of ``order`` stable poles and a residue
+    vector per column (Gustavsen & Semlyen's vector fitting of a vector of responses: the
+    relocation step shares one weighting function ``sigma`` over all columns).  Each column is
+    scaled by ``weights[k] / ||H_k - mean H_k||``, so that with unit weights every column's
+    ``R^2`` counts alike.  Returns one :class:`RationalModel` per column (the same poles)."""
+    omega = np.asarray(omega, float)
+    H = np.asarray(H, complex)
+    N, m = H.shape
+    norm = np.sqrt(np.sum(np.abs(H - H.mean(axis=0)) ** 2, axis=0))
+    if not np.all(norm > 0):
+        raise ValueError("vector_fit_common: a column is constant")
+    cw = np.ones(m) if weights is None else np.asarray(weights, float)
+    Hn = H * (cw / norm)[None, :]
+    s = 1j * omega
+    poles = _initial_poles(omega, order)
+    for _ in range(n_iter):
+        Phi = _basis(s, poles)
+        n = Phi.shape[1]
+        M = np.zeros((N * m, m * n + n), complex)
+        for k in range(m):
+            M[k * N:(k + 1) * N, k * n:(k + 1) * n] = Phi
+            M[k * N:(k + 1) * N, m * n:] = -Hn[:, [k]] * Phi
+        x = _real_ls(M, Hn.T.ravel(), np.ones(N * m))
+        A, B, _ = RationalModel(poles, np.ones(len(poles), complex)).state_space()
+        new = _sorted_pairs(np.linalg.eigvals(A - B @ x[None, m * n:]))
+        done = np.allclose(np.sort_complex(new), np.sort_complex(poles), rtol=1e-10, atol=1e-14)
+        poles = new
+        if done:
+            break
+    Phi = _basis(s, poles)
+    dc = _basis(np.array([0j]), poles)[0].real if zero_at_dc else None
+    out = []
+    for k in range(m):
+        c = _residue_ls(Phi, Hn[:, k], np.ones(N), dc)
+        out.append(RationalModel(poles=poles, residues=(norm[k] / cw[k])
+                                 * _residues_from_coefficients(poles, c)))
+    return out

@@ -456,7 +456,10 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
                                                       / (rho_h * g)),
                              metadata={**db.metadata, "source": f"WAMIT {base.name}.1/.3/.hst "
                                        f"via {hdn} PotFile, WAMITULEN {ulen}, WaveDir {heading}",
-                                       "PtfmVol0": vol})
+                                       "PtfmVol0": vol,
+                                       # fewer states than the deck's own .ss/.ssexctn at a
+                                       # better fit (docs/identify_compact.md)
+                                       "identification": "compact"})
     files["WAMIT"] = str(base) + ".1/.3/.hst"
     drift = None
     if drift_src is not None:
