@@ -14,7 +14,8 @@ WAMIT file's own infinite-frequency added mass (HydroDyn's, and the one SS_Fitti
 fowtfd's compact fit makes no ``A_inf`` correction); ``K_all`` is the ``R^2`` of all 36 entries
 together (the pairs below the coupling threshold, which fowtfd models as zero, included).  Each
 excitation model is judged with its own delay (its input is the elevation that far ahead);
-``equal_delay`` is fowtfd's fit at the deck's 12 s.  ``--method`` (default ``compact``, the one
+``equal_delay`` is fowtfd's fit at the deck's 12 s; ``wave_band_error`` the largest error over
+0.3-1.5 rad/s relative to the largest ``|X|`` there.  ``--method`` (default ``compact``, the one
 the importer asks for) selects fowtfd's identification.  Prints one JSON object.
 
     PYTHONPATH=. python benchmarks/compare_openfast_ss.py [--method compact|default] [BASE]
@@ -66,6 +67,10 @@ def main(base: Path, method: str = "compact") -> dict:
     xt = of_e.frequency_response(w)[:, :, 0] * np.array([-1, 1, 1, 1, -1, 1])[None, :]
     exc = {DOF[d]: {"fowtfd": r2_complex(X[:, d], xo[:, d]),
                     "openfast": r2_complex(X[:, d], xt[:, d])} for d in (0, 2, 4)}
+    band = (w >= 0.3) & (w <= 1.5)         # the wave band: max |X - X_hat| / max |X| there
+    band_err = {DOF[d]: {who: float(np.abs(X[band, d] - H[band, d]).max()
+                                    / np.abs(X[band, d]).max())
+                         for who, H in (("fowtfd", xo), ("openfast", xt))} for d in (0, 2, 4)}
     eq = fit_excitation_compact(db, target_r2=METHODS["compact"][1],
                                 delay_s=of_e.time_offset_s)
     xq = eq.frequency_response(w)
@@ -85,7 +90,8 @@ def main(base: Path, method: str = "compact") -> dict:
                                        "openfast": of_e.time_offset_s},
                            "r2_min": {"fowtfd": worst(exc, "fowtfd"),
                                       "openfast": worst(exc, "openfast")},
-                           "dofs": exc, "equal_delay": equal},
+                           "dofs": exc, "wave_band_error_0.3_1.5": band_err,
+                           "equal_delay": equal},
             "seconds": time.perf_counter() - t0}
 
 

@@ -125,6 +125,7 @@ def test_data_files_round_trip(imported, cfg):
                 "hydrostatic_stiffness"):
         np.testing.assert_array_equal(getattr(db, key), getattr(ref, key))
     assert db.displaced_volume_m3 == 20206.34889
+    assert db.metadata["identification"] == "compact"       # docs/identify_compact.md
     # the .hst's C33 = rho g A_wp
     assert db.waterplane_area_m2 == pytest.approx(db.hydrostatic_stiffness[2, 2] / (1025 * 9.81))
     # rotor table: grid and radius as asked, coefficients finite, Cp max of a modern rotor

@@ -20,8 +20,9 @@ The lowest truncation order of the lowest pole count at which every pair's passi
 Excitation, per DOF: vector fitting of the causalized ``X_d(w) e^{-jw t_d}`` in the frequency
 domain (the ``R^2`` the identification is judged on), the lowest even order reaching ``target_r2``
 (or the best up to ``max_order``).  One delay ``t_d`` for all DOFs (the model has one input, the
-wave elevation ``t_d`` ahead): given, or the one of a 1 s grid up to the paper's causal delay
-(:func:`~fowtfd.identify.excitation.causal_delay`) at which the most DOFs reach the target with
+wave elevation ``t_d`` ahead): given, or the one of a 1 s grid up to 1.5 times the paper's
+causal delay (:func:`~fowtfd.identify.excitation.causal_delay`, whose 1 % threshold a smooth
+response crosses after it has started: 3.9 s for a 5 s advance) at which the most DOFs reach the target with
 the fewest states (ties: the best worst ``R^2``).  Heave's ``X3(0) = rho g A_wp`` needs no special treatment here: the fit is
 strictly proper and not forced through zero.
 """
@@ -196,7 +197,7 @@ def fit_excitation_compact(db, *, target_r2: float = 0.9, max_order: int = 20,
     w = db.omega
     if delay_s is None:
         t, x = impulse_response(w, X)
-        delays = np.arange(0.0, causal_delay(t, x, eps) + delay_step_s / 2, delay_step_s)
+        delays = np.arange(0.0, 1.5 * causal_delay(t, x, eps) + delay_step_s / 2, delay_step_s)
     else:
         delays = [float(delay_s)]
     best = None
