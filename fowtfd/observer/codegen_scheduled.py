@@ -12,10 +12,15 @@ overflows or whose ``d2`` exceeds ``RESET_D2`` (1e12: absurd finite inputs, no m
 the state at the operating point of the scheduling wind without an update (``status`` 3; the
 CUSUM holds), so the state is never non-finite nor absurd.  API::
 
-    void fowtfd_sched_init(fowtfd_sched_state *s, double wind0);
-    int  fowtfd_sched_step(fowtfd_sched_state *s, const double u[3], const double y[3],
-                           double y_hat[3], double z[3], double *d2, double *wind_hat,
-                           double *g, int *alarm);     /* returns the status */
+    void fowtfd_sched_init(fowtfd_sched_state *s, fowtfd_sched_real wind0);
+    int  fowtfd_sched_step(fowtfd_sched_state *s, const fowtfd_sched_real u[3],
+                           const fowtfd_sched_real y[3], fowtfd_sched_real y_hat[3],
+                           fowtfd_sched_real z[3], fowtfd_sched_real *d2,
+                           fowtfd_sched_real *wind_hat, fowtfd_sched_real *g, int *alarm);
+                           /* returns the status: FOWTFD_SCHED_OK, _BAD_INPUT, _LINEAR, _RESET */
+
+``fowtfd_sched_real`` is ``double``, or ``float`` with ``float32`` (the tables rounded once, the
+arithmetic single precision; see :func:`generate_scheduled`).  The header compiles as C++.
 
 Inputs: blade pitch [rad], generator torque [N m, high-speed shaft], the wave elevation previewed
 ``delay_s`` [m]; measurements rotor speed [rad/s], surge [m], pitch [rad]; ``wind_hat`` the
@@ -32,23 +37,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..codegen import compile_library, embedded_source
+from ..codegen import c_table, compile_library, embedded_source
 from ..io import atomic_path
 from .codegen import STRICT
 
-__all__ = ["generate_scheduled", "build_scheduled", "CompiledScheduled", "RESET_D2"]
+__all__ = ["generate_scheduled", "build_scheduled", "CompiledScheduled", "RESET_D2",
+           "state_struct"]
 
 #: a whitened residual beyond any fault's (a line break's stays below 1e8): the inputs are absurd
 RESET_D2 = 1e12
-
-
-def _arr(name: str, a: np.ndarray) -> str:
-    a = np.asarray(a, float)
-    dims = f"[{a.size}]"                       # flat, row-major (indexed by the macros below)
-    flat = a.ravel()
-    body = ",\n".join(", ".join(float(v).hex() for v in flat[i:i + 6])
-                      for i in range(0, len(flat), 6))
-    return f"static const double {name}{dims} = {{\n{body}\n}};\n"
 
 
 _HEADER = """/* fowtfd: the scheduled wind-estimating observer with its CUSUM detector (generated). */
@@ -58,21 +55,34 @@ _HEADER = """/* fowtfd: the scheduled wind-estimating observer with its CUSUM de
 #define FOWTFD_SCHED_NU @NU@
 #define FOWTFD_SCHED_NY @NY@
 #define FOWTFD_SCHED_NG @NG@
+#define FOWTFD_SCHED_OK 0        /* normal update */
+#define FOWTFD_SCHED_BAD_INPUT 1 /* an input or measurement not finite: prediction only */
+#define FOWTFD_SCHED_LINEAR 2    /* the nonlinear term left out (beyond the gate / not finite) */
+#define FOWTFD_SCHED_RESET 3     /* absurd finite inputs: restarted at the operating point */
+#ifdef __cplusplus
+extern "C" {
+#endif
+typedef @REAL@ fowtfd_sched_real;
 typedef struct {
-    double x[FOWTFD_SCHED_NX];   /* the absolute state estimate (last: the wind) */
-    double vs;                   /* the scheduling wind [m/s] */
-    double g;                    /* the CUSUM [nats] */
+    fowtfd_sched_real x[FOWTFD_SCHED_NX];  /* the absolute state estimate (last: the wind) */
+    fowtfd_sched_real vs;                  /* the scheduling wind [m/s] */
+    fowtfd_sched_real g;                   /* the CUSUM [nats] */
     long k;                      /* steps taken */
     long outside;                /* steps whose scheduling wind was clipped to the grid */
 } fowtfd_sched_state;
-void fowtfd_sched_init(fowtfd_sched_state *s, double wind0);
-int fowtfd_sched_step(fowtfd_sched_state *s, const double u[FOWTFD_SCHED_NU],
-                      const double y[FOWTFD_SCHED_NY], double y_hat[FOWTFD_SCHED_NY],
-                      double z[FOWTFD_SCHED_NY], double *d2, double *wind_hat, double *g,
-                      int *alarm);
-void fowtfd_sched_run(fowtfd_sched_state *s, long n, const double *u, const double *y,
-                      double *y_hat, double *z, double *d2, double *wind_hat, double *g,
-                      int *alarm, int *status);
+void fowtfd_sched_init(fowtfd_sched_state *s, fowtfd_sched_real wind0);
+int fowtfd_sched_step(fowtfd_sched_state *s, const fowtfd_sched_real u[FOWTFD_SCHED_NU],
+                      const fowtfd_sched_real y[FOWTFD_SCHED_NY],
+                      fowtfd_sched_real y_hat[FOWTFD_SCHED_NY],
+                      fowtfd_sched_real z[FOWTFD_SCHED_NY], fowtfd_sched_real *d2,
+                      fowtfd_sched_real *wind_hat, fowtfd_sched_real *g, int *alarm);
+void fowtfd_sched_run(fowtfd_sched_state *s, long n, const fowtfd_sched_real *u,
+                      const fowtfd_sched_real *y, fowtfd_sched_real *y_hat,
+                      fowtfd_sched_real *z, fowtfd_sched_real *d2, fowtfd_sched_real *wind_hat,
+                      fowtfd_sched_real *g, int *alarm, int *status);
+#ifdef __cplusplus
+}
+#endif
 #endif
 """
 
@@ -81,6 +91,7 @@ _DEFINES = """#define NX FOWTFD_SCHED_NX
 #define NY FOWTFD_SCHED_NY
 #define NG FOWTFD_SCHED_NG
 #define NW (NX + NU + NY)
+typedef fowtfd_sched_real sreal;
 """
 
 _DOT2 = """
@@ -91,16 +102,16 @@ _DOT2 = """
 #if (defined(__GNUC__) || defined(__clang__)) && (defined(__SSE2__) || defined(__ARM_NEON)) \\
     && !defined(FOWTFD_SCALAR)
 #if defined(__AVX__)
-typedef double fowtfd_vd __attribute__((vector_size(32)));
+typedef sreal fowtfd_vd __attribute__((vector_size(32)));
 #else
-typedef double fowtfd_vd __attribute__((vector_size(16)));
+typedef sreal fowtfd_vd __attribute__((vector_size(16)));
 #endif
-#define VL ((int)(sizeof(fowtfd_vd) / sizeof(double)))
-static void dot2(const double *m0, const double *m1, const double *w, int len, double *r0,
-                 double *r1) {
+#define VL ((int)(sizeof(fowtfd_vd) / sizeof(sreal)))
+static void dot2(const sreal *m0, const sreal *m1, const sreal *w, int len, sreal *r0,
+                 sreal *r1) {
     fowtfd_vd a0 = {0}, a1 = {0}, a2 = {0}, a3 = {0}, b0 = {0}, b1 = {0}, b2 = {0}, b3 = {0};
     fowtfd_vd w0, w1, w2, w3, t;
-    double s0 = 0.0, s1 = 0.0;
+    sreal s0 = (sreal)0, s1 = (sreal)0;
     int j = 0, l;
     for (; j + 4 * VL <= len; j += 4 * VL) {
         memcpy(&w0, w + j, sizeof w0);
@@ -125,11 +136,11 @@ static void dot2(const double *m0, const double *m1, const double *w, int len, d
 }
 /* The same for four rows (two state rows at the two grid points): each w vector is loaded once
  * for four products, two chains each. */
-static void dot4(const double *m0, const double *m1, const double *m2, const double *m3,
-                 const double *w, int len, double r[4]) {
+static void dot4(const sreal *m0, const sreal *m1, const sreal *m2, const sreal *m3,
+                 const sreal *w, int len, sreal r[4]) {
     fowtfd_vd a0 = {0}, a1 = {0}, a2 = {0}, a3 = {0}, c0 = {0}, c1 = {0}, c2 = {0}, c3 = {0};
     fowtfd_vd w0, w1, t;
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    sreal s0 = (sreal)0, s1 = (sreal)0, s2 = (sreal)0, s3 = (sreal)0;
     int j = 0, l;
     for (; j + 2 * VL <= len; j += 2 * VL) {
         memcpy(&w0, w + j, sizeof w0);
@@ -151,16 +162,16 @@ static void dot4(const double *m0, const double *m1, const double *m2, const dou
     r[0] = s0; r[1] = s1; r[2] = s2; r[3] = s3;
 }
 #else
-static void dot2(const double *m0, const double *m1, const double *w, int len, double *r0,
-                 double *r1) {
-    double s0 = 0.0, s1 = 0.0;
+static void dot2(const sreal *m0, const sreal *m1, const sreal *w, int len, sreal *r0,
+                 sreal *r1) {
+    sreal s0 = (sreal)0, s1 = (sreal)0;
     int j;
     for (j = 0; j < len; ++j) { s0 += m0[j] * w[j]; s1 += m1[j] * w[j]; }
     *r0 = s0;
     *r1 = s1;
 }
-static void dot4(const double *m0, const double *m1, const double *m2, const double *m3,
-                 const double *w, int len, double r[4]) {
+static void dot4(const sreal *m0, const sreal *m1, const sreal *m2, const sreal *m3,
+                 const sreal *w, int len, sreal r[4]) {
     dot2(m0, m1, w, len, r, r + 1);
     dot2(m2, m3, w, len, r + 2, r + 3);
 }
@@ -172,16 +183,16 @@ _BODY = """
 /* What the linear model misses: r = f(x_s, [pitch, wind, torque], d) - (Acs dx + Bcs du), the
  * nonlinear structural dynamics (CasADi's C above) minus the interpolated linear ones; d = the
  * excitation model's wave load and the radiation model's memory load.  Nonzero: not finite. */
-static int residual(const double x[NX], const double u[NU], const double w[NW], int i, double a,
-                    double r[NS]) {
-    const double *arg[SF_SZ_ARG];
-    double *res[SF_SZ_RES], uu[3], dd[12], fx[NS], wk[SF_SZ_W], b = 1.0 - a, l0, l1;
+static int residual(const sreal x[NX], const sreal u[NU], const sreal w[NW], int i, sreal a,
+                    sreal r[NS]) {
+    const sreal *arg[SF_SZ_ARG];
+    sreal *res[SF_SZ_RES], uu[3], dd[12], fx[NS], wk[SF_SZ_W], b = (sreal)1 - a, l0, l1;
     long iw[SF_SZ_IW];
     int j, n;
     for (j = 0; j < 6; ++j) {
         l0 = EXCD[j] * u[2];
         for (n = 0; n < NEX; ++n) l0 += EXCC[j * NEX + n] * x[EX0 + n];
-        l1 = 0.0;
+        l1 = (sreal)0;
         for (n = 0; n < NRAD; ++n) l1 += RADC[j * NRAD + n] * x[RAD0 + n];
         dd[j] = l0;
         dd[6 + j] = l1;
@@ -195,8 +206,8 @@ static int residual(const double x[NX], const double u[NU], const double w[NW], 
     res[0] = fx;
     if (casadi_f0(arg, res, iw, wk, 0)) return 1;
     for (j = 0; j < NS; ++j) {
-        l0 = 0.0;
-        l1 = 0.0;
+        l0 = (sreal)0;
+        l1 = (sreal)0;
         for (n = 0; n < NX; ++n) {
             l0 += ACS[((long)(i) * NS + j) * NX + n] * w[n];
             l1 += ACS[((long)(i + 1) * NS + j) * NX + n] * w[n];
@@ -212,8 +223,8 @@ static int residual(const double x[NX], const double u[NU], const double w[NW], 
 }
 #endif
 
-static void locate(double v, int *i, double *a, int *clipped) {
-    double vc = v;
+static void locate(sreal v, int *i, sreal *a, int *clipped) {
+    sreal vc = v;
     int j;
     *clipped = 0;
     if (vc < W[0]) { vc = W[0]; *clipped = 1; }
@@ -223,37 +234,37 @@ static void locate(double v, int *i, double *a, int *clipped) {
     *a = (vc - W[j]) / (W[j + 1] - W[j]);
 }
 
-void fowtfd_sched_init(fowtfd_sched_state *s, double wind0) {
+void fowtfd_sched_init(fowtfd_sched_state *s, sreal wind0) {
     int i, n, c;
-    double a;
+    sreal a;
     locate(wind0, &i, &a, &c);
-    for (n = 0; n < NX; ++n) s->x[n] = (1.0 - a) * XOP[(i) * NX + n] + a * XOP[(i + 1) * NX + n];
+    for (n = 0; n < NX; ++n) s->x[n] = ((sreal)1 - a) * XOP[(i) * NX + n] + a * XOP[(i + 1) * NX + n];
     s->x[NX - 1] = wind0;
     s->vs = wind0;
-    s->g = 0.0;
+    s->g = (sreal)0;
     s->k = 0;
     s->outside = 0;
 }
 
-int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[NY],
-                      double y_hat[NY], double z[NY], double *d2, double *wind_hat, double *g,
+int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY],
+                      sreal y_hat[NY], sreal z[NY], sreal *d2, sreal *wind_hat, sreal *g,
                       int *alarm) {
-    double w[NW], xo[NX], a, b, acc0, acc1, si, r[4], q = 0.0;
+    sreal w[NW], xo[NX], a, b, acc0, acc1, si, r[4], q = (sreal)0;
 #if NONLINEAR
-    double rn[NS], g0, g1;
+    sreal rn[NS], g0, g1;
     int nlon = 0;
 #endif
     int i, n, j, c, ok = 1, status = 0;
     locate(s->vs, &i, &a, &c);
     s->outside += c;
-    b = 1.0 - a;
+    b = (sreal)1 - a;
     for (n = 0; n < NX; ++n) {
         xo[n] = b * XOP[(i) * NX + n] + a * XOP[(i + 1) * NX + n];
         w[n] = s->x[n] - xo[n];
     }
     *wind_hat = s->x[NX - 1];
     for (j = 0; j < NY; ++j) {
-        double cx = 0.0;
+        sreal cx = (sreal)0;
         for (n = 0; n < NX; ++n) cx += CM[j * NX + n] * w[n];
         y_hat[j] = b * YOP[(i) * NY + j] + a * YOP[(i + 1) * NY + j] + cx;
         z[j] = y[j] - y_hat[j];
@@ -316,7 +327,7 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
                  &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
-        for (j = 0; j < NY; ++j) z[j] = 0.0;
+        for (j = 0; j < NY; ++j) z[j] = (sreal)0;
     }
     for (n = 0; n < NX && isfinite(s->x[n]); ++n) {}
     if (ok < 0 || n < NX) {          /* absurd finite inputs: restart at the operating point */
@@ -330,7 +341,7 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
         } else {
             if (s->k >= SETTLE) {
                 s->g += C1 * q - C0;
-                if (s->g < 0.0) s->g = 0.0;
+                if (s->g < (sreal)0) s->g = (sreal)0;
             }
 #if NONLINEAR
             if (!nlon) status = 2;
@@ -344,8 +355,8 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const double u[NU], const double y[
     return status;
 }
 
-void fowtfd_sched_run(fowtfd_sched_state *s, long n, const double *u, const double *y,
-                      double *y_hat, double *z, double *d2, double *wind_hat, double *g,
+void fowtfd_sched_run(fowtfd_sched_state *s, long n, const sreal *u, const sreal *y,
+                      sreal *y_hat, sreal *z, sreal *d2, sreal *wind_hat, sreal *g,
                       int *alarm, int *status) {
     long k;
     for (k = 0; k < n; ++k)
@@ -355,26 +366,37 @@ void fowtfd_sched_run(fowtfd_sched_state *s, long n, const double *u, const doub
 """
 
 
-def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000) -> dict:
+def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
+                       float32: bool = False) -> dict:
     """Write ``fowtfd_sched.h`` and ``fowtfd_sched.c`` for ``sobs`` and its CUSUM
     (:class:`fowtfd.fd.cusum.CusumParams`; None: the residuals only, never an alarm) into
-    ``out_dir``."""
+    ``out_dir``.  ``float32``: ``fowtfd_sched_real`` is ``float``, the tables rounded once to
+    float, and CasADi's C of the structural model generated with ``casadi_real`` ``float``
+    (its variables and tables; CasADi writes its few literals and math calls in double, which
+    C evaluates in double and rounds to float on assignment)."""
     import math
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     r = 4.0 if cusum_params is None else cusum_params.variance_ratio
-    threshold = 1e300 if cusum_params is None else cusum_params.threshold
+    big = float(np.finfo(np.float32 if float32 else np.float64).max)
+    threshold = big if cusum_params is None else min(cusum_params.threshold, big)
     G, n, m = sobs.B.shape
     p = sobs.C.shape[0]
+    real = "float" if float32 else "double"
     head = (_HEADER.replace("@NX@", str(n)).replace("@NU@", str(m)).replace("@NY@", str(p))
-            .replace("@NG@", str(G)))
-    consts = (f"static const double BETA = {float(sobs.dt / sobs.schedule_filter_s).hex()};\n"
-              f"static const double C1 = {float(0.5 * (1 - 1 / r)).hex()};\n"
-              f"static const double C0 = {float(0.5 * p * math.log(r)).hex()};\n"
-              f"static const double THRESHOLD = {float(threshold).hex()};\n"
+            .replace("@NG@", str(G)).replace("@REAL@", real))
+    if float32:
+        lit = lambda v: float(np.float32(v)).hex() + "f"           # noqa: E731
+    else:
+        lit = lambda v: float(v).hex()                              # noqa: E731
+    tab = lambda name, v: c_table(name, v, float32=float32, per_line=6)   # noqa: E731
+    consts = (f"static const sreal BETA = {lit(sobs.dt / sobs.schedule_filter_s)};\n"
+              f"static const sreal C1 = {lit(0.5 * (1 - 1 / r))};\n"
+              f"static const sreal C0 = {lit(0.5 * p * math.log(r))};\n"
+              f"static const sreal THRESHOLD = {lit(threshold)};\n"
               f"static const long SETTLE = {int(settle_steps)};\n"
-              f"static const double RESET_D2 = {RESET_D2.hex()};\n")
-    tables = "".join(_arr(k, v) for k, v in (
+              f"static const sreal RESET_D2 = {lit(RESET_D2)};\n")
+    tables = "".join(tab(k, v) for k, v in (
         ("W", sobs.winds), ("XOP", sobs.x_op), ("UOP", sobs.u_op), ("YOP", sobs.y_op),
         ("CM", sobs.C), ("SINV", sobs.S_inv), ("A", sobs.A), ("M", sobs.fused())))
     casadi = ""
@@ -382,16 +404,16 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000)
     if sobs.nonlinear:                 # the structural model's C and the residual's tables
         h = sobs.hydro
         f = sobs.structural_casadi()
-        consts += (f"static const double NLGATE = {float(min(sobs.nl_gate, 1e300)).hex()};\n"
+        consts += (f"static const sreal NLGATE = {lit(min(sobs.nl_gate, big))};\n"
                    f"#define NS {sobs.Gam.shape[2]}\n#define NRAD {h['rad_C'].shape[1]}\n"
                    f"#define RAD0 {h['radiation'].start}\n#define NEX {h['exc_C'].shape[1]}\n"
                    f"#define EX0 {h['excitation'].start}\n"
                    + "".join(f"#define SF_SZ_{k.upper()} {max(getattr(f, 'sz_' + k)(), 1)}\n"
                              for k in ("arg", "res", "iw", "w")))
-        tables += "".join(_arr(k, v) for k, v in (
+        tables += "".join(tab(k, v) for k, v in (
             ("ACS", sobs.Acs), ("BCS", sobs.Bcs), ("GAM", sobs.Gam), ("RADC", h["rad_C"]),
             ("EXCC", h["exc_C"]), ("EXCD", h["exc_D"])))
-        casadi = embedded_source(f, prefix="fowtfd_sched_sf_")
+        casadi = embedded_source(f, prefix="fowtfd_sched_sf_", real=real)
     src = ('/* fowtfd: the scheduled wind-estimating observer with its CUSUM (generated). */\n'
            '#include <math.h>\n#include <string.h>\n#include "fowtfd_sched.h"\n' + casadi
            + _DEFINES + consts + tables + _DOT2 + _BODY)
@@ -402,61 +424,74 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000)
     return {k: str(out / k) for k in files}
 
 
+def state_struct(n: int, float32: bool = False):
+    """``fowtfd_sched_state`` as a ctypes Structure (its layout as the header declares it)."""
+    real = ctypes.c_float if float32 else ctypes.c_double
+
+    class State(ctypes.Structure):
+        _fields_ = [("x", real * n), ("vs", real), ("g", real), ("k", ctypes.c_long),
+                    ("outside", ctypes.c_long)]
+    return State
+
+
 @dataclass
 class CompiledScheduled:
     library: Path
     n: int
     compiled_now: bool
+    float32: bool = False
 
     def __post_init__(self):
         self._lib = ctypes.CDLL(str(self.library))
-        self._state = ctypes.create_string_buffer(8 * (self.n + 4) + 64)
+        self._real = ctypes.c_float if self.float32 else ctypes.c_double
+        self._dtype = np.float32 if self.float32 else np.float64
+        self._state = state_struct(self.n, self.float32)()
 
     def run(self, U, Y, wind0: float, wind=None) -> dict:
-        """The library over ``U``, ``Y`` from ``fowtfd_sched_init(wind0)``; ``wind``: a given
-        wind per sample, written into the caller-owned state's wind before each step (for an
-        observer designed with ``wind_known``: the wind is then an input, not an estimate)."""
-        U = np.ascontiguousarray(U, np.float64)
-        Y = np.ascontiguousarray(Y, np.float64)
+        """The library over ``U``, ``Y`` from ``fowtfd_sched_init(wind0)`` (in the library's
+        precision; outputs in it too); ``wind``: a given wind per sample, written into the
+        caller-owned state's wind before each step (for an observer designed with
+        ``wind_known``: the wind is then an input, not an estimate)."""
+        U = np.ascontiguousarray(U, self._dtype)
+        Y = np.ascontiguousarray(Y, self._dtype)
         N, p = len(U), Y.shape[1]
-        self._lib.fowtfd_sched_init(self._state, ctypes.c_double(wind0))
-        out = {k: np.empty((N, p)) for k in ("y_hat", "z")}
-        out.update({k: np.empty(N) for k in ("d2", "wind_hat", "g")})
+        st = self._state
+        self._lib.fowtfd_sched_init(ctypes.byref(st), self._real(wind0))
+        out = {k: np.empty((N, p), self._dtype) for k in ("y_hat", "z")}
+        out.update({k: np.empty(N, self._dtype) for k in ("d2", "wind_hat", "g")})
         alarm, status = np.empty(N, np.intc), np.empty(N, np.intc)
-        dp = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))     # noqa: E731
+        dp = lambda a: a.ctypes.data_as(ctypes.POINTER(self._real))         # noqa: E731
         ip = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_int))        # noqa: E731
         if wind is None:
-            self._lib.fowtfd_sched_run(self._state, ctypes.c_long(N), dp(U), dp(Y),
+            self._lib.fowtfd_sched_run(ctypes.byref(st), ctypes.c_long(N), dp(U), dp(Y),
                                        dp(out["y_hat"]), dp(out["z"]), dp(out["d2"]),
                                        dp(out["wind_hat"]), dp(out["g"]), ip(alarm), ip(status))
         else:
-            wind = np.ascontiguousarray(wind, np.float64)
+            wind = np.ascontiguousarray(wind, self._dtype)
             if wind.shape != (N,):
                 raise ValueError(f"wind: {wind.shape}, expected ({N},)")
-            w_state = ctypes.c_double.from_buffer(self._state, 8 * (self.n - 1))
             step = self._lib.fowtfd_sched_step
             for k in range(N):            # the state's wind is the caller's to set
-                w_state.value = wind[k]
-                status[k] = step(self._state, dp(U[k]), dp(Y[k]), dp(out["y_hat"][k]),
+                st.x[self.n - 1] = wind[k]
+                status[k] = step(ctypes.byref(st), dp(U[k]), dp(Y[k]), dp(out["y_hat"][k]),
                                  dp(out["z"][k]), dp(out["d2"][k:]), dp(out["wind_hat"][k:]),
                                  dp(out["g"][k:]), ip(alarm[k:]))
         out.update(alarm=alarm, status=status)
-        # fowtfd_sched_state: x[NX], vs, g (doubles), then long k, long outside
-        off = 8 * (self.n + 2) + ctypes.sizeof(ctypes.c_long)
-        out["outside"] = int(ctypes.c_long.from_buffer(self._state, off).value)
+        out["outside"] = int(st.outside)
         return out
 
 
 def build_scheduled(sobs, cusum_params, out_dir=None, *, settle_steps: int = 2000,
-                    flags=STRICT) -> CompiledScheduled:
+                    flags=STRICT, float32: bool = False) -> CompiledScheduled:
     """Generate, compile with the strict flags (cached by the source's hash) and load."""
     tmp = tempfile.TemporaryDirectory() if out_dir is None else None
     d = Path(out_dir if out_dir is not None else tmp.name)
-    paths = generate_scheduled(sobs, cusum_params, d, settle_steps=settle_steps)
+    paths = generate_scheduled(sobs, cusum_params, d, settle_steps=settle_steps, float32=float32)
     unit = d / ".fowtfd_sched_unit.c"
     unit.write_text(Path(paths["fowtfd_sched.c"]).read_text().replace(
         '#include "fowtfd_sched.h"', Path(paths["fowtfd_sched.h"]).read_text()))
-    lib, now = compile_library(unit, name="fowtfd_sched", flags=tuple(flags))
+    lib, now = compile_library(unit, name="fowtfd_sched" + ("_f32" if float32 else ""),
+                               flags=tuple(flags))
     if tmp is not None:
         tmp.cleanup()
-    return CompiledScheduled(library=lib, n=sobs.n, compiled_now=now)
+    return CompiledScheduled(library=lib, n=sobs.n, compiled_now=now, float32=float32)

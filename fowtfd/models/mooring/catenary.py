@@ -72,7 +72,10 @@ MAX_STRAIN = 0.2
 #: Largest scaled residual (|geometry error| / L) accepted from the Newton iterations.
 RESIDUAL_TOL = 1e-9
 
-_TINY = 1e-300
+#: the floor of a divisor or a logarithm's argument: representable in float too (the observer's
+#: float32 C, :mod:`fowtfd.observer.codegen_scheduled`, where 1e-300 is 0 and 0 / 0 NaN); every
+#: quantity it floors is 0 or far above it, so double results are those of any smaller floor
+_TINY = 1e-30
 
 
 def _suspended(H, V, L, w, EA):
@@ -145,7 +148,7 @@ def _h_of(u):
 
 
 def _u_of(h):
-    return ca.if_else(h < 1, ca.log(ca.fmax(h, 1e-300)), h - 1)
+    return ca.if_else(h < 1, ca.log(ca.fmax(h, _TINY)), h - 1)
 
 
 def _residual_function() -> ca.Function:
@@ -172,7 +175,7 @@ def _globalized_guess(g: ca.Function, X0, q, n_steps: int):
     r = g(Xs, qs)
     step = -ca.solve(ca.jacobian(r, Xs), r)
     lim = ca.vertcat(1.0, 0.5 + 0.5 * ca.fabs(Xs[1]), 0.05)
-    alpha = ca.fmin(1.0, ca.mmin(lim / ca.fmax(ca.fabs(step), 1e-300)))
+    alpha = ca.fmin(1.0, ca.mmin(lim / ca.fmax(ca.fabs(step), _TINY)))
     Xn = Xs + alpha * step
     Xn = ca.vertcat(Xn[0], Xn[1], ca.fmin(ca.fmax(Xn[2], 0.0), 1.0))
     damped = ca.Function("catenary_damped_step", [Xs, qs], [Xn])
