@@ -146,7 +146,7 @@ def _cmd_study(args) -> dict:
                                     fault_seeds=args.seeds, target_years=args.target_years,
                                     preview=args.preview, jobs=args.jobs,
                                     observer_model=args.observer_model,
-                                    scheduler=args.scheduler)
+                                    scheduler=args.scheduler, float32=args.float32)
     if args.name == "turbulence-baseline":
         from .studies.turbulence_baseline import run_turbulence_baseline
         return run_turbulence_baseline(cfg, args.out or "results/turbulence_baseline",
@@ -364,7 +364,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="skip comparing the generated C observer with the Python one")
     g.add_argument("--float32", action="store_true", help="also run every run through the "
                    "float32 C library and compare it with the float64 one (residuals in units "
-                   "of their healthy std, alarms, detection times)")
+                   "of their healthy std, alarms, detection times); for 'turbulence' the new "
+                   "detector's library, its CUSUM included")
     g = p.add_argument_group("turbulence study (also --seed, --far, --jobs, --scheduler, "
                             "--duration)")
     g.add_argument("--class", dest="turbulence_class", default="B", choices=["A+", "A", "B", "C"],

@@ -182,3 +182,51 @@ def test_absurd_inputs_restart_not_poison(setup, tmp_path):
     assert np.all(np.isfinite(o["x_hat"])) and np.max(np.abs(c["wind_hat"] - 16.0)) < 5
     assert np.max(np.abs(c["wind_hat"] - o["wind_hat"])) < 1e-9 * 20
     assert np.array_equal(np.isnan(o["d2"]), (c["status"] == 1) | (c["status"] == 3))
+
+
+def test_float32_library_matches_float64(setup, turbulent):
+    """Issue 20 item 3 for the scheduled observer: its float32 C library (CasADi's structural
+    model in float too) on a turbulent healthy run and a turbulent fault run (line 1 parts at
+    the fairlead): residuals within 1 % of each residual's healthy std of the float64 library,
+    the same alarms, status codes and first alarm (seen: 0.02-0.1 %)."""
+    from fowtfd.fd.cusum import calibrate_cusum
+    from fowtfd.models.inflow.wind import run_wind
+    from fowtfd.models.mooring.faults import Fault, FaultKind
+    from fowtfd.observer.codegen_scheduled import float32_check
+    config, sobs, plant = setup
+    field = run_wind(config, wind=16.0, duration_s=600.0, turbulence="B", turbulence_seed=4)
+    fault = plant.run(wind=field, duration_s=600.0, hs=2.66, tp=7.42, seed=4,
+                      faults=(Fault(line=1, kind=FaultKind.FAIRLEAD, time_s=400.0),))
+    Uh, Yh = _signals(turbulent, sobs, config)
+    Uf, Yf = _signals(fault, sobs, config)
+    cal = calibrate_cusum([sobs.run_compiled(Uh, Yh, 16.0)["d2"][2000:]], 0.1, 3)
+    r = float32_check(sobs, cal, [(Uh, Yh, 16.0), (Uf, Yf, 16.0)], healthy=[True, False])
+    assert r["worst"] < 0.01, r["max_residual_difference_over_healthy_std"]
+    assert r["worst"] > 0                      # it is a float32 build
+    assert r["alarms_identical"] and r["status_identical"]
+    first = r["first_alarm_step"][1]
+    assert first["float64"] is not None and first["float64"] >= 4000     # the fault, seen
+    assert first["float32"] == first["float64"]
+
+
+@pytest.mark.parametrize("float32", [False, True])
+def test_fuzzed_step_keeps_its_contract(setup, tmp_path, float32):
+    """Issue 20 item 5 for the scheduled library (CasADi's structural C inside): seeded random,
+    extreme, NaN, inf and denormal rows and restarts at random winds under ASan + UBSan
+    (:mod:`fowtfd.observer.fuzz`): no finding, the state always finite, every status code seen
+    and consistent with its inputs; the header compiles as C++ and links to a C++ caller."""
+    from fowtfd.observer.fuzz import check_cplusplus, run_fuzz
+    _, sobs, _ = setup
+    r = run_fuzz(sobs, tmp_path, steps=6000, seed=3, float32=float32)
+    assert r["steps"] == 6000 and all(r[f"status_{k}"] > 0 for k in range(4)), r
+    assert check_cplusplus(sobs, tmp_path / "cpp", float32=float32)["header_compiles_as_cplusplus"]
+
+
+def test_fuzz_catches_a_broken_scheduled_library(setup, tmp_path):
+    """Without the restart, absurd finite inputs leave a non-finite state: the harness says so."""
+    from fowtfd.errors import FowtfdError
+    from fowtfd.observer.fuzz import run_fuzz
+    _, sobs, _ = setup
+    with pytest.raises(FowtfdError, match="non-finite|contract"):
+        run_fuzz(sobs, tmp_path, steps=6000, seed=3,
+                 edit=lambda src: src.replace("if (ok < 0 || n < NX) {", "if (0) {"))

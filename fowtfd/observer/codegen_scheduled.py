@@ -9,8 +9,10 @@ that is not finite skips the update (prediction only, ``status`` 1; the CUSUM ho
 nonlinear prediction, a step whose ``d2`` is beyond the gate or whose structural model is not
 finite is the linear observer's (``status`` 2; see :mod:`.scheduled`); an update that
 overflows or whose ``d2`` exceeds ``RESET_D2`` (1e12: absurd finite inputs, no model error) restarts
-the state at the operating point of the scheduling wind without an update (``status`` 3; the
-CUSUM holds), so the state is never non-finite nor absurd.  API::
+the state at the operating point of the scheduling wind (clipped to the grid) without an
+update (``status`` 3; the CUSUM holds); ``init`` clips ``wind0`` to the grid (NaN: its lowest
+wind), so the state is never non-finite (absurd finite inputs can carry it far for the one
+step after which the residual restarts it).  API::
 
     void fowtfd_sched_init(fowtfd_sched_state *s, fowtfd_sched_real wind0);
     int  fowtfd_sched_step(fowtfd_sched_state *s, const fowtfd_sched_real u[3],
@@ -38,11 +40,12 @@ from pathlib import Path
 import numpy as np
 
 from ..codegen import c_table, compile_library, embedded_source
+from ..errors import FowtfdError
 from ..io import atomic_path
 from .codegen import STRICT
 
 __all__ = ["generate_scheduled", "build_scheduled", "CompiledScheduled", "RESET_D2",
-           "state_struct"]
+           "float32_check", "state_struct"]
 
 #: a whitened residual beyond any fault's (a line break's stays below 1e8): the inputs are absurd
 RESET_D2 = 1e12
@@ -237,6 +240,8 @@ static void locate(sreal v, int *i, sreal *a, int *clipped) {
 void fowtfd_sched_init(fowtfd_sched_state *s, sreal wind0) {
     int i, n, c;
     sreal a;
+    if (!(wind0 >= W[0])) wind0 = W[0];      /* outside the grid (or NaN): its nearest end */
+    if (wind0 > W[NG - 1]) wind0 = W[NG - 1];
     locate(wind0, &i, &a, &c);
     for (n = 0; n < NX; ++n) s->x[n] = ((sreal)1 - a) * XOP[(i) * NX + n] + a * XOP[(i + 1) * NX + n];
     s->x[NX - 1] = wind0;
@@ -249,7 +254,7 @@ void fowtfd_sched_init(fowtfd_sched_state *s, sreal wind0) {
 int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY],
                       sreal y_hat[NY], sreal z[NY], sreal *d2, sreal *wind_hat, sreal *g,
                       int *alarm) {
-    sreal w[NW], xo[NX], a, b, acc0, acc1, si, r[4], q = (sreal)0;
+    sreal w[NW], xo[NX], cxv[NY], a, b, acc0, acc1, si, r[4], q = (sreal)0;
 #if NONLINEAR
     sreal rn[NS], g0, g1;
     int nlon = 0;
@@ -266,6 +271,7 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY
     for (j = 0; j < NY; ++j) {
         sreal cx = (sreal)0;
         for (n = 0; n < NX; ++n) cx += CM[j * NX + n] * w[n];
+        cxv[j] = cx;
         y_hat[j] = b * YOP[(i) * NY + j] + a * YOP[(i + 1) * NY + j] + cx;
         z[j] = y[j] - y_hat[j];
         w[NX + NU + j] = z[j] + cx;
@@ -321,18 +327,22 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY
 #endif
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
-    } else if (ok == 0) {                      /* prediction only */
+    } else if (ok == 0) {                      /* prediction only: A dx = M [dx; 0; C dx] */
+        for (j = 0; j < NU; ++j) w[NX + j] = (sreal)0;      /* (no table of A: half the flash) */
+        for (j = 0; j < NY; ++j) {
+            w[NX + NU + j] = cxv[j];
+            z[j] = (sreal)0;
+        }
         for (n = 0; n < NX; ++n) {         /* (rare: dot2, so that dot4 stays inlined) */
-            dot2(A + ((long)(i) * NX + n) * NX, A + ((long)(i + 1) * NX + n) * NX, w, NX,
+            dot2(M + ((long)(i) * NX + n) * NW, M + ((long)(i + 1) * NX + n) * NW, w, NW,
                  &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
-        for (j = 0; j < NY; ++j) z[j] = (sreal)0;
     }
     for (n = 0; n < NX && isfinite(s->x[n]); ++n) {}
     if (ok < 0 || n < NX) {          /* absurd finite inputs: restart at the operating point */
-        for (n = 0; n < NX; ++n) s->x[n] = xo[n];
-        s->x[NX - 1] = s->vs;
+        for (n = 0; n < NX; ++n) s->x[n] = xo[n];      /* of the scheduling wind, in the grid */
+        s->vs = xo[NX - 1];
         status = 3;
     } else {
         s->vs += BETA * (s->x[NX - 1] - s->vs);
@@ -398,7 +408,7 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
               f"static const sreal RESET_D2 = {lit(RESET_D2)};\n")
     tables = "".join(tab(k, v) for k, v in (
         ("W", sobs.winds), ("XOP", sobs.x_op), ("UOP", sobs.u_op), ("YOP", sobs.y_op),
-        ("CM", sobs.C), ("SINV", sobs.S_inv), ("A", sobs.A), ("M", sobs.fused())))
+        ("CM", sobs.C), ("SINV", sobs.S_inv), ("M", sobs.fused())))
     casadi = ""
     consts += f"#define NONLINEAR {int(sobs.nonlinear)}\n"
     if sobs.nonlinear:                 # the structural model's C and the residual's tables
@@ -495,3 +505,35 @@ def build_scheduled(sobs, cusum_params, out_dir=None, *, settle_steps: int = 200
     if tmp is not None:
         tmp.cleanup()
     return CompiledScheduled(library=lib, n=sobs.n, compiled_now=now, float32=float32)
+
+
+def float32_check(sobs, cusum_params, runs, *, settle_steps: int = 2000,
+                  healthy: list | None = None) -> dict:
+    """The float32 library against the float64 one, both with the CUSUM of ``cusum_params``, on
+    ``runs`` (``(U, Y, wind0)`` each, float64 signals; the float32 build gets them rounded
+    once): the worst residual difference in units of each residual's healthy standard
+    deviation (the float64 library's ``z`` over the settled samples of the runs flagged in
+    ``healthy``, default all), and whether the alarms, the status codes and the first alarms
+    are the same."""
+    lib64 = build_scheduled(sobs, cusum_params, settle_steps=settle_steps)
+    lib32 = build_scheduled(sobs, cusum_params, settle_steps=settle_steps, float32=True)
+    healthy = [True] * len(runs) if healthy is None else list(healthy)
+    if not any(healthy):
+        raise FowtfdError("float32_check: no healthy run to take the residuals' std from")
+    pairs = [(lib64.run(U, Y, w0), lib32.run(U, Y, w0)) for U, Y, w0 in runs]
+    z_h = np.concatenate([a["z"][settle_steps:] for (a, _), h in zip(pairs, healthy) if h])
+    std = np.std(z_h, axis=0)
+    worst = np.zeros(len(std))
+    same_alarm = same_status = True
+    first = []
+    for a, b in pairs:
+        worst = np.maximum(worst, np.max(np.abs(b["z"].astype(float) - a["z"]), axis=0) / std)
+        same_alarm &= bool(np.array_equal(a["alarm"], b["alarm"]))
+        same_status &= bool(np.array_equal(a["status"], b["status"]))
+        fa = [int(np.argmax(o["alarm"])) if o["alarm"].any() else None for o in (a, b)]
+        first.append({"float64": fa[0], "float32": fa[1]})
+    return {"max_residual_difference_over_healthy_std": dict(zip(sobs.output_names,
+                                                                 map(float, worst))),
+            "worst": float(worst.max()), "target": 0.01, "alarms_identical": same_alarm,
+            "status_identical": same_status, "first_alarm_step": first, "runs": len(runs),
+            "alarm_runs": int(sum(f["float64"] is not None for f in first))}

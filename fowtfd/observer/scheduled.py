@@ -202,6 +202,7 @@ class ScheduledObserver:
                              f"(N, {len(self.input_names)}) and (N, {len(self.output_names)})")
         N, p = len(U), len(self.output_names)
         v = float(np.median(self.winds) if wind0 is None else wind0)
+        v = min(max(v, self.winds[0]), self.winds[-1]) if v == v else self.winds[0]
         i, a, _ = self._at(v)
         x = (1 - a) * self.x_op[i] + a * self.x_op[i + 1]
         x[self.wind_state] = v
@@ -232,8 +233,8 @@ class ScheduledObserver:
                     z[k], d2[k] = zk, zk @ Si @ zk
                 if not d2[k] <= RESET_D2:       # absurd inputs: restart (the C's status 3)
                     d2[k] = np.nan
-                    x = xo.copy()
-                    x[self.wind_state] = vs
+                    x = xo.copy()               # at the scheduling wind's point, in the grid
+                    vs = float(xo[self.wind_state])
                     continue
                 w = np.concatenate([dx, du, zk + self.C @ dx])
                 dxn = b * (M[i] @ w) + a * (M[i + 1] @ w)
@@ -256,7 +257,7 @@ class ScheduledObserver:
             x = xo + dx
             if not np.all(np.isfinite(x)):      # an absurd input overflowed it: restart
                 x = xo.copy()
-                x[self.wind_state] = vs
+                vs = float(xo[self.wind_state])
                 d2[k] = np.nan
                 continue
             vs += beta * (x[self.wind_state] - vs)

@@ -49,7 +49,8 @@ from ..io import atomic_path, provenance
 from ..models.mooring.faults import Fault, FaultKind
 from .paper import SEA, calibration_residuals, measured
 
-__all__ = ["run_turbulence_study", "FAULTS", "WINDS"]
+__all__ = ["run_turbulence_study", "FAULTS", "WINDS", "design_new_observer", "turbulent_run",
+           "preview_error_std"]
 
 WINDS = (12.0, 16.0, 20.0, 24.0)
 #: (label, line, kind, drag [m])
@@ -69,20 +70,53 @@ def _log(msg, progress):
         print(f"[study turbulence] {msg}", file=sys.stderr, flush=True)
 
 
-def _one(spec):
-    """One plant run and every detector's statistics on it (runs in a worker)."""
+def preview_error_std(config) -> float:
+    """The std of the configured wave preview's error [m] in the study's sea (what the new
+    observer's design models): 0 for a perfect preview, the radar's ``2 (1 - g) m0`` with
+    ``g = exp(-14 s / coherence)``, the whole sea ``m0 = (Hs / 4)^2`` without a preview."""
+    s = config.sensors
+    g = math.exp(-14.0 / s.wave_preview_coherence_s)
+    m0 = (SEA["hs"] / 4) ** 2
+    return math.sqrt({"perfect": 0.0, "radar": 2 * (1 - g) * m0, "none": m0}[s.wave_preview])
+
+
+def design_new_observer(config, schedule_winds=range(8, 26), turbulence_class: str = "B", *,
+                        linear: bool = False, wind_known: bool = False, ident=None, db=None,
+                        linear_models: dict | None = None):
+    """The new detector's scheduled wind-estimating observer as the study designs it (the
+    preview's error modelled; the linear prediction with the cautious noise near rated)."""
+    from ..observer.scheduled import design_scheduled_observer
+    return design_scheduled_observer(config, winds=schedule_winds,
+                                     turbulence_class=turbulence_class, ident=ident, db=db,
+                                     preview_error_std_m=preview_error_std(config),
+                                     preview_error_scale=10.0, nonlinear=not linear,
+                                     near_rated_scale=10.0 if linear else None,
+                                     wind_known=wind_known, linear_models=linear_models)
+
+
+def turbulent_run(config, plant, sobs, wind: float, seed: int, run_id, duration_s: float,
+                  turbulence_class: str = "B", fault=None):
+    """One of the study's runs: the turbulent field (its seed the wave seed), the plant in the
+    study's sea, the readings; returns ``(run, readings, U, Y)`` with the new observer's inputs
+    ``U`` (blade pitch, generator torque, previewed elevation) and measurements ``Y``."""
     from ..models.inflow.wind import run_wind
     from ..models.sensors import measure
-    c = _CTX
-    wind, seed, fault, run_id = spec["wind"], spec["seed"], spec.get("fault"), spec["run_id"]
-    cfg, plant, sobs = c["config"], c["plant"], c["sobs"]
-    field = run_wind(cfg, wind=wind, duration_s=c["duration_s"], turbulence=c["class"],
+    field = run_wind(config, wind=wind, duration_s=duration_s, turbulence=turbulence_class,
                      turbulence_seed=seed)
-    run = plant.run(wind=field, duration_s=c["duration_s"], seed=seed,
+    run = plant.run(wind=field, duration_s=duration_s, seed=seed,
                     faults=(fault,) if fault else (), **SEA)
     m = measure(run, seed=seed, run_id=run_id, preview_horizon_s=sobs.delay_s)
     U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
-    Y = np.column_stack([m[n] for n in sobs.output_names])
+    return run, m, U, np.column_stack([m[n] for n in sobs.output_names])
+
+
+def _one(spec):
+    """One plant run and every detector's statistics on it (runs in a worker)."""
+    c = _CTX
+    wind, seed, fault, run_id = spec["wind"], spec["seed"], spec.get("fault"), spec["run_id"]
+    cfg, plant, sobs = c["config"], c["plant"], c["sobs"]
+    run, m, U, Y = turbulent_run(cfg, plant, sobs, wind, seed, run_id, c["duration_s"],
+                                 c["class"], fault)
     o = sobs.run_compiled(U, Y, wind0=wind)          # the generated C library
     k0 = c["k_settle"]
     obs = c["paper_obs"][wind]
@@ -96,6 +130,8 @@ def _one(spec):
            "outside_envelope": o["outside_envelope"],
            "wind_error_std": float(np.std(o["wind_hat"][k0:] - run.wind[k0:])),
            "rews_std": float(np.std(run.wind[k0:])), "paper": {}, "new_given": given}
+    if c.get("keep_inputs"):                         # for the float32 check (--float32)
+        out["inputs"] = (U, Y)
     for src in PAPER_SOURCES:
         Up, Yp = measured(run, obs, seed, run_id, True, src, m=same)
         out["paper"][src] = obs.run(Up, Yp)["d"].astype(np.float64)
@@ -133,13 +169,12 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                          target_years: float = 1.0, far: float = 0.01, jobs: int | None = None,
                          preview: str | None = "radar", schedule_winds=range(8, 26),
                          observer_model: str = "nonlinear", progress: bool = True,
-                         scheduler: str | None = None) -> dict:
+                         scheduler: str | None = None, float32: bool = False) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import database_for
     from ..models.simulate import Plant
     from ..observer import design_observer
-    from ..observer.scheduled import design_scheduled_observer
     from .campaign.runs import Engine, PlantSpec, default_workers
 
     t0 = time.perf_counter()
@@ -172,26 +207,15 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     ident = identification_for(db)
     plant = Plant(config, db=db)
     s = config.sensors
-    g = math.exp(-14.0 / s.wave_preview_coherence_s)
-    m0 = (SEA["hs"] / 4) ** 2
-    var_e = {"perfect": 0.0, "radar": 2 * (1 - g) * m0, "none": m0}[s.wave_preview]
+    var_e = preview_error_std(config) ** 2
     _log(f"designing the scheduled wind-estimating observer ({lo:g}-{hi:g} m/s, preview "
          f"'{s.wave_preview}', {observer_model} prediction)", progress)
-    # the linear observer needs the cautious process noise near rated (design's docstring)
     lins: dict = {}                      # linearized once for both designs
-    sobs = design_scheduled_observer(config, winds=schedule_winds,
-                                     turbulence_class=turbulence_class,
-                                     ident=ident, db=db, preview_error_std_m=math.sqrt(var_e),
-                                     preview_error_scale=10.0, nonlinear=not linear,
-                                     near_rated_scale=10.0 if linear else None,
-                                     linear_models=lins)
+    sobs = design_new_observer(config, schedule_winds, turbulence_class, linear=linear,
+                               ident=ident, db=db, linear_models=lins)
     _log("the same observer told the wind (no wind state noise), and their C libraries", progress)
-    sobs_given = design_scheduled_observer(config, winds=schedule_winds,
-                                           turbulence_class=turbulence_class, ident=ident, db=db,
-                                           preview_error_std_m=math.sqrt(var_e),
-                                           preview_error_scale=10.0, nonlinear=not linear,
-                                           near_rated_scale=10.0 if linear else None,
-                                           wind_known=True, linear_models=lins)
+    sobs_given = design_new_observer(config, schedule_winds, turbulence_class, linear=linear,
+                                     wind_known=True, ident=ident, db=db, linear_models=lins)
     for so in (sobs, sobs_given):                 # built before the workers start
         so.run_compiled(np.zeros((1, 3)), np.zeros((1, 3)))
     paper_obs, tension = {}, {}
@@ -214,7 +238,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         ctx = engine.share({"config": config, "sobs": sobs, "sobs_given": sobs_given,
                             "paper_obs": paper_obs,
                             "duration_s": duration_s, "class": turbulence_class,
-                            "k_settle": k_settle, "tension": tension})
+                            "k_settle": k_settle, "tension": tension, "keep_inputs": float32})
         cal_specs = [{"wind": w, "seed": seed + 5000 + 100 * j + i, "run_id": 5000 + i}
                      for j, w in enumerate(winds) for i in range(calibration_runs)]
         cal = list(_pool(engine, ctx, cal_specs, progress, "calibration runs"))
@@ -254,6 +278,14 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         engine.close()
     summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, duration_s, settle_s,
                         cus_given)
+    if float32:            # the new detector's float32 C library against the float64 one
+        from ..observer.codegen_scheduled import float32_check
+        _log("the float32 C library of the new detector against the float64 one", progress)
+        every = cal + results
+        summary["float32"] = float32_check(
+            sobs, cus, [(*r.pop("inputs"), r["spec"]["wind"]) for r in every],
+            settle_steps=k_settle,
+            healthy=[r["spec"].get("kind", "healthy") == "healthy" for r in every])
     _log("the paper's conditions: constant 16 m/s, perfect preview, cases 1-4", progress)
     summary["paper_conditions"] = _paper_conditions(config, plant, cus, ident, db, seed,
                                                     not linear)
@@ -482,6 +514,12 @@ def _write(out, s, results, cus, k0):
                      f"CUSUM {pc['wind_estimated']['healthy_max_cusum_nats']:.1f} nats), "
                      f"{pc['wind_known']['healthy_false_alarms']} (wind given; "
                      f"{pc['wind_known']['healthy_max_cusum_nats']:.1f} nats).")
+    if "float32" in s:
+        f = s["float32"]
+        lines += ["", f"float32 C library of the new detector vs float64, {f['runs']} runs: "
+                  f"residuals within {100 * f['worst']:.3f} % of their healthy std (target 1 %), "
+                  f"alarms identical: {f['alarms_identical']}, status codes identical: "
+                  f"{f['status_identical']}."]
     lines += ["", f"Scheduling samples outside the {s['scheduled_observer']['winds'][0]:g}-"
               f"{s['scheduled_observer']['winds'][-1]:g} m/s envelope (clipped, recorded): "
               f"{s['scheduling_samples_outside_envelope']}.", f"Total time {s['seconds']:.0f} s.",
