@@ -37,10 +37,11 @@ bench: $(STAMP_STUDY)
 	$(PY) benchmarks/bench_turbulence.py
 	$(PY) benchmarks/bench_moordyn.py
 
-# The float32 observer on a Cortex-M4F under QEMU (needs gcc-arm-none-eabi,
-# libnewlib-arm-none-eabi, qemu-system-arm): sizes, stack, outputs against the host build.
+# The float32 observers (the paper's and the turbulence study's scheduled one) on a Cortex-M4F
+# under QEMU (needs gcc-arm-none-eabi, libnewlib-arm-none-eabi, qemu-system-arm): sizes, stack,
+# outputs against the host build.
 embedded: $(STAMP_STUDY)
-	$(PY) -m fowtfd.observer.embedded --out build/embedded --json
+	$(PY) -m fowtfd.observer.embedded --observer both --out build/embedded --json
 
 clean:
 	rm -rf $(VENV) results build *.egg-info

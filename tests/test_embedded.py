@@ -32,3 +32,23 @@ def test_cortex_m4_replay_of_a_paper_fault_run(tmp_path):
                                                        ("alarm", "<i4"), ("status", "<i4")])
     assert out["status"][1000] == 1 and np.sum(out["status"] != 0) == 1
     assert not out["alarm"][1000:3000].any() and out["alarm"][3000:].any()
+
+
+@pytest.mark.slow
+def test_cortex_m4_replay_of_a_scheduled_turbulent_fault_run(tmp_path):
+    """The turbulence study's scheduled observer (a 3-point grid here, to keep it short; the
+    CasADi structural model inside, in float) on a class-B run at 16 m/s in which line 1 parts
+    at 220 s, replayed on the emulated M4: outputs equal to the host's float32 build of the same
+    loops (-DFOWTFD_SCALAR: the M4 has no SIMD) to 1e-5 relative, the same alarms and status
+    codes; the sizes reported (it does not fit 256 kB of flash: 61 kB of tables per grid point)."""
+    from fowtfd.observer.embedded import RECORD_SCHED, scheduled_run
+    sobs, cus, U, Y = scheduled_run(duration_s=300.0, fault_time_s=220.0,
+                                    schedule_winds=(14.0, 16.0, 18.0), settle_s=100.0)
+    r = replay_check(sobs, U, Y, tmp_path, cusum=cus, wind0=16.0)
+    assert r["library"] == "fowtfd_sched" and r["steps"] == len(U)
+    assert max(r["max_relative_difference"].values()) <= 1e-5, r["max_relative_difference"]
+    assert r["alarms_identical"] and r["status_identical"]
+    out = np.fromfile(tmp_path / "outputs.bin", dtype=RECORD_SCHED)
+    assert out["alarm"][2200:].any()             # the break is seen on the target
+    assert r["ram_bytes_with_stack"] <= RAM_BYTES and 0 < r["stack_high_water_bytes"] < 8192
+    assert r["flash_bytes"] > FLASH_BYTES and not r["fits_256k_flash_64k_ram"]

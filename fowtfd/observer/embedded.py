@@ -40,7 +40,8 @@ from ..io import atomic_path
 from .codegen import build, generate
 
 __all__ = ["toolchain_missing", "write_firmware", "build_firmware", "run_on_qemu",
-           "replay_check", "paper_run", "FLASH_BYTES", "RAM_BYTES"]
+           "replay_check", "paper_run", "scheduled_run", "FLASH_BYTES", "RAM_BYTES",
+           "RECORD", "RECORD_SCHED"]
 
 FLASH_BYTES = 256 * 1024
 RAM_BYTES = 64 * 1024
@@ -52,11 +53,15 @@ ARCH = ["-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard"]
 CFLAGS = ["-std=c99", "-O2", *ARCH, "-fno-math-errno", "-ffunction-sections", "-fdata-sections",
           "-Wall", "-Wextra", "-Werror"]
 
-_LINK = f"""/* fowtfd: Cortex-M4F on QEMU mps2-an386, sized as a 256 kB flash / 64 kB RAM part. */
+def _link(flash_bytes: int = FLASH_BYTES, stack_bytes: int = STACK_BYTES) -> str:
+    """The linker script: ``flash_bytes`` of flash at 0x0 (the 256 kB part; larger only for a
+    program that does not fit it, within the board's 4 MB of code memory), 64 kB of RAM at
+    0x20000000: the link fails if the program does not fit."""
+    return f"""/* fowtfd: Cortex-M4F on QEMU mps2-an386, {flash_bytes // 1024} kB flash / 64 kB RAM. */
 ENTRY(Reset_Handler)
 MEMORY
 {{
-    FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = {FLASH_BYTES // 1024}K
+    FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = {flash_bytes // 1024}K
     RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = {RAM_BYTES // 1024}K
 }}
 SECTIONS
@@ -67,7 +72,7 @@ SECTIONS
     _sidata = LOADADDR(.data);
     .data : {{ . = ALIGN(4); _sdata = .; *(.data*) . = ALIGN(4); _edata = .; }} > RAM AT > FLASH
     .bss (NOLOAD) : {{ . = ALIGN(4); _sbss = .; *(.bss*) *(COMMON) . = ALIGN(4); _ebss = .; }} > RAM
-    .stack (NOLOAD) : {{ . = ALIGN(8); _sstack = .; . = . + {STACK_BYTES}; _estack = .; }} > RAM
+    .stack (NOLOAD) : {{ . = ALIGN(8); _sstack = .; . = . + {stack_bytes}; _estack = .; }} > RAM
 }}
 """
 
@@ -203,8 +208,50 @@ int main(void) {
 }
 """
 
+_REPLAY_SCHED_C = r"""/* Replay on the target: float32 rows "u y" from inputs.bin -> records to outputs.bin. */
+#include "fowtfd_sched.h"
+#include "semihost.h"
+#include "replay_cfg.h"
+
+#define ROWS 32
+#define NIN (FOWTFD_SCHED_NU + FOWTFD_SCHED_NY)
+typedef struct {
+    fowtfd_sched_real y_hat[FOWTFD_SCHED_NY], z[FOWTFD_SCHED_NY], d2, wind_hat, g;
+    int alarm, status;
+} record_t;
+
+static fowtfd_sched_state obs;            /* static: counted in .bss, not on the stack */
+static fowtfd_sched_real in[ROWS][NIN];
+static record_t out[ROWS];
+
+int main(void) {
+    int fin = sh_open("inputs.bin", 1), fout = sh_open("outputs.bin", 5), got, r;
+    long steps = 0;
+    if (fin < 0 || fout < 0) { sh_puts("cannot open inputs.bin / outputs.bin\n"); return 1; }
+    fowtfd_sched_init(&obs, REPLAY_WIND0);
+    while ((got = sh_read(fin, in, (int)sizeof in) / (int)sizeof in[0]) > 0) {
+        for (r = 0; r < got; ++r) {
+            record_t *o = &out[r];
+            o->status = fowtfd_sched_step(&obs, in[r], in[r] + FOWTFD_SCHED_NU, o->y_hat, o->z,
+                                          &o->d2, &o->wind_hat, &o->g, &o->alarm);
+        }
+        if (sh_write(fout, out, got * (int)sizeof out[0]) != got * (int)sizeof out[0]) return 2;
+        steps += got;
+    }
+    sh_close(fin);
+    sh_close(fout);
+    sh_put_number("steps ", (unsigned long)steps);
+    sh_put_number("state_bytes ", (unsigned long)sizeof obs);
+    return 0;
+}
+"""
+
 RECORD = np.dtype([("y_hat", "<f4", (3,)), ("z", "<f4", (3,)), ("d", "<f4"), ("alarm", "<i4"),
                    ("status", "<i4")])
+RECORD_SCHED = np.dtype([("y_hat", "<f4", (3,)), ("z", "<f4", (3,)), ("d2", "<f4"),
+                         ("wind_hat", "<f4"), ("g", "<f4"), ("alarm", "<i4"), ("status", "<i4")])
+#: the board's code memory (QEMU's mps2-an386: 4 MB of SSRAM at 0x0), for programs beyond 256 kB
+BOARD_FLASH_BYTES = 4 * 1024 * 1024
 
 
 def toolchain_missing() -> str | None:
@@ -219,12 +266,30 @@ def toolchain_missing() -> str | None:
     return None
 
 
-def write_firmware(obs, out_dir) -> Path:
-    """The float32 library of ``obs`` and the bare-metal replay program around it."""
+def _is_scheduled(obs) -> bool:
+    from .scheduled import ScheduledObserver
+    return isinstance(obs, ScheduledObserver)
+
+
+def write_firmware(obs, out_dir, *, cusum=None, wind0: float | None = None,
+                   flash_bytes: int = FLASH_BYTES) -> Path:
+    """The float32 library of ``obs`` and the bare-metal replay program around it.  ``obs``:
+    the paper's :class:`~fowtfd.observer.Observer` (:mod:`.codegen`) or a
+    :class:`~fowtfd.observer.scheduled.ScheduledObserver` (:mod:`.codegen_scheduled`, with the
+    CUSUM ``cusum`` and the replay started at ``wind0``); ``flash_bytes``: the flash the link
+    script gives it."""
     out = Path(out_dir)
-    generate(obs, out, float32=True)
-    files = {"link.ld": _LINK, "semihost.h": _SEMIHOST_H, "semihost.c": _SEMIHOST_C,
-             "startup.c": _STARTUP_C, "replay_arm.c": _REPLAY_C}
+    if _is_scheduled(obs):
+        from .codegen_scheduled import generate_scheduled
+        generate_scheduled(obs, cusum, out, float32=True)
+        v = float(np.median(obs.winds) if wind0 is None else wind0)
+        files = {"replay_arm.c": _REPLAY_SCHED_C,
+                 "replay_cfg.h": f"#define REPLAY_WIND0 {float(np.float32(v)).hex()}f\n"}
+    else:
+        generate(obs, out, float32=True)
+        files = {"replay_arm.c": _REPLAY_C}
+    files.update({"link.ld": _link(flash_bytes), "semihost.h": _SEMIHOST_H,
+                  "semihost.c": _SEMIHOST_C, "startup.c": _STARTUP_C})
     for name, text in files.items():
         with atomic_path(out / name) as tmp:
             tmp.write_text(text)
@@ -239,19 +304,20 @@ def _run(cmd, cwd, what, timeout=600):
     return proc
 
 
-def build_firmware(out_dir) -> dict:
-    """Cross-compile and link ``replay.elf``; its section sizes and the step's static stack."""
+def build_firmware(out_dir, library: str = "fowtfd_observer") -> dict:
+    """Cross-compile and link ``replay.elf`` around ``library.c``; its section sizes, the
+    functions' static stack (``-fstack-usage``) and whether it fits 256 kB flash / 64 kB RAM."""
     d = Path(out_dir)
     objs = []
-    for src, extra in (("fowtfd_observer.c", ["-pedantic", "-fstack-usage"]),
+    for src, extra in ((f"{library}.c", ["-pedantic", "-fstack-usage"]),
                        ("replay_arm.c", ["-pedantic", "-fstack-usage"]),
                        ("semihost.c", ["-fstack-usage"]), ("startup.c", [])):
         obj = src.replace(".c", ".o")
-        _run([CC, *CFLAGS, *extra, "-c", src, "-o", obj], d, f"compiling {src}")
+        _run([CC, *CFLAGS, *extra, "-c", src, "-o", obj], d, f"compiling {src}", timeout=1800)
         objs.append(obj)
     _run([CC, *ARCH, "-nostartfiles", "--specs=nano.specs", "-T", "link.ld",
           "-Wl,--gc-sections", "-Wl,-Map=replay.map", *objs, "-lm", "-o", "replay.elf"],
-         d, "linking replay.elf (it must fit 256 kB flash and 64 kB RAM)")
+         d, "linking replay.elf (it must fit the link script's flash and 64 kB RAM)")
     sizes = {}
     for line in _run(["arm-none-eabi-size", "-A", "replay.elf"], d, "size").stdout.splitlines():
         parts = line.split()
@@ -272,9 +338,10 @@ def build_firmware(out_dir) -> dict:
             and ram <= RAM_BYTES, "cflags": " ".join(CFLAGS)}
 
 
-def run_on_qemu(out_dir, U, Y, timeout: float = 600.0) -> dict:
+def run_on_qemu(out_dir, U, Y, timeout: float = 1800.0, record=RECORD) -> dict:
     """Write ``U``, ``Y`` as float32 rows to ``inputs.bin``, run ``replay.elf`` on the emulated
-    board and read ``outputs.bin`` back (records of :data:`RECORD`)."""
+    board and read ``outputs.bin`` back (records of ``record``: :data:`RECORD`, or
+    :data:`RECORD_SCHED` for the scheduled observer)."""
     d = Path(out_dir)
     rows = np.hstack([np.asarray(U, np.float32), np.asarray(Y, np.float32)])
     with atomic_path(d / "inputs.bin") as tmp:
@@ -287,31 +354,64 @@ def run_on_qemu(out_dir, U, Y, timeout: float = 600.0) -> dict:
     # QEMU writes the semihosting console (SYS_WRITE0) to its stderr
     report = {k: int(v) for k, v in re.findall(r"(\w+) (\d+)", proc.stdout + proc.stderr)}
     report["qemu_seconds"] = time.perf_counter() - t0
-    out = np.fromfile(d / "outputs.bin", dtype=RECORD)
+    out = np.fromfile(d / "outputs.bin", dtype=record)
     if len(out) != len(rows):
         raise FowtfdError(f"the target wrote {len(out)} records for {len(rows)} input rows")
     return {"records": out, "report": report}
 
 
-def replay_check(obs, U, Y, out_dir) -> dict:
+def replay_check(obs, U, Y, out_dir, *, cusum=None, wind0: float | None = None) -> dict:
     """Build, run under QEMU and compare with the host's float32 library: the largest
-    difference of y_hat, z and d relative to each channel's largest magnitude, whether the
-    outputs are bit-identical, alarms and status codes."""
-    d = write_firmware(obs, out_dir)
-    fw = build_firmware(d)
-    target = run_on_qemu(d, U, Y)
+    difference of each output relative to the channel's largest magnitude, whether the
+    outputs are bit-identical, alarms and status codes.  The scheduled observer's program is
+    linked with the board's 4 MB of code memory when it does not fit 256 kB of flash (the
+    report says whether it fits)."""
+    sched = _is_scheduled(obs)
+    d = Path(out_dir)
+    lib = "fowtfd_sched" if sched else "fowtfd_observer"
+    write_firmware(obs, d, cusum=cusum, wind0=wind0)
+    try:
+        fw = build_firmware(d, lib)
+    except FowtfdError:
+        if not sched:
+            raise
+        write_firmware(obs, d, cusum=cusum, wind0=wind0, flash_bytes=BOARD_FLASH_BYTES)
+        fw = build_firmware(d, lib)
+    fw["linked_flash_bytes"] = FLASH_BYTES if fw["flash_bytes"] <= FLASH_BYTES else \
+        BOARD_FLASH_BYTES
+    U32, Y32 = np.asarray(U, np.float32), np.asarray(Y, np.float32)
+    target = run_on_qemu(d, U32, Y32, record=RECORD_SCHED if sched else RECORD)
     rec = target["records"]
-    host = build(obs, float32=True)
-    host.reset()
-    ref = host.run(np.asarray(U, np.float32), np.asarray(Y, np.float32))
+    extra = {}
+    if sched:       # the host's build of the target's loops: the scalar products (as on the M4,
+        # which has no SIMD), not the SSE/AVX ones that regroup the sums by lanes
+        from .codegen import STRICT
+        from .codegen_scheduled import build_scheduled
+        v = np.float32(np.median(obs.winds) if wind0 is None else wind0)
+        ref = build_scheduled(obs, cusum, float32=True,
+                              flags=(*STRICT, "-DFOWTFD_SCALAR")).run(U32, Y32, v)
+        keys = ("y_hat", "z", "d2", "wind_hat", "g")
+        vec = build_scheduled(obs, cusum, float32=True).run(U32, Y32, v)
+        extra["vectorised_host_max_relative_difference"] = {
+            k: float(np.max(np.abs(rec[k].astype(float) - vec[k]) / np.maximum(
+                np.max(np.abs(vec[k].astype(float)), axis=0), np.finfo(np.float32).tiny)))
+            for k in keys}
+        extra["vectorised_host_alarms_identical"] = bool(np.array_equal(rec["alarm"],
+                                                                        vec["alarm"]))
+    else:
+        host = build(obs, float32=True)
+        host.reset()
+        ref = host.run(U32, Y32)
+        keys = ("y_hat", "z", "d")
     rel = {}
-    for k in ("y_hat", "z", "d"):
+    for k in keys:
         a, b = rec[k].astype(float), ref[k].astype(float)
         scale = np.maximum(np.max(np.abs(b), axis=0), np.finfo(np.float32).tiny)
         rel[k] = float(np.max(np.abs(a - b) / scale))
-    identical = all(np.array_equal(rec[k], ref[k]) for k in ("y_hat", "z", "d"))
-    return {"board": MACHINE, "compiler": subprocess.run([CC, "--version"], capture_output=True,
-                                                         text=True).stdout.splitlines()[0],
+    identical = all(np.array_equal(rec[k], ref[k]) for k in keys)
+    return {"board": MACHINE, "library": lib,
+            "compiler": subprocess.run([CC, "--version"], capture_output=True,
+                                       text=True).stdout.splitlines()[0],
             "steps": int(len(rec)), **fw, "stack_high_water_bytes":
             target["report"].get("stack_high_water_bytes"),
             "state_bytes": target["report"].get("state_bytes"),
@@ -321,7 +421,7 @@ def replay_check(obs, U, Y, out_dir) -> dict:
             "alarms_identical": bool(np.array_equal(rec["alarm"], ref["alarm"])),
             "status_identical": bool(np.array_equal(rec["status"], ref["status"])),
             "alarms": int(rec["alarm"].sum()),
-            "within_target": bool(max(rel.values()) <= 1e-5)}
+            "within_target": bool(max(rel.values()) <= 1e-5), **extra}
 
 
 def paper_run(duration_s: float = 1600.0, fault_time_s: float = 1500.0, seed: int = 1,
@@ -348,14 +448,53 @@ def paper_run(duration_s: float = 1600.0, fault_time_s: float = 1500.0, seed: in
     return obs, U, Y
 
 
+def scheduled_run(duration_s: float = 1600.0, fault_time_s: float = 1200.0, seed: int = 1,
+                  wind: float = 16.0, schedule_winds=range(8, 26), settle_s: float = 200.0):
+    """The turbulence study's new detector (its scheduled observer, designed as the study does
+    over ``schedule_winds``, the radar-like preview) with a CUSUM calibrated on one healthy
+    class-B run for one false alarm per year, and the inputs of a turbulent run at ``wind``
+    in which line 1 parts at the fairlead at ``fault_time_s``: ``(sobs, cusum, U, Y)``."""
+    import dataclasses
+    from ..config import load_config
+    from ..fd.cusum import calibrate_cusum
+    from ..models.mooring.faults import Fault, FaultKind
+    from ..models.simulate import Plant
+    from ..studies.turbulence import design_new_observer, turbulent_run
+    cfg = load_config()
+    cfg = dataclasses.replace(cfg, sensors=dataclasses.replace(cfg.sensors, wave_preview="radar"))
+    plant = Plant(cfg)
+    sobs = design_new_observer(cfg, schedule_winds)
+    k0 = int(round(settle_s / plant.dt))
+    _, _, Uc, Yc = turbulent_run(cfg, plant, sobs, wind, seed + 5000, 5000, duration_s)
+    cus = calibrate_cusum([sobs.run_compiled(Uc, Yc, wind)["d2"][k0:]], plant.dt,
+                          len(sobs.output_names))
+    fault = Fault(line=1, kind=FaultKind.FAIRLEAD, magnitude_m=0.0, time_s=fault_time_s)
+    _, _, U, Y = turbulent_run(cfg, plant, sobs, wind, seed + 20000, 20000, duration_s,
+                               fault=fault)
+    return sobs, cus, U, Y
+
+
+def _detection(out, dt, fault_time_s, settle_s=200.0) -> dict:
+    k = int(round(fault_time_s / dt))
+    hits = np.flatnonzero(out["alarm"][k:])
+    return {"detection_after_fault_s": float(hits[0] * dt) if len(hits) else None,
+            "alarms_before_fault": int(out["alarm"][int(settle_s / dt):k].sum())}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m fowtfd.observer.embedded",
                                  description="Cross-compile the float32 observer for a Cortex-M4F, "
-                                 "replay a paper-study fault run on QEMU's mps2-an386 and compare "
-                                 "with the host's float32 build.")
-    ap.add_argument("--out", default="build/embedded", help="build directory")
+                                 "replay a fault run on QEMU's mps2-an386 and compare with the "
+                                 "host's float32 build: the paper's observer on a paper-study "
+                                 "run, the turbulence study's scheduled observer on a turbulent "
+                                 "run, or both.")
+    ap.add_argument("--out", default="build/embedded", help="build directory (both: its "
+                    "paper/ and scheduled/ subdirectories)")
+    ap.add_argument("--observer", choices=["paper", "scheduled", "both"], default="paper",
+                    help="which library (paper)")
     ap.add_argument("--duration", type=float, default=1600.0, help="run length [s] (1600)")
-    ap.add_argument("--fault-time", type=float, default=1500.0, help="fault time [s] (1500)")
+    ap.add_argument("--fault-time", type=float, default=None, help="fault time [s] (paper: "
+                    "1500, scheduled: 1200)")
     ap.add_argument("--seed", type=int, default=1, help="the study's seed (1)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     a = ap.parse_args(argv)
@@ -364,17 +503,27 @@ def main(argv=None) -> int:
         print(json.dumps({"error": why}) if a.json else why, file=sys.stdout if a.json else
               sys.stderr)
         return 1
-    obs, U, Y = paper_run(a.duration, a.fault_time, a.seed)
-    res = replay_check(obs, U, Y, a.out)
-    k = int(round(a.fault_time / obs.dt))
-    res["detection_after_fault_s"] = None
-    out = np.fromfile(Path(a.out) / "outputs.bin", dtype=RECORD)
-    hits = np.flatnonzero(out["alarm"][k:])
-    if len(hits):
-        res["detection_after_fault_s"] = float(hits[0] * obs.dt)
-    res["alarms_before_fault"] = int(out["alarm"][int(200 / obs.dt):k].sum())
+    results = {}
+    if a.observer in ("paper", "both"):
+        t_f = 1500.0 if a.fault_time is None else a.fault_time
+        d = Path(a.out) / ("paper" if a.observer == "both" else "")
+        obs, U, Y = paper_run(a.duration, t_f, a.seed)
+        res = replay_check(obs, U, Y, d)
+        res.update(_detection(np.fromfile(d / "outputs.bin", dtype=RECORD), obs.dt, t_f))
+        results["paper"] = res
+    if a.observer in ("scheduled", "both"):
+        t_f = 1200.0 if a.fault_time is None else a.fault_time
+        d = Path(a.out) / ("scheduled" if a.observer == "both" else "")
+        sobs, cus, U, Y = scheduled_run(a.duration, t_f, a.seed)
+        res = replay_check(sobs, U, Y, d, cusum=cus, wind0=16.0)
+        res.update(_detection(np.fromfile(d / "outputs.bin", dtype=RECORD_SCHED), sobs.dt, t_f),
+                   grid_points=len(sobs.winds), states=sobs.n,
+                   cusum_threshold_nats=cus.threshold)
+        results["scheduled"] = res
+    res = results if a.observer == "both" else results[a.observer]
     print(json.dumps(res) if a.json else json.dumps(res, indent=2))
-    return 0 if res["within_target"] and res["alarms_identical"] else 2
+    ok = all(r["within_target"] and r["alarms_identical"] for r in results.values())
+    return 0 if ok else 2
 
 
 if __name__ == "__main__":
