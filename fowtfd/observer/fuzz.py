@@ -15,6 +15,23 @@ After every call it checks the contract of ``fowtfd_observer.h``:
 * status 1: ``z``, ``d`` and ``alarm`` are 0; otherwise ``y_hat`` and ``z`` are finite, ``d`` is
   >= 0 and not NaN (it may be +inf when a finite residual's distance overflows), alarm 0 or 1.
 
+The scheduled observer's library (:mod:`fowtfd.observer.codegen_scheduled`, the CasADi C of
+its structural model inside) goes through the same generators, episodes and batch calls, with
+half of the realistic rows near its last prediction (so that the nonlinear model runs, not only
+the linear fallback beyond the gate) and restarts at random or absurd winds; the contract of
+``fowtfd_sched.h``:
+
+* the status is 0..3; a non-finite input or measurement gives 1 (prediction only) or 3;
+* the state, the scheduling wind and the CUSUM are finite after every call, the CUSUM >= 0, the
+  step counted, ``wind_hat`` the state's wind before the step, ``g`` and ``alarm`` the state's
+  CUSUM and ``g > threshold``; ``y_hat`` finite;
+* 1 and 3 hold the CUSUM; 1 gives ``z`` = 0; 3 (and ``init``, whatever its wind) leaves the state
+  at the operating point of a wind inside the grid; 0 and 2 give a finite ``0 <= d2 <= 1e12``
+  and finite ``z``, no CUSUM before ``settle_steps``; 2 only with the nonlinear prediction.
+
+It is compiled without ``float-divide-by-zero`` (:data:`SANITIZE_SCHED`: CasADi's runtime divides
+0 / 0 on purpose).
+
 The harness prints one JSON line (status counts, largest state magnitude); the C++ check compiles
 the header with ``g++ -std=c++11 -pedantic -fsyntax-only`` and links a C++ caller to the C library.
 """
