@@ -188,7 +188,7 @@ def test_float32_library_matches_float64(setup, turbulent):
     """Issue 20 item 3 for the scheduled observer: its float32 C library (CasADi's structural
     model in float too) on a turbulent healthy run and a turbulent fault run (line 1 parts at
     the fairlead): residuals within 1 % of each residual's healthy std of the float64 library,
-    the same alarms, status codes and first alarm (seen: 0.02-0.1 %)."""
+    up to the first alarm, the same alarms, status codes and first alarm."""
     from fowtfd.fd.cusum import calibrate_cusum
     from fowtfd.models.inflow.wind import run_wind
     from fowtfd.models.mooring.faults import Fault, FaultKind
@@ -203,7 +203,7 @@ def test_float32_library_matches_float64(setup, turbulent):
     r = float32_check(sobs, cal, [(Uh, Yh, 16.0), (Uf, Yf, 16.0)], healthy=[True, False])
     assert r["worst"] < 0.01, r["max_residual_difference_over_healthy_std"]
     assert r["worst"] > 0                      # it is a float32 build
-    assert r["alarms_identical"] and r["status_identical"]
+    assert r["alarms_identical"] and r["status_identical_until_alarm"]
     first = r["first_alarm_step"][1]
     assert first["float64"] is not None and first["float64"] >= 4000     # the fault, seen
     assert first["float32"] == first["float64"]

@@ -208,13 +208,9 @@ static int residual(const sreal x[NX], const sreal u[NU], const sreal w[NW], int
     arg[2] = dd;
     res[0] = fx;
     if (casadi_f0(arg, res, iw, wk, 0)) return 1;
-    for (j = 0; j < NS; ++j) {
-        l0 = (sreal)0;
-        l1 = (sreal)0;
-        for (n = 0; n < NX; ++n) {
-            l0 += ACS[((long)(i) * NS + j) * NX + n] * w[n];
-            l1 += ACS[((long)(i + 1) * NS + j) * NX + n] * w[n];
-        }
+    for (j = 0; j < NS; ++j) {        /* the structural rows at both grid points, one pass */
+        dot2(ACS + ((long)(i) * NS + j) * NX, ACS + ((long)(i + 1) * NS + j) * NX, w, NX,
+             &l0, &l1);
         for (n = 0; n < NU; ++n) {
             l0 += BCS[((i) * NS + j) * NU + n] * w[NX + n];
             l1 += BCS[((i + 1) * NS + j) * NU + n] * w[NX + n];
@@ -254,9 +250,9 @@ void fowtfd_sched_init(fowtfd_sched_state *s, sreal wind0) {
 int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY],
                       sreal y_hat[NY], sreal z[NY], sreal *d2, sreal *wind_hat, sreal *g,
                       int *alarm) {
-    sreal w[NW], xo[NX], cxv[NY], a, b, acc0, acc1, si, r[4], q = (sreal)0;
+    sreal w[NWM], xo[NX], cxv[NY], a, b, acc0, acc1, si, r[4], q = (sreal)0;
 #if NONLINEAR
-    sreal rn[NS], g0, g1;
+    sreal rn[NS];
     int nlon = 0;
 #endif
     int i, n, j, c, ok = 1, status = 0;
@@ -290,51 +286,33 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY
         }
         if (!(q <= RESET_D2)) ok = -1;         /* a residual no model error explains */
     }
+    for (j = NW; j < NWM; ++j) w[j] = (sreal)0;   /* the nonlinear residual's columns */
     if (ok > 0) {
 #if NONLINEAR
         /* beyond the gate, or where the model leaves its range: the linear observer's step */
         nlon = q <= NLGATE && !residual(s->x, u, w, i, a, rn);
+        if (nlon) for (j = 0; j < NS; ++j) w[NW + j] = rn[j];     /* M = [A-LC B L Gam] */
 #endif
         for (n = 0; n + 1 < NX; n += 2) {
-            dot4(M + ((long)(i) * NX + n) * NW, M + ((long)(i + 1) * NX + n) * NW,
-                 M + ((long)(i) * NX + n + 1) * NW, M + ((long)(i + 1) * NX + n + 1) * NW,
-                 w, NW, r);
-#if NONLINEAR
-            if (nlon) {
-                dot2(GAM + ((long)(i) * NX + n) * NS, GAM + ((long)(i + 1) * NX + n) * NS, rn,
-                     NS, &g0, &g1);
-                r[0] += g0;
-                r[1] += g1;
-                dot2(GAM + ((long)(i) * NX + n + 1) * NS, GAM + ((long)(i + 1) * NX + n + 1) * NS,
-                     rn, NS, &g0, &g1);
-                r[2] += g0;
-                r[3] += g1;
-            }
-#endif
+            dot4(M + ((long)(i) * NX + n) * NWM, M + ((long)(i + 1) * NX + n) * NWM,
+                 M + ((long)(i) * NX + n + 1) * NWM, M + ((long)(i + 1) * NX + n + 1) * NWM,
+                 w, NWM, r);
             s->x[n] = xo[n] + (b * r[0] + a * r[1]);
             s->x[n + 1] = xo[n + 1] + (b * r[2] + a * r[3]);
         }
         for (; n < NX; ++n) {
-            dot2(M + ((long)(i) * NX + n) * NW, M + ((long)(i + 1) * NX + n) * NW, w, NW,
+            dot2(M + ((long)(i) * NX + n) * NWM, M + ((long)(i + 1) * NX + n) * NWM, w, NWM,
                  &acc0, &acc1);
-#if NONLINEAR
-            if (nlon) {
-                dot2(GAM + ((long)(i) * NX + n) * NS, GAM + ((long)(i + 1) * NX + n) * NS, rn,
-                     NS, &g0, &g1);
-                acc0 += g0;
-                acc1 += g1;
-            }
-#endif
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
-    } else if (ok == 0) {                      /* prediction only: A dx = M [dx; 0; C dx] */
+    } else if (ok == 0) {                      /* prediction only: A dx = M [dx; 0; C dx; 0] */
         for (j = 0; j < NU; ++j) w[NX + j] = (sreal)0;      /* (no table of A: half the flash) */
         for (j = 0; j < NY; ++j) {
             w[NX + NU + j] = cxv[j];
             z[j] = (sreal)0;
         }
         for (n = 0; n < NX; ++n) {         /* (rare: dot2, so that dot4 stays inlined) */
-            dot2(M + ((long)(i) * NX + n) * NW, M + ((long)(i + 1) * NX + n) * NW, w, NW,
+            dot2(M + ((long)(i) * NX + n) * NWM, M + ((long)(i + 1) * NX + n) * NWM, w, NWM,
                  &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
         }
@@ -406,11 +384,15 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
               f"static const sreal THRESHOLD = {lit(threshold)};\n"
               f"static const long SETTLE = {int(settle_steps)};\n"
               f"static const sreal RESET_D2 = {lit(RESET_D2)};\n")
+    # [A - LC | B | L], and with the nonlinear prediction Gam's columns too (its residual is the
+    # product's last NS entries of w, zero when left out): one pass of the rows per step
+    fused = sobs.fused() if not sobs.nonlinear else np.concatenate([sobs.fused(), sobs.Gam], 2)
     tables = "".join(tab(k, v) for k, v in (
         ("W", sobs.winds), ("XOP", sobs.x_op), ("UOP", sobs.u_op), ("YOP", sobs.y_op),
-        ("CM", sobs.C), ("SINV", sobs.S_inv), ("M", sobs.fused())))
+        ("CM", sobs.C), ("SINV", sobs.S_inv), ("M", fused)))
     casadi = ""
-    consts += f"#define NONLINEAR {int(sobs.nonlinear)}\n"
+    consts += (f"#define NONLINEAR {int(sobs.nonlinear)}\n"
+               f"#define NWM (NW + {sobs.Gam.shape[2] if sobs.nonlinear else 0})\n")
     if sobs.nonlinear:                 # the structural model's C and the residual's tables
         h = sobs.hydro
         f = sobs.structural_casadi()
@@ -421,7 +403,7 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
                    + "".join(f"#define SF_SZ_{k.upper()} {max(getattr(f, 'sz_' + k)(), 1)}\n"
                              for k in ("arg", "res", "iw", "w")))
         tables += "".join(tab(k, v) for k, v in (
-            ("ACS", sobs.Acs), ("BCS", sobs.Bcs), ("GAM", sobs.Gam), ("RADC", h["rad_C"]),
+            ("ACS", sobs.Acs), ("BCS", sobs.Bcs), ("RADC", h["rad_C"]),
             ("EXCC", h["exc_C"]), ("EXCD", h["exc_D"])))
         casadi = embedded_source(f, prefix="fowtfd_sched_sf_", real=real)
     src = ('/* fowtfd: the scheduled wind-estimating observer with its CUSUM (generated). */\n'
@@ -513,8 +495,11 @@ def float32_check(sobs, cusum_params, runs, *, settle_steps: int = 2000,
     ``runs`` (``(U, Y, wind0)`` each, float64 signals; the float32 build gets them rounded
     once): the worst residual difference in units of each residual's healthy standard
     deviation (the float64 library's ``z`` over the settled samples of the runs flagged in
-    ``healthy``, default all), and whether the alarms, the status codes and the first alarms
-    are the same."""
+    ``healthy``, default all) up to each run's first alarm (``worst``, the target's measure;
+    the whole runs' apart: after a fault the nonlinear term's gate is crossed back and forth,
+    and a step whose ``d2`` is within rounding of the gate takes the other branch in float32,
+    from which on the two estimates differ), and whether the alarms, the status codes and the
+    first alarms are the same."""
     lib64 = build_scheduled(sobs, cusum_params, settle_steps=settle_steps)
     lib32 = build_scheduled(sobs, cusum_params, settle_steps=settle_steps, float32=True)
     healthy = [True] * len(runs) if healthy is None else list(healthy)
@@ -523,17 +508,28 @@ def float32_check(sobs, cusum_params, runs, *, settle_steps: int = 2000,
     pairs = [(lib64.run(U, Y, w0), lib32.run(U, Y, w0)) for U, Y, w0 in runs]
     z_h = np.concatenate([a["z"][settle_steps:] for (a, _), h in zip(pairs, healthy) if h])
     std = np.std(z_h, axis=0)
-    worst = np.zeros(len(std))
+    worst, whole = np.zeros(len(std)), np.zeros(len(std))
     same_alarm = same_status = True
-    first = []
+    first, status_diff, status_diff_after = [], 0, 0
     for a, b in pairs:
-        worst = np.maximum(worst, np.max(np.abs(b["z"].astype(float) - a["z"]), axis=0) / std)
-        same_alarm &= bool(np.array_equal(a["alarm"], b["alarm"]))
-        same_status &= bool(np.array_equal(a["status"], b["status"]))
         fa = [int(np.argmax(o["alarm"])) if o["alarm"].any() else None for o in (a, b)]
         first.append({"float64": fa[0], "float32": fa[1]})
+        k = len(a["z"]) if fa[0] is None else fa[0] + 1
+        dz = np.abs(b["z"].astype(float) - a["z"]) / std
+        worst = np.maximum(worst, np.max(dz[:k], axis=0))
+        whole = np.maximum(whole, np.max(dz, axis=0))
+        same_alarm &= bool(np.array_equal(a["alarm"], b["alarm"]))
+        diff = a["status"] != b["status"]
+        status_diff += int(diff[:k].sum())
+        status_diff_after += int(diff[k:].sum())
+        same_status &= not diff[:k].any()
     return {"max_residual_difference_over_healthy_std": dict(zip(sobs.output_names,
                                                                  map(float, worst))),
             "worst": float(worst.max()), "target": 0.01, "alarms_identical": same_alarm,
-            "status_identical": same_status, "first_alarm_step": first, "runs": len(runs),
+            "status_identical_until_alarm": same_status,
+            "status_differences_until_alarm": status_diff,
+            "status_differences_after_alarm": status_diff_after,
+            "whole_run_max_residual_difference_over_healthy_std": dict(
+                zip(sobs.output_names, map(float, whole))),
+            "first_alarm_step": first, "runs": len(runs),
             "alarm_runs": int(sum(f["float64"] is not None for f in first))}

@@ -517,9 +517,10 @@ def _write(out, s, results, cus, k0):
     if "float32" in s:
         f = s["float32"]
         lines += ["", f"float32 C library of the new detector vs float64, {f['runs']} runs: "
-                  f"residuals within {100 * f['worst']:.3f} % of their healthy std (target 1 %), "
-                  f"alarms identical: {f['alarms_identical']}, status codes identical: "
-                  f"{f['status_identical']}."]
+                  f"residuals within {100 * f['worst']:.3f} % of their healthy std up to the "
+                  f"first alarm (target 1 %), alarms identical: {f['alarms_identical']}, status "
+                  f"codes identical up to the first alarm: {f['status_identical_until_alarm']} "
+                  f"({f['status_differences_after_alarm']} steps differ after it)."]
     lines += ["", f"Scheduling samples outside the {s['scheduled_observer']['winds'][0]:g}-"
               f"{s['scheduled_observer']['winds'][-1]:g} m/s envelope (clipped, recorded): "
               f"{s['scheduling_samples_outside_envelope']}.", f"Total time {s['seconds']:.0f} s.",
