@@ -20,6 +20,13 @@ Run: ``python -m fowtfd.observer.embedded --out build/embedded --json`` (a paper
 16 m/s, the paper's sea, line 1 parting at the fairlead at 1500 s, the detector calibrated as
 ``fowtfd codegen`` does); needs ``gcc-arm-none-eabi``, ``libnewlib-arm-none-eabi`` and
 ``qemu-system-arm`` (Debian packages).
+
+``--observer scheduled`` (``both``: the two; ``make embedded``) does the same for the turbulence
+study's scheduled observer (:mod:`.codegen_scheduled`, CasADi's structural model inside, in
+float): a class-B fault run (:func:`scheduled_run`), compared with the host's float32 build of
+the M4's loops (``-DFOWTFD_SCALAR``); it does not fit 256 kB of flash at the study's grid (61 kB
+of tables per grid point), so it is then linked with the board's 4 MB of code memory and the
+report says it does not fit.
 """
 
 from __future__ import annotations
