@@ -433,17 +433,19 @@ def replay_check(obs, U, Y, out_dir, *, cusum=None, wind0: float | None = None) 
 
 def paper_run(duration_s: float = 1600.0, fault_time_s: float = 1500.0, seed: int = 1,
               settle_s: float = 200.0):
-    """The observer with its detector (calibrated as ``fowtfd codegen`` does) and the inputs of
+    """The observer ``fowtfd codegen`` ships (the configured ``[observer] states``, a balanced
+    truncation) with its detector (calibrated as ``fowtfd codegen`` does) and the inputs of
     the paper study's load case 1 (line 1 parts at the fairlead)."""
     from .. import fd
     from ..config import load_config
     from ..linearize import linearize
+    from ..linearize.reduce import observer_model
     from ..models.mooring.faults import Fault, FaultKind
     from ..models.simulate import Plant
     from ..studies.paper import SEA, calibration_residuals, measured
     from . import design_observer
     cfg = load_config()
-    obs = design_observer(linearize(cfg, 16.0))
+    obs = design_observer(observer_model(linearize(cfg, 16.0), cfg))   # as fowtfd codegen ships it
     plant = Plant(cfg)
     stats = fd.calibrate(calibration_residuals(cfg, obs, 16.0, seed=seed, plant=plant,
                                                duration_s=duration_s, settle_s=settle_s))
