@@ -42,6 +42,7 @@ def _cmd_import(args) -> dict:
     s = import_openfast(args.model, args.out, force=args.force,
                         tsr=_grid(args.tsr, "--tsr"),
                         pitch_rad=np.radians(_grid(args.pitch_deg, "--pitch-deg")),
+                        identify=args.identify,
                         log=lambda m: print(m, file=sys.stderr, flush=True))
     for w in s["warnings"]:
         print(f"[import] warning: {w}", file=sys.stderr)
@@ -65,5 +66,9 @@ def add_import_parser(sub) -> None:
                    help="tip-speed-ratio grid of the BEM table (default 2:16:0.25)")
     q.add_argument("--pitch-deg", default="-4:32:0.5", metavar="START:STOP:STEP",
                    help="pitch grid of the BEM table [deg] (default -4:32:0.5)")
+    q.add_argument("--identify", action="store_true",
+                   help="also fit the radiation and excitation models of the imported database "
+                   "into DIR/ident.h5 ([platform] identification_file): about 4 min on the "
+                   "VolturnUS-S, which every later command on DIR/fowtfd.toml then skips")
     _common(q)
     q.set_defaults(func=_cmd_import)

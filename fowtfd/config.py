@@ -260,6 +260,8 @@ class PlatformConfig:
     yaw_bearing_mass_kg: float = 0.0
     tower_mass_file: str = ""      # "" = the DTU 10MW tower's st file; else a CSV height_m, mass_kg_m
     hydro_database_file: str = ""  # "" = the shipped TripleSpar database
+    identification_file: str = ""  # "" = fit the database (cached); else an ident.h5 of fowtfd
+    #                                identify on that database (its fingerprint is checked)
     additional_preload: tuple[float, ...] = ()            # HydroDyn AddF0 (6) [N, N m]
     additional_stiffness: tuple[tuple[float, ...], ...] = ()         # AddCLin (6x6)
     additional_linear_damping: tuple[tuple[float, ...], ...] = ()    # AddBLin (6x6)
@@ -504,7 +506,7 @@ def _build(data: dict, origin: str) -> Config:
 #: Fields naming a file: a relative path in a configuration file is relative to that file.
 _PATH_FIELDS = (("rotor", "tables_file"), ("drivetrain", "blade_mass_file"),
                 ("platform", "tower_mass_file"), ("platform", "hydro_database_file"),
-                ("plant", "mean_drift_file"))
+                ("platform", "identification_file"), ("plant", "mean_drift_file"))
 
 
 def load_config(path: str | Path | None = None) -> Config:

@@ -369,3 +369,66 @@ def test_newman_slow_drift_of_a_regular_wave_is_its_mean_drift(cfg):
     np.testing.assert_allclose(F2.mean(), T.sum(), rtol=1e-9)
     spec = np.abs(np.fft.rfft(F2 - F2.mean()))
     assert np.argmax(spec) == 2                                  # the 27 - 25 beat, 2 / 200 s
+
+
+# --- a configuration's own identification file ([platform] identification_file) -------------------
+
+def _small_identification(db, path):
+    """A stable, passive identification with one memory state per DOF and one excitation state,
+    carrying ``db``'s fingerprint: what is tested here is which file the commands use (the fits
+    themselves are tested in tests/test_identify*.py)."""
+    from fowtfd.identify import Identification
+    from fowtfd.identify.excitation import ExcitationModel
+    from fowtfd.identify.radiation import RadiationModel
+
+    rad = RadiationModel(A=-0.5 * np.eye(6), B=np.eye(6), C=np.diag([1e5, 1e5, 1e5, 1e8, 1e8, 1e8]))
+    exc = ExcitationModel(A=-np.eye(1), B=np.ones((1, 1)), C=np.array([[1e5], [0], [1e5], [0],
+                                                                        [1e6], [0]]),
+                          D=np.zeros((6, 1)), delay_s=5.0, fit_r2={})
+    return Identification(radiation=rad, excitation=exc, seconds=0.0,
+                          hydro_fingerprint=db.fingerprint()).to_hdf5(path)
+
+
+@pytest.fixture(scope="module")
+def cfg_with_ident(imported, tmp_path_factory):
+    """The imported configuration naming an ident.h5 by a path relative to its TOML file."""
+    from fowtfd.models.hydro.database import database_for
+    d = tmp_path_factory.mktemp("with_ident")
+    shutil.copytree(imported[0], d / "cfg")
+    cfg = load_config(d / "cfg" / "fowtfd.toml")
+    _small_identification(database_for(cfg), d / "cfg" / "small_ident.h5")
+    toml = d / "cfg" / "fowtfd.toml"
+    toml.write_text(toml.read_text().replace(
+        "[platform]\n", '[platform]\nidentification_file = "small_ident.h5"\n', 1))
+    return load_config(toml)
+
+
+def test_a_configured_identification_file_is_used_by_linearize_and_fault_model(cfg_with_ident):
+    """``[platform] identification_file`` is relative to the TOML and used without a fit; the
+    isolability fault model takes the configuration's database (it took the shipped TripleSpar
+    one, whose fingerprint the VolturnUS-S identification fails)."""
+    from fowtfd.fd.isolability import fault_model
+    from fowtfd.linearize import linearize
+
+    path = Path(cfg_with_ident.platform.identification_file)
+    assert path.is_absolute() and path.name == "small_ident.h5"
+    lin = linearize(cfg_with_ident, 16.0)
+    assert (lin.meta["radiation_states"], lin.meta["excitation_states"]) == (6, 1)
+    assert lin.delay_s == 5.0
+    fm = fault_model(cfg_with_ident, 16.0)
+    assert fm.lin.meta["hydro_fingerprint"] == lin.meta["hydro_fingerprint"]
+
+
+def test_an_identification_of_another_database_is_a_config_error(cfg_with_ident):
+    """The shipped TripleSpar configuration naming the VolturnUS-S identification: a ConfigError
+    that names the file and both fingerprints, before any fit."""
+    import dataclasses
+
+    from fowtfd.errors import ConfigError
+    from fowtfd.linearize import linearize
+
+    tripl = load_config()
+    bad = dataclasses.replace(tripl, platform=dataclasses.replace(
+        tripl.platform, identification_file=cfg_with_ident.platform.identification_file))
+    with pytest.raises(ConfigError, match="small_ident.h5 was identified from another"):
+        linearize(bad, 16.0)

@@ -176,7 +176,7 @@ def fault_model(config: Config | None = None, wind_speed: float = 16.0, *,
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.fowt import fowt_model
-    from ..models.hydro.database import load_database
+    from ..models.hydro.database import database_for
     from ..models.steady import steady_state
     from ..observer import design_observer
 
@@ -185,8 +185,9 @@ def fault_model(config: Config | None = None, wind_speed: float = 16.0, *,
     config = config if config is not None else load_config()
     if config.mooring.n_lines != 3:
         raise InputError("mooring lines", config.mooring.n_lines, "3 (the hypotheses' lines)")
-    db = db if db is not None else load_database()
-    ident = ident if ident is not None else identification_for(db)
+    db = db if db is not None else database_for(config)
+    ident = ident if ident is not None else identification_for(
+        db, config.platform.identification_file)
     outputs = SENSOR_SETS[sensors]
     lin = linearize(config, wind_speed, ident=ident, db=db, outputs=outputs)
     tuning = SensorTuning(stds=tuple(zip(outputs, sensor_stds(config, outputs))))

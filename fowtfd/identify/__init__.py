@@ -11,7 +11,8 @@ hydrodynamic database it was fitted to in the attribute ``hydro_fingerprint``
 (:meth:`fowtfd.models.hydro.database.HydroDatabase.fingerprint`).
 
 :func:`identification_for` returns the identification of a database from a cache keyed by that
-fingerprint and the identification code's own hash (3 s the first time, milliseconds after).
+fingerprint and the identification code's own hash (3 s the first time on the shipped database,
+about 4 min on the VolturnUS-S; milliseconds after), or the ``ident.h5`` a configuration names.
 """
 
 from __future__ import annotations
@@ -180,9 +181,13 @@ def _code_hash() -> str:
     return h.hexdigest()[:12]
 
 
-def identification_for(db) -> Identification:
-    """The identification of ``db``, from the cache if this code fitted it before."""
+def identification_for(db, file: str | Path = "") -> Identification:
+    """The identification of ``db``: ``file`` if given (a configuration's
+    ``[platform] identification_file``, checked to be of ``db``), else from the cache if this code
+    fitted ``db`` before, else fitted now and cached."""
     from ..codegen import cache_dir
+    if file:
+        return load_identification(file, db)
     path = cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}.h5"
     if path.exists():
         try:

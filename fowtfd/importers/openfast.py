@@ -21,7 +21,8 @@ What is read (files by the ``.fst``'s own names, relative paths as OpenFAST reso
 The output folder holds ``fowtfd.toml`` (every value annotated with the deck file and key it came
 from, or its derivation), ``rotor_tables.h5``, ``hydro.h5``, ``blade_mass.csv``, ``tower_mass.csv``
 and ``import.json`` (files read, readers used, warnings).  It is built in a temporary folder beside
-``DIR`` and renamed into place: a failed import writes nothing.
+``DIR`` and renamed into place: a failed import writes nothing.  With ``identify`` (``--identify``)
+the folder also holds ``ident.h5``, the radiation and excitation models of ``hydro.h5``.
 
 What the model cannot hold is an error (BeamDyn, SubDyn, several WAMIT bodies, MoorDyn bodies or
 rods, a downwind rotor, lines that are not one identical radial set) or a recorded warning (flexible
@@ -240,8 +241,10 @@ def _yaml_tuning(discon: Path, warnings: list) -> dict:
 
 
 def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
-                    tsr=None, pitch_rad=None, log=None) -> dict:
-    """Read the deck of ``fst`` and write the configuration folder ``out`` (see the module)."""
+                    tsr=None, pitch_rad=None, identify: bool = False, log=None) -> dict:
+    """Read the deck of ``fst`` and write the configuration folder ``out`` (see the module); with
+    ``identify``, also the identification of its hydrodynamic database (``ident.h5``, named by
+    ``[platform] identification_file``: every command on the configuration then skips the fit)."""
     from ..models.hydro.wamit import read_wamit
     from ..models.rotor import BEMSettings, compute_tables, save_tables
     from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR
@@ -609,6 +612,15 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
               f"law with the same steady state, k = rho/2 pi R^5 Cp(VS_TSRopt, PC_FinePit) / "
               f"VS_TSRopt^3 on the imported rotor table (Cp = {cp_opt:.4f}; DISCON's VS_Rgn2K is "
               "for modes 1 and 3)")
+    ident = None
+    if identify:
+        from ..identify import identification_for
+        say("[import] identifying the radiation and excitation models (minutes; cached by the "
+            "database's fingerprint)")
+        ident = identification_for(db)
+        t.set("platform", "identification_file", "ident.h5", f"fowtfd identify on hydro.h5 "
+              f"(fingerprint {db.fingerprint()}; {ident.radiation.states} radiation, "
+              f"{ident.excitation.states} excitation states): fowtfd import openfast --identify")
     summary = {"deck": str(fst), "out": str(out), "files_read": files, "warnings": warnings,
                "readers": {"weio FASTInputFile": ".fst, ElastoDyn (+blade, tower), AeroDyn15 "
                            "(+blade, polars), HydroDyn, ServoDyn",
@@ -623,6 +635,8 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     try:
         save_tables(tmp / "rotor_tables.h5", tables)
         db.to_hdf5(tmp / "hydro.h5")
+        if ident is not None:
+            ident.to_hdf5(tmp / "ident.h5")
         _write_csv(tmp / "blade_mass.csv", f"# span_m, mass_kg_m: {edb.path.name} BldProp",
                    span, mden)
         if drift is not None:

@@ -242,7 +242,7 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     config = config if config is not None else load_config()
     db = db if db is not None else database_for(config)
     if ident is None:
-        ident = identification_for(db)
+        ident = identification_for(db, config.platform.identification_file)
     elif isinstance(ident, (str, Path)):
         ident = load_identification(ident, db)
     elif ident.hydro_fingerprint and ident.hydro_fingerprint != db.fingerprint():

@@ -94,7 +94,8 @@ def sweep(config: Config | None = None, wind_speeds=(), *, ident=None, db=None,
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
     db = db if db is not None else database_for(config)
-    ident = ident if ident is not None else identification_for(db)
+    ident = ident if ident is not None else identification_for(
+        db, config.platform.identification_file)
     winds, models, failures = [], [], []
     for k, u in enumerate(np.atleast_1d(np.asarray(wind_speeds, float))):
         try:

@@ -341,7 +341,8 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     if not 0 < schedule_filter_s <= 600:
         raise InputError("schedule_filter_s", schedule_filter_s, "(0, 600] s")
     db = db if db is not None else database_for(config)
-    ident = ident if ident is not None else identification_for(db)
+    ident = ident if ident is not None else identification_for(
+        db, config.platform.identification_file)
     stacks = {k: [] for k in ("A", "B", "L", "S_inv", "x_op", "u_op", "y_op", "Acs", "Bcs",
                               "Gam")}
     models, C, lin = [], None, None

@@ -62,7 +62,7 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
     from ..fd.isolability import SENSOR_SETS, fault_model, isolability_table
     from ..fd.isolation import calibrate, isolate_sequential as isolate
     from ..identify import identification_for
-    from ..models.hydro.database import load_database
+    from ..models.hydro.database import database_for
     from ..models.inflow.wind import run_wind
     from ..models.mooring.faults import Fault, FaultKind
     from ..models.simulate import Plant
@@ -85,8 +85,8 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
         raise InputError("fault time", fault_time_s, f"[{settle_s + 60}, 3600] s")
     steps = sorted({float(s) for s in steps_s if 0 < s < window_s} | {float(window_s)})
     duration = fault_time_s + max_delay_s + window_s + 10.0
-    db = load_database()
-    ident = identification_for(db)
+    db = database_for(config)
+    ident = identification_for(db, config.platform.identification_file)
     plant = Plant(config, db=db)
     dt = plant.dt
     k_settle, k_fault = int(round(settle_s / dt)), int(round(fault_time_s / dt))

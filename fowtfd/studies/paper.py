@@ -252,7 +252,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
         results = _plant_runs(engine, specs, wind, duration_s, progress, inflow)
         db = database_for(config)
         _log("identification (cached after the first run)", progress)
-        ident = identification_for(db)
+        ident = identification_for(db, config.platform.identification_file)
         _log(f"linearizing at {wind} m/s", progress)
         lin = observer_model(linearize(config, wind, ident=ident, db=db), config)
         obs = design_observer(lin, dt=dt)

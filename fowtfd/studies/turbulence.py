@@ -169,7 +169,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         config = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
                                                                           wave_preview=preview))
     db = database_for(config)
-    ident = identification_for(db)
+    ident = identification_for(db, config.platform.identification_file)
     plant = Plant(config, db=db)
     s = config.sensors
     g = math.exp(-14.0 / s.wave_preview_coherence_s)

@@ -63,7 +63,7 @@ def run_turbulence_baseline(config: Config | None = None, out_dir: str | Path = 
     if not (math.isfinite(duration_s) and settle_s < duration_s <= 36000):
         raise InputError("--duration", duration_s, f"in ({settle_s}, 36000] s")
     db = database_for(config)
-    ident = identification_for(db)
+    ident = identification_for(db, config.platform.identification_file)
     plant = Plant(config, db=db)
     k0 = int(round(settle_s / plant.dt))
     rows, series = [], {}
