@@ -36,6 +36,7 @@ import math
 import os
 import shutil
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -239,14 +240,33 @@ def _yaml_tuning(discon: Path, warnings: list) -> dict:
         raise InputError(cands[0].name, "YAML", f"a readable ROSCO tuning file ({exc})") from None
     return {"file": cands[0].name, **data}
 
+@dataclass(frozen=True)
+class _Rotor:
+    """What the later deck parts need of ElastoDyn's rotor, drivetrain and tower, and AeroDyn."""
+    ed: DeckFile
+    n_blades: int
+    hub_height_m: float
+    tower_top_m: float
+    tower_base_m: float
+    gearbox_ratio: float
+    blade_mass: tuple            # (span_m, kg_m, source file name)
+    tower_mass: tuple            # (height_m, kg_m, source file name)
+    blade: object = None         # fowtfd.models.rotor.blade.Blade (AeroDyn)
+    air_density_kg_m3: float = 0.0
+    aero_source: str = ""
+
 
 def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
                     tsr=None, pitch_rad=None, identify: bool = False, log=None) -> dict:
     """Read the deck of ``fst`` and write the configuration folder ``out`` (see the module); with
     ``identify``, also the identification of its hydrodynamic database (``ident.h5``, named by
-    ``[platform] identification_file``: every command on the configuration then skips the fit)."""
-    from ..models.hydro.wamit import read_wamit
-    from ..models.rotor import BEMSettings, compute_tables, save_tables
+    ``[platform] identification_file``: every command on the configuration then skips the fit).
+
+    One function per deck part, each adding its keys to the TOML in the order they are written:
+    :func:`_environment` (``.fst``), :func:`_rotor` (ElastoDyn rotor, drivetrain, blade and
+    tower files; AeroDyn15), :func:`_platform` (ElastoDyn platform and nacelle),
+    :func:`_hydro` (HydroDyn and its WAMIT files), :func:`_mooring` (MoorDyn),
+    :func:`_controller` (ServoDyn + ROSCO), then the rotor table and the files."""
     from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR
 
     fst, out = Path(fst).resolve(), Path(out)
@@ -257,8 +277,45 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     t = _Toml()
     main = read_fast(fst, "OpenFAST main (.fst)")
     files = {"fst": str(fst)}
+    pitch_grid = np.asarray(pitch_rad if pitch_rad is not None else DEFAULT_PITCH_RAD)
 
-    # --- modules ------------------------------------------------------------------------
+    g, rho_w, depth, rho_air = _environment(main, fst, t)
+    rotor = _rotor(main, fst, rho_air, t, files, warnings)
+    _platform(rotor, t, warnings)
+    hd, db, drift = _hydro(main, g, rho_w, depth, t, files, warnings)
+    md_path = main.file("MooringFile")
+    files["MoorDyn"] = str(md_path)
+    _mooring(read_moordyn(md_path), depth, t, md_path.name)
+    dc, tsr_opt = _controller(main, rotor.gearbox_ratio, pitch_grid, t, files, warnings)
+    _plant_and_sensors(hd, dc, t)
+
+    tables = _rotor_table(rotor, np.asarray(tsr if tsr is not None else DEFAULT_TSR),
+                          pitch_grid, dc, tsr_opt, t, say)
+    ident = None
+    if identify:
+        from ..identify import identification_for
+        say("[import] identifying the radiation and excitation models (minutes; cached by the "
+            "database's fingerprint)")
+        ident = identification_for(db)
+        t.set("platform", "identification_file", "ident.h5", f"fowtfd identify on hydro.h5 "
+              f"(fingerprint {db.fingerprint()}; {ident.radiation.states} radiation, "
+              f"{ident.excitation.states} excitation states): fowtfd import openfast --identify")
+    summary = {"deck": str(fst), "out": str(out), "files_read": files, "warnings": warnings,
+               "readers": {"weio FASTInputFile": ".fst, ElastoDyn (+blade, tower), AeroDyn15 "
+                           "(+blade, polars), HydroDyn, ServoDyn",
+                           "weio ROSCODISCONFile": "DISCON.IN",
+                           "fowtfd (hand-written)": "MoorDyn v2 (weio reads v1 only), HydroDyn "
+                           "AddF0/AddCLin/AddBLin/AddBQuad blocks, WAMIT .1/.3/.hst "
+                           "(fowtfd.models.hydro.wamit)", "PyYAML": "ROSCO tuning .yaml"},
+               "rotor_radius_m": tables.rotor_radius_m, "cp_max": float(tables.cp.max()),
+               "hub_height_m": rotor.hub_height_m}
+    _write(out, fst, t, summary, tables, db, drift, ident, rotor, files)
+    summary["config"] = str(out / "fowtfd.toml")
+    return summary
+
+
+def _environment(main: DeckFile, fst: Path, t: _Toml) -> tuple[float, float, float, float]:
+    """The ``.fst``: the modules fowtfd reads (an error for the others) and the environment."""
     checks = {"CompElast": (1, "BeamDyn blades (CompElast = 2) are not supported: fowtfd's rotor "
                                "is rigid; use ElastoDyn blades"),
               "CompSub": (0, "SubDyn (CompSub /= 0) is not supported: the platform is one rigid "
@@ -280,8 +337,12 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     t.set("environment", "water_density_kg_m3", rho_w, f"{fst.name} WtrDens")
     t.set("environment", "gravity_m_s2", g, f"{fst.name} Gravity")
     t.set("environment", "water_depth_m", depth, f"{fst.name} WtrDpth")
+    return g, rho_w, depth, rho_air
 
-    # --- ElastoDyn ----------------------------------------------------------------------
+
+def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
+           warnings: list) -> _Rotor:
+    """ElastoDyn's rotor geometry, drivetrain, blade and tower mass; AeroDyn15's blade."""
     ed = read_fast(main.file("EDFile"), "ElastoDyn")
     files["ElastoDyn"] = str(ed.path)
     edn = ed.path.name
@@ -349,7 +410,7 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     t.set("drivetrain", "blade_mass_file", "blade_mass.csv", f"{edb.path.name} BldProp: BlFract "
           "x (TipRad - HubRad), BMassDen x AdjBlMs")
 
-    # --- AeroDyn15 ----------------------------------------------------------------------
+    # AeroDyn15: blade and polars
     ad = read_fast(main.file("AeroFile"), "AeroDyn15")
     files["AeroDyn15"] = str(ad.path)
     rho_ad = ad.number("AirDens", rho_air)
@@ -357,21 +418,24 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     names = list(ad["AFNames"])
     if len(names) != n_af:
         raise InputError(ad.where("NumAFfiles"), n_af, f"the number of AFNames ({len(names)})")
-    polars = []
-    for k, nm in enumerate(names):
-        p = resolve(ad, "AFNames", nm)
-        polars.append(_polar(p, warnings))
+    polars = [_polar(resolve(ad, "AFNames", nm), warnings) for nm in names]
     files["AeroDyn15 polars"] = f"{n_af} files, {Path(resolve(ad, 'AFNames', names[0])).parent}"
-    adb_path = ad.file("ADBlFile(1)")
-    adb = read_fast(adb_path, "AeroDyn15 blade")
+    adb = read_fast(ad.file("ADBlFile(1)"), "AeroDyn15 blade")
     files["AeroDyn15 blade"] = str(adb.path)
     blade = aerodyn_blade(adb, polars, hub_r, nb, math.radians(-cones[0]),
                           math.radians(-tilt_ed), [Path(str(n).strip('"')).name for n in names])
     t.set("rotor", "air_density_kg_m3", rho_ad, f"{ad.path.name} AirDens"
           + (f" (default: {fst.name} AirDens)" if str(ad.get("AirDens")).strip('"').lower()
              == "default" else ""))
+    return _Rotor(ed=ed, n_blades=nb, hub_height_m=hub_h, tower_top_m=tower_ht,
+                  tower_base_m=tower_bs, gearbox_ratio=gb, blade_mass=(span, mden, edb.path.name),
+                  tower_mass=(zt, mt, edt.path.name), blade=blade, air_density_kg_m3=rho_ad,
+                  aero_source=f"BEM over {adb.path.name} and {n_af} polars of {ad.path.name}")
 
-    # --- platform and nacelle (ElastoDyn) -----------------------------------------------
+
+def _platform(rotor: _Rotor, t: _Toml, warnings: list) -> None:
+    """ElastoDyn's rigid platform, nacelle, hub and tower masses."""
+    ed, edn, p = rotor.ed, rotor.ed.path.name, "platform"
     nac_m = ed.number("NacMass", lo=0.0)
     ncx, ncy, ncz = ed.number("NacCMxn"), ed.number("NacCMyn"), ed.number("NacCMzn")
     if abs(ncy) > 1e-9:
@@ -380,7 +444,6 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     nac_yaw_cg = ed.number("NacYIner") - nac_m * (ncx**2 + ncy**2)
     if abs(ed.number("HubCM", 0.0)) > 1e-9:
         warnings.append(f"{ed.where('HubCM')}: the hub mass is placed at the rotor apex")
-    p = "platform"
     t.set(p, "mass_model", "rigid", "fowtfd import openfast: ElastoDyn's rigid platform (the "
           "TripleSpar geometry fields keep their defaults and are unused)")
     t.set(p, "platform_mass_kg", ed.number("PtfmMass", lo=0.0), f"{edn} PtfmMass")
@@ -401,15 +464,24 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
           "only a yaw inertia, NacYIner about the yaw axis, here moved to the nacelle CoG: "
           "NacYIner - NacMass (NacCMxn^2 + NacCMyn^2)")
     t.set(p, "hub_mass_kg", ed.number("HubMass"), f"{edn} HubMass")
-    t.set(p, "tower_top_height_m", tower_ht, f"{edn} TowerHt")
-    t.set(p, "tower_base_height_m", tower_bs, f"{edn} TowerBsHt")
-    t.set(p, "tower_mass_file", "tower_mass.csv", f"{edt.path.name} TowProp: TowerBsHt + HtFract"
-          " x (TowerHt - TowerBsHt), TMassDen x AdjTwMa")
+    t.set(p, "tower_top_height_m", rotor.tower_top_m, f"{edn} TowerHt")
+    t.set(p, "tower_base_height_m", rotor.tower_base_m, f"{edn} TowerBsHt")
+    t.set(p, "tower_mass_file", "tower_mass.csv", f"{rotor.tower_mass[2]} TowProp: TowerBsHt + "
+          "HtFract x (TowerHt - TowerBsHt), TMassDen x AdjTwMa")
 
-    # --- HydroDyn -----------------------------------------------------------------------
+
+def _hydro(main: DeckFile, g: float, rho_w: float, depth: float, t: _Toml, files: dict,
+           warnings: list):
+    """HydroDyn: the WAMIT database, the mean-drift coefficients of Newman's slow drift when
+    second-order forces are on, the additional loads: ``(hd, database, drift or None)``."""
+    import dataclasses
+
+    from ..errors import ConfigError
+    from ..models.hydro.wamit import read_wamit
+
     hd = read_fast(main.file("HydroFile"), "HydroDyn")
     files["HydroDyn"] = str(hd.path)
-    hdn = hd.path.name
+    hdn, p = hd.path.name, "platform"
     if int(hd.number("PotMod")) != 1:
         raise InputError(hd.where("PotMod"), hd["PotMod"], "1 (WAMIT potential flow)")
     if int(hd.number("NBody", 1)) != 1:
@@ -444,14 +516,12 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     base = pot.with_suffix("")
     for suf in (".3", ".hst"):
         resolve(hd, "PotFile", str(base) + suf)
-    from ..errors import ConfigError
     try:
         db = read_wamit(base, rho=rho_h, g=g, water_depth=depth_h, ulen=ulen,
                         wave_heading_deg=heading)
     except ConfigError as exc:
         raise InputError(f"{hd.where('PotFile')}", str(base), f"readable WAMIT files ({exc})") \
             from None
-    import dataclasses
     vol = hd.number("PtfmVol0", lo=0.0)
     cob = (hd.number("PtfmCOBxt", 0.0), hd.number("PtfmCOByt", 0.0), float("nan"))
     db = dataclasses.replace(db, displaced_volume_m3=vol, center_of_buoyancy=cob,
@@ -465,7 +535,8 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     if drift_src is not None:
         from ..models.hydro.qtf import read_wamit_mean_drift
         qtf = resolve(hd, "PotFile", str(hd["PotFile"]).strip('"') + ".12d")
-        drift = read_wamit_mean_drift(qtf, rho=rho_h, g=g, ulen=ulen, heading_deg=heading)
+        drift = (read_wamit_mean_drift(qtf, rho=rho_h, g=g, ulen=ulen, heading_deg=heading),
+                 f"{qtf} diagonal, heading {heading} deg")
         files["WAMIT QTF"] = str(qtf)
         t.set("plant", "second_order", "newman", f"{hdn} {drift_src} = 12: Newman's "
               "approximation from the mean-drift coefficients")
@@ -483,14 +554,13 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
         if any(len(r) < 6 for r in m):
             raise InputError(f"{hdn}:{line_of(hd.path, label)} {label}", None, "six rows of six")
         t.set(p, key, [list(r[:6]) for r in m], f"{hdn} {label}")
+    return hd, db, drift
 
-    # --- MoorDyn ------------------------------------------------------------------------
-    md_path = main.file("MooringFile")
-    md = read_moordyn(md_path)
-    files["MoorDyn"] = str(md_path)
-    _mooring(md, depth, t, md_path.name)
 
-    # --- ServoDyn + ROSCO ---------------------------------------------------------------
+def _controller(main: DeckFile, gb: float, pitch_grid: np.ndarray, t: _Toml, files: dict,
+                warnings: list):
+    """ServoDyn + ROSCO's ``DISCON.IN`` (and its tuning ``.yaml``) as fowtfd's baseline
+    controller: ``(dc, VS_TSRopt or None)`` (the TSR law's gain needs the rotor table)."""
     sd = read_fast(main.file("ServoFile"), "ServoDyn")
     files["ServoDyn"] = str(sd.path)
     if int(sd.number("PCMode")) != 5 or int(sd.number("VSContrl")) != 5:
@@ -518,7 +588,6 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     pmin = math.degrees(dc.number("PC_MinPit"))
     t.set(c, "min_pitch_deg", pmin, f"{dcn} PC_MinPit")
     pmax = math.degrees(dc.number("PC_MaxPit"))
-    pitch_grid = np.asarray(pitch_rad if pitch_rad is not None else DEFAULT_PITCH_RAD)
     table_top = math.degrees(float(pitch_grid[-1])) - 2.0
     if pmax > table_top:
         warnings.append(f"{dc.where('PC_MaxPit')} = {pmax:.1f} deg: limited to {table_top:.1f} "
@@ -540,9 +609,9 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     t.set(c, "torque_pi_ki_Nm", abs(dc.number("VS_KI")) * gb**2, f"{dcn} |VS_KI| x GBRatio^2")
     if vs_mode == 2:
         t.set(c, "torque_ramp_slope_Nm_s", 100 * abs(dc.number("VS_KP")) * gb**2,
-              f"derivation: VS_ControlMode = 2 tracks the optimal tip-speed ratio up to rated "
-              f"speed (no region 2.5): 100 x |VS_KP| keeps fowtfd's ramp to rated torque within "
-              f"1 % of rated speed")
+              "derivation: VS_ControlMode = 2 tracks the optimal tip-speed ratio up to rated "
+              "speed (no region 2.5): 100 x |VS_KP| keeps fowtfd's ramp to rated torque within "
+              "1 % of rated speed")
     if int(dc.number("F_LPFType")) != 2:
         warnings.append(f"{dc.where('F_LPFType')}: a first-order speed filter is taken as "
                         "fowtfd's second-order one at the same corner frequency")
@@ -558,6 +627,26 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
               "(ROSCO's tuning; fowtfd designs its scheduled gains from it, DISCON.IN's "
               "PC_GS_KP/KI are not used)")
         t.set(c, "pitch_damping_ratio", ze, f"{src} controller_params.zeta_pc")
+    _min_pitch_schedule(dc, pmin, t)
+    for key, ok, what in (("Fl_Mode", 0, "floating feedback (nacelle velocity to pitch)"),
+                          ("SS_Mode", 0, "set-point smoothing"),
+                          ("IPC_ControlMode", 0, "individual pitch control"),
+                          ("Y_ControlMode", 0, "yaw control"),
+                          ("PA_Mode", 0, "pitch actuator model"),
+                          ("Flp_Mode", 0, "flap control")):
+        v = int(dc.number(key, 0))
+        if v != ok:
+            warnings.append(f"{dc.where(key)} = {v}: ROSCO's {what} has no counterpart in "
+                            "fowtfd's baseline controller and is left out")
+    if int(dc.number("WE_Mode", 0)) != 0:
+        warnings.append(f"{dc.where('WE_Mode')} = {int(dc.number('WE_Mode'))}: the minimum-pitch "
+                        "schedule reads the filtered rotor-effective wind, not ROSCO's estimate")
+    return dc, tsr_opt
+
+
+def _min_pitch_schedule(dc: DeckFile, pmin: float, t: _Toml) -> None:
+    """ROSCO's minimum-pitch table (peak shaving, ``PS_Mode``) and its wind filter."""
+    c, dcn = "controller", dc.path.name
     if int(dc.number("PS_Mode", 0)) > 0:
         ws = np.atleast_1d(np.asarray(dc["PS_WindSpeeds"], float))
         th = np.degrees(np.atleast_1d(np.asarray(dc["PS_BldPitchMin"], float)))
@@ -575,61 +664,48 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
         t.set(c, "min_pitch_table_deg", [], f"{dcn} PS_Mode = 0")
     t.set(c, "min_pitch_wind_filter_s", 1.0 / dc.number("F_WECornerFreq", 0.2),
           f"{dcn} 1 / F_WECornerFreq (ROSCO's wind-speed-estimate low-pass)")
-    for key, ok, what in (("Fl_Mode", 0, "floating feedback (nacelle velocity to pitch)"),
-                          ("SS_Mode", 0, "set-point smoothing"),
-                          ("IPC_ControlMode", 0, "individual pitch control"),
-                          ("Y_ControlMode", 0, "yaw control"),
-                          ("PA_Mode", 0, "pitch actuator model"),
-                          ("Flp_Mode", 0, "flap control")):
-        v = int(dc.number(key, 0))
-        if v != ok:
-            warnings.append(f"{dc.where(key)} = {v}: ROSCO's {what} has no counterpart in "
-                            "fowtfd's baseline controller and is left out")
-    if int(dc.number("WE_Mode", 0)) != 0:
-        warnings.append(f"{dc.where('WE_Mode')} = {int(dc.number('WE_Mode'))}: the minimum-pitch "
-                        "schedule reads the filtered rotor-effective wind, not ROSCO's estimate")
 
-    # --- plant and sensors --------------------------------------------------------------
+
+def _plant_and_sensors(hd: DeckFile, dc: DeckFile, t: _Toml) -> None:
+    hdn = hd.path.name
     t.set("plant", "drag_coefficient", 0.0, f"{hdn}: the hull's viscous drag is AddBQuad "
           "(platform.additional_quadratic_damping); the TripleSpar column drag is off")
     t.set("plant", "radiation_memory_s", hd.number("RdtnTMax", 60.0), f"{hdn} RdtnTMax")
     rated_hss = dc.number("VS_RtTq")
     t.set("sensors", "generator_torque_std_Nm", 0.005 * rated_hss, f"assumption as the default's: "
-          f"0.5 % of the rated generator torque {dcn} VS_RtTq")
+          f"0.5 % of the rated generator torque {dc.path.name} VS_RtTq")
 
-    # --- compute and write --------------------------------------------------------------
-    say(f"[import] BEM rotor table over {len(blade.span_m)} AeroDyn nodes")
-    tables = compute_tables(blade, np.asarray(tsr if tsr is not None else DEFAULT_TSR),
-                            pitch_grid, BEMSettings(air_density_kg_m3=rho_ad), log=say,
-                            source=f"BEM over {adb.path.name} and {n_af} polars of {ad.path.name}")
+
+def _rotor_table(rotor: _Rotor, tsr: np.ndarray, pitch_grid: np.ndarray, dc: DeckFile,
+                 tsr_opt, t: _Toml, say):
+    """fowtfd's BEM table of the AeroDyn blade; with ROSCO's TSR tracking, the ``k omega^2``
+    gain of the same steady state on that table."""
+    from ..models.rotor import BEMSettings, compute_tables
+
+    say(f"[import] BEM rotor table over {len(rotor.blade.span_m)} AeroDyn nodes")
+    tables = compute_tables(rotor.blade, tsr, pitch_grid,
+                            BEMSettings(air_density_kg_m3=rotor.air_density_kg_m3), log=say,
+                            source=rotor.aero_source)
     if tsr_opt is not None:
         from ..models.rotor.tables import aero_interpolants
         fine = math.radians(dc.number("PC_FinePit", 0.0))
         cp_opt = float(aero_interpolants(tables)["cp"]([tsr_opt, fine]))
-        R = tables.rotor_radius_m
-        t.set(c, "optimal_torque_gain_Nm_s2", 0.5 * rho_ad * math.pi * R**5 * cp_opt / tsr_opt**3,
-              f"{dcn} VS_ControlMode = 2 (TSR tracking) at VS_TSRopt = {tsr_opt}: the k omega^2 "
-              f"law with the same steady state, k = rho/2 pi R^5 Cp(VS_TSRopt, PC_FinePit) / "
-              f"VS_TSRopt^3 on the imported rotor table (Cp = {cp_opt:.4f}; DISCON's VS_Rgn2K is "
-              "for modes 1 and 3)")
-    ident = None
-    if identify:
-        from ..identify import identification_for
-        say("[import] identifying the radiation and excitation models (minutes; cached by the "
-            "database's fingerprint)")
-        ident = identification_for(db)
-        t.set("platform", "identification_file", "ident.h5", f"fowtfd identify on hydro.h5 "
-              f"(fingerprint {db.fingerprint()}; {ident.radiation.states} radiation, "
-              f"{ident.excitation.states} excitation states): fowtfd import openfast --identify")
-    summary = {"deck": str(fst), "out": str(out), "files_read": files, "warnings": warnings,
-               "readers": {"weio FASTInputFile": ".fst, ElastoDyn (+blade, tower), AeroDyn15 "
-                           "(+blade, polars), HydroDyn, ServoDyn",
-                           "weio ROSCODISCONFile": "DISCON.IN",
-                           "fowtfd (hand-written)": "MoorDyn v2 (weio reads v1 only), HydroDyn "
-                           "AddF0/AddCLin/AddBLin/AddBQuad blocks, WAMIT .1/.3/.hst "
-                           "(fowtfd.models.hydro.wamit)", "PyYAML": "ROSCO tuning .yaml"},
-               "rotor_radius_m": tables.rotor_radius_m, "cp_max": float(tables.cp.max()),
-               "hub_height_m": hub_h}
+        R, rho = tables.rotor_radius_m, rotor.air_density_kg_m3
+        t.set("controller", "optimal_torque_gain_Nm_s2",
+              0.5 * rho * math.pi * R**5 * cp_opt / tsr_opt**3,
+              f"{dc.path.name} VS_ControlMode = 2 (TSR tracking) at VS_TSRopt = {tsr_opt}: the "
+              f"k omega^2 law with the same steady state, k = rho/2 pi R^5 Cp(VS_TSRopt, "
+              f"PC_FinePit) / VS_TSRopt^3 on the imported rotor table (Cp = {cp_opt:.4f}; "
+              "DISCON's VS_Rgn2K is for modes 1 and 3)")
+    return tables
+
+
+def _write(out: Path, fst: Path, t: _Toml, summary: dict, tables, db, drift, ident,
+           rotor: _Rotor, files: dict) -> None:
+    """Every file into a temporary folder beside ``out``, checked to load, renamed into place."""
+    from ..config import load_config
+    from ..models.rotor import save_tables
+
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
@@ -637,19 +713,17 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
         db.to_hdf5(tmp / "hydro.h5")
         if ident is not None:
             ident.to_hdf5(tmp / "ident.h5")
-        _write_csv(tmp / "blade_mass.csv", f"# span_m, mass_kg_m: {edb.path.name} BldProp",
-                   span, mden)
+        span, mden, bl_name = rotor.blade_mass
+        _write_csv(tmp / "blade_mass.csv", f"# span_m, mass_kg_m: {bl_name} BldProp", span, mden)
         if drift is not None:
-            drift.to_csv(tmp / "mean_drift.csv", f"{files['WAMIT QTF']} diagonal, heading "
-                         f"{heading} deg")
-        _write_csv(tmp / "tower_mass.csv", f"# height_m, mass_kg_m: {edt.path.name} TowProp",
-                   zt, mt)
+            drift[0].to_csv(tmp / "mean_drift.csv", drift[1])
+        zt, mt, tw_name = rotor.tower_mass
+        _write_csv(tmp / "tower_mass.csv", f"# height_m, mass_kg_m: {tw_name} TowProp", zt, mt)
         header = (f"# fowtfd configuration imported from the OpenFAST deck {fst.name}\n"
                   f"# by `fowtfd import openfast` (fowtfd.importers.openfast).  Each value is "
                   f"followed by the deck file\n# and key it came from.  Warnings: import.json.")
         (tmp / "fowtfd.toml").write_text(t.text(header))
         (tmp / "import.json").write_text(json.dumps(summary, indent=2) + "\n")
-        from ..config import load_config
         load_config(tmp / "fowtfd.toml")               # what is written must load
         if out.exists():
             old = out.with_name(f".{out.name}.old.{os.getpid()}")
@@ -661,5 +735,3 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
-    summary["config"] = str(out / "fowtfd.toml")
-    return summary
