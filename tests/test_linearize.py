@@ -200,6 +200,14 @@ def test_sweep_tracks_modes_and_keeps_finished_points(tmp_path, config):
     with h5py.File(path) as h:
         assert h["modes/frequency_hz"].shape == (3, len(res.mode_names))
         assert json.loads(h.attrs["failures"])[0]["wind_speed_m_s"] == 26.0
+    # the Bode figure's response, every input at once in stacked solves, is C (jwI - A)^-1 B + D
+    from fowtfd.linearize.sweep import _frequency_response, plot_bode
+    m, w = res.models[1], np.array([0.003, 0.1, 0.63, 2.9])
+    H = _frequency_response(m, w, chunk=3)
+    for k, ww in enumerate(w):
+        ref = m.C @ np.linalg.solve(1j * ww * np.eye(m.n_states) - m.A, m.B) + m.D
+        assert np.allclose(H[k], ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
+    assert plot_bode(res, tmp_path / "bode.png").stat().st_size > 10_000
 
 
 def test_sweep_cli_bad_spec():

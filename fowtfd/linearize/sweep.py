@@ -178,6 +178,20 @@ def plot_campbell(res: SweepResult, path: str | Path) -> Path:
     return Path(path)
 
 
+def _frequency_response(m, w: np.ndarray, chunk: int = 50) -> np.ndarray:
+    """``C (jw I - A)^-1 B + D`` of a linear model at ``w``: (len(w), outputs, inputs), every
+    input at once and ``chunk`` frequencies per stacked solve (one solve per frequency and pair
+    took the Bode figure of an 8-point VolturnUS-S sweep 10 min on a loaded machine)."""
+    n = m.n_states
+    out = np.empty((len(w), m.C.shape[0], m.B.shape[1]), complex)
+    for s in range(0, len(w), chunk):
+        ww = w[s:s + chunk]
+        X = np.linalg.solve(1j * ww[:, None, None] * np.eye(n)[None] - m.A[None],
+                            np.broadcast_to(m.B, (len(ww),) + m.B.shape))
+        out[s:s + chunk] = m.C @ X + m.D
+    return out
+
+
 def plot_bode(res: SweepResult, path: str | Path, winds=(8.0, 12.0, 16.0, 24.0),
               pairs=(("blade_pitch", "rotor_speed"), ("blade_pitch", "pitch"),
                      ("wind_speed", "surge"), ("wave_elevation_preview", "surge"),
@@ -193,15 +207,14 @@ def plot_bode(res: SweepResult, path: str | Path, winds=(8.0, 12.0, 16.0, 24.0),
              and p[1] in res.models[0].output_names]
     fig, axes = plt.subplots((len(pairs) + 1) // 2, 2, figsize=(10, 3 * ((len(pairs) + 1) // 2)),
                              squeeze=False)
+    near = sorted({int(np.argmin(np.abs(res.wind_speeds - u))) for u in winds})
+    resp = {k: _frequency_response(res.models[k], w) for k in near}
     for ax, (inp, out) in zip(axes.flat, pairs):
-        for u in winds:
-            k = int(np.argmin(np.abs(res.wind_speeds - u)))
+        for k in near:
             m = res.models[k]
             i, o = m.input_names.index(inp), m.output_names.index(out)
-            n = m.n_states
-            H = np.array([m.C[o] @ np.linalg.solve(1j * ww * np.eye(n) - m.A, m.B[:, i])
-                          + m.D[o, i] for ww in w])
-            ax.loglog(w / (2 * np.pi), np.abs(H), lw=0.9, label=f"{m.wind_speed_m_s:g} m/s")
+            ax.loglog(w / (2 * np.pi), np.abs(resp[k][:, o, i]), lw=0.9,
+                      label=f"{m.wind_speed_m_s:g} m/s")
         ax.set_title(f"{inp} -> {out}", fontsize=9)
         ax.grid(alpha=0.3, which="both")
         ax.set_xlabel("frequency [Hz]", fontsize=8)
