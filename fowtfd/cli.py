@@ -574,9 +574,24 @@ def _join_negative_values(argv: list[str]) -> list[str]:
     return out
 
 
+def _one_blas_thread() -> None:
+    """One BLAS thread in this process and its children, unless the user set a thread count:
+    fowtfd's matrices have at most a few hundred rows, where threads gain nothing, and on a
+    loaded machine OpenBLAS's spinning threads cost 5x the CPU (the VolturnUS-S identification:
+    235 s CPU with two threads, 42 s with one; dask's workers are single-threaded already)."""
+    import os
+    if any(os.environ.get(k) for k in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS",
+                                       "MKL_NUM_THREADS")):
+        return
+    os.environ["OPENBLAS_NUM_THREADS"] = "1"        # for the processes this one starts
+    from threadpoolctl import threadpool_limits
+    threadpool_limits(limits=1, user_api="blas")    # numpy's BLAS, loaded already
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else list(argv)))
+    _one_blas_thread()
     try:
         out = args.func(args)
     except FowtfdError as exc:
