@@ -430,5 +430,6 @@ def test_an_identification_of_another_database_is_a_config_error(cfg_with_ident)
     tripl = load_config()
     bad = dataclasses.replace(tripl, platform=dataclasses.replace(
         tripl.platform, identification_file=cfg_with_ident.platform.identification_file))
-    with pytest.raises(ConfigError, match="small_ident.h5 was identified from another"):
+    with pytest.raises(ConfigError, match="identification_file: .*small_ident.h5 was identified "
+                       "from another"):
         linearize(bad, 16.0)

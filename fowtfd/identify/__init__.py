@@ -187,7 +187,10 @@ def identification_for(db, file: str | Path = "") -> Identification:
     fitted ``db`` before, else fitted now and cached."""
     from ..codegen import cache_dir
     if file:
-        return load_identification(file, db)
+        try:
+            return load_identification(file, db)
+        except ConfigError as exc:
+            raise ConfigError(f"[platform] identification_file: {exc}") from None
     path = cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}.h5"
     if path.exists():
         try:

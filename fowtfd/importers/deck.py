@@ -97,7 +97,7 @@ def read_fast(path: Path, role: str) -> DeckFile:
 
     path = Path(path)
     if not path.exists():
-        raise InputError(f"{role} file", str(path), "an existing file", "missing file in the deck")
+        raise InputError(f"{role} file", str(path), "an existing file", "no such file")
     try:
         data = FASTInputFile(str(path))
     except Exception as exc:                 # noqa: BLE001  (weio raises bare Exceptions)
