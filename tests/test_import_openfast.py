@@ -433,3 +433,27 @@ def test_an_identification_of_another_database_is_a_config_error(cfg_with_ident)
     with pytest.raises(ConfigError, match="identification_file: .*small_ident.h5 was identified "
                        "from another"):
         linearize(bad, 16.0)
+
+
+def test_import_identify_writes_the_identification_beside_the_database(tmp_path, monkeypatch,
+                                                                      cfg_with_ident):
+    """``--identify``: the identification of the imported database (here the one a fresh cache
+    holds for its fingerprint, so that no fit runs) is written as DIR/ident.h5 and named by the
+    TOML; a command on that configuration uses it."""
+    from fowtfd.identify import _code_hash, identification_for, load_identification
+    from fowtfd.models.hydro.database import database_for
+
+    db = database_for(cfg_with_ident)
+    cache = tmp_path / "cache"
+    (cache / "ident").mkdir(parents=True)
+    shutil.copy(cfg_with_ident.platform.identification_file,
+                cache / "ident" / f"{db.fingerprint()}_{_code_hash()}.h5")
+    monkeypatch.setenv("FOWTFD_CACHE", str(cache))
+    out = tmp_path / "cfg"
+    _import(FST, out, identify=True)
+    cfg = load_config(out / "fowtfd.toml")
+    assert Path(cfg.platform.identification_file) == out / "ident.h5"
+    assert "fowtfd import openfast --identify" in (out / "fowtfd.toml").read_text()
+    got = identification_for(database_for(cfg), cfg.platform.identification_file)
+    ref = load_identification(cfg_with_ident.platform.identification_file)
+    assert np.array_equal(got.radiation.A, ref.radiation.A) and got.excitation.delay_s == 5.0
