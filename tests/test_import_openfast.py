@@ -457,3 +457,23 @@ def test_import_identify_writes_the_identification_beside_the_database(tmp_path,
     got = identification_for(database_for(cfg), cfg.platform.identification_file)
     ref = load_identification(cfg_with_ident.platform.identification_file)
     assert np.array_equal(got.radiation.A, ref.radiation.A) and got.excitation.delay_s == 5.0
+
+
+@pytest.mark.slow
+def test_study_paper_end_to_end_on_the_imported_volturnus(imported, tmp_path, capsys):
+    """Issue 19's target: ``fowtfd study paper --config DIR/fowtfd.toml`` on the VolturnUS-S, the
+    paper's four faults of lines 1 and 2 (about 60 s of CPU with a cold identification; the full
+    run and its timing: docs/import_openfast.md).  Every fault detected, none before it, no false
+    alarm in the healthy run; the linear model follows the plant's rotor speed and pitch."""
+    from fowtfd.cli import main
+
+    rc = main(["study", "paper", "--config", str(imported[0] / "fowtfd.toml"), "--out",
+               str(tmp_path / "paper"), "--no-plot", "--no-c-check", "--json"])
+    assert rc == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["healthy"]["false_alarms"] == 0
+    assert [c["case"] for c in s["load_cases"]] == [1, 2, 3, 4]
+    for c in s["load_cases"]:
+        assert c["false_alarms_before_fault"] == 0
+        assert c["detection_time_s"] is not None and c["detection_time_s"] < 30.0, c
+    assert s["vaf_percent"]["rotor_speed"] > 90 and s["vaf_percent"]["pitch"] > 99
