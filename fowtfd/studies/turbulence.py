@@ -471,8 +471,9 @@ def _write(out, s, results, cus, k0):
                   "| case | fault | new, wind estimated [s] | new, wind given [s] | paper [s] |",
                   "| --- | --- | --- | --- | --- |"]
 
-        def det(r):
-            return "not detected" if r["detection_s"] is None else f"{r['detection_s']:.1f}"
+        def det(r):            # an alarm raised before the fault is said (0.0 s hid it)
+            t = "not detected" if r["detection_s"] is None else f"{r['detection_s']:.1f}"
+            return t + (" (alarm before the fault)" if r.get("false_alarm_before") else "")
         for c in (1, 2, 3, 4):
             we, wk = pc["wind_estimated"][f"case_{c}"], pc["wind_known"][f"case_{c}"]
             lines.append(f"| {c} | {we['fault']} | {det(we)} | {det(wk)} | "
