@@ -47,7 +47,7 @@ def main(base: Path, method: str = "compact") -> dict:
     tests = Path(__file__).parent.parent / "tests/data/iea15mw/OpenFAST/IEA-15-240-RWT-UMaineSemi"
     wamit = tests / "HydroData" / "IEA-15-240-RWT-UMaineSemi"      # the .3 at heading 0
     db = read_wamit(wamit, rho=1025.0, g=9.81, water_depth=200.0)   # the deck's HydroDyn
-    ident = identification_for(db, method)
+    ident = identification_for(db, method=method)
     of_r, of_e = read_ss_radiation(base.with_suffix(".ss")), read_ss_excitation(
         base.with_suffix(".ssexctn"))
     w = db.omega

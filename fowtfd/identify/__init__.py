@@ -11,7 +11,8 @@ hydrodynamic database it was fitted to in the attribute ``hydro_fingerprint``
 (:meth:`fowtfd.models.hydro.database.HydroDatabase.fingerprint`).
 
 :func:`identification_for` returns the identification of a database from a cache keyed by that
-fingerprint and the identification code's own hash (3 s the first time, milliseconds after).
+fingerprint and the identification code's own hash (3 s the first time on the shipped database,
+a minute or two on the VolturnUS-S; milliseconds after), or the ``ident.h5`` a configuration names.
 
 Two methods: ``"default"`` (pair fits, the paper's time-domain excitation procedure) and
 ``"compact"`` (:mod:`.compact`: common-pole fits of each coupled group balanced-truncated and made
@@ -204,10 +205,17 @@ def _code_hash() -> str:
     return h.hexdigest()[:12]
 
 
-def identification_for(db, method: str | None = None) -> Identification:
-    """The identification of ``db``, from the cache if this code fitted it before; ``method``
-    ``None``: the one the database asks for (``metadata["identification"]``, else default)."""
+def identification_for(db, file: str | Path = "", method: str | None = None) -> Identification:
+    """The identification of ``db``: ``file`` if given (a configuration's
+    ``[platform] identification_file``, checked to be of ``db``), else from the cache if this code
+    fitted ``db`` with ``method`` before, else fitted now and cached.  ``method`` ``None``: the one
+    the database asks for (``metadata["identification"]``, else default)."""
     from ..codegen import cache_dir
+    if file:
+        try:
+            return load_identification(file, db)
+        except ConfigError as exc:
+            raise ConfigError(f"[platform] identification_file: {exc}") from None
     method = method or db.metadata.get("identification", "default")
     tag = "" if method == "default" else f"_{method}"
     path = cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}{tag}.h5"

@@ -204,7 +204,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
         config = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
                                                                           wave_preview=preview))
     db = database_for(config)
-    ident = identification_for(db)
+    ident = identification_for(db, config.platform.identification_file)
     plant = Plant(config, db=db)
     s = config.sensors
     var_e = preview_error_std(config) ** 2
@@ -503,8 +503,9 @@ def _write(out, s, results, cus, k0):
                   "| case | fault | new, wind estimated [s] | new, wind given [s] | paper [s] |",
                   "| --- | --- | --- | --- | --- |"]
 
-        def det(r):
-            return "not detected" if r["detection_s"] is None else f"{r['detection_s']:.1f}"
+        def det(r):            # an alarm raised before the fault is said (0.0 s hid it)
+            t = "not detected" if r["detection_s"] is None else f"{r['detection_s']:.1f}"
+            return t + (" (alarm before the fault)" if r.get("false_alarm_before") else "")
         for c in (1, 2, 3, 4):
             we, wk = pc["wind_estimated"][f"case_{c}"], pc["wind_known"][f"case_{c}"]
             lines.append(f"| {c} | {we['fault']} | {det(we)} | {det(wk)} | "
