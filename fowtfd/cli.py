@@ -143,7 +143,8 @@ def _cmd_study(args) -> dict:
                                     turbulence_class=args.turbulence_class, seed=args.seed,
                                     duration_s=args.duration, healthy_runs=healthy,
                                     calibration_runs=args.calibration_runs_turb,
-                                    fault_seeds=args.seeds, target_years=args.target_years,
+                                    fault_seeds=2 if args.seeds is None else args.seeds,
+                                    target_years=args.target_years,
                                     preview=args.preview, jobs=args.jobs,
                                     observer_model=args.observer_model,
                                     scheduler=args.scheduler)
@@ -371,7 +372,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="IEC turbulence class of every run (B)")
     g.add_argument("--hours", type=float, default=4.0, help="healthy test hours in all, spread "
                    "over the winds (4; the issue's target is 100)")
-    g.add_argument("--seeds", type=int, default=2, help="fault runs per fault and wind (2)")
+    g.add_argument("--seeds", type=int, default=None, help="fault runs per fault and wind "
+                   "(turbulence: 2; isolation: 3 per case)")
     g.add_argument("--turbulence-winds", dest="winds_turb", type=_values, default=None,
                    metavar="SPEC", help="mean winds [m/s] (12,16,20,24)")
     g.add_argument("--turbulence-calibration-runs", dest="calibration_runs_turb", type=int,

@@ -97,17 +97,21 @@ def add_isolability_parser(sub, common) -> argparse.ArgumentParser:
 
 def add_study_options(p: argparse.ArgumentParser) -> None:
     """The ``study isolation`` options (``--winds``, ``--seed``, ``--far`` are shared)."""
-    g = p.add_argument_group("isolation study (also --winds, --seed, --far)")
+    g = p.add_argument_group("isolation study (also --winds, --seed, --far, --seeds: fault "
+                             "runs per case, 3; --jobs, --scheduler)")
     g.add_argument("--inflows", default="constant,B", help="constant and/or IEC turbulence "
                    "classes (constant,B)")
     g.add_argument("--drags", default="50,100,150,250", help="anchor drags [m] (50,100,150,250)")
     g.add_argument("--isolation-lines", default="1,2,3", help="faulted lines (1,2,3)")
-    g.add_argument("--fault-seeds", type=int, default=1, help="fault runs per case (1)")
     g.add_argument("--sensors", default="platform6,paper", help="measurement sets "
                    "(platform6,paper; also platform6+tension)")
-    g.add_argument("--window", type=float, default=60.0, help="data after the alarm [s] (60)")
+    g.add_argument("--window", type=float, default=60.0, help="data after the alarm the "
+                   "decision may use [s] (60)")
+    g.add_argument("--size-window", type=float, default=240.0, help="data after the alarm a "
+                   "drag is sized on [s] (240: a line slack after the drag tightens again as the "
+                   "platform drifts)")
     g.add_argument("--quick", action="store_true", help="test size: 16 m/s, constant wind, "
-                   "drag 100 m only (6 fault runs, about a minute)")
+                   "drag 100 m only, 1 seed (6 fault runs, about a minute)")
 
 
 def _numbers(text: str, name: str, cast=float) -> tuple:
@@ -123,11 +127,13 @@ def cmd_study_isolation(args, cfg) -> dict:
     winds = args.winds
     inflows = tuple(args.inflows.split(","))
     drags = _numbers(args.drags, "--drags")
+    seeds = 3 if args.seeds is None else args.seeds
     if args.quick:
-        winds, inflows, drags = [16.0], ("constant",), (100.0,)
+        winds, inflows, drags, seeds = [16.0], ("constant",), (100.0,), 1
     return run_isolation_study(cfg, args.out or "results/isolation", winds=tuple(winds),
                                inflows=inflows, drags=drags,
                                lines=_numbers(args.isolation_lines, "--isolation-lines", int),
-                               seeds=args.fault_seeds, seed=args.seed,
+                               seeds=seeds, seed=args.seed,
                                sensors=tuple(args.sensors.split(",")), window_s=args.window,
-                               far=args.far)
+                               size_window_s=args.size_window, far=args.far, jobs=args.jobs,
+                               scheduler=args.scheduler)

@@ -62,3 +62,20 @@ def test_bad_input():
         fd.detect(np.zeros(100), 1.0, 150, 0.1)
     with pytest.raises(InputError, match="method"):
         fd.threshold(stats, 0.01, "gauss")
+
+
+def test_channels_of_any_scale():
+    """Fairlead tensions [N] next to roll [rad]: the Mahalanobis distance does not depend on the
+    units (the covariance's condition number by scale alone is ~1e16); a channel that repeats
+    another is still singular."""
+    z = gaussian_residuals(20000, seed=4)
+    ref = fd.calibrate([z])
+    scale = np.array([1e4, 1.7e-4, 1.0])
+    s = fd.calibrate([z * scale])
+    # (sigma^-1 sigma)_ij is of the size scale_j / scale_i: compare it in those units
+    np.testing.assert_allclose(np.outer(scale, 1 / scale) * (s.sigma_inv @ s.sigma), np.eye(3),
+                               atol=1e-12)
+    np.testing.assert_allclose(fd.mahalanobis(z[:50] * scale, s.z_mean, s.sigma_inv),
+                               fd.mahalanobis(z[:50], ref.z_mean, ref.sigma_inv), rtol=1e-9)
+    with pytest.raises(InputError, match="singular"):
+        fd.calibrate([np.column_stack([z, 3e4 * z[:, 0]])])

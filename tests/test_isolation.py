@@ -88,14 +88,53 @@ def test_synthetic_known_answer_platform6(fm6, line, kind, theta):
         assert lo <= theta <= hi
 
 
-def test_sequential_decides_early_and_sizes_on_30_s(fm6):
-    U, Y = synthetic_record(fm6, 1, "anchor", 80.0, onset_s=ONSET, duration_s=ONSET + 70,
+def test_sequential_decides_early_and_sizes_on_the_data_up_to_240_s(fm6):
+    U, Y = synthetic_record(fm6, 1, "anchor", 80.0, onset_s=ONSET, duration_s=ONSET + 250,
                             seed=5)
-    r = isolate_sequential(fm6, model_calibration(fm6), U, Y, int(round((ONSET + 2) / fm6.dt)),
-                           refine=False)
+    ka = int(round((ONSET + 2) / fm6.dt))
+    r = isolate_sequential(fm6, model_calibration(fm6), U, Y, ka, refine=False)
     assert (r.status, r.line, r.kind) == ("isolated", 1, "anchor")
-    assert r.detail["time_to_isolation_s"] == 10.0 and r.detail["size_window_s"] == 30.0
+    assert r.detail["time_to_isolation_s"] == 10.0 and r.detail["size_window_s"] == 240.0
     assert abs(r.theta_m - 80.0) <= 0.02 * 80.0
+    assert r.detail["decision_cpu_s"] > 0 and r.detail["size_cpu_s"] > 0
+    # an alarm with less data after it: the size on what there is
+    r = isolate_sequential(fm6, model_calibration(fm6), U[:ka + 700], Y[:ka + 700], ka,
+                           refine=False)
+    assert r.detail["size_window_s"] == pytest.approx(70.0)
+
+
+def test_size_claimed_only_where_the_line_is_taut_in_the_data(fm6):
+    """The pose-corrected size and its taut margin (how much of the fitted signature a slack
+    line could not explain): a 50 m drag of line 1 at 16 m/s is given a bounded size (margin
+    above the model error eps); a 250 m drag, slack in these data, only a lower bound.  (These
+    records carry the linear model's constant fault input, not the catenary along the pose the
+    refinement fits, so its accuracy is tested on the plant, below.)"""
+    from fowtfd.fd.isolability import EPS_MODEL
+    ka = int(round((ONSET + 2) / fm6.dt))
+    for theta, sized in ((50.0, True), (250.0, False)):
+        U, Y = synthetic_record(fm6, 1, "anchor", theta, onset_s=ONSET, duration_s=ONSET + 70,
+                                seed=7)
+        r = isolate(fm6, model_calibration(fm6), U, Y, ka, window_s=60.0,
+                    size_of=(1, "anchor"))
+        assert (r.detail["taut_margin"] >= EPS_MODEL) == sized, r.detail
+        if sized:
+            assert r.theta_std_m is not None and r.theta_interval_m[1] is not None
+        else:
+            assert r.theta_interval_m[1] is None and r.theta_interval_m[0] <= theta
+            assert r.theta_std_m is None and "slack" in r.reason
+
+
+def test_whitener_of_channels_in_newtons_and_radians():
+    """Fairlead tensions (10 kN) next to roll (1.7e-4 rad): W Sigma W^T = I to 1e-10."""
+    from fowtfd.fd.isolability import _whitener
+    rng = np.random.default_rng(1)
+    sd = np.array([1e-3, 5e-2, 1.7e-4, 1e4, 1e4])
+    A = rng.standard_normal((5, 5))
+    R = A @ A.T + 5 * np.eye(5)
+    R = R / np.sqrt(np.outer(np.diag(R), np.diag(R)))
+    S = R * np.outer(sd, sd)
+    W = _whitener(S)
+    assert np.allclose(W @ S @ W.T, np.eye(5), atol=1e-10)
 
 
 def test_synthetic_slack_drag_gives_a_lower_bound_only(fm6):
@@ -154,7 +193,7 @@ def test_bad_input(fm6):
 @pytest.mark.slow
 def test_plant_anchor_drag_isolated_and_sized():
     """The nonlinear plant (waves, sensor noise): line 1's anchor dragged 50 m at 16 m/s is
-    isolated within 60 s of the alarm with its size within 15 %; and a healthy stretch of the
+    isolated within 60 s of the alarm, its size (on 240 s) within 15 %; and a healthy stretch of the
     same run is not called a fault."""
     from fowtfd import fd
     from fowtfd.fd.isolation import calibrate
@@ -169,7 +208,7 @@ def test_plant_anchor_drag_isolated_and_sized():
     z = fm.obs.run(U, Y)["z"][2000:]
     cal = calibrate(fm, [z])
     det = fd.detector_params(fd.calibrate([z]), 0.01)
-    run = plant.run(wind=WIND, duration_s=480.0, seed=1, **SEA, faults=(
+    run = plant.run(wind=WIND, duration_s=660.0, seed=1, **SEA, faults=(
         Fault(line=1, kind=FaultKind.ANCHOR, magnitude_m=50.0, time_s=400.0),))
     U, Y = measured(run, fm.obs, 1, 7)
     o = fm.obs.run(U, Y)
@@ -178,6 +217,7 @@ def test_plant_anchor_drag_isolated_and_sized():
     assert td is not None and td < 10.0
     r = isolate_sequential(fm, cal, U, Y, 4000 + int(round(td / 0.1)), observed=o)
     assert (r.status, r.line, r.kind) == ("isolated", 1, "anchor"), r.reason
+    assert r.detail["time_to_isolation_s"] <= 60.0 and r.detail["size_window_s"] == 240.0
     assert abs(r.theta_m - 50.0) <= 7.5
     assert r.theta_interval_m[0] <= 50.0 <= r.theta_interval_m[1]
     quiet = isolate(fm, cal, U[:3900], Y[:3900], 3300, observed={k: v[:3900] for k, v in

@@ -76,10 +76,13 @@ def calibrate(residuals: list[np.ndarray]) -> ResidualStats:
                          f"at least {max(10 * p, 30)} samples to estimate a {p}x{p} covariance")
     mean = Z.mean(axis=0)
     S = np.cov(Z.T).reshape(p, p)
-    if not np.all(np.isfinite(S)) or np.linalg.cond(S) > 1e14:
+    # singular or not is a property of the correlation: channels in N and in rad (fairlead
+    # tensions next to roll) put the covariance's own condition number near 1e16 by scale alone
+    sd = np.sqrt(np.diag(S)) if np.all(np.isfinite(S)) else np.zeros(p)
+    if not np.all(sd > 0) or np.linalg.cond(S / np.outer(sd, sd)) > 1e14:
         raise InputError("calibration data", "a singular residual covariance",
                          "residuals that vary in every output")
-    Si = np.linalg.inv(S)
+    Si = np.linalg.inv(S / np.outer(sd, sd)) / np.outer(sd, sd)
     d = mahalanobis(Z, mean, Si)
     return ResidualStats(z_mean=mean, sigma=S, sigma_inv=Si, d_mean=float(d.mean()),
                          d_std=float(d.std()), samples=len(Z))

@@ -277,10 +277,17 @@ def static_shift(fm: FaultModel, g: np.ndarray) -> np.ndarray:
 
 
 def _whitener(sigma: np.ndarray) -> np.ndarray:
-    w, V = np.linalg.eigh(0.5 * (sigma + sigma.T))
+    """``W`` with ``W Sigma W^T = I``: ``R^-1/2 D^-1`` of the correlation ``R`` and the standard
+    deviations ``D`` (channels in N next to channels in rad would leave the covariance's own
+    eigenvalues no digits)."""
+    sigma = 0.5 * (sigma + sigma.T)
+    sd = np.sqrt(np.diag(sigma))
+    if not np.all(sd > 0):
+        raise InputError("residual covariance", "not positive definite", "a covariance matrix")
+    w, V = np.linalg.eigh(sigma / np.outer(sd, sd))
     if not np.all(w > 0):
         raise InputError("residual covariance", "not positive definite", "a covariance matrix")
-    return (V / np.sqrt(w)) @ V.T
+    return ((V / np.sqrt(w)) @ V.T) / sd[None, :]
 
 
 def signature(fm: FaultModel, g: np.ndarray, n_steps: int, sigma=None) -> np.ndarray:
@@ -311,14 +318,19 @@ def isolability_table(fm: FaultModel, *, window_s: float = 60.0,
     ``sigma``: the residual covariance (default the observer's model innovation covariance
     ``S``); ``gamma``: its colour factor (module docstring).  Returns a JSON-ready dict: per
     fault its signature size, steady shift, detectability, and per competitor ``d``, ``rel``,
-    the competitor's fitted size and the verdict."""
+    the competitor's fitted size and the verdict, and ``peak_sample_distance``: the largest
+    one-sample Mahalanobis distance of the fault's own innovation, what a per-sample detector
+    (the paper's) compares with its threshold, where the window's ``signature_norm`` is what a
+    matched filter over the window collects."""
     if not (math.isfinite(window_s) and 0 < window_s <= 1200):
         raise InputError("window", window_s, "(0, 1200] s")
     if not (math.isfinite(gamma) and gamma >= 1e-6):
         raise InputError("gamma", gamma, "a positive colour factor (1: white residuals)")
     n_steps = int(round(window_s / fm.dt))
-    W = _whitener(fm.S if sigma is None else sigma) / math.sqrt(gamma)
-    Phi = np.einsum("ij,mjq->miq", W, innovation_responses(fm, n_steps)).reshape(-1, fm.q)
+    W0 = _whitener(fm.S if sigma is None else sigma)
+    W = W0 / math.sqrt(gamma)
+    Phi_m = np.einsum("ij,mjq->miq", W0, innovation_responses(fm, n_steps))     # per sample
+    Phi = Phi_m.reshape(-1, fm.q) / math.sqrt(gamma)
     thetas = np.arange(0.0, 401.0, 2.0)
     faults = []
     for line in range(1, fm.n_lines + 1):
@@ -342,6 +354,9 @@ def isolability_table(fm: FaultModel, *, window_s: float = 60.0,
         y_ss = static_shift(fm, g)
         rows.append({"line": line, "kind": kind, "theta_m": theta,
                      "signature_norm": size, "detectable": bool(size >= d_min),
+                     # what a per-sample detector sees: the largest Mahalanobis distance of
+                     # the fault's own innovation in one sample (noise-free)
+                     "peak_sample_distance": float(np.max(np.linalg.norm(Phi_m @ g, axis=1))),
                      "slack_at_theta": bool(slack),
                      "size_identifiable": bool(kind == "anchor" and not slack and size >= d_min),
                      "steady_shift": dict(zip(fm.outputs, y_ss.tolist())),

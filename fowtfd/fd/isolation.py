@@ -236,23 +236,26 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             theta, theta_std, interval, note = _size(fm, ls, Hs[iks], bs[iks], thetas, prof_s)
             detail["theta_linear_m"] = theta
             if refine:
-                lin_theta, lin_interval = theta, interval
+                lin_interval = interval
                 detail["theta_linear_interval_m"] = interval
-                theta, theta_std, interval, note = _refine_size(
+                theta, theta_std, interval, note, margin = _refine_size(
                     fm, ls, onsets[iks], k_end, Zt, Pt, Y, observed["x_hat"], theta,
                     interval[0], slack=interval[1] is None)
                 detail["theta_refined_interval_m"] = interval
-                # the two models bracket the size: the interval is their envelope, and where
-                # the linear fit finds the line slack only a lower bound is claimed (at 12 m/s
-                # the pose-corrected fit alone put 100-250 m drags at 83-92 m, bounded)
-                if lin_interval[1] is None or interval[1] is None:
+                detail["theta_refined_m"] = theta
+                detail["taut_margin"] = margin
+                # a size is claimed only where the data show the line taut: the fitted size's
+                # signature must differ from a slack line's by eps of itself (the table's
+                # model-error criterion).  In the first minute after a large drag the line
+                # hangs slack until the platform's drift tightens it again: at 12 m/s a 100 m
+                # drag leaves 27 kN of line 1's 1255 kN, and the pose-corrected fit alone put
+                # 100-250 m drags at 83-92 m with narrow intervals (margin 0.06-0.09)
+                if interval[1] is None or margin < eps:
                     interval = [min(interval[0], lin_interval[0]), None]
                     theta_std = None
-                    note = (f"anchor drag of at least {interval[0]:.0f} m: beyond that the line "
-                            "is slack and its load no longer changes (size undetermined)")
-                else:
-                    interval = [min(interval[0], lin_theta), max(interval[1], lin_theta)]
-                    theta_std = 0.5 * (interval[1] - interval[0]) / 1.96
+                    note = (f"anchor drag of at least {interval[0]:.0f} m: the line is slack in "
+                            f"these data (its fitted load differs from a slack line's by "
+                            f"{margin:.2f} < {eps} of the signature; size undetermined)")
             if note:
                 reason += "; " + note
                 detail["size_note"] = note
@@ -265,23 +268,26 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
 
 
 def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int, *,
-                       windows=(10.0, 20.0, 30.0, 45.0, 60.0), size_window_s: float = 30.0,
+                       windows=(10.0, 20.0, 30.0, 45.0, 60.0), size_window_s: float = 240.0,
                        observed: dict | None = None, **options) -> IsolationResult:
     """The decision as it runs after an alarm: :func:`isolate` on the data up to each of
     ``windows`` after the alarm, stopping at the first *isolated* answer (the linear model is
     closest to the plant early on, while the platform is still near its operating point: its
     error grows from ~0.06 of the signature at 20 s to ~0.3 at 60 s for line 1, docs); a drag
-    found so is then sized on ``size_window_s`` (or the longest window if shorter) by the
-    pose-corrected fit: long enough for the drift to show the drag's size, short enough for
-    the model to hold (at 12 m/s a 50 m drag is sized 48 m on 30 s, 44 m on 60 s).  If no
-    window isolates, the answer of the longest.  ``detail["time_to_isolation_s"]``: the window that
-    decided; the CPU and wall seconds are those of the whole sequence."""
+    found so is then sized on ``size_window_s`` after the alarm (or the data there are, if
+    fewer) by the pose-corrected fit.  The size needs minutes where the decision needs seconds:
+    a drag past the point where the line hangs slack at the operating pose shows its size only
+    once the platform's drift has tightened the line again (at 16 m/s a 100 m drag: taut
+    margin 0.04 on 60 s, 0.47 on 240 s, sized 99.5 m; docs/isolation.md).  If no window
+    isolates, the answer of the longest.  ``detail``: ``time_to_isolation_s`` (the window that
+    decided), ``size_window_s``, ``decision_cpu_s`` and ``size_cpu_s``; the CPU and wall seconds
+    are those of the whole sequence."""
     t0, c0 = time.perf_counter(), time.process_time()
     windows = sorted(float(w) for w in windows)
     if not windows:
         raise InputError("windows", windows, "at least one window after the alarm [s]")
     if observed is None:
-        k_end = min(len(Y), alarm_index + int(round(windows[-1] / fm.dt)))
+        k_end = min(len(Y), alarm_index + int(round(max(windows[-1], size_window_s) / fm.dt)))
         observed = fm.obs.run(np.asarray(U, float)[:k_end], np.asarray(Y, float)[:k_end],
                               x0=options.pop("x0", None))
     refine = options.pop("refine", True)
@@ -300,13 +306,19 @@ def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int,
         decided.reason = decided.detail.get("decision_reason", decided.reason)
         for k in [k for k in decided.detail if k.startswith("theta") or k == "size_note"]:
             decided.detail.pop(k)
+        decided.detail["decision_cpu_s"] = time.process_time() - c0
         if decided.kind == "anchor":
-            sized = isolate(fm, cal, U, Y, alarm_index, window_s=min(size_window_s, windows[-1]),
+            c1 = time.process_time()
+            available = (min(len(Y), len(observed["z"])) - alarm_index) * fm.dt
+            sized = isolate(fm, cal, U, Y, alarm_index,
+                            window_s=max(1.0, min(size_window_s, available)),
                             observed=observed, size_of=(decided.line, "anchor"), refine=refine,
                             **options)
+            decided.detail["size_cpu_s"] = time.process_time() - c1
             decided.theta_m, decided.theta_std_m = sized.theta_m, sized.theta_std_m
             decided.theta_interval_m = sized.theta_interval_m
-            decided.detail.update({k: v for k, v in sized.detail.items() if k.startswith("theta")})
+            decided.detail.update({k: v for k, v in sized.detail.items()
+                                   if k.startswith("theta") or k == "taut_margin"})
             if sized.detail.get("size_note"):
                 decided.reason += "; " + sized.detail["size_note"]
             decided.detail["size_window_s"] = sized.window_s
@@ -388,7 +400,7 @@ def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
     """The fault input along a pose track (L, q): the faulted mooring's load and tensions at
     each pose minus what the healthy linear model gives there (its operating point and
     stiffness), so that the linear model plus this input has the exact faulted mooring.  The
-    catenaries are solved every ``stride`` samples (1 s) and the load carried to the samples in
+    catenaries are solved every ``stride`` samples (10: 1 s) and the load carried to the samples in
     between by its exact stiffness there (as the plant does within a step); the tensions are
     interpolated."""
     L = len(poses)
@@ -421,39 +433,50 @@ def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
 def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack: bool):
     """Drag size with the faulted mooring's load along the platform's pose (:func:`_pose_input`):
     the innovation signature is the convolution of the error system's impulse response with that
-    input.  ``J(theta)`` on a grid (around the linear fit ``theta0``, or from its lower bound
-    ``theta_lo`` up to ``THETA_MAX`` if that fit found the line slack), then golden section.
+    input.  ``J(theta)`` on a grid (around the linear fit ``theta0``, or on 1 m to
+    ``THETA_MAX`` if that fit found the line slack: a line slack at the operating pose tightens
+    again as the platform drifts), then golden section.
     The interval: the sizes whose ``J`` is within ``3.84 max(1, RSS/n) + max(RSS - n, 0)`` of
     the best (``RSS`` the whitened misfit over ``n`` numbers: the noise's 95 % level scaled by the
     reduced chi-square, plus the misfit beyond the noise, the model's error in this case).
     Returns the estimate, a standard deviation (the interval's half-width / 1.96), the interval
-    (upper None: the line is slack beyond it) and a note."""
+    (upper None: the line is slack beyond it), a note and the *taut margin*
+    ``||s(theta_hat) - s(THETA_MAX)|| / ||s(theta_hat)||``: how much of the fitted signature a
+    slack line (any larger drag) could not explain, to be compared with the model's error."""
     k0, k_end = int(k0), int(k_end)
     L = k_end - k0
     Psi = np.diff(Pt[:L], axis=0, prepend=0.0)             # impulse responses, whitened
     nfft = 1 << (2 * L - 1).bit_length()
     Psi_f = np.fft.rfft(Psi, nfft, axis=0)                  # (F, p, q)
     z = Zt[k0:k_end]
-    memo = {}
+    memo, sig = {}, {}
+    # catenaries every 1 s, at most 80 per size (every 3 s over the 240 s a size is fitted on)
+    stride = max(int(round(1.0 / fm.dt)), math.ceil(L / 80))
+
+    def signature_of(th):
+        th = float(min(max(th, 0.0), THETA_MAX))
+        if th not in sig:
+            poses = _pose_track(fm, Y, x_hat, k0, k_end, fm.g(line, "anchor", th))
+            w = _pose_input(fm, line, th, poses, stride)
+            sig[th] = np.fft.irfft(np.einsum("fpq,fq->fp", Psi_f, np.fft.rfft(w, nfft, axis=0)),
+                                   nfft, axis=0)[:L]
+        return sig[th]
 
     def J(th):
         th = float(min(max(th, 0.0), THETA_MAX))
         if th not in memo:
-            poses = _pose_track(fm, Y, x_hat, k0, k_end, fm.g(line, "anchor", th))
-            w = _pose_input(fm, line, th, poses)
-            s = np.fft.irfft(np.einsum("fpq,fq->fp", Psi_f, np.fft.rfft(w, nfft, axis=0)),
-                             nfft, axis=0)[:L]
+            s = signature_of(th)
             memo[th] = float(np.sum(s * s) - 2 * np.sum(s * z))
         return memo[th]
 
-    grid = (np.linspace(0.4 * theta_lo, THETA_MAX, 25) if slack
-            else np.linspace(0.4 * theta0, min(THETA_MAX, 1.6 * theta0 + 2.0), 17))
+    grid = (np.linspace(1.0, THETA_MAX, 13) if slack
+            else np.linspace(0.4 * theta0, min(THETA_MAX, 1.6 * theta0 + 2.0), 9))
     vals = np.array([J(t) for t in grid])
     i = int(np.argmin(vals))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
     gr = (math.sqrt(5) - 1) / 2
     c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
-    for _ in range(14):
+    while hi - lo > 0.25:                  # to a quarter metre
         if J(c) < J(d):
             hi, d = d, c
             c = hi - gr * (hi - lo)
@@ -468,7 +491,7 @@ def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack:
     thr = 3.84 * max(1.0, rss / n) + max(rss - n, 0.0)
 
     def crossing(a, b):             # J(a) - Jmin <= thr < J(b) - Jmin: bisection
-        for _ in range(12):
+        for _ in range(7):
             m = 0.5 * (a + b)
             a, b = (m, b) if J(m) - Jmin <= thr else (a, m)
         return 0.5 * (a + b)
@@ -485,4 +508,7 @@ def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack:
     if upper_open:
         note = (f"anchor drag of at least {interval[0]:.0f} m: beyond that the line is slack "
                 "and its load no longer changes (size undetermined)")
-    return th, std, interval, note
+    s_hat = signature_of(th)
+    margin = float(np.linalg.norm(s_hat - signature_of(THETA_MAX))
+                   / max(np.linalg.norm(s_hat), 1e-12))
+    return th, std, interval, note, margin

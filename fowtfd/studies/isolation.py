@@ -1,4 +1,4 @@
-"""Isolation and identification after the alarm, over lines, faults, drags, winds and inflows.
+"""Isolation and identification after the alarm, over lines, faults, drags, winds, inflows, seeds.
 
 For every mean wind and inflow (constant wind, or IEC turbulence of a class) and every
 measurement set (:data:`fowtfd.fd.isolability.SENSOR_SETS`):
@@ -8,14 +8,22 @@ measurement set (:data:`fowtfd.fd.isolability.SENSOR_SETS`):
    mean, covariance and colour (:func:`fowtfd.fd.isolation.calibrate`) and the paper's detector
    on them (Mahalanobis distance, Chebyshev threshold at ``far``);
 3. the isolability table with that covariance (:func:`fowtfd.fd.isolability.isolability_table`):
-   each case is *distinguishable* or not before any fault run;
+   each case is *distinguishable* or not, *detectable* or not, before any fault run;
 4. the fault runs: line 1-3 x {fairlead break, anchor drag of each of ``drags``} x ``seeds``
    (wave and turbulence seed ``seed + i``), fault at ``fault_time_s``; the alarm is the
    detector's first exceedance from the fault on (within ``max_delay_s``); the isolator
-   (:func:`fowtfd.fd.isolation.isolate`) on the data up to ``window_s`` after the alarm, and at
-   shorter windows (``steps_s``): :func:`fowtfd.fd.isolation.isolate_sequential` stops at the
-   first window that isolates (the time from alarm to isolation) and sizes a drag on the
-   longest.
+   (:func:`fowtfd.fd.isolation.isolate_sequential`) decides on the data up to 10, 20, 30, 45,
+   60 s after the alarm (the first window that isolates: the time from alarm to isolation) and
+   sizes a drag on ``size_window_s`` after the alarm.
+
+**On the campaign engine** (:class:`fowtfd.studies.campaign.runs.Engine`): the calibrations,
+then the fault runs, each one task (the plant run and the isolation with every measurement
+set), in this process below :data:`~.campaign.runs.MIN_RUNS_FOR_CLUSTER` runs, else on a dask
+``LocalCluster`` (``jobs``) or an existing scheduler (``scheduler``).  Every run is seeded, so
+the rows do not depend on where they ran.  **Resumable**: each finished fault run's rows are
+written at once (``rows/<case>.json``, atomically); a study started again in the same ``out_dir``
+with the same settings (``study.json``) runs only the missing ones (the calibrations, seeded, are
+recomputed).  Progress (done, rate, ETA) on stderr.
 
 The instruments are ``[sensors]`` with noise; the observer is given the rotor-effective wind and
 the previewed elevation (the paper's assumptions, :func:`fowtfd.studies.paper.measured`).
@@ -27,6 +35,8 @@ case and sensor set, the isolability tables as JSON attributes), ``confusion.png
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import json
 import math
 import sys
@@ -44,6 +54,7 @@ from .paper import SEA, measured
 __all__ = ["run_isolation_study"]
 
 LABELS = ("1:fairlead", "1:anchor", "2:fairlead", "2:anchor", "3:fairlead", "3:anchor")
+_FMS: dict = {}             # this process's fault models: (config hash, wind, sensors)
 
 
 def _log(msg: str, progress: bool) -> None:
@@ -51,21 +62,91 @@ def _log(msg: str, progress: bool) -> None:
         print(f"[study isolation] {msg}", file=sys.stderr, flush=True)
 
 
+def _fault_model(ctx: dict, wind: float, sensors: str):
+    """This process's fault model of ``wind`` and ``sensors`` (built once, kept)."""
+    from ..fd.isolability import fault_model
+    from ..identify import identification_for
+    from ..models.hydro.database import database_for
+    key = (ctx["config_hash"], float(wind), sensors)
+    if key not in _FMS:
+        db = database_for(ctx["config"])
+        _FMS[key] = fault_model(ctx["config"], wind, sensors=sensors,
+                                ident=identification_for(db), db=db)
+    return _FMS[key]
+
+
+def _plant_run(plant, ctx, wind, inflow, s, dur, faults=()):
+    from ..models.inflow.wind import run_wind
+    f = None if inflow == "constant" else run_wind(
+        ctx["config"], wind=wind, duration_s=dur, turbulence=inflow, turbulence_seed=s)
+    run = plant.run(wind=wind if f is None else f, duration_s=dur, seed=s,
+                    faults=tuple(faults), **SEA)
+    if run.status != "ok":
+        raise RuntimeError(f"plant run {run.status} ({wind:g} m/s, {inflow}, seed {s})")
+    return run
+
+
+def _calibration_task(plant, spec: dict, ctx: dict) -> dict:
+    """One wind and inflow: the healthy run, each sensor set's calibration, detector and
+    isolability table (on the engine)."""
+    from ..fd.isolability import isolability_table
+    from ..fd.isolation import calibrate
+    wind, inflow = spec["wind"], spec["inflow"]
+    healthy = _plant_run(plant, ctx, wind, inflow, ctx["seed"] + 1000, ctx["calibration_s"])
+    k_settle = int(round(ctx["settle_s"] / plant.dt))
+    out = {"cal": {}, "det": {}, "tables": {}}
+    for s in ctx["sensors"]:
+        fm = _fault_model(ctx, wind, s)
+        U, Y = measured(healthy, fm.obs, ctx["seed"], 1000)
+        z = fm.obs.run(U, Y)["z"][k_settle:]
+        out["cal"][s] = calibrate(fm, [z], window_s=ctx["window_s"])
+        out["det"][s] = fd.detector_params(fd.calibrate([z]), ctx["far"])
+        out["tables"][s] = isolability_table(fm, window_s=ctx["window_s"], drags=ctx["drags"],
+                                             sigma=out["cal"][s].sigma,
+                                             gamma=out["cal"][s].gamma)
+    return out
+
+
+def _fault_task(plant, spec: dict, ctx: dict, cals: dict) -> dict:
+    """One fault run and its isolation with every sensor set (on the engine): the rows."""
+    from ..fd.isolation import isolate_sequential
+    from ..models.mooring.faults import Fault, FaultKind
+    t0, c0 = time.perf_counter(), time.process_time()
+    wind, inflow, line, kind, theta = (spec[k] for k in ("wind", "inflow", "line", "kind",
+                                                         "theta"))
+    cal = cals[f"{wind:g}/{inflow}"]
+    flt = Fault(line=line, kind=FaultKind(kind), magnitude_m=theta, time_s=ctx["fault_time_s"])
+    run = _plant_run(plant, ctx, wind, inflow, spec["seed"], ctx["duration_s"], (flt,))
+    dt = plant.dt
+    k_fault = int(round(ctx["fault_time_s"] / dt))
+    rows = []
+    for s in ctx["sensors"]:
+        row = _one_case(_fault_model(ctx, wind, s), cal["cal"][s], cal["det"][s], run,
+                        spec["seed"], spec["i_case"], k_fault, dt, ctx, cal["tables"][s],
+                        line, kind, theta, isolate_sequential)
+        row.update(wind_m_s=wind, inflow=inflow, sensors=s, seed=spec["seed"])
+        rows.append(row)
+    return {"key": spec["key"], "rows": json.loads(json.dumps(rows, default=_plain)),
+            "wall_s": time.perf_counter() - t0, "cpu_s": time.process_time() - c0}
+
+
+def _settings_hash(settings: dict) -> str:
+    return hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:16]
+
+
 def run_isolation_study(config: Config | None = None, out_dir: str | Path = "results/isolation",
                         *, winds=(12.0, 16.0, 20.0), inflows=("constant", "B"), lines=(1, 2, 3),
-                        drags=(50.0, 100.0, 150.0, 250.0), seeds: int = 1, seed: int = 1,
+                        drags=(50.0, 100.0, 150.0, 250.0), seeds: int = 3, seed: int = 1,
                         sensors=("platform6", "paper"), window_s: float = 60.0,
-                        steps_s=(10.0, 20.0, 30.0, 45.0), fault_time_s: float = 400.0,
-                        max_delay_s: float = 30.0, calibration_s: float = 1000.0,
-                        settle_s: float = 200.0, far: float = 0.01,
-                        progress: bool = True) -> dict:
-    from ..fd.isolability import SENSOR_SETS, fault_model, isolability_table
-    from ..fd.isolation import calibrate, isolate_sequential as isolate
-    from ..identify import identification_for
-    from ..models.hydro.database import load_database
-    from ..models.inflow.wind import run_wind
-    from ..models.mooring.faults import Fault, FaultKind
-    from ..models.simulate import Plant
+                        steps_s=(10.0, 20.0, 30.0, 45.0), size_window_s: float = 240.0,
+                        fault_time_s: float = 400.0, max_delay_s: float = 30.0,
+                        calibration_s: float = 1000.0, settle_s: float = 200.0,
+                        far: float = 0.01, jobs: int | None = None,
+                        scheduler: str | None = None, progress: bool = True) -> dict:
+    from ..fd.isolability import SENSOR_SETS
+    from .campaign.design import config_hash
+    from .campaign.progress import Progress
+    from .campaign.runs import Engine, PlantSpec, default_workers
 
     t_start = time.perf_counter()
     config = config if config is not None else load_config()
@@ -83,68 +164,110 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
         raise InputError("--seeds", seeds, "an integer in [1, 100]")
     if not (math.isfinite(fault_time_s) and settle_s + 60 <= fault_time_s <= 3600):
         raise InputError("fault time", fault_time_s, f"[{settle_s + 60}, 3600] s")
+    if not (math.isfinite(size_window_s) and window_s <= size_window_s <= 600):
+        raise InputError("size window", size_window_s, f"[{window_s:g}, 600] s after the alarm")
+    if scheduler is not None and jobs is not None:
+        raise InputError("--jobs", jobs, "not with --scheduler (the cluster's workers are "
+                         "started by dask worker or dask-jobqueue)")
+    if jobs is not None and not (isinstance(jobs, int) and 1 <= jobs <= 1024):
+        raise InputError("--jobs", jobs, "an integer in [1, 1024]")
+    if any("tension" in s for s in sensors) and not config.sensors.tension_cells:
+        # the fairlead load cells are read only where fitted (the other channels' noise is
+        # drawn from their own seeds, so it is the same with or without them)
+        config = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
+                                                                          tension_cells=True))
     steps = sorted({float(s) for s in steps_s if 0 < s < window_s} | {float(window_s)})
-    duration = fault_time_s + max_delay_s + window_s + 10.0
-    db = load_database()
-    ident = identification_for(db)
-    plant = Plant(config, db=db)
-    dt = plant.dt
-    k_settle, k_fault = int(round(settle_s / dt)), int(round(fault_time_s / dt))
+    duration = fault_time_s + max_delay_s + max(window_s, size_window_s) + 10.0
     cases = []
     for line in lines:
         cases.append((line, "fairlead", 0.0))
         cases.extend((line, "anchor", float(t)) for t in drags)
-    rows, tables, timings = [], {}, []
-
-    def inflow_field(wind, inflow, s, dur):
-        return None if inflow == "constant" else run_wind(
-            config, wind=wind, duration_s=dur, turbulence=inflow, turbulence_seed=s)
-
-    def plant_run(wind, inflow, s, dur, faults=()):
-        f = inflow_field(wind, inflow, s, dur)
-        return plant.run(wind=wind if f is None else f, duration_s=dur, seed=s,
-                         faults=tuple(faults), **SEA)
-
-    for wind in winds:
-        fms = {s: fault_model(config, wind, sensors=s, ident=ident, db=db) for s in sensors}
-        for inflow in inflows:
-            _log(f"{wind:g} m/s, {inflow}: calibration run, isolability tables", progress)
-            healthy = plant_run(wind, inflow, seed + 1000, calibration_s)
-            cal, det = {}, {}
-            for s, fm in fms.items():
-                U, Y = measured(healthy, fm.obs, seed, 1000)
-                z = fm.obs.run(U, Y)["z"][k_settle:]
-                cal[s] = calibrate(fm, [z], window_s=window_s)
-                det[s] = fd.detector_params(fd.calibrate([z]), far)
-                tab = isolability_table(fm, window_s=window_s, drags=drags, sigma=cal[s].sigma,
-                                        gamma=cal[s].gamma)
-                tables[f"{wind:g}/{inflow}/{s}"] = tab
-            for i_case, (line, kind, theta) in enumerate(cases):
-                for i in range(seeds):
-                    s_run = seed + i
-                    flt = Fault(line=line, kind=FaultKind(kind), magnitude_m=theta,
-                                time_s=fault_time_s)
-                    run = plant_run(wind, inflow, s_run, duration, (flt,))
-                    for s, fm in fms.items():
-                        row = _one_case(fm, cal[s], det[s], run, s_run, i_case, k_fault, dt,
-                                        window_s, steps, max_delay_s, tables[
-                                            f"{wind:g}/{inflow}/{s}"], line, kind, theta,
-                                        isolate)
-                        row.update(wind_m_s=wind, inflow=inflow, sensors=s, seed=s_run)
-                        rows.append(row)
-                        if row["seconds_60"] is not None:
-                            timings.append((row["seconds_60"], row["cpu_seconds_60"]))
-                _log(f"  {wind:g} m/s {inflow}: case {line}:{kind}"
-                     + (f":{theta:g}" if kind == "anchor" else "") + " done", progress)
-    summary = _summarise(rows, sensors, window_s)
-    summary.update(winds_m_s=list(winds), inflows=list(inflows), lines=list(lines),
-                   drags_m=list(drags), seeds=seeds, seed=seed, window_s=window_s,
-                   fault_time_s=fault_time_s, far=far, sea=SEA,
-                   isolation_seconds=_timing(timings),
-                   seconds=time.perf_counter() - t_start)
-    summary = json.loads(json.dumps(summary, default=_plain))      # numpy scalars -> JSON
+    ctx = {"config": config, "config_hash": config_hash(config), "sensors": tuple(sensors),
+           "seed": seed, "calibration_s": calibration_s, "settle_s": settle_s,
+           "window_s": window_s, "steps_s": steps, "size_window_s": size_window_s,
+           "drags": tuple(drags), "far": far, "fault_time_s": fault_time_s,
+           "max_delay_s": max_delay_s, "duration_s": duration}
+    settings = {k: v for k, v in ctx.items() if k != "config"}
+    settings.update(winds=list(winds), inflows=list(inflows), lines=list(lines), seeds=seeds)
+    settings = json.loads(json.dumps(settings))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    rows_dir = out / "rows"
+    rows_dir.mkdir(exist_ok=True)
+    stored = out / "study.json"
+    if stored.exists():
+        old = json.loads(stored.read_text())
+        if old.get("hash") != _settings_hash(settings):
+            raise InputError("--out", str(out), "a new directory, or one of a study with the "
+                             "same settings (this one holds a study with others: "
+                             f"{stored})")
+    else:
+        with atomic_path(stored) as tmp:
+            tmp.write_text(json.dumps({"hash": _settings_hash(settings), "settings": settings},
+                                      indent=1))
+    specs = []
+    for wind in winds:
+        for inflow in inflows:
+            for i_case, (line, kind, theta) in enumerate(cases):
+                for i in range(seeds):
+                    key = (f"{wind:g}_{inflow}_{line}{kind}" + (f"{theta:g}" if kind == "anchor"
+                                                                else "") + f"_s{seed + i}")
+                    specs.append({"key": key, "wind": float(wind), "inflow": inflow,
+                                  "i_case": i_case, "line": line, "kind": kind,
+                                  "theta": theta, "seed": seed + i})
+    done = {p.stem for p in rows_dir.glob("*.json")}
+    todo = [sp for sp in specs if sp["key"] not in done]
+    n_cal = len(winds) * len(inflows)
+    workers = None if scheduler is not None else \
+        default_workers(len(todo) + n_cal) if jobs is None else max(1, min(jobs, len(todo) + n_cal))
+    _log(f"{len(specs)} fault runs ({len(specs) - len(todo)} done before), {n_cal} "
+         f"calibrations, sensors {', '.join(sensors)}: "
+         + ("in this process" if workers == 1 else "starting dask workers"), progress)
+    timings = []
+    with Engine(PlantSpec.of(config), workers=workers, scheduler=scheduler) as engine:
+        sctx = engine.share(ctx)
+        cal_specs = [{"wind": float(w), "inflow": inf} for w in winds for inf in inflows]
+        cals = {}
+        for sp, c in zip(cal_specs, engine.map(_calibration_task, cal_specs, sctx)):
+            cals[f"{sp['wind']:g}/{sp['inflow']}"] = c
+            _log(f"calibration {sp['wind']:g} m/s, {sp['inflow']} ({engine.where})", progress)
+        prog = Progress(len(specs), len(specs) - len(todo), enabled=progress)
+        n_done = 0
+        if todo:
+            scals = engine.share(cals)
+            for res in engine.map(_fault_task, todo, sctx, scals):
+                with atomic_path(rows_dir / f"{res['key']}.json") as tmp:
+                    tmp.write_text(json.dumps(res))
+                n_done += 1
+                prog.update(n_done, min(engine.workers, len(todo) - n_done), 0, 0)
+        prog.update(n_done, 0, 0, 0, final=True)
+        where = engine.where
+    rows, run_seconds = [], []
+    for sp in specs:
+        res = json.loads((rows_dir / f"{sp['key']}.json").read_text())
+        rows.extend(res["rows"])
+        run_seconds.append((res["wall_s"], res["cpu_s"]))
+    for r in rows:
+        if r["seconds_60"] is not None:
+            timings.append((r["seconds_60"], r["cpu_seconds_60"], r.get("decision_cpu_s"),
+                            r.get("size_cpu_s")))
+    tables = {f"{w:g}/{inf}/{s}": cals[f"{w:g}/{inf}"]["tables"][s]
+              for w in winds for inf in inflows for s in sensors}
+    thresholds = {f"{w:g}/{inf}/{s}": float(cals[f"{w:g}/{inf}"]["det"][s].threshold)
+                  for w in winds for inf in inflows for s in sensors}
+    summary = _summarise(rows, sensors, window_s)
+    summary["by_fault"] = _by_fault(rows, sensors, tables, thresholds)
+    rs = np.array(run_seconds, float)
+    summary.update(winds_m_s=list(winds), inflows=list(inflows), lines=list(lines),
+                   drags_m=list(drags), seeds=seeds, seed=seed, window_s=window_s,
+                   size_window_s=size_window_s, fault_time_s=fault_time_s, far=far, sea=SEA,
+                   sensors=list(sensors), detector_thresholds=thresholds,
+                   isolation_seconds=_timing(timings),
+                   fault_run_seconds={"runs": len(rs), "wall_median": float(np.median(rs[:, 0])),
+                                      "cpu_median": float(np.median(rs[:, 1])),
+                                      "cpu_total": float(rs[:, 1].sum())},
+                   ran_now=len(todo), where=where, seconds=time.perf_counter() - t_start)
+    summary = json.loads(json.dumps(summary, default=_plain))      # numpy scalars -> JSON
     _write(out, rows, tables, summary)
     _figures(out, rows, sensors)
     summary["files"] = [str(out / f) for f in ("results.h5", "summary.json", "summary.md",
@@ -156,11 +279,16 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
 
 
 def _timing(t) -> dict:
-    if not t:
-        return {"median": None, "max": None, "cpu_median": None, "cpu_max": None}
-    w, c = np.array(t, float).T
-    return {"median": float(np.median(w)), "max": float(w.max()),
-            "cpu_median": float(np.median(c)), "cpu_max": float(c.max())}
+    """Wall and CPU seconds of the isolation (the whole sequence), of its decision (the
+    windows up to 60 s) and of the sizing (on ``size_window_s``, drags only)."""
+    def stats(v):
+        v = np.array([x for x in v if x is not None], float)
+        return (None, None) if not len(v) else (float(np.median(v)), float(v.max()))
+    cols = list(zip(*t)) if t else [[], [], [], []]
+    out = {}
+    for name, v in zip(("", "cpu_", "decision_cpu_", "size_cpu_"), cols):
+        out[f"{name}median"], out[f"{name}max"] = stats(v)
+    return out
 
 
 def _plain(o):
@@ -177,8 +305,8 @@ def _table_row(table, line, kind, theta):
     raise InputError("isolability table", f"{line}:{kind}:{theta}", "a fault of the table")
 
 
-def _one_case(fm, cal, det, run, s_run, i_case, k_fault, dt, window_s, steps, max_delay_s,
-              table, line, kind, theta, isolate):
+def _one_case(fm, cal, det, run, s_run, i_case, k_fault, dt, ctx, table, line, kind, theta,
+              isolate):
     U, Y = measured(run, fm.obs, s_run, 10 + i_case)
     obs_out = fm.obs.run(U, Y)
     e = obs_out["z"] - det.z_mean
@@ -189,18 +317,25 @@ def _one_case(fm, cal, det, run, s_run, i_case, k_fault, dt, window_s, steps, ma
     row = {"line": line, "kind": kind, "theta_m": theta if kind == "anchor" else None,
            "truth": truth, "distinguishable": tr["distinguishable"],
            "detectable": tr["detectable"], "slack_at_theta": tr["slack_at_theta"],
+           "peak_sample_distance": tr["peak_sample_distance"],
+           "threshold": float(det.threshold),
+           "d_max_after_fault": float(np.max(d[k_fault:k_fault + int(round(
+               (ctx["max_delay_s"] + ctx["window_s"]) / dt))])),
            "size_identifiable": tr["size_identifiable"], "detection_s": td,
            "status": "not detected", "answer": None, "correct": False,
            "confident_wrong": False, "theta_hat_m": None, "theta_std_m": None,
            "theta_interval_m": None, "onset_error_s": None, "time_to_isolation_s": None,
            "candidates": [], "reason": "", "seconds_60": None,
            "cpu_seconds_60": None}
-    if td is None or td > max_delay_s:
+    if td is None or td > ctx["max_delay_s"]:
         row["reason"] = "no alarm within the allowed delay"
         return row
     ka = k_fault + int(round(td / dt))
-    res = isolate(fm, cal, U, Y, ka, windows=steps, observed=obs_out)
+    res = isolate(fm, cal, U, Y, ka, windows=ctx["steps_s"], observed=obs_out,
+                  size_window_s=ctx["size_window_s"])
     row["time_to_isolation_s"] = res.detail.get("time_to_isolation_s")
+    row.update({k: res.detail.get(k) for k in ("size_window_s", "taut_margin", "decision_cpu_s",
+                                               "size_cpu_s", "theta_refined_m")})
     ans = None if res.line is None or res.kind is None else f"{res.line}:{res.kind}"
     row.update(status=res.status, answer=ans, candidates=res.candidates, reason=res.reason,
                correct=bool(res.status == "isolated" and ans == truth),
@@ -227,7 +362,9 @@ def _summarise(rows, sensors, window_s) -> dict:
         taut = [r for r in drag if r["size_identifiable"]]
         sized = [r for r in taut if r["theta_std_m"] is not None]      # a bounded size given
         errs = [(r["theta_hat_m"] - r["theta_m"]) / r["theta_m"] for r in sized]
-        cover = [abs(r["theta_hat_m"] - r["theta_m"]) <= 1.96 * r["theta_std_m"] for r in sized]
+        cover = [r["theta_lower_m"] <= r["theta_m"] <= r["theta_upper_m"] for r in sized]
+        bounded = [r for r in drag if r["theta_std_m"] is not None]     # wherever the data say
+        b_errs = [(r["theta_hat_m"] - r["theta_m"]) / r["theta_m"] for r in bounded]
         conf = {t: {a: 0 for a in LABELS + ("partial", "undetermined")} for t in LABELS}
         for r in alarmed:
             a = r["answer"] if r["status"] == "isolated" else r["status"]
@@ -259,12 +396,61 @@ def _summarise(rows, sensors, window_s) -> dict:
                      "within_15_percent": sum(abs(e) <= 0.15 for e in errs),
                      "median_abs_rel_error": float(np.median(np.abs(errs))) if errs else None,
                      "max_abs_rel_error": float(np.max(np.abs(errs))) if errs else None,
-                     "interval_covers_truth": int(sum(cover)), "with_interval": len(cover)},
+                     "interval_covers_truth": int(sum(cover)), "with_interval": len(cover),
+                     "all_bounded": {"cases": len(bounded),
+                                     "within_15_percent": sum(abs(e) <= 0.15 for e in b_errs),
+                                     "median_abs_rel_error": float(np.median(np.abs(b_errs)))
+                                     if b_errs else None,
+                                     "max_abs_rel_error": float(np.max(np.abs(b_errs)))
+                                     if b_errs else None,
+                                     "interval_covers_truth": sum(
+                                         r["theta_lower_m"] <= r["theta_m"] <= r["theta_upper_m"]
+                                         for r in bounded)},
+                     "by_drag": {f"{t:g}": {"correct": sum(1 for r in drag if r["theta_m"] == t),
+                                            "sized": sum(1 for r in bounded if r["theta_m"] == t)}
+                                 for t in sorted({r["theta_m"] for r in drag})}},
             "time_to_isolation_s": {"median": float(np.median(tti)) if tti else None,
                                     "max": float(np.max(tti)) if tti else None,
                                     "within_s": window_s},
             "confusion": conf}
     return {"by_sensors": out}
+
+
+def _by_fault(rows, sensors, tables, thresholds) -> dict:
+    """Per sensor set and fault (line, kind, drag), over winds, inflows and seeds: how many
+    runs alarmed, what the table says (detectable over the window, the largest one-sample
+    distance against the detector's threshold, distinguishable) and how many were right."""
+    out = {}
+    for s in sensors:
+        faults = {}
+        for r in rows:
+            if r["sensors"] != s:
+                continue
+            name = r["truth"] + (f":{r['theta_m']:g}" if r["kind"] == "anchor" else "")
+            f = faults.setdefault(name, {"runs": 0, "alarmed": 0, "detectable": 0,
+                                         "distinguishable": 0, "right": 0, "partial": 0,
+                                         "confident_wrong": 0, "sized": 0, "lower_bound": 0,
+                                         "peak_over_threshold": [], "detection_s": []})
+            f["runs"] += 1
+            f["detectable"] += bool(r["detectable"])
+            f["distinguishable"] += bool(r["distinguishable"])
+            f["peak_over_threshold"].append(r["peak_sample_distance"] / r["threshold"])
+            if r["status"] == "not detected":
+                continue
+            f["alarmed"] += 1
+            f["detection_s"].append(r["detection_s"])
+            f["right"] += bool(r["correct"])
+            f["partial"] += r["status"] == "partial"
+            f["confident_wrong"] += bool(r["confident_wrong"])
+            if r["correct"] and r["kind"] == "anchor":
+                f["sized" if r["theta_std_m"] is not None else "lower_bound"] += 1
+        for f in faults.values():
+            p = f.pop("peak_over_threshold")
+            f["peak_over_threshold"] = [float(min(p)), float(max(p))]
+            d = f.pop("detection_s")
+            f["detection_s"] = [float(min(d)), float(max(d))] if d else None
+        out[s] = faults
+    return out
 
 
 def _write(out: Path, rows, tables, summary) -> None:
@@ -277,6 +463,8 @@ def _write(out: Path, rows, tables, summary) -> None:
         num_keys = ("line", "theta_m", "detection_s", "theta_hat_m", "theta_std_m",
                     "theta_lower_m", "theta_upper_m",
                     "onset_error_s", "time_to_isolation_s", "seconds_60", "cpu_seconds_60",
+                    "decision_cpu_s", "size_cpu_s", "size_window_s", "taut_margin",
+                    "peak_sample_distance", "threshold", "d_max_after_fault",
                     "wind_m_s", "seed")
         bool_keys = ("distinguishable", "detectable", "slack_at_theta", "size_identifiable",
                      "correct", "confident_wrong")
@@ -330,18 +518,25 @@ def _figures(out: Path, rows, sensors) -> None:
         fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for s, mk in zip(sensors, "os^"):
+    colours = dict(zip(sensors, ("C0", "C1", "C2", "C3")))
+    for i, s in enumerate(sensors):
         rr = [r for r in rows if r["sensors"] == s and r["correct"] and r["kind"] == "anchor"
               and r["theta_hat_m"] is not None]
-        if not rr:
-            continue
-        x = [r["theta_m"] + (r["wind_m_s"] - 16) * 1.5 for r in rr]
-        y = [r["theta_hat_m"] for r in rr]
-        e = [1.96 * r["theta_std_m"] if r["theta_std_m"] else 0 for r in rr]
-        ax.errorbar(x, y, yerr=e, fmt=mk, ms=4, lw=0.7, capsize=2, label=s)
+        off = lambda r: r["theta_m"] + (r["wind_m_s"] - 16) * 1.5 + 4 * (i - 1)
+        b = [r for r in rr if r["theta_std_m"] is not None]
+        lb = [r for r in rr if r["theta_std_m"] is None]
+        if b:
+            ax.errorbar([off(r) for r in b], [r["theta_hat_m"] for r in b],
+                        yerr=[[r["theta_hat_m"] - r["theta_lower_m"] for r in b],
+                              [r["theta_upper_m"] - r["theta_hat_m"] for r in b]],
+                        fmt="o", ms=3.5, lw=0.7, capsize=2, color=colours[s],
+                        label=f"{s}: size (95 % interval)")
+        if lb:
+            ax.plot([off(r) for r in lb], [r["theta_lower_m"] for r in lb], "^", ms=4,
+                    color=colours[s], mfc="none", label=f"{s}: 'at least' (line slack)")
     ax.plot([0, 300], [0, 300], "k--", lw=0.7)
     ax.set_xlabel("true anchor drag [m] (offset by wind)")
-    ax.set_ylabel("estimate [m] (95 % bars; slack lines: lower bound only)")
+    ax.set_ylabel("estimate [m]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -351,26 +546,49 @@ def _figures(out: Path, rows, sensors) -> None:
 
 
 def _summary_md(path: Path, s: dict) -> None:
+    fmt = lambda v, f=".2f": "-" if v is None else format(v, f)
     lines = [f"# fowtfd: isolation and identification after the alarm", "",
              f"Winds {s['winds_m_s']} m/s, inflows {s['inflows']}, lines {s['lines']}, drags "
-             f"{s['drags_m']} m, {s['seeds']} seed(s), window {s['window_s']:g} s after the "
-             f"alarm, JONSWAP Hs {SEA['hs']} m, Tp {SEA['tp']} s.", "",
+             f"{s['drags_m']} m, {s['seeds']} seed(s), decision on up to {s['window_s']:g} s "
+             f"after the alarm, drag size on {s['size_window_s']:g} s, JONSWAP Hs {SEA['hs']} m, "
+             f"Tp {SEA['tp']} s.", "",
              "| sensors | alarmed | distinguishable | right line+kind | confident in "
-             "not-distinguishable | confident wrong | taut drags sized within 15 % | median time to "
-             "isolation [s] |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "not-distinguishable | confident wrong | taut drags sized within 15 % | all bounded "
+             "sizes within 15 % (max error) | median / max time to isolation [s] |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for k, v in s["by_sensors"].items():
         frac = "-" if v["correct_fraction"] is None else f"{100 * v['correct_fraction']:.1f} %"
-        tti = v["time_to_isolation_s"]["median"]
+        t = v["time_to_isolation_s"]
+        z, b = v["size"], v["size"]["all_bounded"]
         lines.append(f"| {k} | {v['alarmed']}/{v['cases']} | {v['distinguishable_cases']} | "
                      f"{v['correct_in_distinguishable']} ({frac}) | "
                      f"{v['confident_in_not_distinguishable']}/{v['not_distinguishable_cases']}"
-                     f" | {v['confident_wrong_total']} | {v['size']['within_15_percent']}/"
-                     f"{v['size']['taut_cases']} ({v['size']['lower_bound_only']} lower bound only) | "
-                     f"{'-' if tti is None else f'{tti:g}'} |")
+                     f" | {v['confident_wrong_total']} | {z['within_15_percent']}/"
+                     f"{z['taut_cases']} ({z['lower_bound_only']} lower bound only) | "
+                     f"{b['within_15_percent']}/{b['cases']} ({fmt(b['max_abs_rel_error'], '.1%')})"
+                     f" | {fmt(t['median'], 'g')} / {fmt(t['max'], 'g')} |")
+    lines += ["", "Per fault (all winds, inflows and seeds): runs alarmed; the table's view "
+              "(detectable over the window; the fault's largest one-sample distance over the "
+              "per-sample detector's threshold); right line and kind; drags sized / lower bound "
+              "only.", ""]
+    for k, faults in s["by_fault"].items():
+        lines += [f"**{k}**", "", "| fault | alarmed | table: detectable | peak / threshold | "
+                  "right | partial | sized / lower bound |", "| --- | --- | --- | --- | --- | --- "
+                  "| --- |"]
+        for name, f in faults.items():
+            p = f["peak_over_threshold"]
+            lines.append(f"| {name} | {f['alarmed']}/{f['runs']} | {f['detectable']}/{f['runs']}"
+                         f" | {p[0]:.2f}-{p[1]:.2f} | {f['right']} | {f['partial']} | "
+                         + (f"{f['sized']} / {f['lower_bound']}" if ":anchor" in name else "-")
+                         + " |")
+        lines.append("")
     it = s["isolation_seconds"]
-    fmt = lambda v: "-" if v is None else f"{v:.2f}"
-    lines += ["", f"Isolation of {s['window_s']:g} s of data: wall median {fmt(it['median'])} s, "
-              f"max {fmt(it['max'])} s; CPU median {fmt(it['cpu_median'])} s, max "
-              f"{fmt(it['cpu_max'])} s. Total {s['seconds']:.0f} s."]
+    lines += [f"Isolation (one core): the decision (up to {s['window_s']:g} s of data) CPU median "
+              f"{fmt(it['decision_cpu_median'])} s, max {fmt(it['decision_cpu_max'])} s; the size "
+              f"({s['size_window_s']:g} s) CPU median {fmt(it['size_cpu_median'])} s, max "
+              f"{fmt(it['size_cpu_max'])} s; the whole sequence wall median {fmt(it['median'])} s,"
+              f" max {fmt(it['max'])} s. Fault runs: {s['fault_run_seconds']['runs']}, CPU "
+              f"median {s['fault_run_seconds']['cpu_median']:.1f} s each ({s['ran_now']} run "
+              f"now, {s['where']}). Total {s['seconds']:.0f} s."]
     with atomic_path(path) as tmp:
         tmp.write_text("\n".join(lines) + "\n")
