@@ -67,7 +67,8 @@ def _cmd_isolability(args) -> dict:
                        "not detectable" if not r["detectable"] else
                        "not distinguishable from " + ", ".join(
                            x["fault"] for x in r["competitors"] if not x["distinguishable"]))
-            rows.append(f"{name:16s} |s| = {r['signature_norm']:9.1f}  nearest {c['fault']:11s}"
+            rows.append(f"{name:16s} |s| = {r['signature_norm']:9.1f}  peak 1-sample d = "
+                        f"{r['peak_sample_distance']:6.1f}  nearest {c['fault']:11s}"
                         f" d = {c['d']:8.1f} rel = {c['rel']:.2f}  {verdict}"
                         + ("  (slack: size not identifiable)" if r["slack_at_theta"] else ""))
         table["_text"] = (f"isolability at {args.wind:g} m/s, sensors {args.sensors} "

@@ -238,3 +238,23 @@ def test_cli_isolability_prints_one_json_object(tmp_path, capsys):
     assert json.loads((tmp_path / "isolability.json").read_text())["sensors"] == "paper"
     assert main(["isolability", "--drags", "0", "--json", "--out", str(tmp_path)]) == 2
     assert "--drags" in json.loads(capsys.readouterr().out)["error"]
+
+
+@pytest.mark.slow
+def test_study_resumes_and_refuses_other_settings(tmp_path):
+    """A tiny study in this process; run again in the same directory it runs nothing and gives
+    the same answers; other settings there are refused (the rows would not belong together)."""
+    from fowtfd.studies.isolation import run_isolation_study
+    kw = dict(winds=(16.0,), inflows=("constant",), lines=(3,), drags=(50.0,), seeds=1,
+              sensors=("paper",), calibration_s=500.0, fault_time_s=300.0, size_window_s=60.0,
+              jobs=1, progress=False)
+    a = run_isolation_study(out_dir=tmp_path, **kw)
+    assert a["ran_now"] == 2 and len(list((tmp_path / "rows").glob("*.json"))) == 2
+    v = a["by_sensors"]["paper"]
+    # line 3 broken is alarmed and (paper's set) 'line 2 or 3'; its 50 m drag is not alarmed
+    assert v["alarmed"] == 1 and v["confident_wrong_total"] == 0
+    assert a["by_fault"]["paper"]["3:anchor:50"]["alarmed"] == 0
+    b = run_isolation_study(out_dir=tmp_path, **kw)
+    assert b["ran_now"] == 0 and b["by_sensors"] == a["by_sensors"]
+    with pytest.raises(InputError, match="--out"):
+        run_isolation_study(out_dir=tmp_path, **{**kw, "seeds": 2})

@@ -146,7 +146,7 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             *, window_s: float = 60.0, onset_span_s: float = 30.0, x0: np.ndarray | None = None,
             d_min: float = D_MIN, eps: float = EPS_MODEL, time0_s: float = 0.0,
             observed: dict | None = None, refine: bool = True,
-            size_of: tuple | None = None) -> IsolationResult:
+            size_of: tuple | None = None, bracket: bool = False) -> IsolationResult:
     """Isolate and size the fault behind an alarm at sample ``alarm_index`` of the record
     ``U`` (N, 4: blade pitch, wind, generator torque, previewed elevation) and ``Y`` (N, p: the
     fault model's outputs), physical units, sampled at the observer's step.  Uses the samples up
@@ -154,7 +154,10 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
     ``observed``: the isolation observer's output over the record (``fm.obs.run(U, Y)``) if
     already computed (else it is run here, from ``x0``, default the operating point).
     ``refine``: size a drag again with the fault's load along the platform's pose
-    (:func:`_refine_size`).  ``size_of``: ``(line, "anchor")`` to size that hypothesis whatever
+    (:func:`_refine_size`); ``bracket``: the linear fit must agree (the interval is the two
+    fits' envelope, and only a lower bound where the linear fit finds the line slack), for
+    windows short enough for the linear model to hold.  ``size_of``: ``(line, "anchor")`` to
+    size that hypothesis whatever
     the decision (:func:`isolate_sequential`).  ``time0_s``: the time of sample 0."""
     t_start, c_start = time.perf_counter(), time.process_time()
     U, Y = np.asarray(U, float), np.asarray(Y, float)
@@ -238,24 +241,40 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             if refine:
                 lin_interval = interval
                 detail["theta_linear_interval_m"] = interval
-                theta, theta_std, interval, note, margin = _refine_size(
+                theta, theta_std, interval, note, margin, misfit = _refine_size(
                     fm, ls, onsets[iks], k_end, Zt, Pt, Y, observed["x_hat"], theta,
                     interval[0], slack=interval[1] is None)
                 detail["theta_refined_interval_m"] = interval
                 detail["theta_refined_m"] = theta
                 detail["taut_margin"] = margin
+                detail["size_misfit"] = misfit
                 # a size is claimed only where the data show the line taut: the fitted size's
                 # signature must differ from a slack line's by eps of itself (the table's
                 # model-error criterion).  In the first minute after a large drag the line
                 # hangs slack until the platform's drift tightens it again: at 12 m/s a 100 m
                 # drag leaves 27 kN of line 1's 1255 kN, and the pose-corrected fit alone put
                 # 100-250 m drags at 83-92 m with narrow intervals (margin 0.06-0.09)
-                if interval[1] is None or margin < eps:
+                if misfit > eps ** 2:
+                    # the pose fit does not explain these data (with the paper's three
+                    # measurements in turbulence at 12 m/s it explained nothing: J >= 0)
+                    theta, theta_std, interval = None, None, [0.0, None]
+                    note = (f"anchor drag size undetermined: the pose-corrected fit leaves "
+                            f"{min(misfit, 1e6):.3g} of the fault energy it explains unexplained"
+                            f" (beyond the noise; at most eps^2 = {eps ** 2:.2f})")
+                elif interval[1] is None or margin < eps or (bracket and lin_interval[1] is None):
                     interval = [min(interval[0], lin_interval[0]), None]
                     theta_std = None
                     note = (f"anchor drag of at least {interval[0]:.0f} m: the line is slack in "
                             f"these data (its fitted load differs from a slack line's by "
-                            f"{margin:.2f} < {eps} of the signature; size undetermined)")
+                            f"{margin:.2f} of the signature, needed {eps}"
+                            + ("; the linear fit finds it slack" if bracket and lin_interval[1]
+                               is None else "") + "; size undetermined)")
+                elif bracket:
+                    interval = [min(interval[0], detail["theta_linear_m"]),
+                                max(interval[1], detail["theta_linear_m"])]
+                    theta_std = 0.5 * (interval[1] - interval[0]) / 1.96
+            detail["size_claim"] = ("size" if theta_std is not None else "undetermined"
+                                    if theta is None else "lower bound")
             if note:
                 reason += "; " + note
                 detail["size_note"] = note
@@ -269,13 +288,16 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
 
 def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int, *,
                        windows=(10.0, 20.0, 30.0, 45.0, 60.0), size_window_s: float = 240.0,
+                       short_size_s: float = 30.0,
                        observed: dict | None = None, **options) -> IsolationResult:
     """The decision as it runs after an alarm: :func:`isolate` on the data up to each of
     ``windows`` after the alarm, stopping at the first *isolated* answer (the linear model is
     closest to the plant early on, while the platform is still near its operating point: its
     error grows from ~0.06 of the signature at 20 s to ~0.3 at 60 s for line 1, docs); a drag
     found so is then sized on ``size_window_s`` after the alarm (or the data there are, if
-    fewer) by the pose-corrected fit.  The size needs minutes where the decision needs seconds:
+    fewer) by the pose-corrected fit; if that claims no size, on ``short_size_s`` with the
+    linear fit bracketing it (``bracket``), whose answer (a size, or a lower bound) is
+    reported.  The size needs minutes where the decision needs seconds:
     a drag past the point where the line hangs slack at the operating pose shows its size only
     once the platform's drift has tightened the line again (at 16 m/s a 100 m drag: taut
     margin 0.04 on 60 s, 0.47 on 240 s, sized 99.5 m; docs/isolation.md).  If no window
@@ -314,11 +336,30 @@ def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int,
                             window_s=max(1.0, min(size_window_s, available)),
                             observed=observed, size_of=(decided.line, "anchor"), refine=refine,
                             **options)
+            if sized.detail.get("size_claim") != "size" and available > short_size_s:
+                # not sized on the long window: the short one, where the linear fit still
+                # holds and must agree; its lower bound is the one claimed (on 240 s with the
+                # paper's three measurements the unmeasured DOFs come from the linear model,
+                # and both fits' lower ends went past a 50 m drag, to 117 m)
+                short = isolate(fm, cal, U, Y, alarm_index, window_s=short_size_s,
+                                observed=observed, size_of=(decided.line, "anchor"),
+                                refine=refine, bracket=True, **options)
+                short.detail["theta_long_window"] = {k: v for k, v in sized.detail.items()
+                                                     if k.startswith("theta")
+                                                     or k in ("taut_margin", "size_misfit",
+                                                              "size_claim")}
+                # a size, else the short window's lower bound (where the linear fit holds),
+                # else the long one's, else undetermined
+                if not (short.detail.get("size_claim") == "undetermined"
+                        and sized.detail.get("size_claim") == "lower bound"):
+                    sized = short
             decided.detail["size_cpu_s"] = time.process_time() - c1
             decided.theta_m, decided.theta_std_m = sized.theta_m, sized.theta_std_m
             decided.theta_interval_m = sized.theta_interval_m
             decided.detail.update({k: v for k, v in sized.detail.items()
-                                   if k.startswith("theta") or k == "taut_margin"})
+                                   if k.startswith("theta") or k in ("taut_margin",
+                                                                     "size_misfit",
+                                                                     "size_claim")})
             if sized.detail.get("size_note"):
                 decided.reason += "; " + sized.detail["size_note"]
             decided.detail["size_window_s"] = sized.window_s
@@ -511,4 +552,5 @@ def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack:
     s_hat = signature_of(th)
     margin = float(np.linalg.norm(s_hat - signature_of(THETA_MAX))
                    / max(np.linalg.norm(s_hat), 1e-12))
-    return th, std, interval, note, margin
+    misfit = max(rss - n, 0.0) / max(-Jmin, 1e-12)
+    return th, std, interval, note, margin, misfit

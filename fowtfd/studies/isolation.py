@@ -538,7 +538,8 @@ def _figures(out: Path, rows, sensors) -> None:
     ax.set_xlabel("true anchor drag [m] (offset by wind)")
     ax.set_ylabel("estimate [m]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
     fig.tight_layout()
     with atomic_path(out / "size_errors.png") as tmp:
         fig.savefig(tmp, dpi=110, format="png")
