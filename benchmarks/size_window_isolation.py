@@ -9,7 +9,8 @@ moves), then one plant run per drag (fault at 400 s, JONSWAP Hs 2.66 m, sensor n
 paper's detector for the alarm) and the pose-corrected size fit
 (:func:`fowtfd.fd.isolation.isolate` with ``size_of=(1, "anchor")``) on each window after the
 alarm: the estimate, its interval, the linear fit's, and the *taut margin* (the part of the
-fitted signature a slack line could not explain; a size is claimed where it is >= 0.3).
+fitted signature a slack line could not explain; a size is claimed where it is >= 0.3 and the
+misfit beyond the noise is at most 0.09 of the fault energy explained).
 Sensors: platform6 (GNSS + IMU).  docs/isolation.md quotes it.
 """
 
@@ -79,6 +80,7 @@ def main():
                                       "linear_m": dd["theta_linear_m"],
                                       "linear_interval_m": dd["theta_linear_interval_m"],
                                       "taut_margin": dd["taut_margin"],
+                                      "misfit": dd["size_misfit"],
                                       "cpu_s": r.cpu_seconds}
             res["drags"][f"{theta:g}"] = rows
         out["winds"][f"{wind:g}"] = res

@@ -97,6 +97,12 @@ def test_sequential_decides_early_and_sizes_on_the_data_up_to_240_s(fm6):
     assert r.detail["time_to_isolation_s"] == 10.0 and r.detail["size_window_s"] == 240.0
     assert abs(r.theta_m - 80.0) <= 0.02 * 80.0
     assert r.detail["decision_cpu_s"] > 0 and r.detail["size_cpu_s"] > 0
+    # the decision confirmed by the exact catenary along the pose (break against best drag)
+    assert r.detail["pose_check"]["kind"] == "anchor"
+    Ub, Yb = synthetic_record(fm6, 1, "fairlead", onset_s=ONSET, duration_s=ONSET + 70, seed=5)
+    r = isolate_sequential(fm6, model_calibration(fm6), Ub, Yb, ka, refine=False)
+    assert (r.status, r.kind) == ("isolated", "fairlead") and r.detail["pose_check"]["kind"] \
+        == "fairlead"
     # an alarm with less data after it: the size on what there is
     r = isolate_sequential(fm6, model_calibration(fm6), U[:ka + 700], Y[:ka + 700], ka,
                            refine=False)

@@ -146,7 +146,8 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             *, window_s: float = 60.0, onset_span_s: float = 30.0, x0: np.ndarray | None = None,
             d_min: float = D_MIN, eps: float = EPS_MODEL, time0_s: float = 0.0,
             observed: dict | None = None, refine: bool = True,
-            size_of: tuple | None = None, bracket: bool = False) -> IsolationResult:
+            size_of: tuple | None = None, bracket: bool = False,
+            confirm: bool = False) -> IsolationResult:
     """Isolate and size the fault behind an alarm at sample ``alarm_index`` of the record
     ``U`` (N, 4: blade pitch, wind, generator torque, previewed elevation) and ``Y`` (N, p: the
     fault model's outputs), physical units, sampled at the observer's step.  Uses the samples up
@@ -156,7 +157,9 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
     ``refine``: size a drag again with the fault's load along the platform's pose
     (:func:`_refine_size`); ``bracket``: the linear fit must agree (the interval is the two
     fits' envelope, and only a lower bound where the linear fit finds the line slack), for
-    windows short enough for the linear model to hold.  ``size_of``: ``(line, "anchor")`` to
+    windows short enough for the linear model to hold.  ``confirm``: an isolated answer stands
+    only if the pose-corrected model agrees on the kind (:func:`_pose_confirm`), else it is
+    "line L, break or drag".  ``size_of``: ``(line, "anchor")`` to
     size that hypothesis whatever
     the decision (:func:`isolate_sequential`).  ``time0_s``: the time of sample 0."""
     t_start, c_start = time.perf_counter(), time.process_time()
@@ -225,6 +228,17 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
         kind = kinds_c.pop() if len(kinds_c) == 1 else None
         if len(cands) == 1:
             status, reason = "isolated", "one hypothesis explains the data"
+            if confirm:
+                chk = _pose_confirm(fm, line1, int(onsets[ik]), k_end, Zt, Pt, Y,
+                                    observed["x_hat"], d_min, eps)
+                detail["pose_check"] = chk
+                if chk["kind"] != kind1:
+                    status, kind = "partial", None
+                    cands = [hypothesis_name(line1, "fairlead"), hypothesis_name(line1, "anchor")]
+                    reason = (f"line {line1}; the exact catenary along the platform's drift "
+                              + ("cannot tell its break from a drag" if chk["kind"] is None else
+                                 f"prefers a {chk['kind']} fault to the linear model's {kind1}")
+                              + f" (rel {chk['rel']:.2f}, needed {eps})")
         else:
             status = "partial" if (line or kind) else "undetermined"
             reason = ("the data cannot tell apart " + ", ".join(cands) + " (" + "; ".join(
@@ -288,7 +302,7 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
 
 def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int, *,
                        windows=(10.0, 20.0, 30.0, 45.0, 60.0), size_window_s: float = 240.0,
-                       short_size_s: float = 30.0,
+                       short_size_s: float = 30.0, confirm: bool = True,
                        observed: dict | None = None, **options) -> IsolationResult:
     """The decision as it runs after an alarm: :func:`isolate` on the data up to each of
     ``windows`` after the alarm, stopping at the first *isolated* answer (the linear model is
@@ -316,13 +330,13 @@ def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int,
     decided = None
     for w in windows:
         r = isolate(fm, cal, U, Y, alarm_index, window_s=w, observed=observed, refine=False,
-                    **options)
+                    confirm=confirm, **options)
         if r.status == "isolated":
             decided = r
             break
     if decided is None:
         r = isolate(fm, cal, U, Y, alarm_index, window_s=windows[-1], observed=observed,
-                    refine=refine, **options)
+                    refine=refine, confirm=confirm, **options)
         r.detail["time_to_isolation_s"] = None
     else:
         decided.reason = decided.detail.get("decision_reason", decided.reason)
@@ -437,7 +451,7 @@ def _pose_track(fm: FaultModel, Y, x_hat, k0: int, k_end: int, g: np.ndarray) ->
 
 
 def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
-                stride: int = 10) -> np.ndarray:
+                stride: int = 10, kind: str = "anchor") -> np.ndarray:
     """The fault input along a pose track (L, q): the faulted mooring's load and tensions at
     each pose minus what the healthy linear model gives there (its operating point and
     stiffness), so that the linear model plus this input has the exact faulted mooring.  The
@@ -453,7 +467,7 @@ def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
         f0, t0, k0 = (np.asarray(v) for v in fm.mooring(fm.pose_op, fm.p0))
         fm.cache["moor_op"] = (f0.ravel(), t0.ravel(), k0)
     f0, t0, K0 = fm.cache["moor_op"]
-    p = fm.p_vector(line, "anchor", theta)
+    p = fm.p_vector(line, kind, theta)
     F, T, K = (np.asarray(v) for v in fm.cache[key](poses[idx].T,
                                                     np.tile(p[:, None], (1, len(idx)))))
     near = np.minimum(np.arange(L) // stride, len(idx) - 1)          # the last solved sample
@@ -471,6 +485,64 @@ def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
     return w
 
 
+def _pose_objective(fm, line, kind, k0, k_end, Zt, Pt, Y, x_hat):
+    """``J(theta)`` (and the signature) of line ``line``'s fault ``kind`` (a drag of ``theta``)
+    with the faulted mooring's load along the platform's pose, over ``[k0, k_end)``: the
+    innovation signature is the convolution of the error system's impulse response with that
+    input (:func:`_pose_input`)."""
+    L = k_end - k0
+    Psi = np.diff(Pt[:L], axis=0, prepend=0.0)             # impulse responses, whitened
+    nfft = 1 << (2 * L - 1).bit_length()
+    Psi_f = np.fft.rfft(Psi, nfft, axis=0)                  # (F, p, q)
+    z = Zt[k0:k_end]
+    memo, sig = {}, {}
+    # catenaries every 1 s, at most 80 per size (every 3 s over the 240 s a size is fitted on)
+    stride = max(int(round(1.0 / fm.dt)), math.ceil(L / 80))
+
+    def signature_of(th):
+        th = 0.0 if kind == "fairlead" else float(min(max(th, 0.0), THETA_MAX))
+        if th not in sig:
+            poses = _pose_track(fm, Y, x_hat, k0, k_end, fm.g(line, kind, th))
+            w = _pose_input(fm, line, th, poses, stride, kind)
+            sig[th] = np.fft.irfft(np.einsum("fpq,fq->fp", Psi_f, np.fft.rfft(w, nfft, axis=0)),
+                                   nfft, axis=0)[:L]
+        return sig[th]
+
+    def J(th=0.0):
+        th = 0.0 if kind == "fairlead" else float(min(max(th, 0.0), THETA_MAX))
+        if th not in memo:
+            s = signature_of(th)
+            memo[th] = float(np.sum(s * s) - 2 * np.sum(s * z))
+        return memo[th]
+    return J, signature_of, z
+
+
+def _pose_confirm(fm, line, k0, k_end, Zt, Pt, Y, x_hat, d_min, eps) -> dict:
+    """Line ``line``'s break against its best drag with the pose-corrected model (the exact
+    catenary along the drift) over ``[k0, k_end)``: ``J`` of each, and the kind the criteria
+    (``d_min``, ``eps``) pick, or None.  The linear model's error grows as a failed upwind line
+    lets the platform drift (at 12 m/s in turbulence it took 100-250 m drags, on 45-60 s, for
+    breaks); the decision between a line's two faults is kept only where this agrees."""
+    Jb = _pose_objective(fm, line, "fairlead", k0, k_end, Zt, Pt, Y, x_hat)[0]()
+    Ja = _pose_objective(fm, line, "anchor", k0, k_end, Zt, Pt, Y, x_hat)[0]
+    grid = np.linspace(1.0, THETA_MAX, 13)
+    vals = [Ja(t) for t in grid]
+    i = int(np.argmin(vals))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    gr = (math.sqrt(5) - 1) / 2
+    while hi - lo > 1.0:
+        c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
+        lo, hi = (lo, d) if Ja(c) < Ja(d) else (c, hi)
+    th = 0.5 * (lo + hi)
+    Jd = min(Ja(th), float(vals[i]))
+    best, other = min(Jb, Jd), max(Jb, Jd)
+    E = -best
+    told = E >= d_min ** 2 and other - best >= d_min ** 2 and other - best >= eps ** 2 * E
+    return {"J_break": Jb, "J_drag": Jd, "theta_drag_m": th,
+            "rel": math.sqrt(max(other - best, 0.0) / E) if E > 0 else 0.0,
+            "kind": ("fairlead" if Jb < Jd else "anchor") if told else None}
+
+
 def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack: bool):
     """Drag size with the faulted mooring's load along the platform's pose (:func:`_pose_input`):
     the innovation signature is the convolution of the error system's impulse response with that
@@ -485,31 +557,7 @@ def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack:
     ``||s(theta_hat) - s(THETA_MAX)|| / ||s(theta_hat)||``: how much of the fitted signature a
     slack line (any larger drag) could not explain, to be compared with the model's error."""
     k0, k_end = int(k0), int(k_end)
-    L = k_end - k0
-    Psi = np.diff(Pt[:L], axis=0, prepend=0.0)             # impulse responses, whitened
-    nfft = 1 << (2 * L - 1).bit_length()
-    Psi_f = np.fft.rfft(Psi, nfft, axis=0)                  # (F, p, q)
-    z = Zt[k0:k_end]
-    memo, sig = {}, {}
-    # catenaries every 1 s, at most 80 per size (every 3 s over the 240 s a size is fitted on)
-    stride = max(int(round(1.0 / fm.dt)), math.ceil(L / 80))
-
-    def signature_of(th):
-        th = float(min(max(th, 0.0), THETA_MAX))
-        if th not in sig:
-            poses = _pose_track(fm, Y, x_hat, k0, k_end, fm.g(line, "anchor", th))
-            w = _pose_input(fm, line, th, poses, stride)
-            sig[th] = np.fft.irfft(np.einsum("fpq,fq->fp", Psi_f, np.fft.rfft(w, nfft, axis=0)),
-                                   nfft, axis=0)[:L]
-        return sig[th]
-
-    def J(th):
-        th = float(min(max(th, 0.0), THETA_MAX))
-        if th not in memo:
-            s = signature_of(th)
-            memo[th] = float(np.sum(s * s) - 2 * np.sum(s * z))
-        return memo[th]
-
+    J, signature_of, z = _pose_objective(fm, line, "anchor", k0, k_end, Zt, Pt, Y, x_hat)
     grid = (np.linspace(1.0, THETA_MAX, 13) if slack
             else np.linspace(0.4 * theta0, min(THETA_MAX, 1.6 * theta0 + 2.0), 9))
     vals = np.array([J(t) for t in grid])
