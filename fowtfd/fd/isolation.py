@@ -146,7 +146,8 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             *, window_s: float = 60.0, onset_span_s: float = 30.0, x0: np.ndarray | None = None,
             d_min: float = D_MIN, eps: float = EPS_MODEL, time0_s: float = 0.0,
             observed: dict | None = None, refine: bool = True,
-            size_of: tuple | None = None) -> IsolationResult:
+            size_of: tuple | None = None, bracket: bool = False,
+            confirm: bool = False) -> IsolationResult:
     """Isolate and size the fault behind an alarm at sample ``alarm_index`` of the record
     ``U`` (N, 4: blade pitch, wind, generator torque, previewed elevation) and ``Y`` (N, p: the
     fault model's outputs), physical units, sampled at the observer's step.  Uses the samples up
@@ -154,7 +155,12 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
     ``observed``: the isolation observer's output over the record (``fm.obs.run(U, Y)``) if
     already computed (else it is run here, from ``x0``, default the operating point).
     ``refine``: size a drag again with the fault's load along the platform's pose
-    (:func:`_refine_size`).  ``size_of``: ``(line, "anchor")`` to size that hypothesis whatever
+    (:func:`_refine_size`); ``bracket``: the linear fit must agree (the interval is the two
+    fits' envelope, and only a lower bound where the linear fit finds the line slack), for
+    windows short enough for the linear model to hold.  ``confirm``: an isolated answer stands
+    only if the pose-corrected model agrees on the kind (:func:`_pose_confirm`), else it is
+    "line L, break or drag".  ``size_of``: ``(line, "anchor")`` to
+    size that hypothesis whatever
     the decision (:func:`isolate_sequential`).  ``time0_s``: the time of sample 0."""
     t_start, c_start = time.perf_counter(), time.process_time()
     U, Y = np.asarray(U, float), np.asarray(Y, float)
@@ -222,6 +228,17 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
         kind = kinds_c.pop() if len(kinds_c) == 1 else None
         if len(cands) == 1:
             status, reason = "isolated", "one hypothesis explains the data"
+            if confirm:
+                chk = _pose_confirm(fm, line1, int(onsets[ik]), k_end, Zt, Pt, Y,
+                                    observed["x_hat"], d_min, eps)
+                detail["pose_check"] = chk
+                if chk["kind"] != kind1:
+                    status, kind = "partial", None
+                    cands = [hypothesis_name(line1, "fairlead"), hypothesis_name(line1, "anchor")]
+                    reason = (f"line {line1}; the exact catenary along the platform's drift "
+                              + ("cannot tell its break from a drag" if chk["kind"] is None else
+                                 f"prefers a {chk['kind']} fault to the linear model's {kind1}")
+                              + f" (rel {chk['rel']:.2f}, needed {eps})")
         else:
             status = "partial" if (line or kind) else "undetermined"
             reason = ("the data cannot tell apart " + ", ".join(cands) + " (" + "; ".join(
@@ -236,23 +253,42 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
             theta, theta_std, interval, note = _size(fm, ls, Hs[iks], bs[iks], thetas, prof_s)
             detail["theta_linear_m"] = theta
             if refine:
-                lin_theta, lin_interval = theta, interval
+                lin_interval = interval
                 detail["theta_linear_interval_m"] = interval
-                theta, theta_std, interval, note = _refine_size(
+                theta, theta_std, interval, note, margin, misfit = _refine_size(
                     fm, ls, onsets[iks], k_end, Zt, Pt, Y, observed["x_hat"], theta,
                     interval[0], slack=interval[1] is None)
                 detail["theta_refined_interval_m"] = interval
-                # the two models bracket the size: the interval is their envelope, and where
-                # the linear fit finds the line slack only a lower bound is claimed (at 12 m/s
-                # the pose-corrected fit alone put 100-250 m drags at 83-92 m, bounded)
-                if lin_interval[1] is None or interval[1] is None:
+                detail["theta_refined_m"] = theta
+                detail["taut_margin"] = margin
+                detail["size_misfit"] = misfit
+                # a size is claimed only where the data show the line taut: the fitted size's
+                # signature must differ from a slack line's by eps of itself (the table's
+                # model-error criterion).  In the first minute after a large drag the line
+                # hangs slack until the platform's drift tightens it again: at 12 m/s a 100 m
+                # drag leaves 27 kN of line 1's 1255 kN, and the pose-corrected fit alone put
+                # 100-250 m drags at 83-92 m with narrow intervals (margin 0.06-0.09)
+                if misfit > eps ** 2:
+                    # the pose fit does not explain these data (with the paper's three
+                    # measurements in turbulence at 12 m/s it explained nothing: J >= 0)
+                    theta, theta_std, interval = None, None, [0.0, None]
+                    note = (f"anchor drag size undetermined: the pose-corrected fit leaves "
+                            f"{min(misfit, 1e6):.3g} of the fault energy it explains unexplained"
+                            f" (beyond the noise; at most eps^2 = {eps ** 2:.2f})")
+                elif interval[1] is None or margin < eps or (bracket and lin_interval[1] is None):
                     interval = [min(interval[0], lin_interval[0]), None]
                     theta_std = None
-                    note = (f"anchor drag of at least {interval[0]:.0f} m: beyond that the line "
-                            "is slack and its load no longer changes (size undetermined)")
-                else:
-                    interval = [min(interval[0], lin_theta), max(interval[1], lin_theta)]
+                    note = (f"anchor drag of at least {interval[0]:.0f} m: the line is slack in "
+                            f"these data (its fitted load differs from a slack line's by "
+                            f"{margin:.2f} of the signature, needed {eps}"
+                            + ("; the linear fit finds it slack" if bracket and lin_interval[1]
+                               is None else "") + "; size undetermined)")
+                elif bracket:
+                    interval = [min(interval[0], detail["theta_linear_m"]),
+                                max(interval[1], detail["theta_linear_m"])]
                     theta_std = 0.5 * (interval[1] - interval[0]) / 1.96
+            detail["size_claim"] = ("size" if theta_std is not None else "undetermined"
+                                    if theta is None else "lower bound")
             if note:
                 reason += "; " + note
                 detail["size_note"] = note
@@ -265,48 +301,79 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
 
 
 def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int, *,
-                       windows=(10.0, 20.0, 30.0, 45.0, 60.0), size_window_s: float = 30.0,
+                       windows=(10.0, 20.0, 30.0, 45.0, 60.0), size_window_s: float = 240.0,
+                       short_size_s: float = 30.0, confirm: bool = True,
                        observed: dict | None = None, **options) -> IsolationResult:
     """The decision as it runs after an alarm: :func:`isolate` on the data up to each of
     ``windows`` after the alarm, stopping at the first *isolated* answer (the linear model is
     closest to the plant early on, while the platform is still near its operating point: its
     error grows from ~0.06 of the signature at 20 s to ~0.3 at 60 s for line 1, docs); a drag
-    found so is then sized on ``size_window_s`` (or the longest window if shorter) by the
-    pose-corrected fit: long enough for the drift to show the drag's size, short enough for
-    the model to hold (at 12 m/s a 50 m drag is sized 48 m on 30 s, 44 m on 60 s).  If no
-    window isolates, the answer of the longest.  ``detail["time_to_isolation_s"]``: the window that
-    decided; the CPU and wall seconds are those of the whole sequence."""
+    found so is then sized on ``size_window_s`` after the alarm (or the data there are, if
+    fewer) by the pose-corrected fit; if that claims no size, on ``short_size_s`` with the
+    linear fit bracketing it (``bracket``), whose answer (a size, or a lower bound) is
+    reported.  The size needs minutes where the decision needs seconds:
+    a drag past the point where the line hangs slack at the operating pose shows its size only
+    once the platform's drift has tightened the line again (at 16 m/s a 100 m drag: taut
+    margin 0.04 on 60 s, 0.47 on 240 s, sized 99.5 m; docs/isolation.md).  If no window
+    isolates, the answer of the longest.  ``detail``: ``time_to_isolation_s`` (the window that
+    decided), ``size_window_s``, ``decision_cpu_s`` and ``size_cpu_s``; the CPU and wall seconds
+    are those of the whole sequence."""
     t0, c0 = time.perf_counter(), time.process_time()
     windows = sorted(float(w) for w in windows)
     if not windows:
         raise InputError("windows", windows, "at least one window after the alarm [s]")
     if observed is None:
-        k_end = min(len(Y), alarm_index + int(round(windows[-1] / fm.dt)))
+        k_end = min(len(Y), alarm_index + int(round(max(windows[-1], size_window_s) / fm.dt)))
         observed = fm.obs.run(np.asarray(U, float)[:k_end], np.asarray(Y, float)[:k_end],
                               x0=options.pop("x0", None))
     refine = options.pop("refine", True)
     decided = None
     for w in windows:
         r = isolate(fm, cal, U, Y, alarm_index, window_s=w, observed=observed, refine=False,
-                    **options)
+                    confirm=confirm, **options)
         if r.status == "isolated":
             decided = r
             break
     if decided is None:
         r = isolate(fm, cal, U, Y, alarm_index, window_s=windows[-1], observed=observed,
-                    refine=refine, **options)
+                    refine=refine, confirm=confirm, **options)
         r.detail["time_to_isolation_s"] = None
     else:
         decided.reason = decided.detail.get("decision_reason", decided.reason)
         for k in [k for k in decided.detail if k.startswith("theta") or k == "size_note"]:
             decided.detail.pop(k)
+        decided.detail["decision_cpu_s"] = time.process_time() - c0
         if decided.kind == "anchor":
-            sized = isolate(fm, cal, U, Y, alarm_index, window_s=min(size_window_s, windows[-1]),
+            c1 = time.process_time()
+            available = (min(len(Y), len(observed["z"])) - alarm_index) * fm.dt
+            sized = isolate(fm, cal, U, Y, alarm_index,
+                            window_s=max(1.0, min(size_window_s, available)),
                             observed=observed, size_of=(decided.line, "anchor"), refine=refine,
                             **options)
+            if sized.detail.get("size_claim") != "size" and available > short_size_s:
+                # not sized on the long window: the short one, where the linear fit still
+                # holds and must agree; its lower bound is the one claimed (on 240 s with the
+                # paper's three measurements the unmeasured DOFs come from the linear model,
+                # and both fits' lower ends went past a 50 m drag, to 117 m)
+                short = isolate(fm, cal, U, Y, alarm_index, window_s=short_size_s,
+                                observed=observed, size_of=(decided.line, "anchor"),
+                                refine=refine, bracket=True, **options)
+                short.detail["theta_long_window"] = {k: v for k, v in sized.detail.items()
+                                                     if k.startswith("theta")
+                                                     or k in ("taut_margin", "size_misfit",
+                                                              "size_claim")}
+                # a size, else the short window's lower bound (where the linear fit holds),
+                # else the long one's, else undetermined
+                if not (short.detail.get("size_claim") == "undetermined"
+                        and sized.detail.get("size_claim") == "lower bound"):
+                    sized = short
+            decided.detail["size_cpu_s"] = time.process_time() - c1
             decided.theta_m, decided.theta_std_m = sized.theta_m, sized.theta_std_m
             decided.theta_interval_m = sized.theta_interval_m
-            decided.detail.update({k: v for k, v in sized.detail.items() if k.startswith("theta")})
+            decided.detail.update({k: v for k, v in sized.detail.items()
+                                   if k.startswith("theta") or k in ("taut_margin",
+                                                                     "size_misfit",
+                                                                     "size_claim")})
             if sized.detail.get("size_note"):
                 decided.reason += "; " + sized.detail["size_note"]
             decided.detail["size_window_s"] = sized.window_s
@@ -384,11 +451,11 @@ def _pose_track(fm: FaultModel, Y, x_hat, k0: int, k_end: int, g: np.ndarray) ->
 
 
 def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
-                stride: int = 10) -> np.ndarray:
+                stride: int = 10, kind: str = "anchor") -> np.ndarray:
     """The fault input along a pose track (L, q): the faulted mooring's load and tensions at
     each pose minus what the healthy linear model gives there (its operating point and
     stiffness), so that the linear model plus this input has the exact faulted mooring.  The
-    catenaries are solved every ``stride`` samples (1 s) and the load carried to the samples in
+    catenaries are solved every ``stride`` samples (10: 1 s) and the load carried to the samples in
     between by its exact stiffness there (as the plant does within a step); the tensions are
     interpolated."""
     L = len(poses)
@@ -400,7 +467,7 @@ def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
         f0, t0, k0 = (np.asarray(v) for v in fm.mooring(fm.pose_op, fm.p0))
         fm.cache["moor_op"] = (f0.ravel(), t0.ravel(), k0)
     f0, t0, K0 = fm.cache["moor_op"]
-    p = fm.p_vector(line, "anchor", theta)
+    p = fm.p_vector(line, kind, theta)
     F, T, K = (np.asarray(v) for v in fm.cache[key](poses[idx].T,
                                                     np.tile(p[:, None], (1, len(idx)))))
     near = np.minimum(np.arange(L) // stride, len(idx) - 1)          # the last solved sample
@@ -418,42 +485,87 @@ def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
     return w
 
 
-def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack: bool):
-    """Drag size with the faulted mooring's load along the platform's pose (:func:`_pose_input`):
-    the innovation signature is the convolution of the error system's impulse response with that
-    input.  ``J(theta)`` on a grid (around the linear fit ``theta0``, or from its lower bound
-    ``theta_lo`` up to ``THETA_MAX`` if that fit found the line slack), then golden section.
-    The interval: the sizes whose ``J`` is within ``3.84 max(1, RSS/n) + max(RSS - n, 0)`` of
-    the best (``RSS`` the whitened misfit over ``n`` numbers: the noise's 95 % level scaled by the
-    reduced chi-square, plus the misfit beyond the noise, the model's error in this case).
-    Returns the estimate, a standard deviation (the interval's half-width / 1.96), the interval
-    (upper None: the line is slack beyond it) and a note."""
-    k0, k_end = int(k0), int(k_end)
+def _pose_objective(fm, line, kind, k0, k_end, Zt, Pt, Y, x_hat):
+    """``J(theta)`` (and the signature) of line ``line``'s fault ``kind`` (a drag of ``theta``)
+    with the faulted mooring's load along the platform's pose, over ``[k0, k_end)``: the
+    innovation signature is the convolution of the error system's impulse response with that
+    input (:func:`_pose_input`)."""
     L = k_end - k0
     Psi = np.diff(Pt[:L], axis=0, prepend=0.0)             # impulse responses, whitened
     nfft = 1 << (2 * L - 1).bit_length()
     Psi_f = np.fft.rfft(Psi, nfft, axis=0)                  # (F, p, q)
     z = Zt[k0:k_end]
-    memo = {}
+    memo, sig = {}, {}
+    # catenaries every 1 s, at most 80 per size (every 3 s over the 240 s a size is fitted on)
+    stride = max(int(round(1.0 / fm.dt)), math.ceil(L / 80))
 
-    def J(th):
-        th = float(min(max(th, 0.0), THETA_MAX))
+    def signature_of(th):
+        th = 0.0 if kind == "fairlead" else float(min(max(th, 0.0), THETA_MAX))
+        if th not in sig:
+            poses = _pose_track(fm, Y, x_hat, k0, k_end, fm.g(line, kind, th))
+            w = _pose_input(fm, line, th, poses, stride, kind)
+            sig[th] = np.fft.irfft(np.einsum("fpq,fq->fp", Psi_f, np.fft.rfft(w, nfft, axis=0)),
+                                   nfft, axis=0)[:L]
+        return sig[th]
+
+    def J(th=0.0):
+        th = 0.0 if kind == "fairlead" else float(min(max(th, 0.0), THETA_MAX))
         if th not in memo:
-            poses = _pose_track(fm, Y, x_hat, k0, k_end, fm.g(line, "anchor", th))
-            w = _pose_input(fm, line, th, poses)
-            s = np.fft.irfft(np.einsum("fpq,fq->fp", Psi_f, np.fft.rfft(w, nfft, axis=0)),
-                             nfft, axis=0)[:L]
+            s = signature_of(th)
             memo[th] = float(np.sum(s * s) - 2 * np.sum(s * z))
         return memo[th]
+    return J, signature_of, z
 
-    grid = (np.linspace(0.4 * theta_lo, THETA_MAX, 25) if slack
-            else np.linspace(0.4 * theta0, min(THETA_MAX, 1.6 * theta0 + 2.0), 17))
+
+def _pose_confirm(fm, line, k0, k_end, Zt, Pt, Y, x_hat, d_min, eps) -> dict:
+    """Line ``line``'s break against its best drag with the pose-corrected model (the exact
+    catenary along the drift) over ``[k0, k_end)``: ``J`` of each, and the kind the criteria
+    (``d_min``, ``eps``) pick, or None.  The linear model's error grows as a failed upwind line
+    lets the platform drift (at 12 m/s in turbulence it took 100-250 m drags, on 45-60 s, for
+    breaks); the decision between a line's two faults is kept only where this agrees."""
+    Jb = _pose_objective(fm, line, "fairlead", k0, k_end, Zt, Pt, Y, x_hat)[0]()
+    Ja = _pose_objective(fm, line, "anchor", k0, k_end, Zt, Pt, Y, x_hat)[0]
+    grid = np.linspace(1.0, THETA_MAX, 13)
+    vals = [Ja(t) for t in grid]
+    i = int(np.argmin(vals))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    gr = (math.sqrt(5) - 1) / 2
+    while hi - lo > 1.0:
+        c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
+        lo, hi = (lo, d) if Ja(c) < Ja(d) else (c, hi)
+    th = 0.5 * (lo + hi)
+    Jd = min(Ja(th), float(vals[i]))
+    best, other = min(Jb, Jd), max(Jb, Jd)
+    E = -best
+    told = E >= d_min ** 2 and other - best >= d_min ** 2 and other - best >= eps ** 2 * E
+    return {"J_break": Jb, "J_drag": Jd, "theta_drag_m": th,
+            "rel": math.sqrt(max(other - best, 0.0) / E) if E > 0 else 0.0,
+            "kind": ("fairlead" if Jb < Jd else "anchor") if told else None}
+
+
+def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack: bool):
+    """Drag size with the faulted mooring's load along the platform's pose (:func:`_pose_input`):
+    the innovation signature is the convolution of the error system's impulse response with that
+    input.  ``J(theta)`` on a grid (around the linear fit ``theta0``, or on 1 m to
+    ``THETA_MAX`` if that fit found the line slack: a line slack at the operating pose tightens
+    again as the platform drifts), then golden section.
+    The interval: the sizes whose ``J`` is within ``3.84 max(1, RSS/n) + max(RSS - n, 0)`` of
+    the best (``RSS`` the whitened misfit over ``n`` numbers: the noise's 95 % level scaled by the
+    reduced chi-square, plus the misfit beyond the noise, the model's error in this case).
+    Returns the estimate, a standard deviation (the interval's half-width / 1.96), the interval
+    (upper None: the line is slack beyond it), a note and the *taut margin*
+    ``||s(theta_hat) - s(THETA_MAX)|| / ||s(theta_hat)||``: how much of the fitted signature a
+    slack line (any larger drag) could not explain, to be compared with the model's error."""
+    k0, k_end = int(k0), int(k_end)
+    J, signature_of, z = _pose_objective(fm, line, "anchor", k0, k_end, Zt, Pt, Y, x_hat)
+    grid = (np.linspace(1.0, THETA_MAX, 13) if slack
+            else np.linspace(0.4 * theta0, min(THETA_MAX, 1.6 * theta0 + 2.0), 9))
     vals = np.array([J(t) for t in grid])
     i = int(np.argmin(vals))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
     gr = (math.sqrt(5) - 1) / 2
     c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
-    for _ in range(14):
+    while hi - lo > 0.25:                  # to a quarter metre
         if J(c) < J(d):
             hi, d = d, c
             c = hi - gr * (hi - lo)
@@ -468,7 +580,7 @@ def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack:
     thr = 3.84 * max(1.0, rss / n) + max(rss - n, 0.0)
 
     def crossing(a, b):             # J(a) - Jmin <= thr < J(b) - Jmin: bisection
-        for _ in range(12):
+        for _ in range(7):
             m = 0.5 * (a + b)
             a, b = (m, b) if J(m) - Jmin <= thr else (a, m)
         return 0.5 * (a + b)
@@ -485,4 +597,8 @@ def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack:
     if upper_open:
         note = (f"anchor drag of at least {interval[0]:.0f} m: beyond that the line is slack "
                 "and its load no longer changes (size undetermined)")
-    return th, std, interval, note
+    s_hat = signature_of(th)
+    margin = float(np.linalg.norm(s_hat - signature_of(THETA_MAX))
+                   / max(np.linalg.norm(s_hat), 1e-12))
+    misfit = max(rss - n, 0.0) / max(-Jmin, 1e-12)
+    return th, std, interval, note, margin, misfit
