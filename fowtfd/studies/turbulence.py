@@ -187,7 +187,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
             raise InputError("--turbulence-winds", w, f"mean winds inside the scheduled envelope "
                              f"{lo:g}-{hi:g} m/s")
     for name, v, least in (("--calibration-runs", calibration_runs, 1), ("--healthy-runs",
-                        healthy_runs, 0), ("--fault-seeds", fault_seeds, 0)):
+                        healthy_runs, 0), ("--seeds", fault_seeds, 0)):
         if not (isinstance(v, int) and least <= v <= 10000):
             raise InputError(name, v, f"an integer in [{least}, 10000]")
     if scheduler is not None and jobs is not None:
