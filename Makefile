@@ -24,7 +24,7 @@ study: $(STAMP_STUDY)
 	$(VENV)/bin/fowtfd study paper --out results/paper
 
 test: $(STAMP_TEST)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q --durations=15
 
 bench: $(STAMP_STUDY)
 	$(PY) benchmarks/bench_mooring.py
