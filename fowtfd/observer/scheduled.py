@@ -306,6 +306,22 @@ def structural_dynamics(config, db, a_inf_correction):
     return lambda *args: call(*args)[0].ravel()
 
 
+def _kalman(pt: dict, v: float):
+    """The steady Kalman predictor of one grid point's model: ``(L, S)``."""
+    Ad, C = pt["Ad"], pt["C"]
+    try:
+        P = scipy.linalg.solve_discrete_are(Ad.T, C.T, pt["Q"], pt["R"])
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise FowtfdError(f"wind-estimating observer at {v:g} m/s: no stabilising Riccati "
+                          f"solution ({exc})") from None
+    S = C @ P @ C.T + pt["R"]
+    L = Ad @ P @ C.T @ np.linalg.inv(S)
+    rho = float(np.max(np.abs(np.linalg.eigvals(Ad - L @ C))))
+    if not rho < 1:
+        raise FowtfdError(f"wind-estimating observer at {v:g} m/s unstable (rho {rho:.6f})")
+    return L, S
+
+
 def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: str = "B",
                               dt: float = 0.1, tuning: ObserverTuning = DEFAULT_TUNING,
                               accel_scale: float = 3.0, near_rated_scale: float | None = None,
@@ -314,7 +330,8 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                               preview_error_std_m: float = 0.0, preview_error_scale: float = 1.0,
                               nonlinear: bool = True, wind_known: bool = False,
                               ident=None, db=None, progress=None,
-                              linear_models: dict | None = None) -> ScheduledObserver:
+                              linear_models: dict | None = None,
+                              states: int = 0) -> ScheduledObserver:
     """Linearize at every wind of ``winds`` and design each point's wind-estimating Kalman
     predictor; ``nonlinear`` (default) adds the nonlinear prediction (module docstring).
 
@@ -345,7 +362,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     ident = ident if ident is not None else identification_for(db)
     stacks = {k: [] for k in ("A", "B", "L", "S_inv", "x_op", "u_op", "y_op", "Acs", "Bcs",
                               "Gam")}
-    models, C, lin = [], None, None
+    models, points, lin = [], [], None
     for v in winds:
         if progress:
             progress(f"linearizing at {v:g} m/s")
@@ -370,22 +387,32 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
         if preview_error_std_m > 0:          # the preview's error drives the excitation model
             b = Bd[:, -1:]
             Q = Q + preview_error_scale * preview_error_std_m**2 * (b @ b.T)
-        try:
-            P = scipy.linalg.solve_discrete_are(Ad.T, C.T, Q, R)
-        except (np.linalg.LinAlgError, ValueError) as exc:
-            raise FowtfdError(f"wind-estimating observer at {v:g} m/s: no stabilising Riccati "
-                              f"solution ({exc})") from None
-        S = C @ P @ C.T + R
-        L = Ad @ P @ C.T @ np.linalg.inv(S)
-        rho = float(np.max(np.abs(np.linalg.eigvals(Ad - L @ C))))
-        if not rho < 1:
-            raise FowtfdError(f"wind-estimating observer at {v:g} m/s unstable (rho {rho:.6f})")
-        for key, val in (("A", Ad), ("B", Bd), ("L", L), ("S_inv", np.linalg.inv(S)),
-                         ("x_op", np.append(lin.x_op, v)), ("u_op", lin.u_op[keep]),
-                         ("y_op", lin.y_op), ("Acs", Aa[:13]), ("Bcs", Ba[:13]),
-                         ("Gam", Gam)):
-            stacks[key].append(val)
+        points.append(dict(Ad=Ad, Bd=Bd, C=C, Q=Q, R=R, x_op=np.append(lin.x_op, v),
+                           u_op=lin.u_op[keep], y_op=lin.y_op, Acs=Aa[:13], Bcs=Ba[:13],
+                           Gam=Gam))
         models.append(wm)
+    full_n = points[0]["Ad"].shape[0]
+    basis = None
+    if states and states < full_n:
+        from .reduce_scheduled import common_basis
+        basis = common_basis(points, states, lin.blocks, [_kalman(pt, v)[0] for pt, v in
+                                                          zip(points, winds)])
+    elif states and states != full_n:
+        raise InputError("scheduled observer states", states,
+                         f"0 (the full {full_n}) or an integer in [15, {full_n}]")
+    for pt, v in zip(points, winds):
+        if basis is not None:
+            T, Wp = basis["T"], basis["W"]
+            pt = dict(pt, Ad=Wp @ pt["Ad"] @ T, Bd=Wp @ pt["Bd"], C=pt["C"] @ T,
+                      Q=0.5 * (Wp @ pt["Q"] @ Wp.T + (Wp @ pt["Q"] @ Wp.T).T), x_op=Wp @ pt["x_op"], Acs=pt["Acs"] @ T,
+                      Gam=Wp @ pt["Gam"])
+        L, S = _kalman(pt, v)
+        C = pt["C"]
+        for key, val in (("A", pt["Ad"]), ("B", pt["Bd"]), ("L", L),
+                         ("S_inv", np.linalg.inv(S)), ("x_op", pt["x_op"]),
+                         ("u_op", pt["u_op"]), ("y_op", pt["y_op"]), ("Acs", pt["Acs"]),
+                         ("Bcs", pt["Bcs"]), ("Gam", pt["Gam"])):
+            stacks[key].append(val)
     names = tuple(lin.input_names[j] for j in keep)
     nl = {}
     if nonlinear:
@@ -394,10 +421,17 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
         # the healthy model (a fault, after its alarm): the nonlinear term is left out so that
         # the estimate stays that of the stable linear observer and never diverges
         from scipy.stats import chi2
-        nl = {"nl_gate": float(chi2.isf(1e-12, C.shape[0])), "hydro": {"rad_C": np.asarray(ident.radiation.C, float),
-                        "exc_C": np.asarray(ident.excitation.C, float),
-                        "exc_D": np.asarray(ident.excitation.D, float).ravel(),
-                        "radiation": rs, "excitation": ws},
+        hydro = {"rad_C": np.asarray(ident.radiation.C, float),
+                 "exc_C": np.asarray(ident.excitation.C, float),
+                 "exc_D": np.asarray(ident.excitation.D, float).ravel(),
+                 "radiation": rs, "excitation": ws}
+        if basis is not None:          # the loads from the reduced hydrodynamic coordinates
+            Th, h0 = basis["T"][13:full_n - 1, 13:-1], 13
+            hydro.update(rad_C=hydro["rad_C"] @ Th[rs.start - h0:rs.stop - h0],
+                         exc_C=hydro["exc_C"] @ Th[ws.start - h0:ws.stop - h0],
+                         radiation=slice(13, 13 + Th.shape[1]),
+                         excitation=slice(13, 13 + Th.shape[1]))
+        nl = {"nl_gate": float(chi2.isf(1e-12, C.shape[0])), "hydro": hydro,
               "model_source": (config, db, np.asarray(
                   ident.radiation.added_mass_inf_correction, float))}
     else:
@@ -410,5 +444,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                              meta={"accel_scale": accel_scale, "near_rated_scale": near_rated_scale,
                                    "near_rated_until_m_s": near_rated_until_m_s,
                                    "states": int(C.shape[1]), "nonlinear": bool(nonlinear),
+                                   "full_states": int(full_n),
+                                   **({} if basis is None else basis["meta"]),
                                    "wind_known": bool(wind_known)},
                              **nl, **{k: np.array(v) for k, v in stacks.items()})
