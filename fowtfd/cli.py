@@ -146,7 +146,8 @@ def _cmd_study(args) -> dict:
                                     fault_seeds=args.seeds, target_years=args.target_years,
                                     preview=args.preview, jobs=args.jobs,
                                     observer_model=args.observer_model,
-                                    scheduler=args.scheduler, float32=args.float32)
+                                    scheduler=args.scheduler, float32=args.float32,
+                                    observer_states=args.observer_states)
     if args.name == "turbulence-baseline":
         from .studies.turbulence_baseline import run_turbulence_baseline
         return run_turbulence_baseline(cfg, args.out or "results/turbulence_baseline",
@@ -386,6 +387,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--observer-model", choices=["nonlinear", "linear"], default="nonlinear",
                    help="the new observer's prediction: the linear models plus the nonlinear "
                    "model's residual (nonlinear, default) or the scheduled linear models alone")
+    g.add_argument("--observer-states", type=int, default=0, metavar="N",
+                   help="the new observer's states: 0 the full model (108, default), N its "
+                   "reduction to N on one basis for the whole grid (hydro states reduced; 30 "
+                   "fits a 256 kB-flash microcontroller: docs/embedded.md)")
     g = p.add_argument_group("turbulence-baseline study (also --seed, --far)")
     g.add_argument("--winds", type=_values, default=[12.0, 16.0, 20.0], metavar="SPEC",
                    help="mean winds [m/s] (12,16,20)")

@@ -15,9 +15,12 @@ from fowtfd.observer.scheduled import design_scheduled_observer, rews_wind_model
 WINDS = tuple(range(12, 21))
 
 
+LINS: dict = {}            # the grid's linear models, shared by the designs of this module
+
+
 @pytest.fixture(scope="module")
 def setup(config):
-    sobs = design_scheduled_observer(config, winds=WINDS)
+    sobs = design_scheduled_observer(config, winds=WINDS, linear_models=LINS)
     return config, sobs, Plant(config)
 
 
@@ -230,3 +233,37 @@ def test_fuzz_catches_a_broken_scheduled_library(setup, tmp_path):
     with pytest.raises(FowtfdError, match="non-finite|contract"):
         run_fuzz(sobs, tmp_path, steps=6000, seed=3,
                  edit=lambda src: src.replace("if (ok < 0 || n < NX) {", "if (0) {"))
+
+
+def test_reduced_on_one_basis_keeps_the_residuals(setup, turbulent):
+    """``states=30``: one basis for the whole grid, the structural and wind states kept exactly
+    (so the operating points are), the 94 hydrodynamic states reduced to 16.  On the class-B
+    run at 16 m/s its residuals differ from the full 108-state observer's by a small part of
+    their std (seen on the 18-point study grid: 2-9 %), its wind estimate by millimetres per
+    second, d2 keeps the chi-square(3) mean, and the generated C agrees with Python on it (the
+    reduced loads ``rad_C T``, ``exc_C T`` of the shared hydro coordinates)."""
+    from fowtfd.errors import InputError
+    from fowtfd.observer.codegen_scheduled import build_scheduled
+    config, sobs, _ = setup
+    red = design_scheduled_observer(config, winds=WINDS, linear_models=LINS, states=30)
+    assert red.n == 30 and red.meta["hydro_states_kept"] == 16 and red.meta["full_states"] == 108
+    assert red.A.shape == (len(WINDS), 30, 30) and red.Gam.shape == (len(WINDS), 30, 13)
+    kept = list(range(13)) + [-1]
+    assert np.array_equal(red.x_op[:, kept], sobs.x_op[:, kept])
+    assert np.all(red.x_op[:, 13:-1] == 0)
+    assert np.array_equal(red.C[:, kept], sobs.C[:, kept])
+    U, Y = _signals(turbulent, sobs, config)
+    full, o = sobs.run_compiled(U, Y, 16.0), red.run_compiled(U, Y, 16.0)
+    k = 2000
+    dz = np.std(o["z"][k:] - full["z"][k:], axis=0) / np.std(full["z"][k:], axis=0)
+    assert np.all(dz < 0.15), dz
+    assert np.std(o["wind_hat"][k:] - full["wind_hat"][k:]) < 0.02
+    assert 2.5 < np.mean(o["d2"][k:]) < 3.5
+    assert o["nonlinear_dropped"] == 0 and o["outside_envelope"] == 0
+    py = red.run(U[:3000], Y[:3000], wind0=16.0)
+    c = build_scheduled(red, None).run(U[:3000], Y[:3000], 16.0)
+    assert np.max(np.abs(c["d2"] - py["d2"])) < 1e-9 * np.max(py["d2"])
+    assert np.max(np.abs(c["wind_hat"] - py["wind_hat"])) < 1e-9 * 20
+    for bad in (14, 2.5):
+        with pytest.raises(InputError, match="states"):
+            design_scheduled_observer(config, winds=WINDS, linear_models=LINS, states=bad)

@@ -458,10 +458,12 @@ def paper_run(duration_s: float = 1600.0, fault_time_s: float = 1500.0, seed: in
 
 
 def scheduled_run(duration_s: float = 1600.0, fault_time_s: float = 1200.0, seed: int = 1,
-                  wind: float = 16.0, schedule_winds=range(8, 26), settle_s: float = 200.0):
+                  wind: float = 16.0, schedule_winds=range(8, 26), settle_s: float = 200.0,
+                  states: int = 0):
     """The turbulence study's new detector (its scheduled observer, designed as the study does
     over ``schedule_winds``, the radar-like preview) with a CUSUM calibrated on one healthy
-    class-B run for one false alarm per year, and the inputs of a turbulent run at ``wind``
+    class-B run for one false alarm per year (``states``: the observer's, 0 the full model),
+    and the inputs of a turbulent run at ``wind``
     in which line 1 parts at the fairlead at ``fault_time_s``: ``(sobs, cusum, U, Y)``."""
     import dataclasses
     from ..config import load_config
@@ -472,7 +474,7 @@ def scheduled_run(duration_s: float = 1600.0, fault_time_s: float = 1200.0, seed
     cfg = load_config()
     cfg = dataclasses.replace(cfg, sensors=dataclasses.replace(cfg.sensors, wave_preview="radar"))
     plant = Plant(cfg)
-    sobs = design_new_observer(cfg, schedule_winds)
+    sobs = design_new_observer(cfg, schedule_winds, states=states)
     k0 = int(round(settle_s / plant.dt))
     _, _, Uc, Yc = turbulent_run(cfg, plant, sobs, wind, seed + 5000, 5000, duration_s)
     cus = calibrate_cusum([sobs.run_compiled(Uc, Yc, wind)["d2"][k0:]], plant.dt,
@@ -505,6 +507,8 @@ def main(argv=None) -> int:
     ap.add_argument("--fault-time", type=float, default=None, help="fault time [s] (paper: "
                     "1500, scheduled: 1200)")
     ap.add_argument("--seed", type=int, default=1, help="the study's seed (1)")
+    ap.add_argument("--states", type=int, default=0, help="the scheduled observer's states: "
+                    "0 the full model (108), n its common-basis reduction (30 fits 256 kB)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     a = ap.parse_args(argv)
     why = toolchain_missing()
@@ -523,7 +527,7 @@ def main(argv=None) -> int:
     if a.observer in ("scheduled", "both"):
         t_f = 1200.0 if a.fault_time is None else a.fault_time
         d = Path(a.out) / ("scheduled" if a.observer == "both" else "")
-        sobs, cus, U, Y = scheduled_run(a.duration, t_f, a.seed)
+        sobs, cus, U, Y = scheduled_run(a.duration, t_f, a.seed, states=a.states)
         res = replay_check(sobs, U, Y, d, cusum=cus, wind0=16.0)
         res.update(_detection(np.fromfile(d / "outputs.bin", dtype=RECORD_SCHED), sobs.dt, t_f),
                    grid_points=len(sobs.winds), states=sobs.n,

@@ -348,7 +348,11 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     ``wind_known``: none, for a constant wind that is given (the paper's conditions: start the
     observer at it, ``run(..., wind0=...)``, and the wind state stays there).
     ``linear_models``: a dict that holds (and receives) the linear model of each grid wind, so
-    that designs of the same configuration on the same grid linearize once."""
+    that designs of the same configuration on the same grid linearize once.
+    ``states``: 0 the full model (108 states on the shipped database); ``n`` its reduction to
+    ``n`` states on one basis for the whole grid, the structural and wind states kept and the
+    hydrodynamic ones balanced-truncated (:mod:`.reduce_scheduled`): 30 fits a microcontroller
+    with 256 kB of flash over the study's 18 points (``docs/embedded.md``)."""
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import database_for
@@ -358,6 +362,12 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
         raise InputError("scheduling winds", winds.tolist(), "at least two increasing speeds")
     if not 0 < schedule_filter_s <= 600:
         raise InputError("schedule_filter_s", schedule_filter_s, "(0, 600] s")
+    from .reduce_scheduled import N_KEPT
+    if not (isinstance(states, int) and not isinstance(states, bool)
+            and (states == 0 or N_KEPT < states <= 10000)):
+        raise InputError("scheduled observer states", states,
+                         f"0 (the full model) or an integer above {N_KEPT} (the structural and "
+                         "wind states, kept)")
     db = db if db is not None else database_for(config)
     ident = ident if ident is not None else identification_for(db)
     stacks = {k: [] for k in ("A", "B", "L", "S_inv", "x_op", "u_op", "y_op", "Acs", "Bcs",
@@ -399,7 +409,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                                                           zip(points, winds)])
     elif states and states != full_n:
         raise InputError("scheduled observer states", states,
-                         f"0 (the full {full_n}) or an integer in [15, {full_n}]")
+                         f"0 (the full {full_n}) or an integer in [{N_KEPT + 1}, {full_n}]")
     for pt, v in zip(points, winds):
         if basis is not None:
             T, Wp = basis["T"], basis["W"]

@@ -82,16 +82,18 @@ def preview_error_std(config) -> float:
 
 def design_new_observer(config, schedule_winds=range(8, 26), turbulence_class: str = "B", *,
                         linear: bool = False, wind_known: bool = False, ident=None, db=None,
-                        linear_models: dict | None = None):
+                        linear_models: dict | None = None, states: int = 0):
     """The new detector's scheduled wind-estimating observer as the study designs it (the
-    preview's error modelled; the linear prediction with the cautious noise near rated)."""
+    preview's error modelled; the linear prediction with the cautious noise near rated);
+    ``states``: 0 the full model, n its common-basis reduction (:mod:`fowtfd.observer.reduce_scheduled`)."""
     from ..observer.scheduled import design_scheduled_observer
     return design_scheduled_observer(config, winds=schedule_winds,
                                      turbulence_class=turbulence_class, ident=ident, db=db,
                                      preview_error_std_m=preview_error_std(config),
                                      preview_error_scale=10.0, nonlinear=not linear,
                                      near_rated_scale=10.0 if linear else None,
-                                     wind_known=wind_known, linear_models=linear_models)
+                                     wind_known=wind_known, linear_models=linear_models,
+                                     states=states)
 
 
 def turbulent_run(config, plant, sobs, wind: float, seed: int, run_id, duration_s: float,
@@ -169,7 +171,8 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                          target_years: float = 1.0, far: float = 0.01, jobs: int | None = None,
                          preview: str | None = "radar", schedule_winds=range(8, 26),
                          observer_model: str = "nonlinear", progress: bool = True,
-                         scheduler: str | None = None, float32: bool = False) -> dict:
+                         scheduler: str | None = None, float32: bool = False,
+                         observer_states: int = 0) -> dict:
     from ..identify import identification_for
     from ..linearize import linearize
     from ..models.hydro.database import database_for
@@ -212,10 +215,11 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
          f"'{s.wave_preview}', {observer_model} prediction)", progress)
     lins: dict = {}                      # linearized once for both designs
     sobs = design_new_observer(config, schedule_winds, turbulence_class, linear=linear,
-                               ident=ident, db=db, linear_models=lins)
+                               ident=ident, db=db, linear_models=lins, states=observer_states)
     _log("the same observer told the wind (no wind state noise), and their C libraries", progress)
     sobs_given = design_new_observer(config, schedule_winds, turbulence_class, linear=linear,
-                                     wind_known=True, ident=ident, db=db, linear_models=lins)
+                                     wind_known=True, ident=ident, db=db, linear_models=lins,
+                                     states=observer_states)
     for so in (sobs, sobs_given):                 # built before the workers start
         so.run_compiled(np.zeros((1, 3)), np.zeros((1, 3)))
     paper_obs, tension = {}, {}
@@ -288,7 +292,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
             healthy=[r["spec"].get("kind", "healthy") == "healthy" for r in every])
     _log("the paper's conditions: constant 16 m/s, perfect preview, cases 1-4", progress)
     summary["paper_conditions"] = _paper_conditions(config, plant, cus, ident, db, seed,
-                                                    not linear)
+                                                    not linear, observer_states)
     summary.update({"winds_m_s": list(winds), "turbulence_class": turbulence_class,
                     "seed": seed, "duration_s": duration_s, "settle_s": settle_s,
                     "wave_preview": s.wave_preview, "preview_error_std_m": math.sqrt(var_e),
@@ -297,6 +301,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                     "given_wind_notes": given_notes,
                     "calibration_hours": cus.healthy_seconds / 3600,
                     "scheduled_observer": {"winds": sobs.winds.tolist(), "states": sobs.n,
+                                           "full_states": sobs.meta["full_states"],
                                            "inputs": list(sobs.input_names),
                                            "prediction": observer_model,
                                            "accel_scale": sobs.meta["accel_scale"],
@@ -310,7 +315,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     return summary
 
 
-def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True):
+def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True, states=0):
     """The paper's case study with the new detector: constant 16 m/s, the perfect 14 s preview,
     faults at 1500 s; the observer designed for that preview, the CUSUM threshold as calibrated
     in turbulence (one false alarm per budget).  Twice: with the wind estimated (``wind_hat``,
@@ -323,7 +328,7 @@ def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True):
     lins: dict = {}
     variants = {v: design_scheduled_observer(cfg, winds=range(13, 20), ident=ident, db=db,
                                              nonlinear=nonlinear, wind_known=v == "wind_known",
-                                             linear_models=lins)
+                                             linear_models=lins, states=states)
                 for v in ("wind_estimated", "wind_known")}
     k0, kf = int(round(200.0 / plant.dt)), int(round(1500.0 / plant.dt))
     out = {}
