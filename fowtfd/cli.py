@@ -389,7 +389,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "model's residual (nonlinear, default) or the scheduled linear models alone")
     g.add_argument("--observer-states", type=int, default=0, metavar="N",
                    help="the new observer's states: 0 the full model (108, default), N its "
-                   "reduction to N on one basis for the whole grid (hydro states reduced; 30 "
+                   "reduction to N on one basis for the whole grid (hydro states reduced; 32 "
                    "fits a 256 kB-flash microcontroller: docs/embedded.md)")
     g = p.add_argument_group("turbulence-baseline study (also --seed, --far)")
     g.add_argument("--winds", type=_values, default=[12.0, 16.0, 20.0], metavar="SPEC",

@@ -52,3 +52,21 @@ def test_cortex_m4_replay_of_a_scheduled_turbulent_fault_run(tmp_path):
     assert out["alarm"][2200:].any()             # the break is seen on the target
     assert r["ram_bytes_with_stack"] <= RAM_BYTES and 0 < r["stack_high_water_bytes"] < 8192
     assert r["flash_bytes"] > FLASH_BYTES and not r["fits_256k_flash_64k_ram"]
+
+
+@pytest.mark.slow
+def test_cortex_m4_reduced_scheduled_observer_fits_256k(tmp_path):
+    """The study's scheduled observer on its whole 18-point grid, reduced to 32 states on one
+    basis (``states=32``): within 256 kB of flash and 64 kB of RAM (measured 242,664 B and
+    10,616 B), outputs bit-identical to the host's scalar float32 build on a 300 s class-B run
+    in which line 1 parts at 220 s, and the break seen on the target."""
+    from fowtfd.observer.embedded import RECORD_SCHED, scheduled_run
+    sobs, cus, U, Y = scheduled_run(duration_s=300.0, fault_time_s=220.0, settle_s=100.0,
+                                    states=32)
+    assert sobs.n == 32 and len(sobs.winds) == 18
+    r = replay_check(sobs, U, Y, tmp_path, cusum=cus, wind0=16.0)
+    assert r["bit_identical"] and r["alarms_identical"] and r["status_identical"]
+    assert r["fits_256k_flash_64k_ram"] and r["linked_flash_bytes"] == FLASH_BYTES
+    assert r["flash_bytes"] <= FLASH_BYTES and r["ram_bytes_with_stack"] <= RAM_BYTES
+    out = np.fromfile(tmp_path / "outputs.bin", dtype=RECORD_SCHED)
+    assert out["alarm"][2200:].any()

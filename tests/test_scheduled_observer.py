@@ -236,18 +236,18 @@ def test_fuzz_catches_a_broken_scheduled_library(setup, tmp_path):
 
 
 def test_reduced_on_one_basis_keeps_the_residuals(setup, turbulent):
-    """``states=30``: one basis for the whole grid, the structural and wind states kept exactly
-    (so the operating points are), the 94 hydrodynamic states reduced to 16.  On the class-B
+    """``states=32``: one basis for the whole grid, the structural and wind states kept exactly
+    (so the operating points are), the 94 hydrodynamic states reduced to 18.  On the class-B
     run at 16 m/s its residuals differ from the full 108-state observer's by a small part of
-    their std (seen on the 18-point study grid: 2-9 %), its wind estimate by millimetres per
-    second, d2 keeps the chi-square(3) mean, and the generated C agrees with Python on it (the
+    their std (seen at 30 states on the 18-point study grid: 2-10 %), its wind estimate by
+    millimetres per second, d2 keeps the chi-square(3) mean, and the generated C agrees with Python on it (the
     reduced loads ``rad_C T``, ``exc_C T`` of the shared hydro coordinates)."""
     from fowtfd.errors import InputError
     from fowtfd.observer.codegen_scheduled import build_scheduled
     config, sobs, _ = setup
-    red = design_scheduled_observer(config, winds=WINDS, linear_models=LINS, states=30)
-    assert red.n == 30 and red.meta["hydro_states_kept"] == 16 and red.meta["full_states"] == 108
-    assert red.A.shape == (len(WINDS), 30, 30) and red.Gam.shape == (len(WINDS), 30, 13)
+    red = design_scheduled_observer(config, winds=WINDS, linear_models=LINS, states=32)
+    assert red.n == 32 and red.meta["hydro_states_kept"] == 18 and red.meta["full_states"] == 108
+    assert red.A.shape == (len(WINDS), 32, 32) and red.Gam.shape == (len(WINDS), 32, 13)
     kept = list(range(13)) + [-1]
     assert np.array_equal(red.x_op[:, kept], sobs.x_op[:, kept])
     assert np.all(red.x_op[:, 13:-1] == 0)

@@ -508,7 +508,7 @@ def main(argv=None) -> int:
                     "1500, scheduled: 1200)")
     ap.add_argument("--seed", type=int, default=1, help="the study's seed (1)")
     ap.add_argument("--states", type=int, default=0, help="the scheduled observer's states: "
-                    "0 the full model (108), n its common-basis reduction (30 fits 256 kB)")
+                    "0 the full model (108), n its common-basis reduction (32 fits 256 kB)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     a = ap.parse_args(argv)
     why = toolchain_missing()

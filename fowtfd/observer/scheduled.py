@@ -351,7 +351,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     that designs of the same configuration on the same grid linearize once.
     ``states``: 0 the full model (108 states on the shipped database); ``n`` its reduction to
     ``n`` states on one basis for the whole grid, the structural and wind states kept and the
-    hydrodynamic ones balanced-truncated (:mod:`.reduce_scheduled`): 30 fits a microcontroller
+    hydrodynamic ones balanced-truncated (:mod:`.reduce_scheduled`): 32 fits a microcontroller
     with 256 kB of flash over the study's 18 points (``docs/embedded.md``)."""
     from ..identify import identification_for
     from ..linearize import linearize
