@@ -441,15 +441,15 @@ def test_import_identify_writes_the_identification_beside_the_database(tmp_path,
     """``--identify``: the identification of the imported database (here the one a fresh cache
     holds for its fingerprint, so that no fit runs) is written as DIR/ident.h5 and named by the
     TOML; a command on that configuration uses it."""
-    from fowtfd.identify import _code_hash, identification_for, load_identification
+    from fowtfd.identify import cache_path, identification_for, load_identification
     from fowtfd.models.hydro.database import database_for
 
     db = database_for(cfg_with_ident)
     cache = tmp_path / "cache"
     (cache / "ident").mkdir(parents=True)
-    shutil.copy(cfg_with_ident.platform.identification_file,
-                cache / "ident" / f"{db.fingerprint()}_{_code_hash()}.h5")
     monkeypatch.setenv("FOWTFD_CACHE", str(cache))
+    # the cache entry the import looks up: the method the database asks for is in its name
+    shutil.copy(cfg_with_ident.platform.identification_file, cache_path(db))
     out = tmp_path / "cfg"
     _import(FST, out, identify=True)
     cfg = load_config(out / "fowtfd.toml")

@@ -39,7 +39,7 @@ from .excitation import ExcitationModel, fit_excitation
 from .radiation import RadiationModel, fit_radiation, retardation_frf
 
 __all__ = ["Identification", "identify", "fit_radiation", "fit_excitation", "RadiationModel",
-           "ExcitationModel", "load_identification", "identification_for", "METHODS",
+           "ExcitationModel", "load_identification", "identification_for", "cache_path", "METHODS",
            "fit_radiation_compact", "fit_excitation_compact"]
 
 
@@ -205,20 +205,27 @@ def _code_hash() -> str:
     return h.hexdigest()[:12]
 
 
+def cache_path(db, method: str | None = None) -> Path:
+    """Where :func:`identification_for` caches the identification of ``db`` by ``method``
+    (``None``: the one the database asks for)."""
+    from ..codegen import cache_dir
+    method = method or db.metadata.get("identification", "default")
+    tag = "" if method == "default" else f"_{method}"
+    return cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}{tag}.h5"
+
+
 def identification_for(db, file: str | Path = "", method: str | None = None) -> Identification:
     """The identification of ``db``: ``file`` if given (a configuration's
     ``[platform] identification_file``, checked to be of ``db``), else from the cache if this code
     fitted ``db`` with ``method`` before, else fitted now and cached.  ``method`` ``None``: the one
     the database asks for (``metadata["identification"]``, else default)."""
-    from ..codegen import cache_dir
     if file:
         try:
             return load_identification(file, db)
         except ConfigError as exc:
             raise ConfigError(f"[platform] identification_file: {exc}") from None
     method = method or db.metadata.get("identification", "default")
-    tag = "" if method == "default" else f"_{method}"
-    path = cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}{tag}.h5"
+    path = cache_path(db, method)
     if path.exists():
         try:
             return load_identification(path, db)
