@@ -61,7 +61,7 @@ def _moordyn_options(p) -> None:
     """The MoorDyn discretization options, shared by ``simulate`` and ``study paper``."""
     p.add_argument("--segments", type=int, default=80, help="MoorDyn: the suspended section's "
                    "segment length is that of a uniform line of this many segments (80: 8.8 m; "
-                   "fairlead tensions within 1 %% of 160 segments, README)")
+                   "fairlead tensions within 1 %% of 160 segments, docs/moordyn.md)")
     p.add_argument("--grounded", type=float, default=250.0, metavar="M",
                    help="MoorDyn: length of each line's coarse section from the anchor, which "
                    "must stay on the seabed (250 m, in 5 segments; 0: uniform lines)")
@@ -502,7 +502,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "LINE:anchor:THETA@T (anchor slides THETA m towards the platform); repeatable")
     p.add_argument("--mooring", choices=["quasi-static", "moordyn"], default="quasi-static",
                    help="mooring model of the plant: the implicit catenary (default) or MoorDyn's "
-                   "lumped-mass lines (needs the moordyn extra; see the README's MoorDyn section)")
+                   "lumped-mass lines (needs the moordyn extra; see docs/moordyn.md)")
     _moordyn_options(p)
     _wind_options(p)
     p.add_argument("--save-lines", action="store_true", help="with MoorDyn: store every line's "

@@ -211,7 +211,7 @@ def test_faults_run_through_and_move_the_platform(plant):
     """The paper's timing: faults at 1500 s, runs to 1600 s.  A parted line 1 (upwind) lets the
     platform drift downwind; its anchor dragged 150 m towards the platform does too, less.  At
     the 68 m mean offset line 2 (heading 300 deg) already lies slack (H = 0), so dragging its
-    anchor 250 m changes no force: the run is the healthy one, exactly (the README's case 4)."""
+    anchor 250 m changes no force: the run is the healthy one, exactly (case 4 of docs/observer.md)."""
     before = slice(14000, 15000)
     after = slice(15700, 16000)
     r0 = plant.run(wind=16.0, duration_s=1600.0, seed=5, **PAPER_SEA)

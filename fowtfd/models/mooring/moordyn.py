@@ -13,7 +13,7 @@ scaled to that diameter); internal damping 100 % of critical per segment (``BA =
 OpenFAST MoorDyn examples' choice); seabed contact stiffness 3e6 Pa/m and damping 3e5 Pa s/m
 (MoorDyn's defaults).
 
-Discretization (``benchmarks/bench_moordyn.py``, README): the lumped-mass touchdown is
+Discretization (``benchmarks/bench_moordyn.py``, docs/moordyn.md): the lumped-mass touchdown is
 quantized by the segment length, and the surge stiffness with it (uniform 40 segments: -4.8 %
 held statically, surge decay period +7-10 %; 80: -0.7 %).  Only the suspended part and the
 touchdown zone need the fine segments, so by default each line is *graded*: a coarse section of
