@@ -7,8 +7,9 @@ What is read (files by the ``.fst``'s own names, relative paths as OpenFAST reso
   tower-top-to-shaft height (hub height as ElastoDyn places the apex), hub, nacelle, yaw-bearing
   and platform masses and inertias, the platform CoG, the tower's and blades' mass per length,
   generator inertia and gearbox ratio;
-* AeroDyn15 (+ blade file and polars): chord, twist and the polar of every node, for the BEM table
-  (:func:`fowtfd.models.rotor.compute_tables`);
+* AeroDyn15 (+ blade file and polars): chord, twist, prebend (``BlCrvAC``) and the polar of every
+  node, for the BEM table (:func:`fowtfd.models.rotor.compute_tables`; the in-plane sweep
+  ``BlSwpAC`` is not modelled, a warning gives its largest value);
 * HydroDyn: ``PotFile`` (WAMIT ``.1``, ``.3``, ``.hst`` with ``WAMITULEN``) into the hydrodynamic
   database, ``PtfmVol0`` and the centre of buoyancy, ``AddF0``, ``AddCLin``, ``AddBLin``,
   ``AddBQuad``;
@@ -45,7 +46,7 @@ from ..errors import InputError
 from .deck import DeckFile, line_of, read_discon, read_fast, read_matrix, resolve
 from .moordyn_file import read_moordyn
 
-__all__ = ["import_openfast", "StationPolars", "aerodyn_blade"]
+__all__ = ["import_openfast", "StationPolars", "aerodyn_blade", "deck_blade"]
 
 
 class _Toml:
@@ -131,10 +132,22 @@ def aerodyn_blade(ad_blade: DeckFile, polars: list[np.ndarray], hub_radius_m: fl
                    for k in af])
     cd = np.array([np.interp(alpha, np.radians(polars[k - 1][:, 0]), polars[k - 1][:, 2])
                    for k in af])
+    # BlCrvAC is positive downwind (AeroDyn manual, blade data file); fowtfd's prebend is positive
+    # in the direction of its cone (upwind), as ElastoDyn's PreCone is flipped into cone_rad
     return Blade(span_m=tab[:, 0], chord_m=tab[:, 5], t_c=np.zeros(n),
                  twist_rad=np.radians(tab[:, 4]), hub_radius_m=hub_radius_m, n_blades=n_blades,
                  cone_rad=cone_rad, tilt_rad=tilt_rad,
-                 polars=StationPolars(alpha, cl, cd, [af_names[k - 1] for k in af]))
+                 polars=StationPolars(alpha, cl, cd, [af_names[k - 1] for k in af]),
+                 prebend_m=-tab[:, 1])
+
+
+def deck_blade(fst: str | Path):
+    """The deck's rotor as fowtfd's BEM takes it (:class:`fowtfd.models.rotor.blade.Blade`:
+    ElastoDyn's hub radius, precone and tilt; AeroDyn15's chord, twist, prebend and polars), as
+    :func:`import_openfast` builds its rotor table."""
+    fst = Path(fst).resolve()
+    main = read_fast(fst, "OpenFAST main (.fst)")
+    return _rotor(main, fst, main.number("AirDens", lo=0.01), _Toml(), {}, []).blade
 
 
 def _table(f: DeckFile, count_key: str, table_key: str, min_cols: int) -> np.ndarray:
@@ -377,8 +390,8 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
           "(the rotor apex)")
     t.set("rotor", "hub_overhang_m", -overhang, f"{edn} OverHang, sign flipped (along the "
           "shaft from the yaw axis, upwind)")
-    t.set("rotor", "tables_file", "rotor_tables.h5", "BEM over AeroDyn15's blade and polars "
-          "(fowtfd import openfast)")
+    t.set("rotor", "tables_file", "rotor_tables.h5", "BEM over AeroDyn15's blade (chord, twist, "
+          "prebend BlCrvAC) and polars (fowtfd import openfast)")
 
     # blades' mass per length
     bl_file = ed.file("BldFile1")
@@ -422,6 +435,11 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
     files["AeroDyn15 polars"] = f"{n_af} files, {Path(resolve(ad, 'AFNames', names[0])).parent}"
     adb = read_fast(ad.file("ADBlFile(1)"), "AeroDyn15 blade")
     files["AeroDyn15 blade"] = str(adb.path)
+    sweep = np.asarray(adb["BldAeroNodes"], float)
+    if sweep.ndim == 2 and sweep.shape[1] > 2 and np.any(sweep[:, 2] != 0):
+        warnings.append(f"{adb.where('NumBlNds')} BlSwpAC (in-plane sweep, up to "
+                        f"{np.max(np.abs(sweep[:, 2])):.3g} m) is not modelled: fowtfd's BEM has "
+                        "precone and prebend (BlCrvAC), no sweep")
     blade = aerodyn_blade(adb, polars, hub_r, nb, math.radians(-cones[0]),
                           math.radians(-tilt_ed), [Path(str(n).strip('"')).name for n in names])
     t.set("rotor", "air_density_kg_m3", rho_ad, f"{ad.path.name} AirDens"

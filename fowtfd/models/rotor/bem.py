@@ -8,14 +8,20 @@ momentum equations with guaranteed convergence", Wind Energy 17): at each statio
 
 bracketed in :math:`(0, \pi/2]` in normal operation (then the propeller-brake and windmill
 intervals), so ``scipy.optimize.brentq`` always converges.  Included: Prandtl tip and hub losses,
-Buhl's (2005) high-induction correction of the Glauert region (``a > 0.4`` where ``k > 2/3``), cone
-and tilt (the axial inflow is ``U cos(tilt) cos(cone)``, the in-plane component of the tilted flow
-averages out over a revolution; the radius to the shaft is ``(R_hub + s) cos(cone)``), and polars
-interpolated in angle of attack and thickness as HAWC2 does (:mod:`.blade`).
+Buhl's (2005) high-induction correction of the Glauert region (``a > 0.4`` where ``k > 2/3``), cone,
+prebend and tilt, and polars interpolated in angle of attack and thickness as HAWC2 does
+(:mod:`.blade`).  Each station has its local cone angle ``gamma`` (precone plus the prebend's
+slope, :meth:`.Blade.geometry`) and its distance ``r`` to the shaft on the curved blade: the axial
+inflow is ``U cos(tilt) cos(gamma)`` (the in-plane component of the tilted flow averages out over a
+revolution), the in-plane one ``Omega r``, as in CCBlade (Ning 2013) and AeroDyn.  Solidity and the
+Prandtl factors use ``r`` and the tip's and root's ``r`` (CCBlade uses the pitch-axis distance
+there: 0.35 % less torque on the IEA 15 MW).
 
-Thrust is the sum of the blade-normal loads projected on the shaft, ``T = B int N' cos(cone) ds``;
-torque ``Q = B int T' r ds``; power ``P = Q Omega``.  Integration by the trapezoidal rule over the
-aerodynamic stations, the loads forced to zero at the tip by the tip loss.
+Thrust is the sum of the blade-normal loads projected on the shaft, ``T = B int N' cos(gamma) ds``;
+torque ``Q = B int T' r ds``; power ``P = Q Omega``; ``ds`` along the curved blade.  Integration by
+the trapezoidal rule over the aerodynamic stations, the loads forced to zero at the tip by the tip
+loss.  ``wind_factor`` (per station) gives a steady non-uniform inflow at one azimuth (a sheared
+profile, for instance); the coefficients stay normalised by ``wind_m_s``.
 """
 
 from __future__ import annotations
@@ -71,9 +77,15 @@ def _inductions(phi, sigma, cn, ct, F, high_induction):
     return a, kp
 
 
+def _trapezoid(y, ds):
+    """Trapezoidal rule with segment lengths ``ds`` (``numpy.trapezoid``'s own arithmetic)."""
+    return np.add.reduce(ds * (y[1:] + y[:-1]) / 2.0)
+
+
 def bem(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: float,
-        settings: BEMSettings = BEMSettings()) -> RotorLoads:
-    """Thrust, torque and power of ``blade``'s rotor at a steady operating condition."""
+        settings: BEMSettings = BEMSettings(), wind_factor=None) -> RotorLoads:
+    """Thrust, torque and power of ``blade``'s rotor at a steady operating condition (free wind
+    ``wind_m_s``, times ``wind_factor[i]`` at station ``i`` if given)."""
     if not (wind_m_s > 0 and np.isfinite(wind_m_s)):
         raise InputError("wind_m_s", wind_m_s, "> 0 m/s")
     if not (rotor_speed_rad_s > 0 and np.isfinite(rotor_speed_rad_s)):
@@ -81,11 +93,16 @@ def bem(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: floa
     if not np.isfinite(pitch_rad):
         raise InputError("pitch_rad", pitch_rad, "a finite angle in rad")
     B, Rh = blade.n_blades, blade.hub_radius_m
-    cone = blade.cone_rad
-    rho_b = Rh + blade.span_m                       # distance from the rotor centre along the blade
-    r = rho_b * np.cos(cone)                        # distance to the shaft axis
-    R, Rhub = blade.tip_radius_m * np.cos(cone), Rh * np.cos(cone)
+    _, r, cone, ds = blade.geometry()               # to the shaft; local cone; segment lengths
+    p0 = 0.0 if blade.prebend_m is None else float(blade.prebend_m[0])
+    R, Rhub = r[-1], Rh * np.cos(blade.cone_rad) - p0 * np.sin(blade.cone_rad)
     Vx = wind_m_s * np.cos(blade.tilt_rad) * np.cos(cone)
+    if wind_factor is not None:
+        wind_factor = np.asarray(wind_factor, float)
+        if wind_factor.shape != r.shape or not np.all(np.isfinite(wind_factor) & (wind_factor > 0)):
+            raise InputError("wind_factor", wind_factor.tolist(), f"{len(r)} finite factors > 0, "
+                             "one per blade station")
+        Vx = Vx * wind_factor
     cl_tab, cd_tab = blade.polars.section_tables(blade.t_c)
     alpha_grid = blade.polars.alpha_rad
     n = len(r)
@@ -112,7 +129,7 @@ def bem(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: floa
             a, kp = _inductions(phi, sigma, cn, ct, F, settings.high_induction)
             # cos(phi) / (1 + a') written as cos(phi) (1 - kp): finite at every bracket end
             one_a = 1 - a if a != 1 else 1e-300
-            return np.sin(phi) / one_a - Vx / Vy * np.cos(phi) * (1 - kp)
+            return np.sin(phi) / one_a - Vx[i] / Vy * np.cos(phi) * (1 - kp)
 
         eps = 1e-6
         phi = None
@@ -126,11 +143,11 @@ def bem(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: floa
         alpha, cn, ct, F = coeffs(phi)
         a, kp = _inductions(phi, sigma, cn, ct, F, settings.high_induction)
         ap = kp / (1 - kp)
-        W2 = (Vx * (1 - a)) ** 2 + (Vy * (1 + ap)) ** 2
+        W2 = (Vx[i] * (1 - a)) ** 2 + (Vy * (1 + ap)) ** 2
         q = 0.5 * settings.air_density_kg_m3 * W2 * blade.chord_m[i]
         Np[i], Tp[i], A[i], AP[i], AL[i] = q * cn, q * ct, a, ap, alpha
-    thrust = B * np.trapezoid(Np * np.cos(cone), rho_b)
-    torque = B * np.trapezoid(Tp * r, rho_b)
+    thrust = B * _trapezoid(Np * np.cos(cone), ds)
+    torque = B * _trapezoid(Tp * r, ds)
     power = torque * rotor_speed_rad_s
     area = np.pi * R**2
     qdyn = 0.5 * settings.air_density_kg_m3 * wind_m_s**2

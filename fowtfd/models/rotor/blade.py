@@ -54,10 +54,34 @@ class Blade:
     cone_rad: float
     tilt_rad: float
     polars: PolarSet
+    #: out-of-plane offset of each station from the (coned) pitch axis, positive in the direction
+    #: the cone tilts the blade (upwind for an upwind rotor; AeroDyn's ``-BlCrvAC``); None: zero
+    prebend_m: np.ndarray | None = None
 
     @property
     def tip_radius_m(self) -> float:
+        """Distance from the rotor apex to the tip along the pitch axis."""
         return self.hub_radius_m + float(self.span_m[-1])
+
+    def geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The blade as the BEM sees it, per station: ``rho`` (distance from the apex along the
+        coned pitch axis), ``r`` (distance to the shaft axis), the local cone angle (precone plus
+        the prebend's slope) and the lengths of the segments between stations along the curved
+        blade.  With a prebend ``p(rho)`` a station lies at ``rho cos(cone) - p sin(cone)`` from
+        the shaft, its local cone is ``cone + atan(dp/drho)`` (central differences), and the
+        segments are ``hypot(d rho, d p)`` (CCBlade's geometry, Ning 2013).  Without prebend this
+        is ``rho cos(cone)``, the precone everywhere and ``diff(rho)``, to the last bit."""
+        rho = self.hub_radius_m + self.span_m
+        c = self.cone_rad
+        p = np.zeros(len(rho)) if self.prebend_m is None else np.asarray(self.prebend_m, float)
+        r = rho * np.cos(c) - p * np.sin(c)
+        cone = c + np.arctan(np.gradient(p, rho))
+        return rho, r, cone, np.hypot(np.diff(rho), np.diff(p))
+
+    @property
+    def rotor_radius_m(self) -> float:
+        """Radius of the swept disc: the tip's distance to the shaft axis (cone and prebend)."""
+        return float(self.geometry()[1][-1])
 
 
 def _numbers(path: Path) -> list[list[str]]:

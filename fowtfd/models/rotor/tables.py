@@ -8,8 +8,9 @@ grid).  The shipped table ``fowtfd/data/dtu10mw/rotor_tables.h5`` is regenerated
 ``fowtfd rotor tables``.
 
 Definitions: ``tsr = Omega R / U``, ``Cp = P / (rho/2 pi R^2 U^3)``, ``Ct = T / (rho/2 pi R^2 U^2)``,
-``Cq = Cp / tsr``, with ``R`` the rotor radius projected on the rotor plane (tip radius times
-cos(cone)) and ``U`` the wind speed relative to the hub.
+``Cq = Cp / tsr``, with ``R`` the rotor radius projected on the rotor plane (the tip's distance to
+the shaft: tip radius times cos(cone), less the tip prebend times sin(cone)) and ``U`` the wind
+speed relative to the hub.
 
 HDF5 layout: ``/tsr`` (n), ``/pitch_rad`` (m), ``/cp``, ``/ct``, ``/cq`` (n, m); attributes
 ``rotor_radius_m``, ``bem_settings`` (JSON), ``source``, ``fowtfd_version``, ``created_utc``.
@@ -69,7 +70,7 @@ def compute_tables(blade: Blade, tsr=DEFAULT_TSR, pitch_rad=DEFAULT_PITCH_RAD,
                    log=None, source: str = "") -> RotorTables:
     """BEM over the grid.  The coefficients do not depend on ``wind_m_s`` (no Reynolds effects)."""
     tsr, pitch_rad = np.asarray(tsr, float), np.asarray(pitch_rad, float)
-    R = blade.tip_radius_m * np.cos(blade.cone_rad)
+    R = blade.rotor_radius_m
     cp, ct = np.zeros((len(tsr), len(pitch_rad))), np.zeros((len(tsr), len(pitch_rad)))
     for i, lam in enumerate(tsr):
         if log and (i % max(1, len(tsr) // 10) == 0 or i == len(tsr) - 1):
