@@ -101,3 +101,47 @@ def test_malformed_blade_data(tmp_path):
         read_st(bad)
     with pytest.raises(ConfigError, match="not found"):
         read_ae(tmp_path / "missing.dat")
+
+
+def test_zero_prebend_is_the_straight_blade_bit_for_bit():
+    """The DTU 10MW has no prebend in fowtfd: a zero prebend column gives the same bits as none."""
+    import dataclasses
+    blade = dtu10mw_blade()
+    zero = dataclasses.replace(blade, prebend_m=np.zeros(len(blade.span_m)))
+    assert zero.rotor_radius_m == blade.rotor_radius_m == blade.tip_radius_m * math.cos(
+        blade.cone_rad)
+    for args in [(10.0, 0.9, 0.0), (25.0, 1.0, 0.4)]:
+        a, b = bem(blade, *args), bem(zero, *args)
+        assert (a.thrust_N, a.torque_Nm) == (b.thrust_N, b.torque_Nm)
+        np.testing.assert_array_equal(a.axial_induction, b.axial_induction)
+
+
+def test_linear_prebend_is_a_larger_cone():
+    """A blade rooted at the apex with prebend ``s tan(d)`` at cone ``c`` is the straight blade of
+    length ``s / cos(d)`` at cone ``c + d``: same local cone, distance to the shaft and arc length,
+    hence the same loads (the hub loss off: its root radius is then zero)."""
+    import dataclasses
+    dtu = dtu10mw_blade()
+    s, c, d = dtu.span_m[1:], dtu.cone_rad, math.radians(5.0)
+    bent = dataclasses.replace(dtu, span_m=s, chord_m=dtu.chord_m[1:], t_c=dtu.t_c[1:],
+                               twist_rad=dtu.twist_rad[1:], hub_radius_m=0.0,
+                               prebend_m=s * math.tan(d))
+    straight = dataclasses.replace(bent, span_m=s / math.cos(d), cone_rad=c + d, prebend_m=None)
+    assert bent.rotor_radius_m == pytest.approx(straight.rotor_radius_m, rel=1e-13)
+    st = BEMSettings(hub_loss=False)
+    for U, om in [(8.0, 0.75), (16.0, 1.0)]:
+        a, b = bem(bent, U, om, 0.05, st), bem(straight, U, om, 0.05, st)
+        assert a.thrust_N == pytest.approx(b.thrust_N, rel=1e-9)
+        assert a.torque_Nm == pytest.approx(b.torque_Nm, rel=1e-9)
+    # and the prebend matters: 5 deg more cone is cos^2-ish less thrust than the unbent blade
+    flat = bem(dataclasses.replace(bent, prebend_m=None), 16.0, 1.0, 0.05, st)
+    assert bem(bent, 16.0, 1.0, 0.05, st).thrust_N < 0.995 * flat.thrust_N
+
+
+def test_wind_factor_checked():
+    blade = dtu10mw_blade()
+    with pytest.raises(InputError, match="wind_factor"):
+        bem(blade, 10.0, 0.9, 0.0, wind_factor=np.ones(3))
+    n = len(blade.span_m)
+    assert bem(blade, 10.0, 0.9, 0.0, wind_factor=np.ones(n)).thrust_N == bem(
+        blade, 10.0, 0.9, 0.0).thrust_N

@@ -9,6 +9,7 @@ steady pitch at 4-25 m/s is within 0.02 deg of the default 0.25 x 0.5 deg grid's
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import shutil
@@ -74,6 +75,7 @@ def test_import_writes_the_folder_and_every_value_has_its_source(imported):
     assert any("DiffQTF" in w for w in s["warnings"])
     assert any("Fl_Mode" in w for w in s["warnings"])
     assert any("TwFADOF1" in w for w in s["warnings"])
+    assert any("BlSwpAC" in w for w in s["warnings"])              # sweep is not modelled
     assert json.loads((out / "import.json").read_text())["warnings"] == s["warnings"]
 
 
@@ -131,7 +133,13 @@ def test_data_files_round_trip(imported, cfg):
     # rotor table: grid and radius as asked, coefficients finite, Cp max of a modern rotor
     t = load_tables(out / "rotor_tables.h5")
     np.testing.assert_array_equal(t.tsr, TSR)
-    assert t.rotor_radius_m == pytest.approx(120.97 * math.cos(math.radians(4.0)))
+    # the tip's distance to the shaft: TipRad cos(4 deg) less the tip's 4 m upwind prebend x sin
+    # (HubRad + AeroDyn's last BlSpn, 120.96993 m, along the pitch axis; BlCrvAC negative upwind)
+    spn_tip, crv_tip = FASTInputFile(str(DECK / "IEA-15-240-RWT" / "IEA-15-240-RWT_AeroDyn15_"
+                                         "blade.dat"))["BldAeroNodes"][-1, :2]
+    assert crv_tip == pytest.approx(-3.9987, abs=1e-4)
+    assert t.rotor_radius_m == pytest.approx((3.97 + spn_tip) * math.cos(math.radians(4.0))
+                                             + crv_tip * math.sin(math.radians(4.0)), rel=1e-12)
     assert 0.45 < t.cp.max() < 0.52
     # mass files == the ElastoDyn tables
     bl = FASTInputFile(str(DECK / "IEA-15-240-RWT" / "IEA-15-240-RWT_ElastoDyn_blade.dat"))
@@ -157,33 +165,137 @@ def test_data_files_round_trip(imported, cfg):
 
 # --- the model on the imported configuration against published values ------------------------
 
+# WISDEM's inflow for the published table: power-law shear exponent 0.12 (IEA-15-240-RWT
+# WT_Ontology/IEA-15-240-RWT.yaml, environment.shear_exp, the deck's commit 6b3fd8a) at the
+# 150 m hub height, the rotor averaged over 4 azimuth sectors (WISDEM's default n_sector; 8
+# sectors move the torque by 0.15 %)
+WISDEM_SHEAR, WISDEM_HUB_M, WISDEM_SECTORS = 0.12, 150.0, 4
+
+
+def _published():
+    pub = _csv(DATA / "rotor_performance.csv")
+    keep = (pub["wind_m_s"] >= 4.0) & (pub["wind_m_s"] <= 25.0)
+    return {k: np.asarray(v)[keep] for k, v in pub.items()}
+
+
+def _errors(cfg, pub):
+    """fowtfd's steady pitch and rpm minus the table's, and its thrust / the table's - 1."""
+    from fowtfd.models.rotor import operating_points
+    ops = operating_points(cfg, pub["wind_m_s"])
+    pitch = np.array([math.degrees(o.blade_pitch_rad) for o in ops])
+    rpm = np.array([o.rotor_speed_rad_s * 30 / math.pi for o in ops])
+    thrust = np.array([o.thrust_N for o in ops]) / 1e6
+    return (pitch - pub["pitch_deg"], rpm - pub["rotor_speed_rpm"],
+            thrust / pub["thrust_MN"] - 1)
+
+
+def _no_peak_shaving(cfg):
+    """The deck's controller with ROSCO's peak shaving taken out of its minimum-pitch table (0 deg
+    at 9-12 m/s) and fowtfd's maximum-Cp floor near rated on: what the table's WISDEM does."""
+    c = cfg.controller
+    th = tuple(0.0 if 9.0 <= w <= 12.0 else v
+               for w, v in zip(c.min_pitch_table_wind_m_s, c.min_pitch_table_deg))
+    return dataclasses.replace(cfg, controller=dataclasses.replace(
+        c, min_pitch_table_deg=th, min_pitch_max_cp_near_rated=True))
+
+
+def _wind_factors(blade, n_sectors=WISDEM_SECTORS):
+    """Per-station factor of the hub wind in WISDEM's sheared inflow, at each azimuth sector."""
+    _, r, _, _ = blade.geometry()
+    return [(1 + r * math.cos(2 * math.pi * k / n_sectors) * math.cos(blade.tilt_rad)
+             / WISDEM_HUB_M) ** WISDEM_SHEAR for k in range(n_sectors)]
+
+
+def test_bem_against_wisdem_at_the_same_operating_conditions():
+    """At the table's own wind, rotor speed and pitch (region 2, pitch 0), fowtfd's BEM on the
+    deck's blade gives WISDEM's aerodynamic torque and thrust within 0.5 % in WISDEM's sheared
+    inflow (measured -0.27 % and -0.06 %).  In uniform inflow (fowtfd's rotor table) the torque is
+    +2.7 % and the thrust +1.1 %; without the blade's prebend it was +4.25 % and +2.2 %."""
+    from fowtfd.importers.openfast import deck_blade
+    from fowtfd.models.rotor import BEMSettings, bem
+
+    blade = deck_blade(FST)
+    flat = dataclasses.replace(blade, prebend_m=None)
+    pub = _published()
+    st = BEMSettings(air_density_kg_m3=1.225)
+    for i in np.flatnonzero((pub["wind_m_s"] > 7.2) & (pub["wind_m_s"] < 9.5))[::4]:
+        args = (pub["wind_m_s"][i], pub["rotor_speed_rpm"][i] * math.pi / 30,
+                math.radians(pub["pitch_deg"][i]), st)
+        q_ref, t_ref = pub["torque_MNm"][i] * 1e6, pub["thrust_MN"][i] * 1e6
+        sheared = [bem(blade, *args, wind_factor=f) for f in _wind_factors(blade)]
+        q = np.mean([x.torque_Nm for x in sheared])
+        t = np.mean([x.thrust_N for x in sheared])
+        assert q / q_ref - 1 == pytest.approx(-0.0027, abs=0.002)
+        assert t / t_ref - 1 == pytest.approx(-0.0006, abs=0.002)
+        uni, no_bend = bem(blade, *args), bem(flat, *args)
+        assert uni.torque_Nm / q_ref - 1 == pytest.approx(0.0266, abs=0.002)
+        assert uni.thrust_N / t_ref - 1 == pytest.approx(0.0113, abs=0.002)
+        assert no_bend.torque_Nm / q_ref - 1 == pytest.approx(0.0425, abs=0.002)
+
+
 def test_steady_operating_points_against_the_published_table(cfg):
     """Pitch within 1 deg, rotor speed within 0.1 rpm above rated, thrust within 5 % of the IEA
     15 MW's published table at 4-25 m/s, except where the deck's ROSCO does what the table (WISDEM,
     power-maximising, no peak shaving) does not: ROSCO's 80 % peak shaving raises the minimum
-    pitch at 9.5-10.7 m/s (pitch up to +2.9 deg, thrust down to -18 %), and its minimum pitch
-    table holds 3.44 deg below 4.3 m/s where WISDEM's optimum is 3.71 (thrust +6.4 % at 4.07)."""
-    from fowtfd.models.rotor import operating_points
-
-    pub = _csv(DATA / "rotor_performance.csv")
-    keep = (pub["wind_m_s"] >= 4.0) & (pub["wind_m_s"] <= 25.0)
-    u = pub["wind_m_s"][keep]
-    ops = operating_points(cfg, u)
-    pitch = np.array([math.degrees(o.blade_pitch_rad) for o in ops])
-    rpm = np.array([o.rotor_speed_rad_s * 30 / math.pi for o in ops])
-    thrust = np.array([o.thrust_N for o in ops]) / 1e6
-    dp = pitch - pub["pitch_deg"][keep]
-    dt = thrust / pub["thrust_MN"][keep] - 1
+    pitch at 9.5-10.7 m/s (pitch up to +2.9 deg, thrust down to -19 %), and its minimum pitch
+    table holds 3.44 deg below 4.3 m/s where WISDEM's optimum is 3.71 (thrust +5.1 % at 4.07 on
+    this test's grid, +4.9 % on the default one).  With the shaving off, 9.5-10.2 m/s match and
+    10.66/10.67 m/s still miss (pitch +1.65/+1.25 deg, thrust -8.8/-6.7 %): fowtfd's rotor table is
+    for uniform inflow, the published one for WISDEM's sheared inflow, 3 % less power (next test)."""
+    pub = _published()
+    u = pub["wind_m_s"]
+    dp, dr, dt = _errors(cfg, pub)
     shaving = (u > 9.5) & (u < 10.7)
     assert np.all(np.abs(dp[~shaving]) < 1.0), dp
     above = u > 11.0
-    assert np.all(np.abs(rpm[above] - pub["rotor_speed_rpm"][keep][above]) < 0.1)
+    assert np.all(np.abs(dr[above]) < 0.1)
     ok = ~shaving & (u > 4.1)
     assert np.all(np.abs(dt[ok]) < 0.05), dt
-    assert abs(dt[np.argmin(u)]) < 0.07                  # 4.07 m/s: +6.4 %, see the docstring
+    assert abs(dt[np.argmin(u)]) < 0.06                  # 4.07 m/s: +5.1 %, see the docstring
     assert np.all(dt[shaving] < 0) and np.all(dp[shaving] > 0)     # the peak is shaved
     region2 = (u > 7.2) & (u < 9.5)                      # TSR tracking: speed within 0.05 rpm
-    assert np.all(np.abs(rpm[region2] - pub["rotor_speed_rpm"][keep][region2]) < 0.05)
+    assert np.all(np.abs(dr[region2]) < 0.05)
+    # peak shaving off: the target everywhere but at 10.66 and 10.67 m/s
+    dp, dr, dt = _errors(_no_peak_shaving(cfg), pub)
+    miss = (u > 10.6) & (u < 10.7)
+    assert np.all(np.abs(dp[~miss]) < 1.0) and np.all(np.abs(dr[above]) < 0.1)
+    assert np.all(np.abs(dt[~miss & (u > 4.1)]) < 0.05)
+    assert np.all((dp[miss] > 1.0) & (dp[miss] < 1.8)) and np.all(dt[miss] > -0.10), (dp, dt)
+
+
+def test_steady_operating_points_in_wisdems_inflow(cfg, tmp_path):
+    """The same comparison with fowtfd's rotor table computed in the inflow WISDEM computed the
+    published table in (shear 0.12, 4 azimuth sectors; the k omega^2 gain re-derived on it as the
+    importer does) and the peak shaving off: the target holds at every point 4-25 m/s (measured:
+    pitch within 0.27 deg, rotor speed +0.061 rpm above rated, thrust within 3.6 %)."""
+    from fowtfd.importers.openfast import deck_blade
+    from fowtfd.models.rotor import BEMSettings, bem, save_tables
+    from fowtfd.models.rotor.tables import RotorTables, aero_interpolants
+
+    blade = deck_blade(FST)
+    R, st, factors = blade.rotor_radius_m, BEMSettings(air_density_kg_m3=1.225), _wind_factors(blade)
+    cp, ct = np.zeros((len(TSR), len(PITCH))), np.zeros((len(TSR), len(PITCH)))
+    for i, lam in enumerate(TSR):
+        for j, th in enumerate(PITCH):
+            loads = [bem(blade, 10.0, lam * 10.0 / R, th, st, wind_factor=f) for f in factors]
+            cp[i, j], ct[i, j] = np.mean([x.cp for x in loads]), np.mean([x.ct for x in loads])
+    tables = RotorTables(tsr=TSR, pitch_rad=PITCH, cp=cp, ct=ct, cq=cp / TSR[:, None],
+                         rotor_radius_m=R, bem_settings=dataclasses.asdict(st))
+    path = save_tables(tmp_path / "sheared.h5", tables)
+    assert 0.460 < cp.max() < 0.465                       # WISDEM's: 0.4636 at 9.39 m/s
+    tsr_opt = 9.0                                         # the deck's VS_TSRopt, PC_FinePit 0
+    k = 0.5 * 1.225 * math.pi * R**5 * float(aero_interpolants(tables)["cp"]([tsr_opt, 0.0])) \
+        / tsr_opt**3
+    sheared = dataclasses.replace(
+        _no_peak_shaving(cfg), rotor=dataclasses.replace(cfg.rotor, tables_file=str(path)),
+        controller=dataclasses.replace(_no_peak_shaving(cfg).controller,
+                                       optimal_torque_gain_Nm_s2=k))
+    pub = _published()
+    u = pub["wind_m_s"]
+    dp, dr, dt = _errors(sheared, pub)
+    assert np.all(np.abs(dp) < 0.3), dp
+    assert np.all(np.abs(dr[u > 10.7]) < 0.1)
+    assert np.all(np.abs(dt) < 0.04), dt
 
 
 def test_natural_periods_against_the_volturnus_s_report(cfg):
