@@ -240,8 +240,9 @@ def test_steady_operating_points_against_the_published_table(cfg):
     pitch at 9.5-10.7 m/s (pitch up to +2.9 deg, thrust down to -19 %), and its minimum pitch
     table holds 3.44 deg below 4.3 m/s where WISDEM's optimum is 3.71 (thrust +5.1 % at 4.07 on
     this test's grid, +4.9 % on the default one).  With the shaving off, 9.5-10.2 m/s match and
-    10.66/10.67 m/s still miss (pitch +1.65/+1.25 deg, thrust -8.8/-6.7 %): fowtfd's rotor table is
-    for uniform inflow, the published one for WISDEM's sheared inflow, 3 % less power (next test)."""
+    10.66/10.67 m/s still miss (pitch +1.65/+1.25 deg, thrust -8.8/-6.7 %): fowtfd's rotor table
+    is for uniform inflow, the published one for WISDEM's sheared inflow, 3 % less power (next
+    test)."""
     pub = _published()
     u = pub["wind_m_s"]
     dp, dr, dt = _errors(cfg, pub)
@@ -273,7 +274,8 @@ def test_steady_operating_points_in_wisdems_inflow(cfg, tmp_path):
     from fowtfd.models.rotor.tables import RotorTables, aero_interpolants
 
     blade = deck_blade(FST)
-    R, st, factors = blade.rotor_radius_m, BEMSettings(air_density_kg_m3=1.225), _wind_factors(blade)
+    R, st = blade.rotor_radius_m, BEMSettings(air_density_kg_m3=1.225)
+    factors = _wind_factors(blade)
     cp, ct = np.zeros((len(TSR), len(PITCH))), np.zeros((len(TSR), len(PITCH)))
     for i, lam in enumerate(TSR):
         for j, th in enumerate(PITCH):
