@@ -188,6 +188,15 @@ class ControllerConfig:
     min_pitch_table_deg: tuple[float, ...] = ()
     min_pitch_max_cp_near_rated: bool = True
     min_pitch_wind_filter_s: float = 12.5
+    # floating feedback (ROSCO's Fl_Mode = 2): pitch += gain(U_f) x filtered platform pitch rate;
+    # no gain (the default, the paper's controller): off, and no filter states
+    floating_feedback_gain_s: tuple[float, ...] = ()
+    floating_feedback_wind_m_s: tuple[float, ...] = ()   # schedule over the filtered wind
+    # its filters; defaults (used only with a gain) ROSCO's IEA-15-240-RWT-UMaineSemi_DISCON.IN
+    # F_FlCornerFreq (0.213 rad/s, damping 1.0) and F_FlHighPassFreq (0.01042 rad/s)
+    floating_feedback_lowpass_rad_s: float = 0.213
+    floating_feedback_lowpass_damping: float = 1.0
+    floating_feedback_highpass_rad_s: float = 0.01042
 
     def __post_init__(self):
         _check("controller.rated_power_W", self.rated_power_W, 0.0, lo_open=True)
@@ -226,6 +235,21 @@ class ControllerConfig:
             raise InputError("controller.min_pitch_max_cp_near_rated",
                              self.min_pitch_max_cp_near_rated, "true or false")
         _check("controller.min_pitch_wind_filter_s", self.min_pitch_wind_filter_s, 0.1, 600.0)
+        for name in ("floating_feedback_gain_s", "floating_feedback_wind_m_s"):
+            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+        kf, uf = self.floating_feedback_gain_s, self.floating_feedback_wind_m_s
+        if len(kf) > 1 and (len(uf) != len(kf) or any(b <= a for a, b in zip(uf, uf[1:]))):
+            raise InputError("controller.floating_feedback_wind_m_s", uf, "as many strictly "
+                             "increasing wind speeds as floating_feedback_gain_s (for two or more "
+                             "gains)")
+        for v in kf:
+            _check("controller.floating_feedback_gain_s", v, -100.0, 100.0)
+        _check("controller.floating_feedback_lowpass_rad_s", self.floating_feedback_lowpass_rad_s,
+               0.0, 100.0, lo_open=True)
+        _check("controller.floating_feedback_lowpass_damping",
+               self.floating_feedback_lowpass_damping, 0.0, 10.0, lo_open=True)
+        _check("controller.floating_feedback_highpass_rad_s",
+               self.floating_feedback_highpass_rad_s, 0.0, 100.0)
 
 
 @dataclass(frozen=True, kw_only=True)

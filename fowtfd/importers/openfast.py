@@ -649,8 +649,8 @@ def _controller(main: DeckFile, gb: float, pitch_grid: np.ndarray, t: _Toml, fil
               "PC_GS_KP/KI are not used)")
         t.set(c, "pitch_damping_ratio", ze, f"{src} controller_params.zeta_pc")
     _min_pitch_schedule(dc, pmin, t)
-    for key, ok, what in (("Fl_Mode", 0, "floating feedback (nacelle velocity to pitch)"),
-                          ("SS_Mode", 0, "set-point smoothing"),
+    _floating_feedback(dc, t, warnings)
+    for key, ok, what in (("SS_Mode", 0, "set-point smoothing"),
                           ("IPC_ControlMode", 0, "individual pitch control"),
                           ("Y_ControlMode", 0, "yaw control"),
                           ("PA_Mode", 0, "pitch actuator model"),
@@ -663,6 +663,44 @@ def _controller(main: DeckFile, gb: float, pitch_grid: np.ndarray, t: _Toml, fil
         warnings.append(f"{dc.where('WE_Mode')} = {int(dc.number('WE_Mode'))}: the minimum-pitch "
                         "schedule reads the filtered rotor-effective wind, not ROSCO's estimate")
     return dc, tsr_opt
+
+
+def _floating_feedback(dc: DeckFile, t: _Toml, warnings: list) -> None:
+    """ROSCO's floating feedback: ``Fl_Mode = 2`` (the nacelle's rotational velocity to pitch) into
+    fowtfd's (:mod:`fowtfd.models.rotor.controller`); other modes warned and left out."""
+    c, dcn = "controller", dc.path.name
+    mode = int(dc.number("Fl_Mode", 0))
+    if mode == 0:
+        t.set(c, "floating_feedback_gain_s", [], f"{dcn} Fl_Mode = 0 (no floating feedback)")
+        return
+    if mode != 2:
+        warnings.append(f"{dc.where('Fl_Mode')} = {mode}: only ROSCO's Fl_Mode = 2 (rotational "
+                        "velocity) is implemented in fowtfd's baseline controller; this floating "
+                        "feedback (1: translational velocity) is left out")
+        t.set(c, "floating_feedback_gain_s", [], f"{dcn} Fl_Mode = {mode}: not implemented, off")
+        return
+    n = int(dc.number("Fl_n", 1)) or 1
+    kp = np.atleast_1d(np.asarray(dc["Fl_Kp"], float))
+    if len(kp) != n:
+        raise InputError(dc.where("Fl_n"), n, f"the length of Fl_Kp ({len(kp)})")
+    t.set(c, "floating_feedback_gain_s", (-kp).tolist(), f"{dcn} -Fl_Kp (ROSCO adds -Fl_Kp x "
+          "the filtered nacelle pitch rate to the pitch command)")
+    if n > 1:
+        u = np.atleast_1d(np.asarray(dc["Fl_U"], float))
+        if len(u) != n:
+            raise InputError(dc.where("Fl_U"), len(u), f"Fl_n = {n} wind speeds")
+        t.set(c, "floating_feedback_wind_m_s", u.tolist(), f"{dcn} Fl_U (ROSCO schedules on its "
+              "wind estimate; fowtfd on the filtered rotor-effective wind)")
+    corner = np.atleast_1d(np.asarray(dc["F_FlCornerFreq"], float))
+    if len(corner) != 2:
+        raise InputError(dc.where("F_FlCornerFreq"), corner.tolist(), "a frequency and a damping")
+    t.set(c, "floating_feedback_lowpass_rad_s", float(corner[0]), f"{dcn} F_FlCornerFreq(1)")
+    t.set(c, "floating_feedback_lowpass_damping", float(corner[1]), f"{dcn} F_FlCornerFreq(2)")
+    t.set(c, "floating_feedback_highpass_rad_s", dc.number("F_FlHighPassFreq", lo=0.0),
+          f"{dcn} F_FlHighPassFreq")
+    if int(dc.number("F_NumNotchFilts", 0)) > 0 and int(dc.number("F_TwrTopNotch_N", 0)) > 0:
+        warnings.append(f"{dc.where('F_TwrTopNotch_N')}: the tower-top notch filters of the "
+                        "floating feedback are left out (the rigid tower has no mode to notch)")
 
 
 def _min_pitch_schedule(dc: DeckFile, pmin: float, t: _Toml) -> None:

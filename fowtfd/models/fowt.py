@@ -2,10 +2,11 @@ r"""The nonlinear FOWT model assembled in CasADi: ``dx/dt = f(x, u, d, p)``.
 
 One builder, :func:`fowt_model`, gives both the **open-loop** model (blade pitch and generator
 torque are inputs: what :mod:`fowtfd.linearize` differentiates) and the **closed-loop** plant (the
-baseline controller's four states appended: what :mod:`fowtfd.models.simulate` integrates).
+baseline controller's states appended: what :mod:`fowtfd.models.simulate` integrates).
 
 States (the paper's order, eq. ssmodel): ``x = [Omega, xi' (6), xi (6)]`` plus, closed loop, the
-controller's ``[Omega_f, Omega_f', x_i, x_q]``.  ``xi = [surge, sway, heave, roll, pitch, yaw]``
+controller's ``[Omega_f, Omega_f', x_i, x_q, U_f]`` (and, with the floating feedback, its three
+filter states).  ``xi = [surge, sway, heave, roll, pitch, yaw]``
 (OpenFAST frame; angles are Tait-Bryan, :mod:`.kinematics`).
 
 Inputs ``u``: open loop ``[blade_pitch (rad), wind_speed (m/s), generator_torque (N m, high-speed
@@ -60,7 +61,7 @@ from .kinematics import angular_velocity, point_velocity, rotation_matrix
 from .mooring.system import line_set, mooring_loads
 from .platform import MassBudget, additional_loads, buoyancy_load, gravity_load, mass_budget
 from .rotor.aero import aero_loads, hub_relative_wind
-from .rotor.controller import controller_ode
+from .rotor.controller import FLOATING_STATES, controller_ode
 from .rotor.operating import rotor_model
 
 __all__ = ["DOFS", "STRUCTURAL_STATES", "CONTROLLER_STATES", "OPEN_LOOP_INPUTS", "FowtModel",
@@ -260,7 +261,8 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     tau = config.drivetrain.gearbox_ratio
 
     nxs = len(STRUCTURAL_STATES)
-    nx = nxs + (len(CONTROLLER_STATES) if closed_loop else 0)
+    ctrl_states = CONTROLLER_STATES + (FLOATING_STATES if design.floating_feedback else ())
+    nx = nxs + (len(ctrl_states) if closed_loop else 0)
     # everything but the mooring is SX (tight generated code); the mooring's implicit catenary is
     # an MX Function, composed below
     x = ca.SX.sym("x", nx)
@@ -271,7 +273,10 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     omega, rate, pose = x[0], x[1:7], x[7:13]
     if closed_loop:
         wind = u[0]
-        dxc, pitch, q_gen = controller_ode(design, x[13:13 + len(CONTROLLER_STATES)], omega, wind)
+        # measurements: rotor speed, and (floating feedback) the platform pitch rate, which on the
+        # rigid tower is the nacelle's fore-aft rotational velocity ROSCO's Fl_Mode = 2 reads
+        dxc, pitch, q_gen = controller_ode(design, x[13:13 + len(ctrl_states)], omega, wind,
+                                           platform_pitch_rate=rate[4])
     else:
         pitch, wind, q_gen = u[0], u[1], u[2]
 
@@ -310,7 +315,7 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     x, u, d = xm, um, dm
     mooring_fn = mooring_with_stiffness(lines)
     f = ca.Function("fowt", [x, u, d, p], [xdot, y], ["x", "u", "d", "p"], ["xdot", "y"])
-    states = STRUCTURAL_STATES + (CONTROLLER_STATES if closed_loop else ())
+    states = STRUCTURAL_STATES + (ctrl_states if closed_loop else ())
     return FowtModel(config=config, closed_loop=closed_loop, f=f, state_names=states,
                      input_names=("wind_speed",) if closed_loop else OPEN_LOOP_INPUTS,
                      hydro_input_names=HYDRO_INPUTS, output_names=_outputs(lines.n_lines),

@@ -42,6 +42,18 @@ with ``Delta theta = K_p Delta Omega + K_i int Delta Omega`` gives
 
 .. math::  K_i = -\frac{J\,\omega_n^2}{b}, \qquad K_p = -\frac{2\zeta\omega_n J + a}{b}.
 
+Floating feedback (ROSCO's ``Fl_Mode = 2``, optional; off without a gain).  ROSCO feeds back the
+nacelle's fore-aft *rotational* velocity: its IMU's angular acceleration, second-order low-passed
+(``F_FlCornerFreq``: ``w_l``, ``zeta_l``), first-order high-passed (``s / (s + w_h)``,
+``F_FlHighPassFreq``) and integrated, times ``-Fl_Kp`` (scheduled on the estimated wind,
+``Fl_U``), added to the PI's pitch command before the pitch limits.  The filters are linear, so
+``(1/s) HP LP (s^2 theta_p) = HP LP (s theta_p)``: here the rigid platform's pitch rate (the
+nacelle's on a rigid tower) is filtered, with three more states ``[y_l, y_l', h]``:
+``y_l'' = w_l^2 (theta_p' - y_l) - 2 zeta_l w_l y_l'``, ``h' = w_h (y_l - h)``, and
+``theta += k_f(U_f) (y_l - h)`` with ``k_f = -Fl_Kp`` (> 0: a platform pitching downwind pitches the
+blades to feather, countering the speed loop's negative damping of the platform).  The steady state
+of the three is zero.
+
 ``K_p`` is clipped at zero where the rotor's aerodynamic damping alone exceeds ``2 zeta w_n J``
 (high winds; the loop is then more damped than asked).  ``w_n`` and ``zeta`` are the tuning
 parameters; for a floating turbine ``w_n`` must lie below the platform-pitch frequency (Larsen &
@@ -57,11 +69,14 @@ import numpy as np
 
 __all__ = ["ControllerDesign", "torque_upper", "torque_law", "pitch_gains", "min_pitch",
            "controller_ode",
-           "controller_steady_state", "N_STATES"]
+           "controller_steady_state", "N_STATES", "FLOATING_STATES", "n_states", "floating_gain"]
 
 #: Number of controller states: filtered speed, its rate, pitch integrator, torque integrator,
-#: filtered wind speed (for the minimum-pitch schedule).
+#: filtered wind speed (for the minimum-pitch schedule); the floating feedback adds three
+#: (:data:`FLOATING_STATES`, :func:`n_states`).
 N_STATES = 5
+#: The floating feedback's filter states: low-passed pitch rate, its rate, its high-pass's low part.
+FLOATING_STATES = ("floating_lowpass", "floating_lowpass_rate", "floating_highpass_state")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -91,6 +106,29 @@ class ControllerDesign:
     min_pitch_table_rad: tuple[float, ...] = ()  # ... and minimum pitch (empty: pitch_min_rad)
     wind_filter_s: float = 12.5           # time constant of the wind filter of that schedule
     ramp_slope_Nm_s: float = 0.0          # slope of the region-2.5 ramp (0: torque_kp_Nm_s)
+    floating_gain_s: tuple[float, ...] = ()      # floating feedback gain (empty: off) ...
+    floating_wind_m_s: tuple[float, ...] = ()    # ... scheduled over the filtered wind
+    floating_lowpass_rad_s: float = 0.213
+    floating_lowpass_damping: float = 1.0
+    floating_highpass_rad_s: float = 0.01042
+
+    @property
+    def floating_feedback(self) -> bool:
+        return len(self.floating_gain_s) > 0
+
+
+def n_states(d: ControllerDesign) -> int:
+    """Number of controller states of ``d`` (5, or 8 with the floating feedback)."""
+    return N_STATES + (len(FLOATING_STATES) if d.floating_feedback else 0)
+
+
+def floating_gain(d: ControllerDesign, wind):
+    """Floating feedback gain [s] at (filtered) wind ``wind``: linear in the table, held beyond."""
+    if len(d.floating_gain_s) == 1:
+        return d.floating_gain_s[0] + 0 * wind
+    u = ca.fmin(ca.fmax(wind, d.floating_wind_m_s[0]), d.floating_wind_m_s[-1])
+    return ca.interpolant("floating_gain", "linear", [list(d.floating_wind_m_s)],
+                          list(d.floating_gain_s))(u)
 
 
 def min_pitch(d: ControllerDesign, wind):
@@ -136,9 +174,10 @@ def pitch_gains(d: ControllerDesign, pitch):
     return kp(th), ki(th)
 
 
-def controller_ode(d: ControllerDesign, x_c, omega_measured, wind):
+def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitch_rate=None):
     """``(x_c', pitch_command [rad], generator_torque_hss [N m])`` of the controller; ``wind`` is
-    the wind speed the minimum-pitch schedule is filtered from (the DTU controller's hub wind)."""
+    the wind speed the minimum-pitch schedule is filtered from (the DTU controller's hub wind);
+    ``platform_pitch_rate`` [rad/s] the floating feedback's measurement (needed with it on)."""
     wf, zf = d.filter_rad_s, d.filter_damping
     om_f, om_f_dot, x_i, x_q, u_f = x_c[0], x_c[1], x_c[2], x_c[3], x_c[4]
     th_min = min_pitch(d, u_f)
@@ -149,14 +188,22 @@ def controller_ode(d: ControllerDesign, x_c, omega_measured, wind):
     kp, ki = pitch_gains(d, x_i)
     frozen = ca.logic_or(ca.logic_and(x_i <= th_min, e < 0),
                          ca.logic_and(x_i >= d.pitch_max_rad, e > 0))
-    pitch = ca.fmin(ca.fmax(x_i + kp * e, th_min), d.pitch_max_rad)
+    command, dx_fl = x_i + kp * e, []
+    if d.floating_feedback:
+        if platform_pitch_rate is None:
+            raise ValueError("the floating feedback needs the platform pitch rate")
+        y, yd, h = x_c[5], x_c[6], x_c[7]
+        wl, zl, wh = d.floating_lowpass_rad_s, d.floating_lowpass_damping, d.floating_highpass_rad_s
+        dx_fl = [yd, wl**2 * (platform_pitch_rate - y) - 2 * zl * wl * yd, wh * (y - h)]
+        command = command + floating_gain(d, u_f) * (y - h)     # after the PI, before the limits
+    pitch = ca.fmin(ca.fmax(command, th_min), d.pitch_max_rad)
     # the integrator is kept at or above the schedule (which rises with the filtered wind), as an
     # integrator clamped to [theta_min, theta_max] would be: pulled up with a 1 s time constant
     pull_up = ca.fmax(th_min - x_i, 0.0) / 1.0
     dx = ca.vertcat(om_f_dot, wf**2 * (omega_measured - om_f) - 2 * zf * wf * om_f_dot,
                     ca.if_else(frozen, 0.0, ki * e) + pull_up,
                     ca.if_else(q_frozen, 0.0, d.torque_ki_Nm * e_min),
-                    (wind - u_f) / d.wind_filter_s)
+                    (wind - u_f) / d.wind_filter_s, *dx_fl)
     return dx, pitch, q_lss / d.gearbox_ratio
 
 
@@ -171,4 +218,5 @@ def controller_steady_state(d: ControllerDesign, omega_rad_s: float, pitch_rad: 
     x_q = torque_lss_Nm - d.torque_kp_Nm_s * (omega_rad_s - d.omega_min_rad_s)
     if omega_rad_s > d.omega_min_rad_s * (1 + 1e-9):
         x_q += 0.01 * d.rated_torque_Nm
-    return np.array([omega_rad_s, 0.0, pitch_rad, x_q, wind_m_s])
+    x = [omega_rad_s, 0.0, pitch_rad, x_q, wind_m_s]
+    return np.array(x + [0.0] * (n_states(d) - N_STATES))

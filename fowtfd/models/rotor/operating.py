@@ -220,7 +220,11 @@ def rotor_model(config: Config) -> RotorModel:
         filter_damping=c.speed_filter_damping,
         natural_frequency_rad_s=c.pitch_natural_frequency_rad_s,
         damping_ratio=c.pitch_damping_ratio, wind_filter_s=c.min_pitch_wind_filter_s,
-        ramp_slope_Nm_s=c.torque_ramp_slope_Nm_s)
+        ramp_slope_Nm_s=c.torque_ramp_slope_Nm_s,
+        floating_gain_s=c.floating_feedback_gain_s, floating_wind_m_s=c.floating_feedback_wind_m_s,
+        floating_lowpass_rad_s=c.floating_feedback_lowpass_rad_s,
+        floating_lowpass_damping=c.floating_feedback_lowpass_damping,
+        floating_highpass_rad_s=c.floating_feedback_highpass_rad_s)
     d = _min_pitch_schedule(aero, d, c)
     steady = steady_function(aero, d)
     winds = np.linspace(c.cut_in_wind_m_s, c.cut_out_wind_m_s, 43)
