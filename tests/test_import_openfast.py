@@ -73,7 +73,8 @@ def test_import_writes_the_folder_and_every_value_has_its_source(imported):
             assert lines[k + 1].strip().startswith("# "), line     # the source follows
     assert not list(out.parent.glob(".cfg.*"))                     # no temporary left
     assert any("DiffQTF" in w for w in s["warnings"])
-    assert any("Fl_Mode" in w for w in s["warnings"])
+    assert not any("Fl_Mode" in w for w in s["warnings"])        # Fl_Mode = 2 is imported
+    assert any("F_TwrTopNotch_N" in w for w in s["warnings"])      # its notch is not
     assert any("TwFADOF1" in w for w in s["warnings"])
     assert any("BlSwpAC" in w for w in s["warnings"])              # sweep is not modelled
     assert json.loads((out / "import.json").read_text())["warnings"] == s["warnings"]
@@ -349,6 +350,53 @@ def test_mean_offset_at_16_m_s_against_moorpy(cfg):
     assert pitch == pytest.approx(body.r6[4], rel=0.10)
 
 
+def _closed_loop_modes(cfg, wind=16.0):
+    """(period [s], damping ratio) of the oscillatory modes of the closed-loop plant's exact
+    Jacobian at the steady state of ``wind`` (radiation memory at zero: the added mass at infinite
+    frequency; the full ``linearize --closed-loop`` needs the identification's fit, and gives the
+    same platform-pitch mode: 32.7 s, zeta -0.031, docs/import_openfast.md)."""
+    import casadi as ca
+
+    from fowtfd.models.fowt import fowt_model
+    from fowtfd.models.steady import steady_state
+
+    m = fowt_model(cfg, closed_loop=True)
+    ss = steady_state(m, wind)
+    x, n = ca.MX.sym("x", m.nx), m.n_fault // 2
+    f = m.f(x, ss.u, np.zeros(12), np.r_[np.ones(n), np.zeros(n)])[0]
+    ev = np.linalg.eigvals(np.array(ca.Function("A", [x], [ca.jacobian(f, x)])(ss.x)))
+    ev = ev[ev.imag > 1e-6]
+    return m.nx, 2 * np.pi / ev.imag, -ev.real / np.abs(ev)
+
+
+def test_floating_feedback_is_imported_and_damps_the_platform_pitch_mode(cfg):
+    """ROSCO's Fl_Mode = 2 of the deck's DISCON.IN (Fl_Kp = -9.1984 s, F_FlCornerFreq 0.213 rad/s
+    and 1.0, F_FlHighPassFreq 0.01042 rad/s) in the baseline controller: without it the closed loop
+    at 16 m/s has a negatively damped platform-pitch / pitch-controller mode (32.5 s, zeta -0.030
+    here); with it that mode is gone and nothing below 100 s is unstable (1e-3: the undamped sway
+    and roll modes, -0.0004 here, +0.0012 with the radiation damping).  The surge mode (109 s,
+    zeta -0.020 with, -0.018 without) is the loop's negative aerodynamic damping of surge, which the
+    rotational feedback does not address (in the plant AddBQuad bounds it)."""
+    c = cfg.controller
+    assert c.floating_feedback_gain_s == (9.1984,) and c.floating_feedback_wind_m_s == ()
+    assert (c.floating_feedback_lowpass_rad_s, c.floating_feedback_lowpass_damping,
+            c.floating_feedback_highpass_rad_s) == (0.213, 1.0, 0.01042)
+    off = dataclasses.replace(cfg, controller=dataclasses.replace(c, floating_feedback_gain_s=()))
+    nx_off, T_off, z_off = _closed_loop_modes(off)
+    assert nx_off == 18
+    assert np.any((T_off > 25) & (T_off < 45) & (z_off < -0.02))       # the test can fail
+    nx, T, z = _closed_loop_modes(cfg)
+    assert nx == 21                                                    # the three filter states
+    assert np.all(z[T < 100] > -1e-3), list(zip(T[z < 0], z[z < 0]))
+    assert np.sum(z < -1e-3) == 1 and 100 < T[np.argmin(z)] < 120      # surge, named above
+
+
+def test_floating_feedback_schedule_must_match_its_gains(cfg):
+    with pytest.raises(InputError, match="floating_feedback_wind_m_s"):
+        dataclasses.replace(cfg.controller, floating_feedback_gain_s=(9.0, 8.0),
+                            floating_feedback_wind_m_s=(12.0,))
+
+
 def test_simulate_on_the_imported_model(cfg):
     """The closed-loop plant on the VolturnUS-S stays at its steady state in calm water and wind."""
     from fowtfd.models.simulate import Plant
@@ -372,6 +420,15 @@ def _edit(path: Path, old: str, new: str) -> None:
     text = path.read_text()
     assert old in text, old
     path.write_text(text.replace(old, new, 1))
+
+
+def test_a_floating_feedback_mode_not_implemented_is_warned_and_off(tmp_path):
+    fst = _copy_deck(tmp_path)
+    _edit(fst.parent / "IEA-15-240-RWT-UMaineSemi_DISCON.IN", "2                   ! Fl_Mode",
+          "1                   ! Fl_Mode")
+    s = _import(fst, tmp_path / "cfg")
+    assert any("Fl_Mode = 1" in w and "left out" in w for w in s["warnings"])
+    assert load_config(tmp_path / "cfg" / "fowtfd.toml").controller.floating_feedback_gain_s == ()
 
 
 def test_missing_file_names_the_key_and_line_and_writes_nothing(tmp_path):
@@ -591,8 +648,4 @@ def test_study_paper_end_to_end_on_the_imported_volturnus(imported, tmp_path, ca
     for c in s["load_cases"]:
         assert c["false_alarms_before_fault"] == 0
         assert c["detection_time_s"] is not None and c["detection_time_s"] < 30.0, c
-    # VAF 84.9 % (rotor speed) and 98.25 % (pitch); 97.9 and 99.9 % before the blade's prebend:
-    # the closed loop at 16 m/s has a negatively damped 32.8 s mode (zeta -0.031, linearize
-    # --closed-loop, with and without the prebend) whose growth then dominated the variance
-    # (docs/import_openfast.md); over the first 600 s it was 93.3 / 98.2 %, now 91.7 / 95.3 %
-    assert s["vaf_percent"]["rotor_speed"] > 80 and s["vaf_percent"]["pitch"] > 97.5
+    assert s["vaf_percent"]["rotor_speed"] > 90 and s["vaf_percent"]["pitch"] > 99
