@@ -232,7 +232,7 @@ def test_fuzz_catches_a_broken_scheduled_library(setup, tmp_path):
     _, sobs, _ = setup
     with pytest.raises(FowtfdError, match="non-finite|contract"):
         run_fuzz(sobs, tmp_path, steps=6000, seed=3,
-                 edit=lambda src: src.replace("if (ok < 0 || n < NX) {", "if (0) {"))
+                 edit=lambda src: src.replace("if (ok < 0 || fin != fin) {", "if (0) {"))
 
 
 def test_reduced_on_one_basis_keeps_the_residuals(setup, turbulent):

@@ -164,7 +164,30 @@ static void dot4(const sreal *m0, const sreal *m1, const sreal *m2, const sreal 
     for (l = 0; l < VL; ++l) { s0 += a0[l]; s1 += a1[l]; s2 += a2[l]; s3 += a3[l]; }
     r[0] = s0; r[1] = s1; r[2] = s2; r[3] = s3;
 }
+/* xo = b p0 + a p1 (the operating point between two grid points) and w = x - xo, by vectors
+ * (the same operations per entry as the plain loop below: bit for bit its results) */
+static void blend(const sreal *p0, const sreal *p1, sreal b, sreal a, const sreal *x, sreal *xo,
+                  sreal *w, int len) {
+    fowtfd_vd va, vb, t0, t1, vx;
+    int j = 0, l;
+    for (l = 0; l < VL; ++l) { va[l] = a; vb[l] = b; }
+    for (; j + VL <= len; j += VL) {
+        memcpy(&t0, p0 + j, sizeof t0);
+        memcpy(&t1, p1 + j, sizeof t1);
+        memcpy(&vx, x + j, sizeof vx);
+        t0 = vb * t0 + va * t1;
+        vx -= t0;
+        memcpy(xo + j, &t0, sizeof t0);
+        memcpy(w + j, &vx, sizeof vx);
+    }
+    for (; j < len; ++j) { xo[j] = b * p0[j] + a * p1[j]; w[j] = x[j] - xo[j]; }
+}
 #else
+static void blend(const sreal *p0, const sreal *p1, sreal b, sreal a, const sreal *x, sreal *xo,
+                  sreal *w, int len) {
+    int j;
+    for (j = 0; j < len; ++j) { xo[j] = b * p0[j] + a * p1[j]; w[j] = x[j] - xo[j]; }
+}
 static void dot2(const sreal *m0, const sreal *m1, const sreal *w, int len, sreal *r0,
                  sreal *r1) {
     sreal s0 = (sreal)0, s1 = (sreal)0;
@@ -186,19 +209,17 @@ _BODY = """
 /* What the linear model misses: r = f(x_s, [pitch, wind, torque], d) - (Acs dx + Bcs du), the
  * nonlinear structural dynamics (CasADi's C above) minus the interpolated linear ones; d = the
  * excitation model's wave load and the radiation model's memory load.  Nonzero: not finite. */
-static int residual(const sreal x[NX], const sreal u[NU], const sreal w[NW], int i, sreal a,
+static int residual(const sreal x[NX], const sreal u[NU], const sreal *w, int i, sreal a,
                     sreal r[NS]) {
     const sreal *arg[SF_SZ_ARG];
     sreal *res[SF_SZ_RES], uu[3], dd[12], fx[NS], wk[SF_SZ_W], b = (sreal)1 - a, l0, l1;
     long iw[SF_SZ_IW];
-    int j, n;
-    for (j = 0; j < 6; ++j) {
-        l0 = EXCD[j] * u[2];
-        for (n = 0; n < NEX; ++n) l0 += EXCC[j * NEX + n] * x[EX0 + n];
-        l1 = (sreal)0;
-        for (n = 0; n < NRAD; ++n) l1 += RADC[j * NRAD + n] * x[RAD0 + n];
-        dd[j] = l0;
-        dd[6 + j] = l1;
+    int j;
+    for (j = 0; j < 6; j += 2) {       /* the loads, two rows per pass over the state */
+        dot2(EXCC + j * NEX, EXCC + (j + 1) * NEX, x + EX0, NEX, &l0, &l1);
+        dd[j] = EXCD[j] * u[2] + l0;
+        dd[j + 1] = EXCD[j + 1] * u[2] + l1;
+        dot2(RADC + j * NRAD, RADC + (j + 1) * NRAD, x + RAD0, NRAD, dd + 6 + j, dd + 7 + j);
     }
     uu[0] = u[0];
     uu[1] = x[NX - 1];
@@ -209,12 +230,8 @@ static int residual(const sreal x[NX], const sreal u[NU], const sreal w[NW], int
     res[0] = fx;
     if (casadi_f0(arg, res, iw, wk, 0)) return 1;
     for (j = 0; j < NS; ++j) {        /* the structural rows at both grid points, one pass */
-        dot2(ACS + ((long)(i) * NS + j) * NX, ACS + ((long)(i + 1) * NS + j) * NX, w, NX,
-             &l0, &l1);
-        for (n = 0; n < NU; ++n) {
-            l0 += BCS[((i) * NS + j) * NU + n] * w[NX + n];
-            l1 += BCS[((i + 1) * NS + j) * NU + n] * w[NX + n];
-        }
+        dot2(ACS + ((long)(i) * NS + j) * LDA, ACS + ((long)(i + 1) * NS + j) * LDA, w, LDA,
+             &l0, &l1);              /* ACS = [Acs Bcs 0]: w = [dx; du; ...] (finite here) */
         r[j] = fx[j] - (b * l0 + a * l1);
         if (!isfinite(r[j])) return 1;
     }
@@ -250,7 +267,7 @@ void fowtfd_sched_init(fowtfd_sched_state *s, sreal wind0) {
 int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY],
                       sreal y_hat[NY], sreal z[NY], sreal *d2, sreal *wind_hat, sreal *g,
                       int *alarm) {
-    sreal w[NWM], xo[NX], cxv[NY], a, b, acc0, acc1, si, r[4], q = (sreal)0;
+    sreal w[WLEN], xo[NX], cxv[NY], a, b, acc0, acc1, si, r[4], q = (sreal)0, fin = (sreal)0;
 #if NONLINEAR
     sreal rn[NS];
     int nlon = 0;
@@ -259,15 +276,13 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY
     locate(s->vs, &i, &a, &c);
     s->outside += c;
     b = (sreal)1 - a;
-    for (n = 0; n < NX; ++n) {
-        xo[n] = b * XOP[(i) * NX + n] + a * XOP[(i + 1) * NX + n];
-        w[n] = s->x[n] - xo[n];
-    }
+    blend(XOP + (i) * NX, XOP + (i + 1) * NX, b, a, s->x, xo, w, NX);
     *wind_hat = s->x[NX - 1];
+    for (j = 0; j < NY; j += 2)       /* C dx, two rows per pass (the last twice if NY is odd) */
+        dot2(CM + j * NX, CM + (j + 1 < NY ? j + 1 : j) * NX, w, NX, cxv + j,
+             j + 1 < NY ? cxv + j + 1 : &acc0);
     for (j = 0; j < NY; ++j) {
-        sreal cx = (sreal)0;
-        for (n = 0; n < NX; ++n) cx += CM[j * NX + n] * w[n];
-        cxv[j] = cx;
+        sreal cx = cxv[j];
         y_hat[j] = b * YOP[(i) * NY + j] + a * YOP[(i + 1) * NY + j] + cx;
         z[j] = y[j] - y_hat[j];
         w[NX + NU + j] = z[j] + cx;
@@ -286,7 +301,7 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY
         }
         if (!(q <= RESET_D2)) ok = -1;         /* a residual no model error explains */
     }
-    for (j = NW; j < NWM; ++j) w[j] = (sreal)0;   /* the nonlinear residual's columns */
+    for (j = NW; j < WLEN; ++j) w[j] = (sreal)0;  /* the nonlinear residual's, the pad */
     if (ok > 0) {
 #if NONLINEAR
         /* beyond the gate, or where the model leaves its range: the linear observer's step */
@@ -294,16 +309,18 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY
         if (nlon) for (j = 0; j < NS; ++j) w[NW + j] = rn[j];     /* M = [A-LC B L Gam] */
 #endif
         for (n = 0; n + 1 < NX; n += 2) {
-            dot4(M + ((long)(i) * NX + n) * NWM, M + ((long)(i + 1) * NX + n) * NWM,
-                 M + ((long)(i) * NX + n + 1) * NWM, M + ((long)(i + 1) * NX + n + 1) * NWM,
-                 w, NWM, r);
+            dot4(M + ((long)(i) * NX + n) * LDM, M + ((long)(i + 1) * NX + n) * LDM,
+                 M + ((long)(i) * NX + n + 1) * LDM, M + ((long)(i + 1) * NX + n + 1) * LDM,
+                 w, LDM, r);
             s->x[n] = xo[n] + (b * r[0] + a * r[1]);
             s->x[n + 1] = xo[n + 1] + (b * r[2] + a * r[3]);
+            fin += (s->x[n] - s->x[n]) + (s->x[n + 1] - s->x[n + 1]);
         }
         for (; n < NX; ++n) {
-            dot2(M + ((long)(i) * NX + n) * NWM, M + ((long)(i + 1) * NX + n) * NWM, w, NWM,
+            dot2(M + ((long)(i) * NX + n) * LDM, M + ((long)(i + 1) * NX + n) * LDM, w, LDM,
                  &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
+            fin += s->x[n] - s->x[n];
         }
     } else if (ok == 0) {                      /* prediction only: A dx = M [dx; 0; C dx; 0] */
         for (j = 0; j < NU; ++j) w[NX + j] = (sreal)0;      /* (no table of A: half the flash) */
@@ -312,13 +329,15 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY
             z[j] = (sreal)0;
         }
         for (n = 0; n < NX; ++n) {         /* (rare: dot2, so that dot4 stays inlined) */
-            dot2(M + ((long)(i) * NX + n) * NWM, M + ((long)(i + 1) * NX + n) * NWM, w, NWM,
+            dot2(M + ((long)(i) * NX + n) * LDM, M + ((long)(i + 1) * NX + n) * LDM, w, LDM,
                  &acc0, &acc1);
             s->x[n] = xo[n] + (b * acc0 + a * acc1);
+            fin += s->x[n] - s->x[n];
         }
     }
-    for (n = 0; n < NX && isfinite(s->x[n]); ++n) {}
-    if (ok < 0 || n < NX) {          /* absurd finite inputs: restart at the operating point */
+    /* fin: the sum of x - x over the new state, 0 if every entry is finite, NaN if one is not
+     * (one sum, not a branch per entry; with ok < 0 the state was not updated) */
+    if (ok < 0 || fin != fin) {          /* absurd finite inputs: restart at the operating point */
         for (n = 0; n < NX; ++n) s->x[n] = xo[n];      /* of the scheduling wind, in the grid */
         s->vs = xo[NX - 1];
         status = 3;
@@ -387,10 +406,22 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
     # [A - LC | B | L], and with the nonlinear prediction Gam's columns too (its residual is the
     # product's last NS entries of w, zero when left out): one pass of the rows per step
     fused = sobs.fused() if not sobs.nonlinear else np.concatenate([sobs.fused(), sobs.Gam], 2)
+    # its rows padded with zeros to LDM, a multiple of 4 (w's pad is zero too): the products run
+    # over LDM in whole SIMD steps, no scalar tail (the study's 127 -> 128: 0.9k fewer
+    # instructions per step at -O2; the zeros add +0 to the sums)
+    ldm = -(-fused.shape[2] // 4) * 4
+    fused = np.pad(fused, ((0, 0), (0, 0), (0, ldm - fused.shape[2])))
     tables = "".join(tab(k, v) for k, v in (
         ("W", sobs.winds), ("XOP", sobs.x_op), ("UOP", sobs.u_op), ("YOP", sobs.y_op),
         ("CM", sobs.C), ("SINV", sobs.S_inv), ("M", fused)))
     casadi = ""
+    # the structural rows [Acs Bcs] padded with zeros to LDA, a multiple of 8, in one product
+    # over w = [dx; du; ...] (whole SIMD steps, no scalar tail; zeros times finite entries)
+    lda = -(-(n + m) // 8) * 8 if sobs.nonlinear else 0
+    if sobs.nonlinear:
+        acs = np.concatenate([sobs.Acs, sobs.Bcs], 2)
+        acs = np.pad(acs, ((0, 0), (0, 0), (0, lda - acs.shape[2])))
+    consts += f"#define LDM {ldm}\n#define LDA {lda}\n#define WLEN {max(ldm, lda)}\n"
     consts += (f"#define NONLINEAR {int(sobs.nonlinear)}\n"
                f"#define NWM (NW + {sobs.Gam.shape[2] if sobs.nonlinear else 0})\n")
     if sobs.nonlinear:                 # the structural model's C and the residual's tables
@@ -403,7 +434,7 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
                    + "".join(f"#define SF_SZ_{k.upper()} {max(getattr(f, 'sz_' + k)(), 1)}\n"
                              for k in ("arg", "res", "iw", "w")))
         tables += "".join(tab(k, v) for k, v in (
-            ("ACS", sobs.Acs), ("BCS", sobs.Bcs), ("RADC", h["rad_C"]),
+            ("ACS", acs), ("RADC", h["rad_C"]),
             ("EXCC", h["exc_C"]), ("EXCD", h["exc_D"])))
         casadi = embedded_source(f, prefix="fowtfd_sched_sf_", real=real)
     src = ('/* fowtfd: the scheduled wind-estimating observer with its CUSUM (generated). */\n'
