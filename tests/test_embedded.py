@@ -57,7 +57,7 @@ def test_cortex_m4_replay_of_a_scheduled_turbulent_fault_run(tmp_path):
 @pytest.mark.slow
 def test_cortex_m4_reduced_scheduled_observer_fits_256k(tmp_path):
     """The study's scheduled observer on its whole 18-point grid, reduced to 32 states on one
-    basis (``states=32``): within 256 kB of flash and 64 kB of RAM (measured 242,664 B and
+    basis (``states=32``): within 256 kB of flash and 64 kB of RAM (measured 249,712 B and
     10,616 B), outputs bit-identical to the host's scalar float32 build on a 300 s class-B run
     in which line 1 parts at 220 s, and the break seen on the target."""
     from fowtfd.observer.embedded import RECORD_SCHED, scheduled_run
