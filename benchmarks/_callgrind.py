@@ -35,3 +35,18 @@ def self_instructions(out_file, patterns, calls: int) -> float | None:
         if any(p in line for p in patterns) and re.match(r"\s*[\d,]+ ", line):
             total += int(line.split()[0].replace(",", ""))
     return total / calls
+
+
+def build_and_measure(work, label: str, flags, sources, function: str, timed_steps: int,
+                      count: bool = True, calls: int = 2000) -> tuple[float, float | None]:
+    """Compile the harness ``sources`` with ``flags`` into ``work/bench_<label>``: its best of three
+    timings (the harness prints ns per step for ``timed_steps``) and, if ``count``, the
+    instructions per call of ``function`` (:func:`instructions_per_call`)."""
+    exe = work / f"bench_{label}"
+    subprocess.run(["gcc", "-std=c99", *flags, "-o", str(exe), *map(str, sources), "-lm"],
+                   check=True, cwd=work)
+    ns = min(float(subprocess.run([str(exe), str(timed_steps)], capture_output=True, text=True,
+                                  check=True).stdout.split()[0]) for _ in range(3))
+    instr = (instructions_per_call(exe, function, calls, work / f"cg_{label}.out")
+             if count else None)
+    return ns, instr

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from _callgrind import instructions_per_call
+from _callgrind import build_and_measure
 from fowtfd.cli import main as fowtfd_main
 
 HARNESS = r"""
@@ -65,13 +65,8 @@ def _codegen(out: Path, *extra) -> dict:
 
 
 def _measure(work: Path, label: str, flags, count: bool = True) -> dict:
-    exe = work / f"bench_{label}"
-    subprocess.run(["gcc", "-std=c99", *flags, "-o", str(exe), str(work / "bench.c"),
-                    str(work / "fowtfd_observer.c"), "-lm"], check=True, cwd=work)
-    ns = min(float(subprocess.run([str(exe), "100000"], capture_output=True, text=True,
-                                  check=True).stdout.split()[0]) for _ in range(3))
-    instr = (instructions_per_call(exe, "fowtfd_observer_step", 2000, work / f"cg_{label}.out")
-             if count else None)
+    ns, instr = build_and_measure(work, label, flags, (work / "bench.c", work / "fowtfd_observer.c"),
+                                  "fowtfd_observer_step", 100000, count)
     return {"flags": " ".join(flags), "ns_per_step": ns, "instructions_per_step": instr}
 
 

@@ -20,12 +20,11 @@ Prints one JSON object.  Run: ``.venv/bin/python benchmarks/bench_sched_observer
 import json
 import os
 import platform
-import subprocess
 import tempfile
 import time
 from pathlib import Path
 
-from _callgrind import instructions_per_call, self_instructions
+from _callgrind import build_and_measure, self_instructions
 from fowtfd.config import load_config
 from fowtfd.fd.cusum import CusumParams
 from fowtfd.observer.codegen_scheduled import generate_scheduled
@@ -85,13 +84,8 @@ def main():
         if not (d / "fowtfd_sched.c").exists():
             generate_scheduled(sobs, cus, d, float32=float32)
             (d / "bench.c").write_text(harness)
-        exe = d / f"bench_{label}"
-        subprocess.run(["gcc", "-std=c99", *flags, "-o", str(exe), str(d / "bench.c"),
-                        str(d / "fowtfd_sched.c"), "-lm"], check=True, cwd=d)
-        ns = min(float(subprocess.run([str(exe), "20000"], capture_output=True, text=True,
-                                      check=True).stdout.split()[0]) for _ in range(3))
-        instr = (instructions_per_call(exe, "fowtfd_sched_step", 2000, d / f"cg_{label}.out")
-                 if count else None)
+        ns, instr = build_and_measure(d, label, flags, (d / "bench.c", d / "fowtfd_sched.c"),
+                                      "fowtfd_sched_step", 20000, count)
         if instr is None:          # valgrind cannot run some -march=native instructions
             res[label] = {"ns_per_step": ns, "instructions_per_step": None,
                           "note": "timed only: callgrind cannot run this machine's AVX-512 "

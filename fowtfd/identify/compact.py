@@ -34,7 +34,7 @@ import numpy as np
 from ..errors import FowtfdError, InputError
 from .excitation import ExcitationModel, causal_delay, impulse_response
 from .radiation import (PairFit, RadiationModel, _balanced_truncation, _enforce_passivity_mimo,
-                        retardation_frf, significant_pairs)
+                        retardation_frf, significant_pairs, truncation)
 from .vectfit import passivity_grid, r2_complex, vector_fit, vector_fit_common
 
 __all__ = ["fit_radiation_compact", "fit_excitation_compact"]
@@ -87,8 +87,7 @@ def _reduce(Ag, Bg, Cg, dofs, entries, omega, K, target_r2, tries=3):
     for k in range(1, len(Ag) + 1):
         if s[k - 1] <= 1e-12 * s[0] or tries == 0:
             break
-        S = np.diag(s[:k] ** -0.5)
-        T, Ti = Lc @ Vt[:k].T @ S, S @ U[:, :k].T @ Lo.T
+        T, Ti = truncation(Lc, Lo, U, s, Vt, k)
         Ar, Br, Cr = Ti @ Ag @ T, Ti @ Bg, Cg @ T
         if np.any(np.linalg.eigvals(Ar).real >= 0):
             continue

@@ -211,19 +211,29 @@ def fit_radiation(db, *, target_r2: float = 0.99, max_order: int = 12,
                           fitted_states=n_fitted)
 
 
+def gramian_factor(W: np.ndarray) -> np.ndarray:
+    """``F`` with ``F F^T = W`` for a symmetric positive semidefinite ``W`` (eigen-decomposition,
+    negative rounding clipped)."""
+    w, V = np.linalg.eigh(0.5 * (W + W.T))
+    return V * np.sqrt(np.maximum(w, 0.0))
+
+
 def _balanced_truncation(A, B, C):
     """Square-root balanced realization (A stable): Gramian factors ``Lc``, ``Lo`` and the SVD
-    ``U s Vt`` of ``Lo^T Lc``; the order-k truncation is ``T = Lc Vt_k^T s_k^-1/2``,
-    ``Ti = s_k^-1/2 U_k^T Lo^T`` (``s`` the Hankel singular values)."""
+    ``U s Vt`` of ``Lo^T Lc`` (``s`` the Hankel singular values); :func:`truncation` gives the
+    order-k projection."""
     import scipy.linalg as sl
-
-    def factor(W):
-        w, V = np.linalg.eigh(0.5 * (W + W.T))
-        return V * np.sqrt(np.maximum(w, 0.0))
-    Lc = factor(sl.solve_continuous_lyapunov(A, -B @ B.T))
-    Lo = factor(sl.solve_continuous_lyapunov(A.T, -C.T @ C))
+    Lc = gramian_factor(sl.solve_continuous_lyapunov(A, -B @ B.T))
+    Lo = gramian_factor(sl.solve_continuous_lyapunov(A.T, -C.T @ C))
     U, s, Vt = np.linalg.svd(Lo.T @ Lc)
     return Lc, Lo, U, s, Vt
+
+
+def truncation(Lc, Lo, U, s, Vt, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """The order-``k`` balanced truncation of the square-root factors: ``T = Lc Vt_k^T s_k^-1/2``,
+    ``Ti = s_k^-1/2 U_k^T Lo^T`` (``x ~ T x_k``, ``x_k = Ti x``)."""
+    S = np.diag(s[:k] ** -0.5)
+    return Lc @ Vt[:k].T @ S, S @ U[:, :k].T @ Lo.T
 
 
 def _enforce_passivity_mimo(A, B, C, omega, max_iter: int = 20, data=None,
@@ -395,8 +405,7 @@ def _reduce_group(Ag, Bg, Cg, dofs, pairs, fits, omega, K, target_r2, keep):
     for k in range(1, len(rows)):
         if s[k - 1] <= 1e-12 * s[0]:
             break
-        S = np.diag(s[:k] ** -0.5)
-        T, Ti = Lc @ Vt[:k].T @ S, S @ U[:, :k].T @ Lo.T
+        T, Ti = truncation(Lc, Lo, U, s, Vt, k)
         Ar, Br, Cr = Ti @ Ag @ T, Ti @ Bg, Cg @ T
         if np.any(np.linalg.eigvals(Ar).real >= 0):
             continue

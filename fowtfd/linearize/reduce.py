@@ -68,7 +68,7 @@ def _split(A: np.ndarray, margin: float):
 
 def reduce_model(lin, states: int, *, tuning=None, margin: float = 1e-9):
     """``lin`` balanced-truncated to ``states`` states (module docstring)."""
-    from ..identify.radiation import _balanced_truncation
+    from ..identify.radiation import _balanced_truncation, truncation
     from ..observer import DEFAULT_TUNING
 
     tuning = tuning if tuning is not None else DEFAULT_TUNING
@@ -95,8 +95,7 @@ def reduce_model(lin, states: int, *, tuning=None, margin: float = 1e-9):
     Bn = Bt / gain
     Lc, Lo, U, s, Vt = _balanced_truncation(As, Bn[:k], Ct[:, :k])
     r = states - n_unstable
-    S = np.diag(s[:r] ** -0.5)
-    P, Pi = Lc @ Vt[:r].T @ S, S @ U[:, :r].T @ Lo.T   # x_s ~ P x_r, x_r = Pi x_s
+    P, Pi = truncation(Lc, Lo, U, s, Vt, r)             # x_s ~ P x_r, x_r = Pi x_s
     Ar = sl.block_diag(Pi @ As @ P, Au)
     Br = np.vstack([Pi @ Bn[:k], Bn[k:]]) * gain         # the columns' scales undone
     Cr = np.hstack([Ct[:, :k] @ P, Ct[:, k:]]) * sy[:, None]

@@ -28,18 +28,12 @@ import numpy as np
 import scipy.linalg as sl
 
 from ..errors import InputError
+from ..identify.radiation import gramian_factor, truncation
 
 __all__ = ["common_basis", "N_KEPT"]
 
 #: structural states (13) and the wind state, kept exactly
 N_KEPT = 14
-
-
-def _factor(G: np.ndarray) -> np.ndarray:
-    """``F`` with ``F F^T = G`` for a symmetric positive semidefinite ``G`` (eigen-decomposition,
-    negative rounding clipped)."""
-    e, V = np.linalg.eigh(0.5 * (G + G.T))
-    return V * np.sqrt(np.maximum(e, 0.0))
 
 
 def common_basis(points: list, states: int, blocks: dict, gains: list) -> dict:
@@ -64,14 +58,13 @@ def common_basis(points: list, states: int, blocks: dict, gains: list) -> dict:
         Wc = sl.solve_discrete_lyapunov(Ao, Bn @ Bn.T)
         P += Wc[h, h]
         Q += Wo[h, h]
-    Lc, Lo = _factor(P), _factor(Q)
+    Lc, Lo = gramian_factor(P), gramian_factor(Q)
     U, s, Vt = np.linalg.svd(Lo.T @ Lc)
     r = states - N_KEPT
     if not s[r - 1] > 0:
         raise InputError("scheduled observer states", states,
                          f"at most {N_KEPT + int(np.sum(s > 0))} (the rank of the Gramians)")
-    S = np.diag(s[:r] ** -0.5)
-    Th, Wh = Lc @ Vt[:r].T @ S, S @ U[:, :r].T @ Lo.T
+    Th, Wh = truncation(Lc, Lo, U, s, Vt, r)
     T, W = np.zeros((n, states)), np.zeros((states, n))
     T[:h.start, :h.start] = W[:h.start, :h.start] = np.eye(h.start)
     T[h, h.start:states - 1], W[h.start:states - 1, h] = Th, Wh
