@@ -197,6 +197,18 @@ class ControllerConfig:
     floating_feedback_lowpass_rad_s: float = 0.213
     floating_feedback_lowpass_damping: float = 1.0
     floating_feedback_highpass_rad_s: float = 0.01042
+    # ROSCO's tower-top notch filters on the floating feedback's signal (F_TwrTopNotch_Ind of
+    # F_NotchFreqs, F_NotchBetaNum, F_NotchBetaDen); empty: none
+    floating_feedback_notch_rad_s: tuple[float, ...] = ()
+    floating_feedback_notch_beta_num: tuple[float, ...] = ()
+    floating_feedback_notch_beta_den: tuple[float, ...] = ()
+    # ROSCO's set-point smoother (SS_Mode = 1); off (the default, the paper's controller): no state.
+    # Its numbers, used only with it on, default to IEA-15-240-RWT-UMaineSemi_DISCON.IN's
+    # SS_VSGain, SS_PCGain and F_SSCornerFreq
+    setpoint_smoothing: bool = False
+    setpoint_smoother_torque_gain: float = 1.0
+    setpoint_smoother_pitch_gain: float = 0.001
+    setpoint_smoother_corner_rad_s: float = 0.6283
 
     def __post_init__(self):
         _check("controller.rated_power_W", self.rated_power_W, 0.0, lo_open=True)
@@ -250,6 +262,29 @@ class ControllerConfig:
                self.floating_feedback_lowpass_damping, 0.0, 10.0, lo_open=True)
         _check("controller.floating_feedback_highpass_rad_s",
                self.floating_feedback_highpass_rad_s, 0.0, 100.0)
+        notch = ("floating_feedback_notch_rad_s", "floating_feedback_notch_beta_num",
+                 "floating_feedback_notch_beta_den")
+        for name in notch:
+            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+        if len({len(getattr(self, name)) for name in notch}) != 1:
+            raise InputError("controller.floating_feedback_notch_beta_num",
+                             self.floating_feedback_notch_beta_num, "as many numerator and "
+                             "denominator dampings as floating_feedback_notch_rad_s frequencies")
+        for v in self.floating_feedback_notch_rad_s:
+            _check("controller.floating_feedback_notch_rad_s", v, 0.0, 1000.0, lo_open=True)
+        for v in self.floating_feedback_notch_beta_num:
+            _check("controller.floating_feedback_notch_beta_num", v, 0.0, 10.0)
+        for v in self.floating_feedback_notch_beta_den:
+            _check("controller.floating_feedback_notch_beta_den", v, 0.0, 10.0, lo_open=True)
+        if not isinstance(self.setpoint_smoothing, bool):
+            raise InputError("controller.setpoint_smoothing", self.setpoint_smoothing,
+                             "true or false")
+        _check("controller.setpoint_smoother_torque_gain", self.setpoint_smoother_torque_gain,
+               0.0, 100.0)
+        _check("controller.setpoint_smoother_pitch_gain", self.setpoint_smoother_pitch_gain,
+               0.0, 100.0)
+        _check("controller.setpoint_smoother_corner_rad_s", self.setpoint_smoother_corner_rad_s,
+               0.0, 100.0, lo_open=True)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -1,6 +1,7 @@
 """ServoDyn + ROSCO's ``DISCON.IN`` (and the ROSCO tuning ``.yaml`` beside it) as fowtfd's baseline
 controller, for :func:`fowtfd.importers.openfast.import_openfast`: the torque law, the
-gain-scheduled pitch PI, the minimum-pitch schedule, the floating feedback (``Fl_Mode = 2``);
+gain-scheduled pitch PI, the minimum-pitch schedule, the floating feedback (``Fl_Mode = 2``, with
+its tower-top notches), the set-point smoother (``SS_Mode = 1``);
 what fowtfd's controller has no counterpart for is warned with its file and key.  ``t`` is the
 importer's annotated TOML writer (``t.set(section, key, value, source)``)."""
 
@@ -104,8 +105,8 @@ def controller(main: DeckFile, gb: float, pitch_grid: np.ndarray, t, files: dict
         t.set(c, "pitch_damping_ratio", ze, f"{src} controller_params.zeta_pc")
     _min_pitch_schedule(dc, pmin, t)
     _floating_feedback(dc, t, warnings)
-    for key, ok, what in (("SS_Mode", 0, "set-point smoothing"),
-                          ("IPC_ControlMode", 0, "individual pitch control"),
+    _setpoint_smoother(dc, t)
+    for key, ok, what in (("IPC_ControlMode", 0, "individual pitch control"),
                           ("Y_ControlMode", 0, "yaw control"),
                           ("PA_Mode", 0, "pitch actuator model"),
                           ("Flp_Mode", 0, "flap control")):
@@ -152,9 +153,49 @@ def _floating_feedback(dc: DeckFile, t, warnings: list) -> None:
     t.set(c, "floating_feedback_lowpass_damping", float(corner[1]), f"{dcn} F_FlCornerFreq(2)")
     t.set(c, "floating_feedback_highpass_rad_s", dc.number("F_FlHighPassFreq", lo=0.0),
           f"{dcn} F_FlHighPassFreq")
-    if int(dc.number("F_NumNotchFilts", 0)) > 0 and int(dc.number("F_TwrTopNotch_N", 0)) > 0:
-        warnings.append(f"{dc.where('F_TwrTopNotch_N')}: the tower-top notch filters of the "
-                        "floating feedback are left out (the rigid tower has no mode to notch)")
+    _tower_top_notches(dc, t)
+
+
+def _tower_top_notches(dc: DeckFile, t) -> None:
+    """ROSCO's notch filters on the floating feedback's signal (``F_TwrTopNotch_Ind`` into
+    ``F_NotchFreqs``, ``F_NotchBetaNum``, ``F_NotchBetaDen``)."""
+    c, dcn = "controller", dc.path.name
+    n_all, n = int(dc.number("F_NumNotchFilts", 0)), int(dc.number("F_TwrTopNotch_N", 0))
+    if n_all <= 0 or n <= 0:
+        return
+    ind = np.atleast_1d(np.asarray(dc["F_TwrTopNotch_Ind"], int))
+    if len(ind) != n or ind.min() < 1 or ind.max() > n_all:
+        raise InputError(dc.where("F_TwrTopNotch_Ind"), ind.tolist(), f"F_TwrTopNotch_N = {n} "
+                         f"indices in 1..F_NumNotchFilts = {n_all}")
+    cols = {}
+    for key in ("F_NotchFreqs", "F_NotchBetaNum", "F_NotchBetaDen"):
+        v = np.atleast_1d(np.asarray(dc[key], float))
+        if len(v) != n_all:
+            raise InputError(dc.where(key), v.tolist(), f"F_NumNotchFilts = {n_all} values")
+        cols[key] = v[ind - 1].tolist()
+    why = ("(on the low- and high-passed nacelle pitch acceleration, before ROSCO integrates it; "
+           "linear, so on fowtfd's filtered pitch rate)")
+    t.set(c, "floating_feedback_notch_rad_s", cols["F_NotchFreqs"],
+          f"{dcn} F_NotchFreqs(F_TwrTopNotch_Ind) {why}")
+    t.set(c, "floating_feedback_notch_beta_num", cols["F_NotchBetaNum"],
+          f"{dcn} F_NotchBetaNum(F_TwrTopNotch_Ind)")
+    t.set(c, "floating_feedback_notch_beta_den", cols["F_NotchBetaDen"],
+          f"{dcn} F_NotchBetaDen(F_TwrTopNotch_Ind)")
+
+
+def _setpoint_smoother(dc: DeckFile, t) -> None:
+    """ROSCO's set-point smoother (``SS_Mode``, ``SS_VSGain``, ``SS_PCGain``, ``F_SSCornerFreq``)."""
+    c, dcn = "controller", dc.path.name
+    mode = int(dc.number("SS_Mode", 0))
+    if mode not in (0, 1):
+        raise InputError(dc.where("SS_Mode"), mode, "0 or 1 (ROSCO's set-point smoother off, on)")
+    t.set(c, "setpoint_smoothing", mode == 1, f"{dcn} SS_Mode = {mode}")
+    if mode == 0:
+        return
+    t.set(c, "setpoint_smoother_torque_gain", dc.number("SS_VSGain", lo=0.0), f"{dcn} SS_VSGain")
+    t.set(c, "setpoint_smoother_pitch_gain", dc.number("SS_PCGain", lo=0.0), f"{dcn} SS_PCGain")
+    t.set(c, "setpoint_smoother_corner_rad_s", dc.number("F_SSCornerFreq", lo=1e-9),
+          f"{dcn} F_SSCornerFreq (first-order low-pass of the speed-reference shift)")
 
 
 def _min_pitch_schedule(dc: DeckFile, pmin: float, t) -> None:

@@ -5,8 +5,8 @@ torque are inputs: what :mod:`fowtfd.linearize` differentiates) and the **closed
 baseline controller's states appended: what :mod:`fowtfd.models.simulate` integrates).
 
 States (the paper's order, eq. ssmodel): ``x = [Omega, xi' (6), xi (6)]`` plus, closed loop, the
-controller's ``[Omega_f, Omega_f', x_i, x_q, U_f]`` (and, with the floating feedback, its three
-filter states).  ``xi = [surge, sway, heave, roll, pitch, yaw]``
+controller's ``[Omega_f, Omega_f', x_i, x_q, U_f]`` (and its optional states: the floating
+feedback's filters, the set-point smoother's shift).  ``xi = [surge, sway, heave, roll, pitch, yaw]``
 (OpenFAST frame; angles are Tait-Bryan, :mod:`.kinematics`).
 
 Inputs ``u``: open loop ``[blade_pitch (rad), wind_speed (m/s), generator_torque (N m, high-speed
@@ -61,7 +61,7 @@ from .kinematics import angular_velocity, point_velocity, rotation_matrix
 from .mooring.system import line_set, mooring_loads
 from .platform import MassBudget, additional_loads, buoyancy_load, gravity_load, mass_budget
 from .rotor.aero import aero_loads, hub_relative_wind
-from .rotor.controller import FLOATING_STATES, controller_ode
+from .rotor.controller import controller_ode, optional_states
 from .rotor.operating import rotor_model
 
 __all__ = ["DOFS", "STRUCTURAL_STATES", "CONTROLLER_STATES", "OPEN_LOOP_INPUTS", "FowtModel",
@@ -261,7 +261,7 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     tau = config.drivetrain.gearbox_ratio
 
     nxs = len(STRUCTURAL_STATES)
-    ctrl_states = CONTROLLER_STATES + (FLOATING_STATES if design.floating_feedback else ())
+    ctrl_states = CONTROLLER_STATES + optional_states(design)
     nx = nxs + (len(ctrl_states) if closed_loop else 0)
     # everything but the mooring is SX (tight generated code); the mooring's implicit catenary is
     # an MX Function, composed below

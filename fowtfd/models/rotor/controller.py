@@ -5,8 +5,9 @@ measured rotor speed (``Omega_f'' = w^2 (Omega - Omega_f) - 2 zeta w Omega_f'``)
 integrator ``x_i`` [rad], the torque integrator ``x_q`` [N m] and the first-order filtered wind
 speed ``U_f' = (U - U_f) / T_w`` of the minimum-pitch schedule (``T_w`` 12.5 s, two rotor periods
 at rated: the DTU controller's constant 36; it filters the hub wind HAWC2 hands its controller,
-here the rotor-effective wind).  Outputs: collective pitch command and generator torque
-(high-speed shaft).
+here the rotor-effective wind); then the optional ones (:func:`optional_states`: the floating
+feedback's filters, the set-point smoother).  Outputs: collective pitch command and generator
+torque (high-speed shaft).
 
 Torque (low-speed shaft, on the filtered speed).  The upper torque curve
 
@@ -54,6 +55,36 @@ nacelle's on a rigid tower) is filtered, with three more states ``[y_l, y_l', h]
 blades to feather, countering the speed loop's negative damping of the platform).  The steady state
 of the three is zero.
 
+Tower-top notch filters (ROSCO's ``F_TwrTopNotch_N``; only with the floating feedback).  ROSCO
+notches the low- and high-passed angular acceleration before it integrates it,
+``N(s) = (s^2 + 2 b_n w s + w^2) / (s^2 + 2 b_d w s + w^2)`` (``F_NotchFreqs``, ``F_NotchBetaNum``,
+``F_NotchBetaDen``), to keep the tower's first fore-aft mode out of the pitch command.  The rigid
+tower has no such mode, but the filter's phase at the platform and wave frequencies is the deck's
+(1.7 deg of lag at 0.2 rad/s, 9.3 deg at 1 rad/s for the IEA 15 MW deck's 3.355 rad/s notch), so it is
+kept: per notch two states ``[z, z']``, ``z'' = v - 2 b_d w z' - w^2 z``, output
+``v + 2 (b_n - b_d) w z'`` (``N = 1 + 2 (b_n - b_d) w s / (s^2 + 2 b_d w s + w^2)``), cascaded on
+``v = y_l - h``.  Their steady state is zero.
+
+Set-point smoothing (ROSCO's ``SS_Mode = 1``, optional).  ROSCO shifts the torque and pitch
+controllers' speed references apart so that the two do not act at once near rated:
+
+.. math::  \Delta\Omega = \Omega_r\Big(\frac{\theta - \theta_{min}}{0.524}\,g_{vs}
+    - \frac{P_r - P}{P_r}\,g_{pc}\Big), \qquad
+    \dot s = w_{ss}\,(\Delta\Omega - s)
+
+(``SS_VSGain``, ``SS_PCGain``, ``F_SSCornerFreq``; ``theta`` the pitch in use, ``theta_min`` the
+minimum-pitch schedule, ``P = eta Q Omega`` the electrical power on the measured speed, ``P_r`` its
+rating; 0.524 rad is ROSCO's 30 deg normalisation).  With the pitch above its minimum ``s > 0``
+lowers the torque controller's reference by ``s``: here the region-2/2.5 curve is evaluated at
+``Omega + s`` (``K (Omega + s)^2``, ``Q_r + k (Omega + s - Omega_r)``; a reference lowered by ``s``
+seen from the speed), capped at ``Q_r``, so that the torque stays at rated when the speed dips with
+the pitch active.  With the power below rated ``s < 0`` raises the pitch controller's reference to
+``Omega_r - min(s, 0)`` (``e = Omega_f - Omega_r + min(s, 0)``), so that the pitch stays at its minimum while the torque is
+below rated.  One state ``s`` [rad/s, low-speed shaft]; in steady state ``s = Delta Omega``: above
+rated ``theta > theta_min`` and ``P = P_r``, so ``s > 0`` and the torque is at rated anyway; below
+rated ``theta = theta_min`` and ``s <= 0`` with the pitch at its minimum anyway: the smoother moves
+no steady operating point.
+
 ``K_p`` is clipped at zero where the rotor's aerodynamic damping alone exceeds ``2 zeta w_n J``
 (high winds; the loop is then more damped than asked).  ``w_n`` and ``zeta`` are the tuning
 parameters; for a floating turbine ``w_n`` must lie below the platform-pitch frequency (Larsen &
@@ -68,8 +99,8 @@ import casadi as ca
 import numpy as np
 
 __all__ = ["ControllerDesign", "torque_upper", "torque_law", "pitch_gains", "min_pitch",
-           "controller_ode",
-           "controller_steady_state", "N_STATES", "FLOATING_STATES", "n_states", "floating_gain"]
+           "controller_ode", "controller_steady_state", "N_STATES", "FLOATING_STATES",
+           "SMOOTHER_STATES", "optional_states", "n_states", "floating_gain", "setpoint_shift"]
 
 #: Number of controller states: filtered speed, its rate, pitch integrator, torque integrator,
 #: filtered wind speed (for the minimum-pitch schedule); the floating feedback adds three
@@ -77,6 +108,10 @@ __all__ = ["ControllerDesign", "torque_upper", "torque_law", "pitch_gains", "min
 N_STATES = 5
 #: The floating feedback's filter states: low-passed pitch rate, its rate, its high-pass's low part.
 FLOATING_STATES = ("floating_lowpass", "floating_lowpass_rate", "floating_highpass_state")
+#: The set-point smoother's state: the low-passed speed-reference shift [rad/s].
+SMOOTHER_STATES = ("setpoint_shift_filtered",)
+#: ROSCO's normalisation of the pitch above its minimum in the smoother (30 deg, ``0.524`` rad).
+SMOOTHER_PITCH_NORM_RAD = 0.524
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -111,15 +146,43 @@ class ControllerDesign:
     floating_lowpass_rad_s: float = 0.213
     floating_lowpass_damping: float = 1.0
     floating_highpass_rad_s: float = 0.01042
+    floating_notch_rad_s: tuple[float, ...] = ()         # tower-top notches of the feedback ...
+    floating_notch_beta_num: tuple[float, ...] = ()      # ... their numerator and ...
+    floating_notch_beta_den: tuple[float, ...] = ()      # ... denominator damping
+    setpoint_smoothing: bool = False      # ROSCO's SS_Mode = 1 (off: no state, no shift)
+    smoother_torque_gain: float = 1.0     # SS_VSGain
+    smoother_pitch_gain: float = 0.001    # SS_PCGain
+    smoother_corner_rad_s: float = 0.6283  # F_SSCornerFreq
 
     @property
     def floating_feedback(self) -> bool:
         return len(self.floating_gain_s) > 0
 
 
+def optional_states(d: ControllerDesign) -> tuple[str, ...]:
+    """Names of the controller states after the :data:`N_STATES` base ones, in their order: the
+    floating feedback's filters and notches (with it on), then the set-point smoother (with it on)."""
+    names = ()
+    if d.floating_feedback:
+        names = FLOATING_STATES + tuple(f"floating_notch_{k + 1}{r}"
+                                        for k in range(len(d.floating_notch_rad_s))
+                                        for r in ("", "_rate"))
+    return names + (SMOOTHER_STATES if d.setpoint_smoothing else ())
+
+
 def n_states(d: ControllerDesign) -> int:
-    """Number of controller states of ``d`` (5, or 8 with the floating feedback)."""
-    return N_STATES + (len(FLOATING_STATES) if d.floating_feedback else 0)
+    """Number of controller states of ``d`` (5, plus 3 and 2 per notch with the floating feedback,
+    plus 1 with the set-point smoother)."""
+    return N_STATES + len(optional_states(d))
+
+
+def setpoint_shift(d: ControllerDesign, pitch, pitch_min, torque_lss, omega):
+    """The set-point smoother's unfiltered speed-reference shift ``Delta Omega`` [rad/s, low-speed
+    shaft] at the pitch in use, the minimum pitch, the torque and the measured speed (the module
+    docstring; ``P / P_r = Q Omega / P_mech,r``: the generator efficiency cancels)."""
+    return d.omega_rated_rad_s * (
+        (pitch - pitch_min) / SMOOTHER_PITCH_NORM_RAD * d.smoother_torque_gain
+        - (1.0 - torque_lss * omega / d.rated_mech_power_W) * d.smoother_pitch_gain)
 
 
 def floating_gain(d: ControllerDesign, wind):
@@ -142,23 +205,27 @@ def min_pitch(d: ControllerDesign, wind):
     return table(u)
 
 
-def torque_upper(d: ControllerDesign, omega):
+def torque_upper(d: ControllerDesign, omega, shift=None):
     """Upper torque curve ``Q_up`` on the low-speed shaft [N m] at (filtered) speed ``omega``.
 
     Written with an explicit switch at rated speed: at and above it the above-rated law (constant
     power or torque), below it ``max(min(K Omega^2, Q_r), ramp)``.  Both give ``Q_r`` at rated
     speed, and the derivative there is the above-rated law's (``min``/``max`` of three equal
-    branches would leave it to chance)."""
+    branches would leave it to chance).  ``shift`` (>= 0, the set-point smoother's): the
+    below-rated curve is evaluated at ``omega + shift`` and capped at ``Q_r``."""
     above = d.rated_mech_power_W / omega if d.constant_power else d.rated_torque_Nm
     slope = d.ramp_slope_Nm_s or d.torque_kp_Nm_s
-    below = ca.fmax(ca.fmin(d.optimal_gain_Nm_s2 * omega**2, d.rated_torque_Nm),
-                    d.rated_torque_Nm + slope * (omega - d.omega_rated_rad_s))
+    om = omega if shift is None else omega + shift
+    below = ca.fmax(ca.fmin(d.optimal_gain_Nm_s2 * om**2, d.rated_torque_Nm),
+                    d.rated_torque_Nm + slope * (om - d.omega_rated_rad_s))
+    if shift is not None:
+        below = ca.fmin(below, d.rated_torque_Nm)
     return ca.if_else(omega >= d.omega_rated_rad_s, above, below)
 
 
-def torque_law(d: ControllerDesign, omega, x_q):
+def torque_law(d: ControllerDesign, omega, x_q, shift=None):
     """Generator torque on the low-speed shaft [N m] and whether it sits at a limit."""
-    up = torque_upper(d, omega)
+    up = torque_upper(d, omega, shift)
     raw = x_q + d.torque_kp_Nm_s * (omega - d.omega_min_rad_s)
     return ca.fmin(ca.fmax(raw, 0.0), up), raw >= up, raw <= 0.0
 
@@ -183,27 +250,41 @@ def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitc
     th_min = min_pitch(d, u_f)
     e = om_f - d.omega_rated_rad_s
     e_min = om_f - d.omega_min_rad_s
-    q_lss, at_up, at_zero = torque_law(d, om_f, x_q)
+    shift = None
+    if d.setpoint_smoothing:
+        s_f = x_c[n_states(d) - 1]
+        shift = ca.fmax(s_f, 0.0)           # lowers the torque controller's reference
+        e = e + ca.fmin(s_f, 0.0)           # raises the pitch controller's
+    q_lss, at_up, at_zero = torque_law(d, om_f, x_q, shift)
     q_frozen = ca.logic_or(ca.logic_and(at_up, e_min > 0), ca.logic_and(at_zero, e_min < 0))
     kp, ki = pitch_gains(d, x_i)
     frozen = ca.logic_or(ca.logic_and(x_i <= th_min, e < 0),
                          ca.logic_and(x_i >= d.pitch_max_rad, e > 0))
-    command, dx_fl = x_i + kp * e, []
+    command, dx_opt = x_i + kp * e, []
     if d.floating_feedback:
         if platform_pitch_rate is None:
             raise ValueError("the floating feedback needs the platform pitch rate")
         y, yd, h = x_c[5], x_c[6], x_c[7]
         wl, zl, wh = d.floating_lowpass_rad_s, d.floating_lowpass_damping, d.floating_highpass_rad_s
-        dx_fl = [yd, wl**2 * (platform_pitch_rate - y) - 2 * zl * wl * yd, wh * (y - h)]
-        command = command + floating_gain(d, u_f) * (y - h)     # after the PI, before the limits
+        dx_opt = [yd, wl**2 * (platform_pitch_rate - y) - 2 * zl * wl * yd, wh * (y - h)]
+        v = y - h
+        for k, (wn, bn, bd) in enumerate(zip(d.floating_notch_rad_s, d.floating_notch_beta_num,
+                                             d.floating_notch_beta_den)):
+            z, zd = x_c[8 + 2 * k], x_c[9 + 2 * k]
+            dx_opt += [zd, v - 2 * bd * wn * zd - wn**2 * z]
+            v = v + 2 * (bn - bd) * wn * zd
+        command = command + floating_gain(d, u_f) * v      # after the PI, before the limits
     pitch = ca.fmin(ca.fmax(command, th_min), d.pitch_max_rad)
+    if d.setpoint_smoothing:
+        target = setpoint_shift(d, pitch, th_min, q_lss, omega_measured)
+        dx_opt.append(d.smoother_corner_rad_s * (target - s_f))
     # the integrator is kept at or above the schedule (which rises with the filtered wind), as an
     # integrator clamped to [theta_min, theta_max] would be: pulled up with a 1 s time constant
     pull_up = ca.fmax(th_min - x_i, 0.0) / 1.0
     dx = ca.vertcat(om_f_dot, wf**2 * (omega_measured - om_f) - 2 * zf * wf * om_f_dot,
                     ca.if_else(frozen, 0.0, ki * e) + pull_up,
                     ca.if_else(q_frozen, 0.0, d.torque_ki_Nm * e_min),
-                    (wind - u_f) / d.wind_filter_s, *dx_fl)
+                    (wind - u_f) / d.wind_filter_s, *dx_opt)
     return dx, pitch, q_lss / d.gearbox_ratio
 
 
@@ -214,9 +295,14 @@ def controller_steady_state(d: ControllerDesign, omega_rad_s: float, pitch_rad: 
     At minimum speed the torque integrator is where the PI's output equals the steady torque.
     Above minimum speed the upper limit binds, and the frozen integrator rests beyond it (by 1 %
     of rated torque), as after a wind-up, so that the torque follows the upper curve and its
-    derivatives are those of that curve (not of the PI's proportional part)."""
+    derivatives are those of that curve (not of the PI's proportional part).  The feedback's filters
+    rest at zero, the set-point smoother's state at the shift of the operating point."""
     x_q = torque_lss_Nm - d.torque_kp_Nm_s * (omega_rad_s - d.omega_min_rad_s)
     if omega_rad_s > d.omega_min_rad_s * (1 + 1e-9):
         x_q += 0.01 * d.rated_torque_Nm
     x = [omega_rad_s, 0.0, pitch_rad, x_q, wind_m_s]
-    return np.array(x + [0.0] * (n_states(d) - N_STATES))
+    x += [0.0] * (n_states(d) - N_STATES)
+    if d.setpoint_smoothing:      # the filter at rest on the shift of this operating point
+        x[-1] = float(setpoint_shift(d, pitch_rad, float(min_pitch(d, wind_m_s)), torque_lss_Nm,
+                                     omega_rad_s))
+    return np.array(x)

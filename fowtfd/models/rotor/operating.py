@@ -224,7 +224,14 @@ def rotor_model(config: Config) -> RotorModel:
         floating_gain_s=c.floating_feedback_gain_s, floating_wind_m_s=c.floating_feedback_wind_m_s,
         floating_lowpass_rad_s=c.floating_feedback_lowpass_rad_s,
         floating_lowpass_damping=c.floating_feedback_lowpass_damping,
-        floating_highpass_rad_s=c.floating_feedback_highpass_rad_s)
+        floating_highpass_rad_s=c.floating_feedback_highpass_rad_s,
+        floating_notch_rad_s=c.floating_feedback_notch_rad_s,
+        floating_notch_beta_num=c.floating_feedback_notch_beta_num,
+        floating_notch_beta_den=c.floating_feedback_notch_beta_den,
+        setpoint_smoothing=c.setpoint_smoothing,
+        smoother_torque_gain=c.setpoint_smoother_torque_gain,
+        smoother_pitch_gain=c.setpoint_smoother_pitch_gain,
+        smoother_corner_rad_s=c.setpoint_smoother_corner_rad_s)
     d = _min_pitch_schedule(aero, d, c)
     steady = steady_function(aero, d)
     winds = np.linspace(c.cut_in_wind_m_s, c.cut_out_wind_m_s, 43)
