@@ -109,8 +109,9 @@ def test_toml_round_trip_against_the_deck(imported, cfg):
     assert c.rated_rotor_speed_rpm == pytest.approx(0.79168 * 30 / math.pi)
     assert c.min_rotor_speed_rpm == pytest.approx(0.5236 * 30 / math.pi)
     assert c.min_pitch_table_deg[-1] == pytest.approx(math.degrees(0.301))
-    assert c.setpoint_smoothing is True and (c.setpoint_smoother_torque_gain,
-            c.setpoint_smoother_pitch_gain, c.setpoint_smoother_corner_rad_s) == (1.0, 0.001, 0.6283)
+    assert c.setpoint_smoothing is True
+    assert (c.setpoint_smoother_torque_gain, c.setpoint_smoother_pitch_gain,
+            c.setpoint_smoother_corner_rad_s) == (1.0, 0.001, 0.6283)
     assert (c.floating_feedback_notch_rad_s, c.floating_feedback_notch_beta_num,
             c.floating_feedback_notch_beta_den) == ((3.355,), (0.0,), (0.25,))
     assert data["drivetrain"]["gearbox_ratio"] == 1.0
@@ -560,6 +561,41 @@ def test_a_floating_feedback_mode_not_implemented_is_warned_and_off(tmp_path):
     s = _import(fst, tmp_path / "cfg")
     assert any("Fl_Mode = 1" in w and "left out" in w for w in s["warnings"])
     assert load_config(tmp_path / "cfg" / "fowtfd.toml").controller.floating_feedback_gain_s == ()
+
+
+@pytest.mark.parametrize("changes, match", [
+    ({"setpoint_smoother_corner_rad_s": 0.0}, "setpoint_smoother_corner_rad_s"),
+    ({"setpoint_smoother_torque_gain": -1.0}, "setpoint_smoother_torque_gain"),
+    ({"setpoint_smoother_pitch_gain": float("nan")}, "setpoint_smoother_pitch_gain"),
+    ({"setpoint_smoothing": 1}, "setpoint_smoothing"),
+    ({"floating_feedback_notch_beta_den": (0.25, 0.1)}, "floating_feedback_notch_beta_num"),
+    ({"floating_feedback_notch_rad_s": (-3.0,)}, "floating_feedback_notch_rad_s"),
+])
+def test_smoother_and_notch_settings_out_of_range(cfg, changes, match):
+    with pytest.raises(InputError, match=match):
+        dataclasses.replace(cfg.controller, **changes)
+
+
+@pytest.mark.parametrize("old, new, match", [
+    ("1                   ! SS_Mode", "2                   ! SS_Mode", "SS_Mode"),
+    ("1                   ! F_TwrTopNotch_Ind", "2                   ! F_TwrTopNotch_Ind",
+     "F_TwrTopNotch_Ind"),
+])
+def test_bad_smoother_or_notch_in_discon_names_its_key(tmp_path, old, new, match):
+    from fowtfd.importers import rosco
+    from fowtfd.importers.deck import read_discon
+
+    discon = _copy_deck(tmp_path).parent / "IEA-15-240-RWT-UMaineSemi_DISCON.IN"
+    _edit(discon, old, new)
+
+    class Sink:
+        def set(self, *args):
+            pass
+
+    with pytest.raises(InputError, match=match):
+        dc = read_discon(discon)
+        rosco._setpoint_smoother(dc, Sink())
+        rosco._tower_top_notches(dc, Sink())
 
 
 def test_missing_file_names_the_key_and_line_and_writes_nothing(tmp_path):

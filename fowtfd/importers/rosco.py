@@ -184,7 +184,7 @@ def _tower_top_notches(dc: DeckFile, t) -> None:
 
 
 def _setpoint_smoother(dc: DeckFile, t) -> None:
-    """ROSCO's set-point smoother (``SS_Mode``, ``SS_VSGain``, ``SS_PCGain``, ``F_SSCornerFreq``)."""
+    """ROSCO's set-point smoother: ``SS_Mode``, ``SS_VSGain``, ``SS_PCGain``, ``F_SSCornerFreq``."""
     c, dcn = "controller", dc.path.name
     mode = int(dc.number("SS_Mode", 0))
     if mode not in (0, 1):

@@ -6,7 +6,8 @@ baseline controller's states appended: what :mod:`fowtfd.models.simulate` integr
 
 States (the paper's order, eq. ssmodel): ``x = [Omega, xi' (6), xi (6)]`` plus, closed loop, the
 controller's ``[Omega_f, Omega_f', x_i, x_q, U_f]`` (and its optional states: the floating
-feedback's filters, the set-point smoother's shift).  ``xi = [surge, sway, heave, roll, pitch, yaw]``
+feedback's filters, the set-point smoother's shift).
+``xi = [surge, sway, heave, roll, pitch, yaw]``
 (OpenFAST frame; angles are Tait-Bryan, :mod:`.kinematics`).
 
 Inputs ``u``: open loop ``[blade_pitch (rad), wind_speed (m/s), generator_torque (N m, high-speed

@@ -60,8 +60,8 @@ notches the low- and high-passed angular acceleration before it integrates it,
 ``N(s) = (s^2 + 2 b_n w s + w^2) / (s^2 + 2 b_d w s + w^2)`` (``F_NotchFreqs``, ``F_NotchBetaNum``,
 ``F_NotchBetaDen``), to keep the tower's first fore-aft mode out of the pitch command.  The rigid
 tower has no such mode, but the filter's phase at the platform and wave frequencies is the deck's
-(1.7 deg of lag at 0.2 rad/s, 9.3 deg at 1 rad/s for the IEA 15 MW deck's 3.355 rad/s notch), so it is
-kept: per notch two states ``[z, z']``, ``z'' = v - 2 b_d w z' - w^2 z``, output
+(1.7 deg of lag at 0.2 rad/s, 9.3 deg at 1 rad/s for the IEA 15 MW deck's 3.355 rad/s notch),
+so it is kept: per notch two states ``[z, z']``, ``z'' = v - 2 b_d w z' - w^2 z``, output
 ``v + 2 (b_n - b_d) w z'`` (``N = 1 + 2 (b_n - b_d) w s / (s^2 + 2 b_d w s + w^2)``), cascaded on
 ``v = y_l - h``.  Their steady state is zero.
 
@@ -79,8 +79,8 @@ lowers the torque controller's reference by ``s``: here the region-2/2.5 curve i
 ``Omega + s`` (``K (Omega + s)^2``, ``Q_r + k (Omega + s - Omega_r)``; a reference lowered by ``s``
 seen from the speed), capped at ``Q_r``, so that the torque stays at rated when the speed dips with
 the pitch active.  With the power below rated ``s < 0`` raises the pitch controller's reference to
-``Omega_r - min(s, 0)`` (``e = Omega_f - Omega_r + min(s, 0)``), so that the pitch stays at its minimum while the torque is
-below rated.  One state ``s`` [rad/s, low-speed shaft]; in steady state ``s = Delta Omega``: above
+``Omega_r - min(s, 0)`` (``e = Omega_f - Omega_r + min(s, 0)``), so that the pitch stays at its
+minimum while the torque is below rated.  One state ``s`` [rad/s, low-speed shaft]; in steady state ``s = Delta Omega``: above
 rated ``theta > theta_min`` and ``P = P_r``, so ``s > 0`` and the torque is at rated anyway; below
 rated ``theta = theta_min`` and ``s <= 0`` with the pitch at its minimum anyway: the smoother moves
 no steady operating point.
@@ -161,7 +161,8 @@ class ControllerDesign:
 
 def optional_states(d: ControllerDesign) -> tuple[str, ...]:
     """Names of the controller states after the :data:`N_STATES` base ones, in their order: the
-    floating feedback's filters and notches (with it on), then the set-point smoother (with it on)."""
+    floating feedback's filters and notches (with it on), then the set-point smoother (with it
+    on)."""
     names = ()
     if d.floating_feedback:
         names = FLOATING_STATES + tuple(f"floating_notch_{k + 1}{r}"

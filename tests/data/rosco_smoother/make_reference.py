@@ -4,8 +4,8 @@
 
 fowtfd's plant (the imported IEA 15 MW / VolturnUS-S, set-point smoother on) runs a 9 -> 13 -> 9 m/s
 ramp; its rotor speed, generator torque and power, pitch and wind are handed, step by step, to
-ROSCO's ``DISCON`` through the Bladed swap array (open loop: ROSCO's commands are not fed back; ROSCO
-takes its own previous pitch command as the measured pitch).  ROSCO's ``.dbg2`` log (its local
+ROSCO's ``DISCON`` through the Bladed swap array (open loop: ROSCO's commands are not fed back;
+ROSCO takes its own previous pitch command as the measured pitch).  ROSCO's ``.dbg2`` log (its local
 variables) gives the columns of the CSV.  The DISCON.IN is the deck's with ``LoggingLevel = 2``,
 ``Ext_Interface = 0`` (the plain swap array), ``WE_Mode = 0`` (no Cp table needed) and
 ``F_VSRefSpdCornerFreq = 0.20944`` added (2.10 requires it; the value of ROSCO 2.10's own example
@@ -14,8 +14,9 @@ deck); none of these enter the smoother.
 Run (not at test time; needs the wheel, whose dependencies, WISDEM among them, are not fowtfd's):
 
     pip download --no-deps rosco==2.10.6 -d /tmp/w && unzip -q /tmp/w/rosco-*.whl -d /tmp/w/x
-    PYTHONPATH=. python tests/data/rosco_smoother/make_reference.py /tmp/w/x/rosco/lib/libdiscon.so \\
-        DIR/fowtfd.toml tests/data/iea15mw/OpenFAST/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_DISCON.IN
+    D=tests/data/iea15mw/OpenFAST/IEA-15-240-RWT-UMaineSemi
+    PYTHONPATH=. python tests/data/rosco_smoother/make_reference.py \\
+        /tmp/w/x/rosco/lib/libdiscon.so DIR/fowtfd.toml $D/IEA-15-240-RWT-UMaineSemi_DISCON.IN
 """
 
 from __future__ import annotations
@@ -84,8 +85,8 @@ def main(lib: str, config: str, deck_discon: str) -> None:
     cols = np.column_stack([rows[:, names.index(c)] for c in COLUMNS])
     cols = cols[cols[:, 0] <= KEEP_S + 1e-9]
     out = Path(__file__).with_name("smoother_reference.csv")
-    header = (f"ROSCO 2.10.6 libdiscon.so (rosco wheel, cp311 manylinux_2_28): its .dbg2 columns on "
-              f"fowtfd's plant run of the 9-13-9 m/s ramp (make_reference.py), first {KEEP_S:.0f} "
+    header = (f"ROSCO 2.10.6 libdiscon.so (rosco wheel, cp311 manylinux_2_28): its .dbg2 "
+              f"columns on fowtfd's plant run of the 9-13-9 m/s ramp (make_reference.py), first {KEEP_S:.0f} "
               f"s\n" + ",".join(COLUMNS))
     np.savetxt(out, cols, delimiter=",", header=header, fmt="%.7g")
     print(out, cols.shape)
