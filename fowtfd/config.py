@@ -18,7 +18,8 @@ from pathlib import Path
 from .errors import ConfigError, InputError
 
 __all__ = ["Environment", "MooringConfig", "RotorConfig", "DrivetrainConfig", "ControllerConfig",
-           "PlatformConfig", "PlantConfig", "InflowConfig", "SensorsConfig", "ObserverConfig", "Config", "load_config", "default_config_path"]
+           "PlatformConfig", "PlantConfig", "InflowConfig", "SensorsConfig", "ObserverConfig",
+           "LinearizeConfig", "Config", "load_config", "default_config_path"]
 
 
 def _check(name: str, value: float, lo: float | None = None, hi: float | None = None,
@@ -448,6 +449,38 @@ class ObserverConfig:
 
 
 @dataclass(frozen=True, kw_only=True)
+class LinearizeConfig:
+    """How the linear model holds the plant's quadratic drag (:mod:`fowtfd.linearize.drag`):
+    ``"none"`` drops it (its derivative at rest is zero; the paper's model), ``"stochastic"``
+    replaces it by Borgman's equivalent linear damping for the response to this sea state (and,
+    with ``drag_turbulence_class``, the IEC turbulence of that class)."""
+
+    drag_linearization: str = "none"
+    drag_sea_hs_m: float = 2.66
+    drag_sea_tp_s: float = 7.42
+    drag_sea_gamma: float = 3.3
+    drag_turbulence_class: str = ""
+    drag_max_iterations: int = 30
+    drag_tolerance: float = 1e-3
+
+    def __post_init__(self):
+        if self.drag_linearization not in ("none", "stochastic"):
+            raise InputError("linearize.drag_linearization", self.drag_linearization,
+                             "'none' or 'stochastic'")
+        _check("linearize.drag_sea_hs_m", self.drag_sea_hs_m, 0.0, 30.0)
+        _check("linearize.drag_sea_tp_s", self.drag_sea_tp_s, 1.0, 40.0)
+        _check("linearize.drag_sea_gamma", self.drag_sea_gamma, 1.0, 7.0)
+        if self.drag_turbulence_class not in ("", "A+", "A", "B", "C"):
+            raise InputError("linearize.drag_turbulence_class", self.drag_turbulence_class,
+                             "'' (no turbulence) or an IEC 61400-1 class: 'A+', 'A', 'B', 'C'")
+        if not (isinstance(self.drag_max_iterations, int) and not isinstance(
+                self.drag_max_iterations, bool) and 1 <= self.drag_max_iterations <= 200):
+            raise InputError("linearize.drag_max_iterations", self.drag_max_iterations,
+                             "an integer in [1, 200]")
+        _check("linearize.drag_tolerance", self.drag_tolerance, 1e-9, 0.1)
+
+
+@dataclass(frozen=True, kw_only=True)
 class Config:
     """The whole configuration: one object handed down to every builder."""
 
@@ -461,6 +494,7 @@ class Config:
     inflow: InflowConfig = field(default_factory=InflowConfig)
     sensors: SensorsConfig = field(default_factory=SensorsConfig)
     observer: ObserverConfig = field(default_factory=ObserverConfig)
+    linearize: LinearizeConfig = field(default_factory=LinearizeConfig)
     source: str = "built-in default"
 
     def __post_init__(self):
@@ -483,7 +517,7 @@ class Config:
 _SECTIONS = {"environment": Environment, "mooring": MooringConfig, "rotor": RotorConfig,
              "drivetrain": DrivetrainConfig, "controller": ControllerConfig,
              "platform": PlatformConfig, "plant": PlantConfig, "inflow": InflowConfig,
-             "sensors": SensorsConfig, "observer": ObserverConfig}
+             "sensors": SensorsConfig, "observer": ObserverConfig, "linearize": LinearizeConfig}
 
 
 def default_config_path() -> Path:

@@ -117,7 +117,9 @@ class LinearModel:
                 "modes": [m for m in self.modes() if m["name"] not in ("excitation", "radiation")],
                 **{f"{b}_states": self.blocks[b].stop - self.blocks[b].start
                    for b in ("radiation", "excitation", "balanced") if b in self.blocks},
-                "stable": bool(np.all(np.linalg.eigvals(self.A).real < 0))}
+                "stable": bool(np.all(np.linalg.eigvals(self.A).real < 0)),
+                **({"drag_linearization": self.meta["drag_linearization"]}
+                   if "drag_linearization" in self.meta else {})}
 
     # ---------------------------------------------------------------- files
     def to_hdf5(self, path: str | Path) -> Path:
@@ -228,18 +230,25 @@ def _jacobian_function(model: FowtModel, outputs: tuple[str, ...]) -> ca.Functio
 
 def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=None, db=None,
               closed_loop: bool = False, outputs: tuple[str, ...] = PAPER_OUTPUTS,
-              faults=()) -> LinearModel:
+              faults=(), drag_linearization: str | None = None) -> LinearModel:
     """The wave-excited linear model at mean ``wind_speed`` [m/s] (module docstring).
 
     ``ident``: an :class:`fowtfd.identify.Identification` or an ``ident.h5`` path (default: the
     identification of ``db``, cached); ``db``: the hydrodynamic database (default: shipped).
-    ``faults``: mooring faults applied (a faulted linear model, e.g. to study detectability)."""
+    ``faults``: mooring faults applied (a faulted linear model, e.g. to study detectability).
+    ``drag_linearization``: ``"none"`` or ``"stochastic"`` (default: the configuration's
+    ``[linearize] drag_linearization``): the plant's quadratic drag dropped, or replaced by its
+    equivalent linear damping (:mod:`.drag`)."""
     from ..identify import identification_for, load_identification
     from ..models.hydro.database import database_for
     from ..models.mooring.faults import fault_parameters
 
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
+    drag_mode = config.linearize.drag_linearization if drag_linearization is None \
+        else drag_linearization
+    if drag_mode not in ("none", "stochastic"):
+        raise InputError("drag_linearization", drag_mode, "'none' or 'stochastic'")
     db = db if db is not None else database_for(config)
     if ident is None:
         ident = identification_for(db, config.platform.identification_file)
@@ -283,6 +292,12 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
               "excitation": slice(ns + nr, n)}
     if closed_loop:
         blocks["controller"] = slice(13, ns)
+    meta = {}
+    if drag_mode == "stochastic":       # Borgman's equivalent damping, -B_F B_eq xi' (.drag)
+        from .drag import stochastic_damping
+        D_eq, meta["drag_linearization"] = stochastic_damping(
+            config, wind_speed, B3, steady.x[7:13], ident=ident, db=db, faults=faults)
+        A[:ns, 1:7] -= B3 @ D_eq
     x_op = np.concatenate([steady.x, np.zeros(nr + nw)])
     u_op = np.concatenate([steady.u, [0.0]])
     op = steady.to_dict(model)
@@ -293,5 +308,5 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
                        operating_point=op, closed_loop=closed_loop, blocks=blocks,
                        meta={"config": config.source, "hydro_fingerprint": db.fingerprint(),
                              "radiation_states": nr, "excitation_states": nw,
-                             "faults": [str(f) for f in faults],
+                             "faults": [str(f) for f in faults], **meta,
                              "seconds": time.perf_counter() - t0})

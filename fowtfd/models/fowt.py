@@ -199,23 +199,33 @@ def mooring_with_stiffness(lines) -> ca.Function:
                        ["pose", "p"], ["force", "tension", "dforce_dpose"])
 
 
-def _drag_load(config: Config, pose, rate, cd: float):
-    """Morison drag of the columns (strip theory, horizontal velocity), force+moment at the
-    reference point, inertial axes."""
+def drag_strips(config: Config, cd: float) -> tuple[float, list[list[float]]]:
+    """The columns' drag strips: ``coef = rho Cd D dz / 2`` [kg/m] (the strip's force is
+    ``-coef |v| v`` on its centre's horizontal velocity ``v``) and the centres in the platform
+    frame (column by column, keel-most last)."""
     p, env = config.platform, config.environment
     n = config.plant.drag_strips_per_column
     dz = p.draft_m / n
     coef = 0.5 * env.water_density_kg_m3 * cd * 2 * p.column_radius_m * dz
-    R = rotation_matrix(pose[3], pose[4], pose[5])
-    total = ca.SX.zeros(6)
+    nodes = []
     for h in config.mooring.headings_rad():
         cx, cy = p.column_distance_m * math.cos(h), p.column_distance_m * math.sin(h)
-        for k in range(n):
-            node = ca.DM([cx, cy, -(k + 0.5) * dz])
-            v = point_velocity(pose, rate, node)
-            speed = ca.sqrt(v[0] ** 2 + v[1] ** 2 + 1e-12)
-            f = ca.vertcat(-coef * speed * v[0], -coef * speed * v[1], 0.0)
-            total += ca.vertcat(f, ca.cross(ca.mtimes(R, node), f))
+        nodes.extend([cx, cy, -(k + 0.5) * dz] for k in range(n))
+    return coef, nodes
+
+
+def _drag_load(config: Config, pose, rate, cd: float):
+    """Morison drag of the columns (strip theory, horizontal velocity), force+moment at the
+    reference point, inertial axes."""
+    coef, nodes = drag_strips(config, cd)
+    R = rotation_matrix(pose[3], pose[4], pose[5])
+    total = ca.SX.zeros(6)
+    for xyz in nodes:
+        node = ca.DM(xyz)
+        v = point_velocity(pose, rate, node)
+        speed = ca.sqrt(v[0] ** 2 + v[1] ** 2 + 1e-12)
+        f = ca.vertcat(-coef * speed * v[0], -coef * speed * v[1], 0.0)
+        total += ca.vertcat(f, ca.cross(ca.mtimes(R, node), f))
     return total
 
 
