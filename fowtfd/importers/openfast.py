@@ -562,6 +562,11 @@ def _hydro(main: DeckFile, g: float, rho_w: float, depth: float, t: _Toml, files
         if any(len(r) < 6 for r in m):
             raise InputError(f"{hdn}:{line_of(hd.path, label)} {label}", None, "six rows of six")
         t.set(p, key, [list(r[:6]) for r in m], f"{hdn} {label}")
+        if label == "AddBQuad" and any(x != 0.0 for r in m for x in r[:6]):
+            t.set("linearize", "drag_linearization", "stochastic", f"{hdn} AddBQuad is nonzero: "
+                  "the linear model gets its equivalent linear damping (Borgman, for the "
+                  "[linearize] sea state; fowtfd.linearize.drag), which the exact "
+                  "linearization at rest drops")
     return hd, db, drift
 
 

@@ -112,9 +112,9 @@ def drag_terms(config: Config, pose) -> list[DragTerm]:
 
 
 def equivalent_damping(terms, rate_cov: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
-    """``B_eq`` (6x6, load ``-B_eq xi'``) for the DOF-rate covariance ``rate_cov`` and each
-    term's drag-velocity covariance."""
-    D = np.zeros((6, 6))
+    """``B_eq`` (load ``-B_eq xi'``; 6x6 for the platform's terms) for the rate covariance
+    ``rate_cov`` and each term's drag-velocity covariance."""
+    D = np.zeros((terms[0].load_map.shape[0], terms[0].velocity_map.shape[1]))
     covs = []
     for t in terms:
         S = t.velocity_map @ rate_cov @ t.velocity_map.T
@@ -172,7 +172,8 @@ class FixedPoint:
 def fixed_point(A: np.ndarray, B_F: np.ndarray, rate_rows, inputs, terms, *,
                 tolerance: float = 1e-3, max_iterations: int = 30) -> FixedPoint:
     """Iterate ``B_eq -> sigma -> B_eq`` on ``x' = (A - B_F B_eq C_r) x + ...`` (``C_r`` selects
-    the six DOF-rate states ``rate_rows``; ``B_F`` (n, 6) the states' derivative by the load)."""
+    the rate states ``rate_rows`` the terms' velocities are made of, the platform's six DOF
+    rates; ``B_F`` (n, 6) the states' derivative by the load); the first pass from ``B_eq = 0``."""
     n = A.shape[0]
     Cr = np.zeros((len(rate_rows), n))
     Cr[np.arange(len(rate_rows)), list(rate_rows)] = 1.0
