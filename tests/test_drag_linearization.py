@@ -93,8 +93,8 @@ def _simulate(psd, band, runs=64, duration=1400.0, dt=0.1, settle=200.0, seed=7)
 
 
 def test_equivalent_damping_against_the_time_domain_quadratic_oscillator():
-    """A JONSWAP force peaked at the oscillator's own period (equivalent damping ~ 0.2 of
-    critical): the fixed point's sigma_v within 10 % of the nonlinear simulation's (measured
+    """A JONSWAP force peaked at the oscillator's own period (equivalent damping
+    0.37 of critical): the fixed point's sigma_v within 10 % of the nonlinear simulation's (measured
     5 %: Borgman's Gaussian assumption, the response's kurtosis is 2.1), and the power the
     equivalent damper dissipates, b_eq sigma_v^2, within 5 % of the drag's b_q <|v|^3> in the
     simulation (measured 1.6 %)."""

@@ -391,6 +391,35 @@ def test_floating_feedback_is_imported_and_damps_the_platform_pitch_mode(cfg):
     assert np.sum(z < -1e-3) == 1 and 100 < T[np.argmin(z)] < 120      # surge, named above
 
 
+@pytest.mark.slow
+def test_stochastic_drag_linearization_damps_the_imported_surge_mode(cfg):
+    """The importer writes ``drag_linearization = "stochastic"`` (the deck has AddBQuad).  The
+    closed-loop linear model at 16 m/s without it has the negatively damped slow surge mode
+    (115 s, zeta -0.016) the plant does not have; with AddBQuad's equivalent damping for the
+    paper's sea every oscillatory mode is damped (surge +0.029).  Slow only with a cold
+    identification cache (the fit of the deck's database, ~60 s; then ~2 s)."""
+    from fowtfd.linearize import linearize
+
+    assert cfg.linearize.drag_linearization == "stochastic"
+    text = (Path(cfg.source)).read_text()
+    assert "AddBQuad is nonzero" in text.split("drag_linearization")[1].splitlines()[1]
+    lin = {m: linearize(cfg, 16.0, closed_loop=True, drag_linearization=m)
+           for m in ("none", "stochastic")}
+    surge = {k: [m for m in v.modes() if m["name"] == "surge"][0] for k, v in lin.items()}
+    assert 100 < 1 / surge["none"]["frequency_hz"] < 130
+    assert surge["none"]["damping_ratio"] < -0.01 and surge["stochastic"]["damping_ratio"] > 0.02
+    lam = np.linalg.eigvals(lin["stochastic"].A)
+    assert np.all(lam[np.abs(lam.imag) > 1e-9].real < 0)
+    rep = lin["stochastic"].meta["drag_linearization"]
+    assert rep["terms"] == 6 and rep["iterations"] <= 10
+    # B_eq[i, j] = sqrt(8/pi) sigma_j AddBQuad[i, j], column by column
+    bq = np.array(cfg.platform.additional_quadratic_damping)
+    sig = np.array([rep["rate_sigma"][d] for d in ("surge", "sway", "heave", "roll", "pitch",
+                                                   "yaw")])
+    assert rep["damping_diagonal"] == pytest.approx(math.sqrt(8 / math.pi) * sig * np.diag(bq),
+                                                    rel=1e-3)
+
+
 def test_floating_feedback_schedule_must_match_its_gains(cfg):
     with pytest.raises(InputError, match="floating_feedback_wind_m_s"):
         dataclasses.replace(cfg.controller, floating_feedback_gain_s=(9.0, 8.0),
