@@ -95,6 +95,10 @@ def _cmd_linearize(args) -> dict:
                         f"{', '.join(lin.input_names)}; outputs {', '.join(lin.output_names)}\n"
                         f"operating point: {json.dumps(out['operating_point'])}\n"
                         + "\n".join(rows) + f"\nwritten {args.out}")
+        if "drag_linearization" in out:
+            d = out["drag_linearization"]
+            out["_text"] += (f"\nquadratic drag: equivalent linear damping ({d['terms']} terms, "
+                             f"{d.get('iterations', 0)} iterations)")
     return out
 
 

@@ -173,6 +173,17 @@ def test_the_built_in_default_is_none_and_stochastic_damps_its_surge(config):
         rep["damping_diagonal"], rel=1e-9)
 
 
+def test_no_fixed_point_within_the_iterations_is_a_convergence_error(config):
+    from fowtfd.errors import ConvergenceError
+    from fowtfd.linearize import linearize
+
+    cfg = dataclasses.replace(config, linearize=dataclasses.replace(
+        config.linearize, drag_linearization="stochastic", drag_max_iterations=1,
+        drag_tolerance=1e-9))
+    with pytest.raises(ConvergenceError, match="drag_max_iterations"):
+        linearize(cfg, 16.0, closed_loop=True)
+
+
 @pytest.mark.parametrize("key, value, match", [
     ("drag_linearization", "quadratic", "linearize.drag_linearization"),
     ("drag_turbulence_class", "D", "linearize.drag_turbulence_class"),
