@@ -12,7 +12,8 @@ What is read (files by the ``.fst``'s own names, relative paths as OpenFAST reso
   ``BlSwpAC`` is not modelled, a warning gives its largest value);
 * HydroDyn: ``PotFile`` (WAMIT ``.1``, ``.3``, ``.hst`` with ``WAMITULEN``) into the hydrodynamic
   database, ``PtfmVol0`` and the centre of buoyancy, ``AddF0``, ``AddCLin``, ``AddBLin``,
-  ``AddBQuad``;
+  ``AddBQuad`` (nonzero: ``[linearize] drag_linearization = "stochastic"``, its equivalent
+  linear damping in the linear model, :mod:`fowtfd.linearize.drag`);
 * MoorDyn: line types, points and lines (:mod:`.moordyn_file`) into the catenary model;
 * ServoDyn + ROSCO ``DISCON.IN`` (and the ROSCO tuning ``.yaml`` beside it, for the pitch loop's
   natural frequency and damping): into fowtfd's baseline controller.  ROSCO's compiled DISCON is
