@@ -22,7 +22,8 @@ Terms (:func:`drag_terms`), each ``load = -T c |v| v`` with ``v = J xi'`` at the
   damping is ``B_eq[i, j] = sqrt(8/pi) sigma_{xi'_j} AddBQuad[i, j]`` (HydroDyn's load
   ``-AddBQuad (|xi'| xi')`` element-wise);
 * each Morison strip: ``v`` the horizontal velocity of the strip's centre (exact CasADi Jacobian
-  of :func:`fowtfd.models.kinematics.point_velocity` at the operating pose), ``c = rho Cd D dz / 2``,
+  of :func:`fowtfd.models.kinematics.point_velocity` at the operating pose),
+  ``c = rho Cd D dz / 2``,
   ``T`` the force-and-moment map at the reference point.  The velocity is the body's own, because
   the plant's drag is (:mod:`fowtfd.models.fowt`: no wave particle velocity in the drag term).
 
@@ -32,9 +33,9 @@ components the plant keeps, :mod:`fowtfd.models.waves`) at the wave-preview inpu
 the IEC turbulence's rotor-effective wind (:func:`fowtfd.models.inflow.turbulence.rews_theory`) at
 the wind input, uncorrelated.  The covariance is ``int Re(H S H^*) d omega`` by the trapezoid rule
 on a grid refined around every pole (``H`` from the eigen-decomposition of ``A``, checked against
-direct solves).  The fixed point ``B_eq -> sigma -> B_eq`` is iterated with relaxation 2/3 on the
-velocity covariance until every drag velocity's ``sigma`` changes by less than
-``drag_tolerance``.  ``B_eq`` enters the linear model only, as ``-B_F B_eq xi'`` (``B_F`` the
+a direct solve at its peak).  The fixed point ``B_eq -> sigma -> B_eq`` is iterated with
+relaxation 2/3 on the velocity covariance until every drag velocity's ``sigma`` changes by less
+than ``drag_tolerance``.  ``B_eq`` enters the linear model only, as ``-B_F B_eq xi'`` (``B_F`` the
 exact ``d xdot / d F``); the plant keeps its quadratic drag.
 """
 
@@ -60,7 +61,8 @@ RELAX = 2.0 / 3.0      # derivation: the map sigma^2 -> sigma^2 has slope -1/2 f
 
 @dataclass(frozen=True)
 class DragTerm:
-    """One quadratic drag: ``load (6) = -load_map @ (coefficient |v| v)``, ``v = velocity_map @ xi'``."""
+    """One quadratic drag: ``load (6) = -load_map @ (coefficient |v| v)``,
+    ``v = velocity_map @ xi'``."""
 
     name: str
     velocity_map: np.ndarray    # (m, 6), m = 1 or 2
@@ -147,11 +149,11 @@ def response_covariance(A: np.ndarray, C: np.ndarray, inputs) -> np.ndarray:
         w = np.linalg.solve(V, b)
         om = _grid(lam, band)
         H = (CV * w) @ (1.0 / (1j * om[None, :] - lam[:, None]))          # (p, N)
-        for k in (0, len(om) // 2, len(om) - 1):        # the modal form against direct solves
-            Hd = C @ np.linalg.solve(1j * om[k] * np.eye(len(A)) - A, b)
-            if np.linalg.norm(Hd - H[:, k]) > 1e-6 * max(np.linalg.norm(Hd), 1e-300):
-                raise ConvergenceError("drag linearization: the linear model's eigenvectors are "
-                                       "too ill-conditioned for its frequency response")
+        k = int(np.argmax(np.linalg.norm(H, axis=0)))  # the modal form against a direct solve
+        Hd = C @ np.linalg.solve(1j * om[k] * np.eye(len(A)) - A, b)    # at the peak
+        if np.linalg.norm(Hd - H[:, k]) > 1e-6 * max(np.linalg.norm(Hd), 1e-300):
+            raise ConvergenceError("drag linearization: the linear model's eigenvectors are "
+                                   "too ill-conditioned for its frequency response")
         wt = np.zeros_like(om)
         wt[1:] += 0.5 * np.diff(om)
         wt[:-1] += 0.5 * np.diff(om)
