@@ -194,3 +194,20 @@ def test_bad_linearize_settings_are_config_errors(tmp_path, key, value, match):
     p.write_text(f"[linearize]\n{key} = {value!r}\n".replace("'", '"'))
     with pytest.raises(ConfigError, match=match):
         load_config(p)
+
+
+def test_schur_frequency_response_is_the_direct_solve():
+    """The fallback for near-defective modes (a sweep point near rated needs it) against
+    ``C (jw I - A)^-1 b`` solved directly, on a matrix with a 2x2 Jordan block."""
+    from fowtfd.linearize.drag import _schur_response
+
+    rng = np.random.default_rng(5)
+    J = np.diag(-0.1 - rng.uniform(0, 1, 12))
+    J[3, 4], J[4, 4] = 1.0, J[3, 3]                       # defective: one eigenvector for two
+    P = rng.normal(size=(12, 12))
+    A = P @ J @ np.linalg.inv(P)
+    C, b, om = rng.normal(size=(3, 12)), rng.normal(size=12), np.array([0.01, 0.3, 1.0, 7.0])
+    H = _schur_response(A, C, b, om)
+    for k, w in enumerate(om):
+        ref = C @ np.linalg.solve(1j * w * np.eye(12) - A, b)
+        assert H[:, k] == pytest.approx(ref, rel=1e-9, abs=1e-12 * np.abs(ref).max())

@@ -138,6 +138,19 @@ def _grid(lam: np.ndarray, band: tuple[float, float], n_base: int = 1500) -> np.
     return np.unique(np.concatenate([base, *extra])) if extra else base
 
 
+def _schur_response(A: np.ndarray, C: np.ndarray, b: np.ndarray, om: np.ndarray) -> np.ndarray:
+    """``C (j omega I - A)^-1 b`` at every ``om`` through the complex Schur form ``A = Z T Z^*``:
+    back substitution in ``(j omega I - T) y = Z^* b``, vectorised over the frequencies."""
+    import scipy.linalg
+    T, Z = scipy.linalg.schur(A.astype(complex), output="complex")
+    n, r = len(A), Z.conj().T @ b
+    Y = np.zeros((n, len(om)), complex)
+    s = 1j * om
+    for i in range(n - 1, -1, -1):
+        Y[i] = (r[i] + T[i, i + 1:] @ Y[i + 1:]) / (s - T[i, i])
+    return (C @ Z) @ Y
+
+
 def response_covariance(A: np.ndarray, C: np.ndarray, inputs) -> np.ndarray:
     """``int Re(H S H^*) d omega`` of the outputs ``C x`` of ``x' = A x + b_i u_i`` for
     uncorrelated inputs ``inputs = [(b_i (n,), psd_i (callable, one-sided [unit^2 s/rad]),
@@ -151,9 +164,8 @@ def response_covariance(A: np.ndarray, C: np.ndarray, inputs) -> np.ndarray:
         H = (CV * w) @ (1.0 / (1j * om[None, :] - lam[:, None]))          # (p, N)
         k = int(np.argmax(np.linalg.norm(H, axis=0)))  # the modal form against a direct solve
         Hd = C @ np.linalg.solve(1j * om[k] * np.eye(len(A)) - A, b)    # at the peak
-        if np.linalg.norm(Hd - H[:, k]) > 1e-6 * max(np.linalg.norm(Hd), 1e-300):
-            raise ConvergenceError("drag linearization: the linear model's eigenvectors are "
-                                   "too ill-conditioned for its frequency response")
+        if not np.linalg.norm(Hd - H[:, k]) <= 1e-6 * max(np.linalg.norm(Hd), 1e-300):
+            H = _schur_response(A, C, b, om)    # near-defective modes: the backward-stable way
         wt = np.zeros_like(om)
         wt[1:] += 0.5 * np.diff(om)
         wt[:-1] += 0.5 * np.diff(om)
