@@ -12,7 +12,8 @@ What is read (files by the ``.fst``'s own names, relative paths as OpenFAST reso
   ``BlSwpAC`` is not modelled, a warning gives its largest value);
 * HydroDyn: ``PotFile`` (WAMIT ``.1``, ``.3``, ``.hst`` with ``WAMITULEN``) into the hydrodynamic
   database, ``PtfmVol0`` and the centre of buoyancy, ``AddF0``, ``AddCLin``, ``AddBLin``,
-  ``AddBQuad``;
+  ``AddBQuad`` (nonzero: ``[linearize] drag_linearization = "stochastic"``, its equivalent
+  linear damping in the linear model, :mod:`fowtfd.linearize.drag`);
 * MoorDyn: line types, points and lines (:mod:`.moordyn_file`) into the catenary model;
 * ServoDyn + ROSCO ``DISCON.IN`` (and the ROSCO tuning ``.yaml`` beside it, for the pitch loop's
   natural frequency and damping): into fowtfd's baseline controller.  ROSCO's compiled DISCON is
@@ -562,6 +563,11 @@ def _hydro(main: DeckFile, g: float, rho_w: float, depth: float, t: _Toml, files
         if any(len(r) < 6 for r in m):
             raise InputError(f"{hdn}:{line_of(hd.path, label)} {label}", None, "six rows of six")
         t.set(p, key, [list(r[:6]) for r in m], f"{hdn} {label}")
+        if label == "AddBQuad" and any(x != 0.0 for r in m for x in r[:6]):
+            t.set("linearize", "drag_linearization", "stochastic", f"{hdn} AddBQuad is nonzero: "
+                  "the linear model gets its equivalent linear damping (Borgman, for the "
+                  "[linearize] sea state; fowtfd.linearize.drag), which the exact "
+                  "linearization at rest drops")
     return hd, db, drift
 
 
