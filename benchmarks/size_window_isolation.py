@@ -27,7 +27,6 @@ def main():
     ap.add_argument("--windows", default="30,60,120,180,240")
     ap.add_argument("--sensors", default="platform6")
     a = ap.parse_args()
-    import numpy as np
 
     from fowtfd import fd
     from fowtfd.config import load_config

@@ -329,7 +329,6 @@ def isolability_table(fm: FaultModel, *, window_s: float = 60.0,
         raise InputError("gamma", gamma, "a positive colour factor (1: white residuals)")
     n_steps = int(round(window_s / fm.dt))
     W0 = _whitener(fm.S if sigma is None else sigma)
-    W = W0 / math.sqrt(gamma)
     Phi_m = np.einsum("ij,mjq->miq", W0, innovation_responses(fm, n_steps))     # per sample
     Phi = Phi_m.reshape(-1, fm.q) / math.sqrt(gamma)
     thetas = np.arange(0.0, 401.0, 2.0)
@@ -384,7 +383,7 @@ def mirror_check(fm: FaultModel) -> dict:
     return {o: [float(x), float(y)] for o, x, y in zip(fm.outputs, a, b)}
 
 
-def plot_isolability(table: dict, path) -> "Path":
+def plot_isolability(table: dict, path):
     """Heat map of ``rel`` (colour) and ``d`` (numbers) of every fault against every
     competitor; crosses where a pair is not distinguishable."""
     import matplotlib

@@ -549,7 +549,7 @@ def _figures(out: Path, rows, sensors) -> None:
 
 def _summary_md(path: Path, s: dict) -> None:
     fmt = lambda v, f=".2f": "-" if v is None else format(v, f)
-    lines = [f"# fowtfd: isolation and identification after the alarm", "",
+    lines = ["# fowtfd: isolation and identification after the alarm", "",
              f"Winds {s['winds_m_s']} m/s, inflows {s['inflows']}, lines {s['lines']}, drags "
              f"{s['drags_m']} m, {s['seeds']} seed(s), decision on up to {s['window_s']:g} s "
              f"after the alarm, drag size on {s['size_window_s']:g} s, JONSWAP Hs {SEA['hs']} m, "
