@@ -148,7 +148,8 @@ def _cmd_study(args) -> dict:
                                     preview=args.preview, jobs=args.jobs,
                                     observer_model=args.observer_model,
                                     scheduler=args.scheduler, float32=args.float32,
-                                    observer_states=args.observer_states)
+                                    observer_states=args.observer_states,
+                                    schedule_winds=args.schedule_winds or range(8, 26))
     if args.name == "turbulence-baseline":
         from .studies.turbulence_baseline import run_turbulence_baseline
         return run_turbulence_baseline(cfg, args.out or "results/turbulence_baseline",
@@ -380,6 +381,10 @@ def build_parser() -> argparse.ArgumentParser:
                    "(turbulence: 2; isolation: 3 per case)")
     g.add_argument("--turbulence-winds", dest="winds_turb", type=_values, default=None,
                    metavar="SPEC", help="mean winds [m/s] (12,16,20,24)")
+    g.add_argument("--schedule-winds", type=_values, default=None, metavar="SPEC",
+                   help="the scheduled observer's wind grid [m/s] (8:25:1); a scheduling wind "
+                   "outside it is clipped and counted (scheduling_samples_outside_envelope): "
+                   "extend it down for a turbine rated lower than the DTU 10MW's 11.4 m/s")
     g.add_argument("--turbulence-calibration-runs", dest="calibration_runs_turb", type=int,
                    default=4, help="healthy CUSUM calibration runs per wind (4)")
     g.add_argument("--target-years", type=float, default=1.0, help="mean time between false "

@@ -68,6 +68,17 @@ def test_bad_study_input(config, tmp_path):
         run_paper_study(config, tmp_path, jobs=0, progress=False)
 
 
+def test_bad_turbulence_study_input(config, tmp_path):
+    """The scheduled grid and the study winds are checked before anything is designed."""
+    from fowtfd.studies.turbulence import run_turbulence_study
+    for grid in ((10.0, 9.0), (12.0,), (8.0, float("nan")), (0.0, 10.0)):
+        with pytest.raises(InputError, match="--schedule-winds"):
+            run_turbulence_study(config, tmp_path, schedule_winds=grid, progress=False)
+    with pytest.raises(InputError, match="--turbulence-winds"):
+        run_turbulence_study(config, tmp_path, winds=(7.0,), progress=False)
+    assert not any(tmp_path.iterdir())
+
+
 def test_study_cli_error_json(capsys):
     from fowtfd.cli import main
     assert main(["study", "paper", "--lines", "9", "--json"]) == 2

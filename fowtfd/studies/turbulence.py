@@ -184,7 +184,12 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     config = config if config is not None else load_config()
     if turbulence_class not in ("A+", "A", "B", "C"):
         raise InputError("--class", turbulence_class, "an IEC class A+, A, B or C")
-    lo, hi = min(schedule_winds), max(schedule_winds)
+    grid = [float(w) for w in schedule_winds]
+    if len(grid) < 2 or any(b <= a for a, b in zip(grid, grid[1:])) \
+            or not all(math.isfinite(w) and 0.0 < w <= 50.0 for w in grid):
+        raise InputError("--schedule-winds", schedule_winds, "two or more increasing mean "
+                         "winds in (0, 50] m/s")
+    lo, hi = grid[0], grid[-1]
     for w in winds:
         if not lo <= w <= hi:
             raise InputError("--turbulence-winds", w, f"mean winds inside the scheduled envelope "
@@ -386,8 +391,10 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s, cus_given=N
             n_fa = fd.false_alarms(g, cus.threshold, start_index=k0)      # alarm onsets
             fa["cusum"] += n_fa
             pw = per_wind.setdefault(w, {"hours": 0.0, "cusum_false_alarms": 0,
-                                         "cusum_max_nats": 0.0, "runs_with_alarm": []})
+                                         "cusum_max_nats": 0.0, "runs_with_alarm": [],
+                                         "outside_envelope": 0})
             pw["hours"] += hours
+            pw["outside_envelope"] += int(r["outside_envelope"])
             pw["cusum_false_alarms"] += n_fa
             pw["cusum_max_nats"] = max(pw["cusum_max_nats"], float(g.max()))
             if n_fa:
@@ -406,6 +413,7 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s, cus_given=N
         a = first_alarm(g, cus.threshold, kf)
         early = first_alarm(g, cus.threshold, k0)
         rec["cusum_false_before"] += int(early is not None and early < kf)
+        rec["outside_envelope"] = rec.get("outside_envelope", 0) + int(r["outside_envelope"])
         rec["cusum"].append(np.inf if a is None else (a - kf) * dt)
         for src, cg in cus_given.items():    # alarming in the 10 s before: not detected
             busy = bool(np.any(gg[src][max(k0, kf - 100):kf] > cg.threshold))
@@ -420,6 +428,7 @@ def _evaluate(results, cus, paper_obs, dt, k0, duration_s, settle_s, cus_given=N
     for (kind, w), rec in sorted(delays.items()):
         row = {"fault": kind, "wind_m_s": w, "runs": len(rec["cusum"]),
                "cusum_false_alarms_before_fault": rec["cusum_false_before"],
+               "outside_envelope": rec.get("outside_envelope", 0),
                "fairlead_tension_change_kN": float(np.mean(rec["tension_change_N"]) / 1e3)
                if rec["tension_change_N"] else None}
         for key in ("cusum", *(f"cusum_{s}" for s in cus_given),
@@ -478,11 +487,11 @@ def _write(out, s, results, cus, k0):
         lines.append(f"| {names[k]} | {v['count']} | {v['per_hour']:.3g} |")
     for src, note in s.get("given_wind_notes", {}).items():
         lines.append(f"| {names['cusum_' + src]} | - | {note} |")
-    lines += ["", "| wind [m/s] | healthy hours | new: false alarms | largest healthy CUSUM [nats] |",
-              "| --- | --- | --- | --- |"]
+    lines += ["", "| wind [m/s] | healthy hours | new: false alarms | largest healthy CUSUM [nats] "
+              "| samples outside the schedule |", "| --- | --- | --- | --- | --- |"]
     for w, v in s.get("healthy_per_wind", {}).items():
         lines.append(f"| {w} | {v['hours']:.1f} | {v['cusum_false_alarms']} | "
-                     f"{v['cusum_max_nats']:.1f} |")
+                     f"{v['cusum_max_nats']:.1f} | {v.get('outside_envelope', '-')} |")
     lines += ["", "## Detection delays [s] (median / 95th percentile / worst of the detected runs; "
               "detected of runs)",
               "", "| fault | wind | line tension change [kN] | new (CUSUM) | new, true REWS | "
@@ -529,7 +538,8 @@ def _write(out, s, results, cus, k0):
                   f"({f['status_differences_after_alarm']} steps differ after it)."]
     lines += ["", f"Scheduling samples outside the {s['scheduled_observer']['winds'][0]:g}-"
               f"{s['scheduled_observer']['winds'][-1]:g} m/s envelope (clipped, recorded): "
-              f"{s['scheduling_samples_outside_envelope']}.", f"Total time {s['seconds']:.0f} s.",
+              f"{s['scheduling_samples_outside_envelope']} (healthy runs per wind above; the fault "
+              f"runs' in summary.json, each fault's row).", f"Total time {s['seconds']:.0f} s.",
               ""]
     with atomic_path(out / "summary.md") as tmp:
         tmp.write_text("\n".join(lines))
