@@ -21,7 +21,9 @@ the identification's ``added_mass_inf_correction`` (the radiation fit's high-fre
 wave input is the elevation at the platform ``t_d = delay_s`` seconds **ahead** (the excitation
 model is causal only with that preview, :mod:`fowtfd.identify.excitation`), named
 ``wave_elevation_preview``.  Every state, input and output is a deviation from the operating
-point (``x_op``, ``u_op``, ``y_op``).  Outputs by default the paper's: rotor speed, surge, pitch
+point (``x_op``, ``u_op``, ``y_op``).  A plant with Newman's slow drift
+(``[plant] second_order = "newman"``) adds the drift's load as known inputs ``slow_drift_<dof>``
+(``B_3``'s columns), computed from the preview (:class:`fowtfd.models.hydro.qtf.SlowDriftFilter`).  Outputs by default the paper's: rotor speed, surge, pitch
 (``C`` selects them, ``D = 0``); any output of the nonlinear model can be asked for.
 
 ``closed_loop=True`` linearizes the model with the baseline controller's four states instead
@@ -42,6 +44,7 @@ from ..config import Config, load_config
 from ..errors import InputError
 from ..io import atomic_path, provenance
 from ..models.fowt import DOFS, FowtModel, fowt_model
+from ..models.hydro.qtf import drift_dofs, drift_input_names, load_mean_drift
 from ..models.steady import steady_state
 
 __all__ = ["LinearModel", "linearize", "PAPER_OUTPUTS", "mode_table"]
@@ -211,6 +214,19 @@ def mode_table(A: np.ndarray, state_names, blocks: dict) -> list[dict]:
     return sorted(out, key=lambda m: m["frequency_hz"])
 
 
+def _drift_dofs(config, slow_drift: bool | None) -> tuple[int, ...]:
+    """The DOFs of the slow-drift inputs: none unless asked for or the plant has the drift."""
+    newman = config.plant.second_order == "newman"
+    if slow_drift is None:
+        slow_drift = newman
+    if not slow_drift:
+        return ()
+    if not newman:
+        raise InputError("slow_drift", True, "only with [plant] second_order = 'newman' "
+                         "(the mean-drift coefficients)")
+    return drift_dofs(load_mean_drift(config.plant.mean_drift_file))
+
+
 def _jacobian_function(model: FowtModel, outputs: tuple[str, ...]) -> ca.Function:
     key = ("linearize", outputs)
     if key not in model.cache:
@@ -228,12 +244,16 @@ def _jacobian_function(model: FowtModel, outputs: tuple[str, ...]) -> ca.Functio
 
 def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=None, db=None,
               closed_loop: bool = False, outputs: tuple[str, ...] = PAPER_OUTPUTS,
-              faults=()) -> LinearModel:
+              faults=(), slow_drift: bool | None = None) -> LinearModel:
     """The wave-excited linear model at mean ``wind_speed`` [m/s] (module docstring).
 
     ``ident``: an :class:`fowtfd.identify.Identification` or an ``ident.h5`` path (default: the
     identification of ``db``, cached); ``db``: the hydrodynamic database (default: shipped).
-    ``faults``: mooring faults applied (a faulted linear model, e.g. to study detectability)."""
+    ``faults``: mooring faults applied (a faulted linear model, e.g. to study detectability).
+    ``slow_drift`` (default: when the plant has it, ``[plant] second_order = "newman"``): the
+    slow-drift load as known inputs ``slow_drift_<dof>`` after the preview, one per DOF with a
+    drift (:func:`fowtfd.models.hydro.qtf.drift_dofs`), through the wave load's columns ``B_3``;
+    the caller computes them from the preview (:func:`~fowtfd.models.hydro.qtf.slow_drift_inputs`)."""
     from ..identify import identification_for, load_identification
     from ..models.hydro.database import database_for
     from ..models.mooring.faults import fault_parameters
@@ -269,13 +289,15 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     A[ns:ns + nr, ns:ns + nr] = rad.A
     A[ns + nr:, ns + nr:] = exc.A
     nu = B1.shape[1]
-    B = np.zeros((n, nu + 1))
+    drift = _drift_dofs(config, slow_drift)
+    B = np.zeros((n, nu + 1 + len(drift)))
     B[:ns, :nu] = B1
     B[:ns, nu] = (B3 @ exc.D).ravel()
     B[ns + nr:, nu] = exc.B.ravel()
+    B[:ns, nu + 1:] = B3[:, list(drift)]        # the slow drift: a load on the platform DOFs
     C = np.zeros((len(outputs), n))
     C[:, :ns] = Cx
-    D = np.zeros((len(outputs), nu + 1))
+    D = np.zeros((len(outputs), B.shape[1]))
     D[:, :nu] = Du
     names = (model.state_names + tuple(f"radiation_{k + 1}" for k in range(nr))
              + tuple(f"excitation_{k + 1}" for k in range(nw)))
@@ -284,14 +306,16 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     if closed_loop:
         blocks["controller"] = slice(13, ns)
     x_op = np.concatenate([steady.x, np.zeros(nr + nw)])
-    u_op = np.concatenate([steady.u, [0.0]])
+    u_op = np.concatenate([steady.u, [0.0], np.zeros(len(drift))])
     op = steady.to_dict(model)
     return LinearModel(A=A, B=B, C=C, D=D, state_names=names,
-                       input_names=tuple(model.input_names) + (WAVE_INPUT,),
+                       input_names=tuple(model.input_names) + (WAVE_INPUT,)
+                       + drift_input_names(drift),
                        output_names=tuple(outputs), x_op=x_op, u_op=u_op, y_op=y0.ravel(),
                        wind_speed_m_s=float(wind_speed), delay_s=float(exc.delay_s),
                        operating_point=op, closed_loop=closed_loop, blocks=blocks,
                        meta={"config": config.source, "hydro_fingerprint": db.fingerprint(),
                              "radiation_states": nr, "excitation_states": nw,
                              "faults": [str(f) for f in faults],
+                             **({"slow_drift_dofs": list(drift)} if drift else {}),
                              "seconds": time.perf_counter() - t0})

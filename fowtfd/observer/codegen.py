@@ -210,6 +210,15 @@ def _product(obs, float32: bool) -> str:
     return "\n".join(lines)
 
 
+def _drift_note(obs) -> str:
+    """The header's note on the slow-drift inputs (empty for a model without them)."""
+    if not any(n.startswith("slow_drift_") for n in obs.input_names):
+        return ""
+    return ("\n *   slow_drift_*: Newman's slow-drift load [N, N m] on those DOFs, which the caller"
+            "\n *   computes from the preview samples it holds: the causal FIR of"
+            "\n *   fowtfd.models.hydro.qtf.SlowDriftFilter (reference: its step_reference)")
+
+
 def _header(obs, real: str) -> str:
     n, m, p = obs.n, obs.B.shape[1], obs.C.shape[0]
     names_u = ", ".join(obs.input_names)
@@ -220,7 +229,7 @@ def _header(obs, real: str) -> str:
  * standard library (sqrt), no heap, no global mutable state.
  *
  * Inputs u (physical, SI): {names_u}
- *   (the wave elevation is the one {obs.delay_s:.3f} s ahead of the sample's time)
+ *   (the wave elevation is the one {obs.delay_s:.3f} s ahead of the sample's time){_drift_note(obs)}
  * Measurements y (physical, SI): {names_y}
  * Outputs: y_hat (predicted y), z = y - y_hat, d (Mahalanobis distance), alarm (d > threshold).
  */

@@ -25,7 +25,10 @@ step after which the residual restarts it).  API::
 arithmetic single precision; see :func:`generate_scheduled`).  The header compiles as C++.
 
 Inputs: blade pitch [rad], generator torque [N m, high-speed shaft], the wave elevation previewed
-``delay_s`` [m]; measurements rotor speed [rad/s], surge [m], pitch [rad]; ``wind_hat`` the
+``delay_s`` [m] (and for a plant with slow drift, ``FOWTFD_SCHED_NU`` > 3: the slow-drift loads
+``u[3..]`` [N, N m] of the DOFs the header names, which the caller computes from the preview with
+the FIR of :class:`fowtfd.models.hydro.qtf.SlowDriftFilter`, reference
+:meth:`~fowtfd.models.hydro.qtf.SlowDriftFilter.step_reference`); measurements rotor speed [rad/s], surge [m], pitch [rad]; ``wind_hat`` the
 estimated rotor-effective wind [m/s].  Loops are dense and in row order (the compiler vectorises
 the two matrix-vector products that are most of the cost).
 """
@@ -58,7 +61,7 @@ _HEADER = """/* fowtfd: the scheduled wind-estimating observer with its CUSUM de
 #define FOWTFD_SCHED_NU @NU@
 #define FOWTFD_SCHED_NY @NY@
 #define FOWTFD_SCHED_NG @NG@
-#define FOWTFD_SCHED_OK 0        /* normal update */
+@INPUTDOC@#define FOWTFD_SCHED_OK 0        /* normal update */
 #define FOWTFD_SCHED_BAD_INPUT 1 /* an input or measurement not finite: prediction only */
 #define FOWTFD_SCHED_LINEAR 2    /* the nonlinear term left out (beyond the gate / not finite) */
 #define FOWTFD_SCHED_RESET 3     /* absurd finite inputs: restarted at the operating point */
@@ -221,7 +224,7 @@ static int residual(const sreal x[NX], const sreal u[NU], const sreal *w, int i,
         dd[j + 1] = EXCD[j + 1] * u[2] + l1;
         dot2(RADC + j * NRAD, RADC + (j + 1) * NRAD, x + RAD0, NRAD, dd + 6 + j, dd + 7 + j);
     }
-    uu[0] = u[0];
+@DRIFT@    uu[0] = u[0];
     uu[1] = x[NX - 1];
     uu[2] = u[1];
     arg[0] = x;
@@ -391,7 +394,8 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
     p = sobs.C.shape[0]
     real = "float" if float32 else "double"
     head = (_HEADER.replace("@NX@", str(n)).replace("@NU@", str(m)).replace("@NY@", str(p))
-            .replace("@NG@", str(G)).replace("@REAL@", real))
+            .replace("@NG@", str(G)).replace("@REAL@", real)
+            .replace("@INPUTDOC@", _input_doc(sobs)))
     if float32:
         lit = lambda v: float(np.float32(v)).hex() + "f"           # noqa: E731
     else:
@@ -437,14 +441,36 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
             ("ACS", acs), ("RADC", h["rad_C"]),
             ("EXCC", h["exc_C"]), ("EXCD", h["exc_D"])))
         casadi = embedded_source(f, prefix="fowtfd_sched_sf_", real=real)
+    body = _BODY.replace("@DRIFT@", _drift_lines(sobs))
     src = ('/* fowtfd: the scheduled wind-estimating observer with its CUSUM (generated). */\n'
            '#include <math.h>\n#include <string.h>\n#include "fowtfd_sched.h"\n' + casadi
-           + _DEFINES + consts + tables + _DOT2 + _BODY)
+           + _DEFINES + consts + tables + _DOT2 + body)
     files = {"fowtfd_sched.h": head, "fowtfd_sched.c": src}
     for name, text in files.items():
         with atomic_path(out / name) as tmp:
             tmp.write_text(text)
     return {k: str(out / k) for k in files}
+
+
+def _input_doc(sobs) -> str:
+    """The header's note on inputs beyond the three (the slow drift's): empty without them."""
+    extra = list(sobs.input_names[3:])
+    if not extra:
+        return ""
+    return ("/* u = [" + ", ".join(sobs.input_names) + "]: u[3..] the slow-drift loads [N, N m]\n"
+            " * on the platform, Newman's from the preview u[2] (the caller computes them: the\n"
+            " * causal FIR of fowtfd.models.hydro.qtf.SlowDriftFilter, its step_reference) */\n")
+
+
+def _drift_lines(sobs) -> str:
+    """With the slow drift (inputs ``u[3..]``, the caller's, computed from the preview by
+    :class:`fowtfd.models.hydro.qtf.SlowDriftFilter`): their loads added to the wave load of the
+    nonlinear term; nothing otherwise (the source of a plant without drift unchanged)."""
+    dofs = (sobs.hydro or {}).get("drift_dofs") if sobs.nonlinear else None
+    if not dofs:
+        return ""
+    return ("    /* the slow-drift load, known inputs u[3..] (Newman's, from the preview) */\n"
+            + "".join(f"    dd[{j}] += u[{3 + i}];\n" for i, j in enumerate(dofs)))
 
 
 def state_struct(n: int, float32: bool = False):

@@ -66,6 +66,7 @@ import scipy.linalg
 from scipy.integrate import quad
 
 from ..errors import FowtfdError, InputError
+from ..linearize.model import WAVE_INPUT
 from .codegen_scheduled import RESET_D2
 from . import DEFAULT_TUNING, ObserverTuning
 
@@ -190,7 +191,8 @@ class ScheduledObserver:
 
     def run(self, U: np.ndarray, Y: np.ndarray, wind0: float | None = None,
             wind: np.ndarray | None = None) -> dict:
-        """Run over inputs ``U`` (N, 3: blade pitch, generator torque, previewed elevation) and
+        """Run over inputs ``U`` (N, m: blade pitch, generator torque, previewed elevation, and
+        for a plant with slow drift its load from the preview, ``input_names``) and
         measurements ``Y`` (N, p); start at the steady state of ``wind0`` (default: the middle
         of the grid); ``wind``: a wind given per sample, set as the wind state before each
         step (for an observer designed with ``wind_known``).  Returns ``z``, ``d2``,
@@ -239,8 +241,10 @@ class ScheduledObserver:
                 w = np.concatenate([dx, du, zk + self.C @ dx])
                 dxn = b * (M[i] @ w) + a * (M[i + 1] @ w)
                 if nl and d2[k] <= self.nl_gate:   # what the linear model misses, held
-                    d = np.concatenate([h["exc_C"] @ x[ws] + h["exc_D"] * U[k, 2],
-                                        h["rad_C"] @ x[rs]])
+                    fw = h["exc_C"] @ x[ws] + h["exc_D"] * U[k, 2]
+                    if h.get("drift_dofs"):       # the slow drift, a known platform load
+                        fw[list(h["drift_dofs"])] += U[k, 3:3 + len(h["drift_dofs"])]
+                    d = np.concatenate([fw, h["rad_C"] @ x[rs]])
                     f = f_nl(x[:13], np.array([U[k, 0], x[self.wind_state], U[k, 1]]), d)
                     r = f - ((b * self.Acs[i] + a * self.Acs[i + 1]) @ dx
                              + (b * self.Bcs[i] + a * self.Bcs[i + 1]) @ du)
@@ -396,7 +400,8 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
         q[n - 1] = 0.0 if wind_known else 2 * wm.sigma_m_s**2 * dt / wm.tau_s
         Q = np.diag(q)
         if preview_error_std_m > 0:          # the preview's error drives the excitation model
-            b = Bd[:, -1:]
+            j = [lin.input_names[i] for i in keep].index(WAVE_INPUT)
+            b = Bd[:, j:j + 1]
             Q = Q + preview_error_scale * preview_error_std_m**2 * (b @ b.T)
         points.append(dict(Ad=Ad, Bd=Bd, C=C, Q=Q, R=R, x_op=np.append(lin.x_op, v),
                            u_op=lin.u_op[keep], y_op=lin.y_op, Acs=Aa[:13], Bcs=Ba[:13],
@@ -436,6 +441,8 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                  "exc_C": np.asarray(ident.excitation.C, float),
                  "exc_D": np.asarray(ident.excitation.D, float).ravel(),
                  "radiation": rs, "excitation": ws}
+        if lin.meta.get("slow_drift_dofs"):   # inputs 3.. (after the preview): their DOFs
+            hydro["drift_dofs"] = tuple(lin.meta["slow_drift_dofs"])
         if basis is not None:          # the loads from the reduced hydrodynamic coordinates
             Th, h0 = basis["T"][13:full_n - 1, 13:-1], 13
             hydro.update(rad_C=hydro["rad_C"] @ Th[rs.start - h0:rs.stop - h0],

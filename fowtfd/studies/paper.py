@@ -79,7 +79,8 @@ def _ntf(config, wind: float) -> float:
 
 def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
              wind_source: str = "rews", m=None):
-    """Observer inputs U (blade pitch, wind, generator torque, previewed elevation) and
+    """Observer inputs U (blade pitch, wind, generator torque, previewed elevation, and the
+    slow-drift load computed from it if the model has it, :func:`drift_inputs`) and
     measurements Y (``obs.output_names``), all read from the configured instruments
     (:mod:`fowtfd.models.sensors`; noise-free with ``sensor_noise=False``).
 
@@ -98,9 +99,19 @@ def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
     wind = {"rews": lambda: run.wind, "anemometer": lambda: m["anemometer"],
             "anemometer-ntf": lambda: m["anemometer"] / _ntf(run.config, float(obs.u_op[1])),
             "mean": lambda: np.full(len(run.time), obs.u_op[1])}[wind_source]()
-    U = np.column_stack([m["blade_pitch"], wind, m["generator_torque"], m["wave_preview"]])
+    U = np.column_stack([m["blade_pitch"], wind, m["generator_torque"], m["wave_preview"],
+                         drift_inputs(run.config, obs, m["wave_preview"], run.dt)])
     Y = np.column_stack([m[n] for n in obs.output_names])
     return U, Y
+
+
+def drift_inputs(config, obs, preview, dt: float) -> np.ndarray:
+    """The slow-drift inputs of ``obs`` (none for a model without them) from the preview it is
+    given: Newman's load by the causal FIR of :class:`fowtfd.models.hydro.qtf.SlowDriftFilter`
+    over the observer's own preview ``obs.delay_s``, never from the plant's wave components."""
+    from ..models.hydro.qtf import slow_drift_inputs
+    return slow_drift_inputs(obs.input_names, config.plant.mean_drift_file, preview, dt=dt,
+                             preview_s=obs.delay_s)
 
 
 def calibration_residuals(config: Config, obs, wind: float, *, seed: int = 1, runs: int = 2,

@@ -47,7 +47,7 @@ from ..fd.cusum import (SECONDS_PER_YEAR, calibrate_cusum, cusum, excursion_maxi
                         first_alarm)
 from ..io import atomic_path, provenance
 from ..models.mooring.faults import Fault, FaultKind
-from .paper import SEA, calibration_residuals, measured
+from .paper import SEA, calibration_residuals, drift_inputs, measured
 
 __all__ = ["run_turbulence_study", "FAULTS", "WINDS", "design_new_observer", "turbulent_run",
            "preview_error_std"]
@@ -100,7 +100,8 @@ def turbulent_run(config, plant, sobs, wind: float, seed: int, run_id, duration_
                   turbulence_class: str = "B", fault=None):
     """One of the study's runs: the turbulent field (its seed the wave seed), the plant in the
     study's sea, the readings; returns ``(run, readings, U, Y)`` with the new observer's inputs
-    ``U`` (blade pitch, generator torque, previewed elevation) and measurements ``Y``."""
+    ``U`` (blade pitch, generator torque, previewed elevation, and the slow drift's load computed
+    from that preview when the model has it) and measurements ``Y``."""
     from ..models.inflow.wind import run_wind
     from ..models.sensors import measure
     field = run_wind(config, wind=wind, duration_s=duration_s, turbulence=turbulence_class,
@@ -108,7 +109,8 @@ def turbulent_run(config, plant, sobs, wind: float, seed: int, run_id, duration_
     run = plant.run(wind=field, duration_s=duration_s, seed=seed,
                     faults=(fault,) if fault else (), **SEA)
     m = measure(run, seed=seed, run_id=run_id, preview_horizon_s=sobs.delay_s)
-    U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
+    U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"],
+                         drift_inputs(config, sobs, m["wave_preview"], run.dt)])
     return run, m, U, np.column_stack([m[n] for n in sobs.output_names])
 
 
@@ -221,7 +223,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                                      wind_known=True, ident=ident, db=db, linear_models=lins,
                                      states=observer_states)
     for so in (sobs, sobs_given):                 # built before the workers start
-        so.run_compiled(np.zeros((1, 3)), np.zeros((1, 3)))
+        so.run_compiled(np.zeros((1, len(so.input_names))), np.zeros((1, 3)))
     paper_obs, tension = {}, {}
     from ..models.steady import steady_state
     for w in winds:
@@ -341,7 +343,8 @@ def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True, state
         for name, sobs in variants.items():
             m = measure(run, cfg.sensors, seed=seed, run_id=0 if v is None else key,
                         preview_horizon_s=sobs.delay_s)
-            U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"]])
+            U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"],
+                                 drift_inputs(cfg, sobs, m["wave_preview"], run.dt)])
             o = sobs.run_compiled(U, np.column_stack([m[n] for n in sobs.output_names]),
                                   wind0=16.0)
             g = np.zeros(len(o["d2"]))
