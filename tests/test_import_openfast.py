@@ -543,6 +543,81 @@ def test_newman_slow_drift_of_a_regular_wave_is_its_mean_drift(cfg):
     assert np.argmax(spec) == 2                                  # the 27 - 25 beat, 2 / 200 s
 
 
+def test_the_linear_model_takes_the_slow_drift_through_the_wave_load_columns(cfg):
+    """A plant with Newman's drift: the linear model's inputs after the preview are the drift
+    loads of surge, heave and pitch; each column is the nonlinear model's derivative with
+    respect to that DOF's wave load (central differences on fowtfd.models.fowt), zero outside
+    the structural rows; without them the model is the same, and the drift inputs are refused
+    where the plant has no drift (the DTU 10MW default keeps its four inputs)."""
+    import casadi as ca
+
+    from fowtfd.identify import identification_for
+    from fowtfd.linearize import linearize
+    from fowtfd.models.fowt import fowt_model
+    from fowtfd.models.hydro.database import database_for
+    from fowtfd.models.mooring.faults import fault_parameters
+    from fowtfd.models.steady import steady_state
+
+    db = database_for(cfg)
+    ident = identification_for(db, cfg.platform.identification_file)
+    lin = linearize(cfg, 16.0, ident=ident, db=db)
+    assert lin.input_names[3:] == ("wave_elevation_preview", "slow_drift_surge",
+                                   "slow_drift_heave", "slow_drift_pitch")
+    assert lin.meta["slow_drift_dofs"] == [0, 2, 4] and np.all(lin.u_op[4:] == 0)
+    base = linearize(cfg, 16.0, ident=ident, db=db, slow_drift=False)
+    assert base.input_names == lin.input_names[:4]
+    np.testing.assert_array_equal(base.A, lin.A)
+    np.testing.assert_array_equal(base.B, lin.B[:, :4])
+    model = fowt_model(cfg, db=db,
+                       added_mass_inf_correction=ident.radiation.added_mass_inf_correction)
+    p = fault_parameters((), cfg.mooring.n_lines)
+    st = steady_state(model, 16.0, p=p)
+    x, u, d = (ca.MX.sym(k, n) for k, n in (("x", model.nx), ("u", 3), ("d", 12)))
+    f = ca.Function("f", [x, u, d], [model.f(x, u, d, ca.DM(p))[0]])
+    for i, j in enumerate((0, 2, 4)):
+        h = 1e4 * (1 if j < 3 else 100)
+        e = np.zeros(12)
+        e[j] = h
+        fd = (np.asarray(f(st.x, st.u, e)) - np.asarray(f(st.x, st.u, -e))).ravel() / (2 * h)
+        col = lin.B[:, 4 + i]
+        np.testing.assert_allclose(col[:13], fd, rtol=1e-6, atol=1e-9 * np.abs(fd).max())
+        assert not np.any(col[13:])
+    with pytest.raises(InputError, match="slow_drift"):
+        linearize(load_config(), 16.0, slow_drift=True)
+
+
+def test_scheduled_observer_takes_the_slow_drift_in_python_and_in_c(cfg, tmp_path):
+    """The scheduled observer of a plant with drift: the drift inputs after the preview, computed
+    from the preview it is given; they enter the nonlinear prediction's wave load, and the
+    generated C (which takes them from the caller, its header says so) equals :meth:`run`."""
+    from fowtfd.models.sensors import measure
+    from fowtfd.models.simulate import Plant
+    from fowtfd.observer.codegen_scheduled import generate_scheduled
+    from fowtfd.observer.scheduled import design_scheduled_observer
+    from fowtfd.studies.paper import SEA, drift_inputs
+
+    sobs = design_scheduled_observer(cfg, winds=(15.0, 17.0))
+    assert sobs.input_names == ("blade_pitch", "generator_torque", "wave_elevation_preview",
+                                "slow_drift_surge", "slow_drift_heave", "slow_drift_pitch")
+    assert sobs.hydro["drift_dofs"] == (0, 2, 4)
+    run = Plant(cfg).run(wind=16.0, duration_s=400.0, seed=4, **SEA)
+    m = measure(run, seed=4, preview_horizon_s=sobs.delay_s)
+    U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"],
+                         drift_inputs(cfg, sobs, m["wave_preview"], run.dt)])
+    Y = np.column_stack([m[n] for n in sobs.output_names])
+    py, c = sobs.run(U, Y, wind0=16.0), sobs.run_compiled(U, Y, 16.0)
+    assert py["nonlinear_dropped"] == 0 == c["nonlinear_dropped"]
+    scale = np.std(py["z"], axis=0)
+    np.testing.assert_allclose(c["z"], py["z"], rtol=0, atol=1e-9 * scale.max())
+    U0 = U.copy()
+    U0[:, 3:] = 0.0                                    # without the drift: other residuals
+    assert np.max(np.abs(sobs.run(U0, Y, wind0=16.0)["z"] - py["z"]) / scale) > 0.1
+    files = generate_scheduled(sobs, None, tmp_path)
+    assert "u[3..] the slow-drift loads" in Path(files["fowtfd_sched.h"]).read_text()
+    src = Path(files["fowtfd_sched.c"]).read_text()
+    assert all(f"dd[{j}] += u[{3 + i}];" in src for i, j in enumerate((0, 2, 4)))
+
+
 # --- a configuration's own identification file ([platform] identification_file) -------------------
 
 def _small_identification(db, path):

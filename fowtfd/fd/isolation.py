@@ -424,7 +424,8 @@ def synthetic_record(fm: FaultModel, line: int, kind: str, theta_m: float = 0.0,
     acc = np.concatenate([[tun.rotor_accel_std], np.asarray(tun.platform_accel_std, float)])
     r_std = tun.measurement_std(fm.outputs)
     du = np.zeros((n, obs.B.shape[1]))
-    du[:, -1] = wave_std_m * rng.standard_normal(n)
+    du[:, list(obs.input_names).index("wave_elevation_preview")] = \
+        wave_std_m * rng.standard_normal(n)
     x = np.zeros(obs.n)
     Y = np.empty((n, len(fm.outputs)))
     for k in range(n):
