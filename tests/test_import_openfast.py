@@ -543,7 +543,7 @@ def test_newman_slow_drift_of_a_regular_wave_is_its_mean_drift(cfg):
     assert np.argmax(spec) == 2                                  # the 27 - 25 beat, 2 / 200 s
 
 
-def test_the_linear_model_takes_the_slow_drift_through_the_wave_load_columns(cfg):
+def test_the_linear_model_takes_the_slow_drift_through_the_wave_load_columns(cfg, tmp_path):
     """A plant with Newman's drift: the linear model's inputs after the preview are the drift
     loads of surge, heave and pitch; each column is the nonlinear model's derivative with
     respect to that DOF's wave load (central differences on fowtfd.models.fowt), zero outside
@@ -584,6 +584,13 @@ def test_the_linear_model_takes_the_slow_drift_through_the_wave_load_columns(cfg
         assert not np.any(col[13:])
     with pytest.raises(InputError, match="slow_drift"):
         linearize(load_config(), 16.0, slow_drift=True)
+    # the generated C of the paper's observer takes them from the caller, and says so
+    from fowtfd.observer import design_observer
+    from fowtfd.observer.codegen import generate
+    files = generate(design_observer(lin), tmp_path)
+    head = Path(files["fowtfd_observer.h"]).read_text()
+    assert "slow_drift_pitch" in head and "SlowDriftFilter" in head
+    assert "#define FOWTFD_OBSERVER_NU 7" in head
 
 
 def test_scheduled_observer_takes_the_slow_drift_in_python_and_in_c(cfg, tmp_path):
@@ -738,12 +745,12 @@ def test_study_paper_end_to_end_on_the_imported_volturnus(volturnus_paper_study)
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=(
-    "known shortfall, thresholds kept as set: measured VAF rotor speed 63.9 %, pitch 90.2 % "
-    "(first-order plant: 98.3 %, 98.7 %). They were set on a closed loop whose 32.7 s pitch mode "
-    "was unstable (zeta -0.031, growing: VAF 97.9/99.9 %); with ROSCO's floating feedback "
-    "imported the plant moves less while the linear model's error is the same (2.6e-3 rad/s, "
-    "5.1e-4 rad), 60-93 % of it below 0.02 Hz: the slow drift the linear model lacks "
-    "(docs/import_openfast.md)"))
+    "known shortfall, thresholds kept as set: measured VAF rotor speed 78.4 %, pitch 95.3 % with "
+    "the slow-drift inputs from the 18 s preview's FIR (63.9 %, 90.2 % without them; 86.5 %, "
+    "96.7 % with the components' exact drift as input; first-order plant: 98.3 %, 98.7 %). "
+    "What is left: the FIR's error (11-12 % of the drift's std at an 18 s preview) and the "
+    "linear model's low-frequency response (to the exact drift its surge variance is 1.34x the "
+    "plant's: no quadratic damping) (docs/import_openfast.md)"))
 def test_imported_linear_model_follows_the_plant(volturnus_paper_study):
     """The linear model follows the plant's rotor speed and pitch: VAF > 90 % and > 99 %."""
     vaf = volturnus_paper_study["vaf_percent"]

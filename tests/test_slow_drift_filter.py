@@ -74,7 +74,7 @@ def _smooth_drift() -> MeanDrift:
 def test_a_regular_wave_gives_its_mean_drift(w):
     """One component of amplitude a: the FIR's load averages a^2 T(w) for coefficients smooth on
     the filter's frequency resolution (2 pi / 54 s; the raw VolturnUS-S ones are not, and one
-    frequency there is off by up to 45 %, docs/hydrodynamics.md), its ripple at 2 w (the
+    frequency there is off by up to 45 %, docs/import_openfast.md), its ripple at 2 w (the
     negative frequencies' leakage) small."""
     d = _smooth_drift()
     rec = 2000.0

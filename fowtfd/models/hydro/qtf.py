@@ -30,7 +30,7 @@ analytic signals of ``eta`` filtered by the zero-phase responses ``sgn(T_j) sqrt
 Parseval the least-squares FIR on it); the past reaches ``2 D`` (``K = 3 D / dt + 1``), which
 measured better than the symmetric ``[-D, D]`` (on the VolturnUS-S with D = 18 s, error std
 11 / 6 / 12 % of the surge / heave / pitch drift's against 17 / 9 / 15 %) and nearly as well as
-any longer one (``tests/test_slow_drift_filter.py``, ``docs/hydrodynamics.md``).
+any longer one (``tests/test_slow_drift_filter.py``, ``docs/import_openfast.md``).
 """
 
 from __future__ import annotations
