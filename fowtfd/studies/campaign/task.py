@@ -174,12 +174,12 @@ def compute(task, cal: Calibration, settings, series_path: Path | None) -> dict:
     cols, series = det.evaluate(dict(task.detector_settings),
                                 cal.states[(task.detector, task.detector_settings)], ctx)
     if series_path is not None:
-        _save_series(series_path, run, U, Y, series, task)
+        _save_series(series_path, run, U, Y, series, task, cal.observer.input_names[4:])
         cols["series_file"] = str(Path("series") / series_path.name)
     return {**cols, "plant_status": run.status, "setup_s": setup}
 
 
-def _save_series(path: Path, run, U, Y, series: dict, task) -> None:
+def _save_series(path: Path, run, U, Y, series: dict, task, extra_inputs=()) -> None:
     import h5py
 
     from ...io import atomic_path
@@ -190,7 +190,8 @@ def _save_series(path: Path, run, U, Y, series: dict, task) -> None:
             g.attrs["task"] = json.dumps(task.values())
             g.attrs["task_id"] = task.task_id
             g.create_dataset("inputs_u", data=U).attrs["columns"] = json.dumps(
-                ["blade_pitch", "wind", "generator_torque", "wave_preview"])
+                ["blade_pitch", "wind", "generator_torque", "wave_preview",
+                 *extra_inputs])        # the slow drift's, for a plant with it
             g.create_dataset("measured_y", data=Y)
             for k, v in series.items():
                 g.create_dataset(f"detector/{k}", data=v)
