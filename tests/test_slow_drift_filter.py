@@ -1,7 +1,8 @@
-"""Newman's slow drift from the previewed elevation (:class:`fowtfd.models.hydro.qtf.SlowDriftFilter`)
-against the same load from the wave components (:func:`~fowtfd.models.hydro.qtf.slow_drift_record`,
-which the plant adds), on the VolturnUS-S mean-drift coefficients of the deck's ``.12d``
-(tests/data/iea15mw) and on smooth analytic coefficients."""
+"""Newman's slow drift from the previewed elevation
+(:class:`fowtfd.models.hydro.qtf.SlowDriftFilter`) against the same load from the wave components
+(:func:`~fowtfd.models.hydro.qtf.slow_drift_record`, which the plant adds), on the VolturnUS-S
+mean-drift coefficients of the deck's ``.12d`` (tests/data/iea15mw) and on smooth analytic
+coefficients."""
 
 from __future__ import annotations
 

@@ -23,8 +23,10 @@ model is causal only with that preview, :mod:`fowtfd.identify.excitation`), name
 ``wave_elevation_preview``.  Every state, input and output is a deviation from the operating
 point (``x_op``, ``u_op``, ``y_op``).  A plant with Newman's slow drift
 (``[plant] second_order = "newman"``) adds the drift's load as known inputs ``slow_drift_<dof>``
-(``B_3``'s columns), computed from the preview (:class:`fowtfd.models.hydro.qtf.SlowDriftFilter`).  Outputs by default the paper's: rotor speed, surge, pitch
-(``C`` selects them, ``D = 0``); any output of the nonlinear model can be asked for.
+(``B_3``'s columns), computed from the preview
+(:class:`fowtfd.models.hydro.qtf.SlowDriftFilter`).  Outputs by default the paper's: rotor
+speed, surge, pitch (``C`` selects them, ``D = 0``); any output of the nonlinear model can be
+asked for.
 
 ``closed_loop=True`` linearizes the model with the baseline controller's four states instead
 (inputs: wind speed and the wave preview), for studies of the controller's effect on the modes.
@@ -253,7 +255,8 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     ``slow_drift`` (default: when the plant has it, ``[plant] second_order = "newman"``): the
     slow-drift load as known inputs ``slow_drift_<dof>`` after the preview, one per DOF with a
     drift (:func:`fowtfd.models.hydro.qtf.drift_dofs`), through the wave load's columns ``B_3``;
-    the caller computes them from the preview (:func:`~fowtfd.models.hydro.qtf.slow_drift_inputs`)."""
+    the caller computes them from the preview
+    (:func:`~fowtfd.models.hydro.qtf.slow_drift_inputs`)."""
     from ..identify import identification_for, load_identification
     from ..models.hydro.database import database_for
     from ..models.mooring.faults import fault_parameters

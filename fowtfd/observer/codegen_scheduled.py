@@ -28,9 +28,10 @@ Inputs: blade pitch [rad], generator torque [N m, high-speed shaft], the wave el
 ``delay_s`` [m] (and for a plant with slow drift, ``FOWTFD_SCHED_NU`` > 3: the slow-drift loads
 ``u[3..]`` [N, N m] of the DOFs the header names, which the caller computes from the preview with
 the FIR of :class:`fowtfd.models.hydro.qtf.SlowDriftFilter`, reference
-:meth:`~fowtfd.models.hydro.qtf.SlowDriftFilter.step_reference`); measurements rotor speed [rad/s], surge [m], pitch [rad]; ``wind_hat`` the
-estimated rotor-effective wind [m/s].  Loops are dense and in row order (the compiler vectorises
-the two matrix-vector products that are most of the cost).
+:meth:`~fowtfd.models.hydro.qtf.SlowDriftFilter.step_reference`); measurements rotor speed
+[rad/s], surge [m], pitch [rad]; ``wind_hat`` the estimated rotor-effective wind [m/s].  Loops
+are dense and in row order (the compiler vectorises the two matrix-vector products that are most
+of the cost).
 """
 
 from __future__ import annotations

@@ -22,21 +22,22 @@ coefficients [N/m^2, N m/m^2], as ``fowtfd import openfast`` writes from a deck'
 :class:`SlowDriftFilter`).  The same load is ``F_j = Re{z_1 conj(z_2)}`` with ``z_1``, ``z_2`` the
 analytic signals of ``eta`` filtered by the zero-phase responses ``sgn(T_j) sqrt|T_j(w)|`` and
 ``sqrt|T_j(w)|``: one complex filter each, ``G(w) = 2 s(w) sqrt|T_j(w)|`` for ``w > 0`` and 0 for
-``w < 0`` (a component ``a cos(w t + phi)`` gives ``s sqrt|T| a e^{i(w t + phi)}``), impulse response
-``g(tau) = 1/(2 pi) int_0^inf G(w) e^{i w tau} dw``.  An observer at ``t`` holds ``eta`` up to
-``t + D``: the taps ``tau_m = m dt - D`` (``m = 0..K-1``) reach ``D`` into the future and
-``(K-1) dt - D`` into the past, so that ``F(t_k)`` is a *causal* FIR of the preview samples
-``p[k - m] = eta(t_k - tau_m)``.  The taps are ``g`` truncated to that support (unweighted: by
-Parseval the least-squares FIR on it); the past reaches ``2 D`` (``K = 3 D / dt + 1``), which
-measured better than the symmetric ``[-D, D]`` (on the VolturnUS-S with D = 18 s, error std
-11 / 6 / 12 % of the surge / heave / pitch drift's against 17 / 9 / 15 %) and nearly as well as
-any longer one (``tests/test_slow_drift_filter.py``, ``docs/import_openfast.md``).
+``w < 0`` (a component ``a cos(w t + phi)`` gives ``s sqrt|T| a e^{i(w t + phi)}``), impulse
+response ``g(tau) = 1/(2 pi) int_0^inf G(w) e^{i w tau} dw``.  An observer at ``t`` holds
+``eta`` up to ``t + D``: the taps ``tau_m = m dt - D`` (``m = 0..K-1``) reach ``D`` into the
+future and ``(K-1) dt - D`` into the past, so that ``F(t_k)`` is a *causal* FIR of the preview
+samples ``p[k - m] = eta(t_k - tau_m)``.  The taps are ``g`` truncated to that support
+(unweighted: by Parseval the least-squares FIR on it); the past reaches ``2 D``
+(``K = 3 D / dt + 1``), which measured better than the symmetric ``[-D, D]`` (on the VolturnUS-S
+with D = 18 s, error std 11 / 6 / 12 % of the surge / heave / pitch drift's against 17 / 9 / 15 %)
+and nearly as well as any longer one (``tests/test_slow_drift_filter.py``,
+``docs/import_openfast.md``).
 """
 
 from __future__ import annotations
 
-import math
 import functools
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
