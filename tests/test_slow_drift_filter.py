@@ -130,3 +130,26 @@ def test_inputs_by_name_and_bad_arguments(drift, tmp_path):
         slow_drift_filter(drift, dt=-1.0, preview_s=18.0)
     with pytest.raises(InputError, match="wave preview"):
         f.load(np.array([0.0, np.nan]))
+
+
+def test_generated_c_of_the_fir_equals_python_and_is_nan_safe(drift, tmp_path):
+    """``fowtfd_slow_drift.c`` (what ``fowtfd codegen`` writes beside an observer with drift
+    inputs): strict C99, the same loads as :meth:`SlowDriftFilter.load` (measured 4e-15 of the
+    largest), a non-finite preview sample taken as 0."""
+    import subprocess
+
+    from fowtfd.observer.codegen_drift import build_drift, generate_drift
+
+    f = slow_drift_filter(drift, dt=DT, preview_s=18.0)
+    waves = wave_components(2.66, 7.42, seed=3, record_s=600.0, omega_band=(0.05, 5.0))
+    p = elevation_at(waves, np.arange(6000) * DT + 18.0)
+    lib = build_drift(f)
+    ref = f.load(p)
+    np.testing.assert_allclose(lib.run(p), ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    bad, zero = p.copy(), p.copy()
+    bad[100], zero[100] = np.nan, 0.0
+    np.testing.assert_array_equal(lib.run(bad), lib.run(zero))
+    files = generate_drift(f, tmp_path, float32=True)
+    assert "#define FOWTFD_DRIFT_K 541" in Path(files["fowtfd_slow_drift.h"]).read_text()
+    subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c",
+                    files["fowtfd_slow_drift.c"], "-o", str(tmp_path / "d.o")], check=True)

@@ -216,7 +216,8 @@ def _drift_note(obs) -> str:
         return ""
     return ("\n *   slow_drift_*: Newman's slow-drift load [N, N m] on those DOFs, which the caller"
             "\n *   computes from the preview samples it holds: the causal FIR of"
-            "\n *   fowtfd.models.hydro.qtf.SlowDriftFilter (reference: its step_reference)")
+            "\n *   fowtfd.models.hydro.qtf.SlowDriftFilter, as C in fowtfd_slow_drift.h"
+            "\n *   (fowtfd codegen writes it: fowtfd_drift_step(&s, preview, u + 4))")
 
 
 def _header(obs, real: str) -> str:

@@ -460,7 +460,8 @@ def _input_doc(sobs) -> str:
         return ""
     return ("/* u = [" + ", ".join(sobs.input_names) + "]: u[3..] the slow-drift loads [N, N m]\n"
             " * on the platform, Newman's from the preview u[2] (the caller computes them: the\n"
-            " * causal FIR of fowtfd.models.hydro.qtf.SlowDriftFilter, its step_reference) */\n")
+            " * causal FIR of fowtfd.models.hydro.qtf.SlowDriftFilter, as C by\n"
+            " * fowtfd.observer.codegen_drift: fowtfd_drift_step(&s, u[2], u + 3)) */\n")
 
 
 def _drift_lines(sobs) -> str:

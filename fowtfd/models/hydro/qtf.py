@@ -49,7 +49,7 @@ from ...errors import ConfigError, InputError
 
 __all__ = ["MeanDrift", "read_wamit_mean_drift", "load_mean_drift", "slow_drift_record",
            "SlowDriftFilter", "slow_drift_filter", "drift_dofs", "DOF_NAMES", "DRIFT_INPUT",
-           "drift_input_names", "slow_drift_inputs"]
+           "drift_input_names", "slow_drift_inputs", "drift_filter_for"]
 
 #: the linear model's slow-drift inputs are DRIFT_INPUT + a DOF name (slow_drift_surge, ...)
 DRIFT_INPUT = "slow_drift_"
@@ -241,9 +241,16 @@ def slow_drift_inputs(input_names, mean_drift_file: str, preview: np.ndarray, *,
     """The columns of a linear model's (or observer's) slow-drift inputs, in the order of
     ``input_names``, computed from the preview it is given (:class:`SlowDriftFilter`, built once
     per file, sample time, preview and DOFs): (N, n_drift); (N, 0) for a model without them."""
+    f = drift_filter_for(input_names, mean_drift_file, dt=dt, preview_s=preview_s)
+    return np.zeros((len(preview), 0)) if f is None else f.load(preview)
+
+
+def drift_filter_for(input_names, mean_drift_file: str, *, dt: float,
+                     preview_s: float) -> SlowDriftFilter | None:
+    """The :class:`SlowDriftFilter` of a model's slow-drift inputs (in their order; built once
+    per file, sample time, preview and DOFs), None for a model without them."""
     names = [n for n in input_names if n.startswith(DRIFT_INPUT)]
     if not names:
-        return np.zeros((len(preview), 0))
+        return None
     dofs = tuple(DOF_NAMES.index(n[len(DRIFT_INPUT):]) for n in names)
-    f = _filter_cached(str(mean_drift_file), float(dt), float(preview_s), dofs)
-    return f.load(preview)
+    return _filter_cached(str(mean_drift_file), float(dt), float(preview_s), dofs)
