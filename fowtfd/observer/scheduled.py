@@ -7,9 +7,10 @@ first-order Gauss-Markov process ``v' = -v / tau + w`` whose variance and correl
 those of the rotor-averaged IEC Kaimal spectrum of the design class at that wind
 (:func:`rews_wind_model`: ``sigma_R^2 = int S_R``, ``tau = S_R(0) / (4 sigma_R^2)``).  The rotor is
 the anemometer: rotor speed, blade pitch and generator torque (and the platform's motion) tell the
-Kalman filter what the wind did.  Inputs: blade pitch, generator torque, previewed elevation;
-outputs: as the linear model's (rotor speed, surge, pitch).  At 16 m/s the linear wind state
-alone tracks the class-B REWS with a correlation of 0.98 (error std 0.26-0.33 m/s) and whitened
+Kalman filter what the wind did.  Inputs: blade pitch, generator torque, previewed elevation
+(and for a plant with slow drift its load, computed from that preview:
+:func:`fowtfd.studies.paper.drift_inputs`); outputs: as the linear model's (rotor speed, surge,
+pitch).  At 16 m/s the linear wind state alone tracks the class-B REWS with a correlation of 0.98 (error std 0.26-0.33 m/s) and whitened
 residuals whose squared norm follows chi-square(3) to 1e-4 in its tail; near rated it does not,
 hence the nonlinear prediction below.
 
