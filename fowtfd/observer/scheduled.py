@@ -10,9 +10,9 @@ the anemometer: rotor speed, blade pitch and generator torque (and the platform'
 Kalman filter what the wind did.  Inputs: blade pitch, generator torque, previewed elevation
 (and for a plant with slow drift its load, computed from that preview:
 :func:`fowtfd.studies.paper.drift_inputs`); outputs: as the linear model's (rotor speed, surge,
-pitch).  At 16 m/s the linear wind state alone tracks the class-B REWS with a correlation of 0.98 (error std 0.26-0.33 m/s) and whitened
-residuals whose squared norm follows chi-square(3) to 1e-4 in its tail; near rated it does not,
-hence the nonlinear prediction below.
+pitch).  At 16 m/s the linear wind state alone tracks the class-B REWS with a correlation of
+0.98 (error std 0.26-0.33 m/s) and whitened residuals whose squared norm follows chi-square(3)
+to 1e-4 in its tail; near rated it does not, hence the nonlinear prediction below.
 
 **Scheduling.**  One such model per wind speed of a grid (``winds``, 11-25 m/s by default;
 the turbulence study uses 8-25), each with its own operating
