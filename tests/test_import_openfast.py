@@ -941,12 +941,12 @@ def test_study_paper_end_to_end_on_the_imported_volturnus(volturnus_paper_study)
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=(
-    "known shortfall, thresholds kept as set: measured VAF rotor speed 78.4 %, pitch 95.3 % with "
-    "the slow-drift inputs from the 18 s preview's FIR (63.9 %, 90.2 % without them; 86.5 %, "
-    "96.7 % with the components' exact drift as input; first-order plant: 98.3 %, 98.7 %). "
-    "What is left: the FIR's error (11-12 % of the drift's std at an 18 s preview) and the "
-    "linear model's low-frequency response (to the exact drift its surge variance is 1.34x the "
-    "plant's: no quadratic damping) (docs/import_openfast.md)"))
+    "known shortfall, thresholds kept as set: measured VAF rotor speed 95.0 % (met), pitch 98.3 % "
+    "(short of 99) with the slow-drift inputs from the 18 s preview's FIR and the drag's "
+    "equivalent linear damping the importer turns on (drift inputs alone: 78.4 %, 95.3 %; "
+    "neither: 63.9 %, 90.2 %). Not the slow drift alone: a first-order plant (no drift) gave "
+    "98.3 %, 98.7 % before the damping; the FIR's pitch-drift error is 12-14 % of its std at an "
+    "18 s preview (docs/import_openfast.md)"))
 def test_imported_linear_model_follows_the_plant(volturnus_paper_study):
     """The linear model follows the plant's rotor speed and pitch: VAF > 90 % and > 99 %."""
     vaf = volturnus_paper_study["vaf_percent"]
