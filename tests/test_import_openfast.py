@@ -356,6 +356,50 @@ def test_mean_offset_at_16_m_s_against_moorpy(cfg):
     assert pitch == pytest.approx(body.r6[4], rel=0.10)
 
 
+def test_map_deck_gives_the_moordyn_decks_mooring(cfg, tmp_path):
+    """The deck switched to its MAP++ file (CompMooring = 1) against the MoorDyn import: the same
+    lines but MAP's anchor radius (837.8 m, MoorDyn's 837.6 m) and seabed friction (CB = 1,
+    MoorDyn's seabed has none).  With those two set to MoorDyn's, the mooring stiffness at the
+    neutral pose and the 16 m/s steady state are MoorDyn's to 1e-6; as imported, surge stiffness
+    +1.7 % and mean surge -1.4 % (measured; half each from the radius and from CB)."""
+    from fowtfd.models.fowt import fowt_model
+    from fowtfd.models.mooring.system import MooringSystem
+    from fowtfd.models.steady import steady_state
+
+    fst = _copy_deck(tmp_path)
+    _edit(fst, "      3   CompMooring", "      1   CompMooring")
+    _edit(fst, '"IEA-15-240-RWT-UMaineSemi_MoorDyn.dat"      MooringFile',
+          '"IEA-15-240-RWT-UMaineSemi_MAP.dat"      MooringFile')
+    s = _import(fst, tmp_path / "cfg")
+    assert "MAP++" in s["files_read"] and "MoorDyn" not in s["files_read"]
+    text = (tmp_path / "cfg" / "fowtfd.toml").read_text()
+    assert "IEA-15-240-RWT-UMaineSemi_MAP.dat:4 LINE DICTIONARY EA" in text
+    mp = load_config(tmp_path / "cfg" / "fowtfd.toml")
+    a, b = mp.mooring, cfg.mooring
+    assert a.line_angles_deg == pytest.approx(b.line_angles_deg, abs=1e-4)
+    for key in ("anchor_depth_m", "fairlead_radius_m", "fairlead_height_m",
+                "unstretched_length_m", "diameter_m", "mass_per_length_kg_m",
+                "axial_stiffness_N"):
+        assert getattr(a, key) == pytest.approx(getattr(b, key), rel=1e-12), key
+    assert (a.anchor_radius_m, b.anchor_radius_m) == pytest.approx((837.8, 837.6), abs=1e-3)
+    assert (a.seabed_friction, b.seabed_friction) == (1.0, 0.0)
+
+    def measure(c):
+        K = np.diag(MooringSystem(c).evaluate(np.zeros(6)).stiffness_6x6)
+        return K, steady_state(fowt_model(c), 16.0).pose()
+
+    K_md, pose_md = measure(cfg)
+    K_map, pose_map = measure(mp)
+    np.testing.assert_allclose(K_map, K_md, rtol=0.025)              # measured 0.6-1.7 %
+    assert pose_map[0] == pytest.approx(pose_md[0], rel=0.02)        # measured -1.4 %
+    assert pose_map[4] == pytest.approx(pose_md[4], rel=0.005)       # measured +0.07 %
+    same = dataclasses.replace(mp, mooring=dataclasses.replace(
+        a, anchor_radius_m=b.anchor_radius_m, seabed_friction=0.0))
+    K_same, pose_same = measure(same)
+    np.testing.assert_allclose(K_same, K_md, rtol=1e-6)
+    np.testing.assert_allclose(pose_same, pose_md, rtol=1e-5, atol=1e-8)
+
+
 def _closed_loop_modes(cfg, wind=16.0):
     """(period [s], damping ratio) of the oscillatory modes of the closed-loop plant's exact
     Jacobian at the steady state of ``wind`` (radiation memory at zero: the added mass at infinite

@@ -31,6 +31,7 @@ class MoorDynLineType:
     ca: float | None = None
     cd_axial: float | None = None
     ca_axial: float | None = None
+    seabed_friction: float | None = None      # MAP++'s CB; MoorDyn's seabed has no friction
 
 
 @dataclass(frozen=True)
@@ -60,6 +61,8 @@ class MoorDynFile:
     lines: tuple
     options: dict = field(default_factory=dict)
     version: int = 2
+    kind: str = "MoorDyn"        # or "MAP++" (fowtfd.importers.map_file): the section names differ
+    warnings: tuple = ()         # what the reader read but the catenary model leaves out
 
 
 _TYPES = ("LINE TYPES", "LINE DICTIONARY")

@@ -14,7 +14,8 @@ What is read (files by the ``.fst``'s own names, relative paths as OpenFAST reso
   database, ``PtfmVol0`` and the centre of buoyancy, ``AddF0``, ``AddCLin``, ``AddBLin``,
   ``AddBQuad`` (nonzero: ``[linearize] drag_linearization = "stochastic"``, its equivalent
   linear damping in the linear model, :mod:`fowtfd.linearize.drag`);
-* MoorDyn: line types, points and lines (:mod:`.moordyn_file`) into the catenary model;
+* MoorDyn (``CompMooring = 3``) or MAP++ (``CompMooring = 1``): line types, points and lines
+  (:mod:`.moordyn_file`, :mod:`.map_file`) into the catenary model;
 * ServoDyn + ROSCO ``DISCON.IN`` (and the ROSCO tuning ``.yaml`` beside it, for the pitch loop's
   natural frequency and damping): into fowtfd's baseline controller.  ROSCO's compiled DISCON is
   not used: fowtfd's plant is a CasADi ODE that is linearized, code-generated and observed, which a
@@ -45,6 +46,7 @@ import numpy as np
 
 from ..errors import InputError
 from .deck import DeckFile, line_of, read_fast, read_matrix, resolve
+from .map_file import read_map
 from .moordyn_file import read_moordyn
 from .rosco import controller as _controller
 
@@ -169,10 +171,20 @@ def _write_csv(path: Path, header: str, x, y) -> None:
             fh.write(f"{float(a)!r},{float(b)!r}\n")
 
 
+# the section and column names each reader's file uses, for the sources in the TOML
+_LABELS = {"MoorDyn": {"types": "LINE TYPES", "points": "POINTS", "lines": "LINES",
+                       "fixed": "Fixed", "vessel": "Vessel", "mass": "MassDen"},
+           "MAP++": {"types": "LINE DICTIONARY", "points": "NODE PROPERTIES",
+                     "lines": "LINE PROPERTIES", "fixed": "fix", "vessel": "vessel",
+                     "mass": "MassDenInAir"}}
+
+
 def _mooring(md, depth: float, toml: _Toml, name: str) -> None:
-    """MoorDyn lines as fowtfd's spread mooring of identical radial lines (or an error)."""
+    """MoorDyn's or MAP++'s lines as fowtfd's spread mooring of identical radial lines (or an
+    error)."""
+    lab = _LABELS[md.kind]
     if not md.lines:
-        raise InputError(f"{name} LINES", 0, "at least one line")
+        raise InputError(f"{name} {lab['lines']}", 0, "at least one line")
     first = md.lines[0]
     lt = md.line_types[first.line_type]
     anchors, fairs, heads = [], [], []
@@ -186,7 +198,8 @@ def _mooring(md, depth: float, toml: _Toml, name: str) -> None:
         kinds = {pa.kind, pb.kind}
         if kinds != {"fixed", "vessel"}:
             raise InputError(where, f"line {ln.id}: {pa.kind}-{pb.kind}",
-                             "a line from a Fixed anchor to a Vessel fairlead",
+                             f"a line from a {lab['fixed']} anchor to a {lab['vessel']} "
+                             "fairlead",
                              "free points (clump weights, buoys) are not modelled")
         anc, fl = (pa, pb) if pa.kind == "fixed" else (pb, pa)
         ha, hf = math.atan2(anc.xyz_m[1], anc.xyz_m[0]), math.atan2(fl.xyz_m[1], fl.xyz_m[0])
@@ -206,28 +219,36 @@ def _mooring(md, depth: float, toml: _Toml, name: str) -> None:
         raise InputError(f"{name}:{anchors[0][2]}", anchors[0][1],
                          f"an anchor depth <= the water depth {depth} m")
     pts = ", ".join(str(ln.point_a) + "-" + str(ln.point_b) for ln in md.lines)
+    P, F, V = lab["points"], lab["fixed"], lab["vessel"]
+    rep = f" (MAP++ repeat {md.options['repeat']}: copies turned about z)" \
+        if md.options.get("repeat") else ""
     toml.set("mooring", "line_angles_deg", [round(h, 9) for h in heads],
-             f"{name} POINTS: heading atan2(Y, X) of each line's Fixed point (lines {pts})")
+             f"{name} {P}: heading atan2(Y, X) of each line's {F} point (lines {pts}){rep}")
     toml.set("mooring", "upwind_heading_deg", 0.0, "derivation: line_angles_deg are the "
              "headings themselves")
-    toml.set("mooring", "anchor_radius_m", anchors[0][0], f"{name}:{anchors[0][2]} POINTS, "
-             "Fixed point: hypot(X, Y)")
-    toml.set("mooring", "anchor_depth_m", anchors[0][1], f"{name}:{anchors[0][2]} POINTS, "
-             "Fixed point: -Z")
-    toml.set("mooring", "fairlead_radius_m", fairs[0][0], f"{name}:{fairs[0][2]} POINTS, "
-             "Vessel point: hypot(X, Y)")
-    toml.set("mooring", "fairlead_height_m", fairs[0][1], f"{name}:{fairs[0][2]} POINTS, "
-             "Vessel point: Z")
+    toml.set("mooring", "anchor_radius_m", anchors[0][0], f"{name}:{anchors[0][2]} {P}, "
+             f"{F} point: hypot(X, Y)")
+    toml.set("mooring", "anchor_depth_m", anchors[0][1], f"{name}:{anchors[0][2]} {P}, "
+             f"{F} point: -Z" + (" (Z = depth: the .fst's WtrDpth)" if md.kind == "MAP++"
+                                 else ""))
+    toml.set("mooring", "fairlead_radius_m", fairs[0][0], f"{name}:{fairs[0][2]} {P}, "
+             f"{V} point: hypot(X, Y)")
+    toml.set("mooring", "fairlead_height_m", fairs[0][1], f"{name}:{fairs[0][2]} {P}, "
+             f"{V} point: Z")
     toml.set("mooring", "unstretched_length_m", first.unstretched_length_m,
-             f"{name}:{first.line} LINES UnstrLen")
-    toml.set("mooring", "diameter_m", lt.diameter_m, f"{name}:{lt.line} LINE TYPES Diam "
-             "(volume-equivalent, as MoorDyn reads it)")
+             f"{name}:{first.line} {lab['lines']} UnstrLen")
+    toml.set("mooring", "diameter_m", lt.diameter_m, f"{name}:{lt.line} {lab['types']} Diam "
+             f"(volume-equivalent, as {md.kind} reads it)")
     toml.set("mooring", "mass_per_length_kg_m", lt.mass_per_length_kg_m,
-             f"{name}:{lt.line} LINE TYPES MassDen")
+             f"{name}:{lt.line} {lab['types']} {lab['mass']}")
     toml.set("mooring", "axial_stiffness_N", lt.axial_stiffness_N, f"{name}:{lt.line} "
-             "LINE TYPES EA")
-    toml.set("mooring", "seabed_friction", 0.0, f"{name}: MoorDyn's seabed (kbot, cbot) has "
-             "no friction")
+             f"{lab['types']} EA")
+    if lt.seabed_friction is not None:
+        toml.set("mooring", "seabed_friction", lt.seabed_friction, f"{name}:{lt.line} "
+                 f"{lab['types']} CB (MAP++'s seabed friction coefficient)")
+    else:
+        toml.set("mooring", "seabed_friction", 0.0, f"{name}: MoorDyn's seabed (kbot, cbot) "
+                 "has no friction")
     for key, val, col in (("moordyn_internal_damping", lt.internal_damping, "BA/-zeta"),
                           ("moordyn_cd", lt.cd, "Cd"), ("moordyn_ca", lt.ca, "Ca"),
                           ("moordyn_cd_axial", lt.cd_axial, "CdAx"),
@@ -285,8 +306,16 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     _platform(rotor, t, warnings)
     hd, db, drift = _hydro(main, g, rho_w, depth, t, files, warnings)
     md_path = main.file("MooringFile")
-    files["MoorDyn"] = str(md_path)
-    _mooring(read_moordyn(md_path), depth, t, md_path.name)
+    if int(main.number("CompMooring")) == 1:
+        files["MAP++"] = str(md_path)
+        md = read_map(md_path, depth)
+        warnings.extend(md.warnings)
+        warnings.append(f"{md_path.name}: MAP++ gives no line hydrodynamics; the MoorDyn plant "
+                        "(--mooring moordyn) takes fowtfd's defaults ([mooring] moordyn_*)")
+    else:
+        files["MoorDyn"] = str(md_path)
+        md = read_moordyn(md_path)
+    _mooring(md, depth, t, md_path.name)
     dc, tsr_opt = _controller(main, rotor.gearbox_ratio, pitch_grid, t, files, warnings)
     _plant_and_sensors(hd, dc, t)
 
@@ -305,8 +334,8 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
                "readers": {"weio FASTInputFile": ".fst, ElastoDyn (+blade, tower), AeroDyn15 "
                            "(+blade, polars), HydroDyn, ServoDyn",
                            "weio ROSCODISCONFile": "DISCON.IN",
-                           "fowtfd (hand-written)": "MoorDyn v2 (weio reads v1 only), HydroDyn "
-                           "AddF0/AddCLin/AddBLin/AddBQuad blocks, WAMIT .1/.3/.hst "
+                           "fowtfd (hand-written)": "MoorDyn v2 (weio reads v1 only), MAP++, "
+                           "HydroDyn AddF0/AddCLin/AddBLin/AddBQuad blocks, WAMIT .1/.3/.hst "
                            "(fowtfd.models.hydro.wamit)", "PyYAML": "ROSCO tuning .yaml"},
                "rotor_radius_m": tables.rotor_radius_m, "cp_max": float(tables.cp.max()),
                "hub_height_m": rotor.hub_height_m}
@@ -324,11 +353,12 @@ def _environment(main: DeckFile, fst: Path, t: _Toml) -> tuple[float, float, flo
               "CompHydro": (1, "HydroDyn is required (CompHydro = 1)"),
               "CompAero": (2, "AeroDyn15 is required (CompAero = 2)"),
               "CompServo": (1, "ServoDyn is required (CompServo = 1)"),
-              "CompMooring": (3, "only MoorDyn (CompMooring = 3) is read")}
+              "CompMooring": ((1, 3), "MAP++ (CompMooring = 1) and MoorDyn (3) are read")}
     for key, (want, why) in checks.items():
         v = int(main.number(key))
-        if v != want:
-            raise InputError(main.where(key), v, f"{want}", why)
+        if v not in (want if isinstance(want, tuple) else (want,)):
+            raise InputError(main.where(key), v, " or ".join(map(str, want))
+                             if isinstance(want, tuple) else f"{want}", why)
     if int(main.number("MHK", 0)) != 0:
         raise InputError(main.where("MHK"), main["MHK"], "0", "marine turbines are not modelled")
     g = main.number("Gravity", lo=0.1)
