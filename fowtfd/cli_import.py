@@ -10,7 +10,7 @@ import sys
 __all__ = ["add_import_parser"]
 
 _HELP = """\
-Read an OpenFAST deck (ElastoDyn, AeroDyn15, HydroDyn with WAMIT files, MoorDyn, ServoDyn with
+Read an OpenFAST deck (ElastoDyn, AeroDyn15, HydroDyn with WAMIT files, MoorDyn or MAP++, ServoDyn with
 ROSCO's DISCON.IN) and write DIR/fowtfd.toml, every value annotated with the deck file and key it
 came from, with the data files it needs (rotor_tables.h5 from a BEM over the AeroDyn blade and
 polars, hydro.h5 from the WAMIT files, blade and tower mass CSVs) and DIR/import.json (files read,
