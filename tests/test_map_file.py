@@ -106,7 +106,8 @@ def _map_deck(tmp_path) -> Path:
     (lambda s: s.replace("2   Vessel", "2   Buoy  "), r"MAP\.dat:9 Type = 'Buoy'"),
     (lambda s: s.replace("repeat 120 240", "repeat 120 240\nref_position 5 0 0"),
      r"MAP\.dat:\d+ ref_position"),
-])
+], ids=["truncated-table", "truncated-row", "missing-node", "unknown-line-type", "repeat-360",
+        "repeat-twice", "repeat-not-a-number", "omit-contact", "node-type", "ref-position"])
 def test_bad_map_file_names_its_line_and_writes_nothing(tmp_path, edit, match):
     from fowtfd.importers.openfast import import_openfast
 
