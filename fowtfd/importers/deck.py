@@ -115,12 +115,13 @@ def _where_count(path: Path, msg: str) -> str:
     if m:
         for n, raw in enumerate(path.read_text(errors="replace").splitlines(), 1):
             tok = raw.split()
-            if len(tok) >= 2 and tok[0] == m.group(1) and not _isnum(tok[1]):
+            if len(tok) >= 2 and tok[0] == m.group(1) and not is_number(tok[1]):
                 return f"{path.name}:{n} {tok[1]}"
     return path.name
 
 
-def _isnum(tok: str) -> bool:
+def is_number(tok: str) -> bool:
+    """A token that reads as a float (a deck's value, not a key or a word)."""
     try:
         float(tok)
         return True

@@ -33,6 +33,7 @@ import math
 from pathlib import Path
 
 from ..errors import InputError
+from .deck import is_number as _is_number
 from .moordyn_file import MoorDynFile, MoorDynLine, MoorDynLineType, MoorDynPoint
 
 __all__ = ["read_map"]
@@ -251,11 +252,3 @@ def _has_headers(rows) -> bool:
     """SOLVER OPTIONS's two header rows (``Option``, ``(-)``), when the second is in
     parentheses."""
     return len(rows) >= 2 and rows[1][1].strip().startswith("(")
-
-
-def _is_number(tok: str) -> bool:
-    try:
-        float(tok)
-        return True
-    except ValueError:
-        return False

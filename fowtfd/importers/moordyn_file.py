@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError
+from .deck import is_number as _is_number
 
 __all__ = ["MoorDynLineType", "MoorDynPoint", "MoorDynLine", "MoorDynFile", "read_moordyn"]
 
@@ -189,13 +190,6 @@ def _data_rows(rows, v1: bool = False, path=None):
                          f"({len(out)})", "a table shorter or longer than its count")
     return out
 
-
-def _is_number(tok: str) -> bool:
-    try:
-        float(tok)
-        return True
-    except ValueError:
-        return False
 
 
 def _is_int(tok: str) -> bool:
