@@ -70,12 +70,14 @@ def _log(msg, progress):
         print(f"[study turbulence] {msg}", file=sys.stderr, flush=True)
 
 
-def preview_error_std(config) -> float:
+def preview_error_std(config, horizon_s: float) -> float:
     """The std of the configured wave preview's error [m] in the study's sea (what the new
     observer's design models): 0 for a perfect preview, the radar's ``2 (1 - g) m0`` with
-    ``g = exp(-14 s / coherence)``, the whole sea ``m0 = (Hs / 4)^2`` without a preview."""
+    ``g = exp(-horizon / coherence)`` (the horizon the excitation model previews, the
+    identification's delay: the one the plant's preview is measured at,
+    :func:`fowtfd.models.sensors.measure`), the whole sea ``m0 = (Hs / 4)^2`` without a preview."""
     s = config.sensors
-    g = math.exp(-14.0 / s.wave_preview_coherence_s)
+    g = math.exp(-horizon_s / s.wave_preview_coherence_s)
     m0 = (SEA["hs"] / 4) ** 2
     return math.sqrt({"perfect": 0.0, "radar": 2 * (1 - g) * m0, "none": m0}[s.wave_preview])
 
@@ -86,10 +88,16 @@ def design_new_observer(config, schedule_winds=range(8, 26), turbulence_class: s
     """The new detector's scheduled wind-estimating observer as the study designs it (the
     preview's error modelled; the linear prediction with the cautious noise near rated);
     ``states``: 0 the full model, n its common-basis reduction (:mod:`fowtfd.observer.reduce_scheduled`)."""
+    from ..identify import identification_for
+    from ..models.hydro.database import database_for
     from ..observer.scheduled import design_scheduled_observer
+    if ident is None:
+        db = db if db is not None else database_for(config)
+        ident = identification_for(db, config.platform.identification_file)
+    horizon = ident.excitation.delay_s
     return design_scheduled_observer(config, winds=schedule_winds,
                                      turbulence_class=turbulence_class, ident=ident, db=db,
-                                     preview_error_std_m=preview_error_std(config),
+                                     preview_error_std_m=preview_error_std(config, horizon),
                                      preview_error_scale=10.0, nonlinear=not linear,
                                      near_rated_scale=10.0 if linear else None,
                                      wind_known=wind_known, linear_models=linear_models,
@@ -217,7 +225,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     ident = identification_for(db, config.platform.identification_file)
     plant = Plant(config, db=db)
     s = config.sensors
-    var_e = preview_error_std(config) ** 2
+    var_e = preview_error_std(config, ident.excitation.delay_s) ** 2
     _log(f"designing the scheduled wind-estimating observer ({lo:g}-{hi:g} m/s, preview "
          f"'{s.wave_preview}', {observer_model} prediction)", progress)
     lins: dict = {}                      # linearized once for both designs
