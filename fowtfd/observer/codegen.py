@@ -439,10 +439,16 @@ CFLAGS ?= -std=c99 -Wall -Wextra -Werror -pedantic -O2
 
 all: libfowtfd_observer.a example replay
 
+# the slow-drift FIR, in the library when fowtfd codegen wrote it (an observer with drift inputs)
+OBJS = fowtfd_observer.o $(patsubst %.c,%.o,$(wildcard fowtfd_slow_drift.c))
+
 fowtfd_observer.o: fowtfd_observer.c fowtfd_observer.h
 \t$(CC) $(CFLAGS) -c fowtfd_observer.c -o $@
 
-libfowtfd_observer.a: fowtfd_observer.o
+fowtfd_slow_drift.o: fowtfd_slow_drift.c fowtfd_slow_drift.h
+\t$(CC) $(CFLAGS) -c fowtfd_slow_drift.c -o $@
+
+libfowtfd_observer.a: $(OBJS)
 \tar rcs $@ $^
 
 example: main.c libfowtfd_observer.a
