@@ -95,6 +95,12 @@ def _cmd_linearize(args) -> dict:
                         f"{', '.join(lin.input_names)}; outputs {', '.join(lin.output_names)}\n"
                         f"operating point: {json.dumps(out['operating_point'])}\n"
                         + "\n".join(rows) + f"\nwritten {args.out}")
+        for key, what in (("unstable_modes", "unstable (growing)"),
+                          ("marginal_modes", "marginal (a zero eigenvalue)")):
+            if out[key]:
+                out["_text"] += f"\n{what}: " + ", ".join(
+                    f"{m['name']} {m['frequency_hz']:.5f} Hz ({100 * m['damping_ratio']:.3f} %)"
+                    for m in out[key])
         if "drag_linearization" in out:
             d = out["drag_linearization"]
             out["_text"] += (f"\nquadratic drag: equivalent linear damping ({d['terms']} terms, "

@@ -162,6 +162,13 @@ def test_the_built_in_default_is_none_and_stochastic_damps_its_surge(config):
         return [m for m in lin.modes() if m["name"] == "surge"][0]["damping_ratio"]
 
     assert surge(cl0) < -0.01 and surge(cl1) > 0.005
+    # the summary says which modes keep a model from being stable: the growing surge without the
+    # drag's damping, and the torque integrator the loop freezes above rated (a zero eigenvalue)
+    s0, s1 = cl0.summary(), cl1.summary()
+    assert not s0["stable"] and "surge" in {m["name"] for m in s0["unstable_modes"]}
+    assert "surge" not in {m["name"] for m in s1["unstable_modes"]}
+    assert [m["name"] for m in s0["marginal_modes"]] == ["controller"] == \
+        [m["name"] for m in s1["marginal_modes"]]
     lam = np.linalg.eigvals(cl1.A)
     assert np.all(lam[np.abs(lam.imag) > 1e-9].real < 0)
     rep = cl1.meta["drag_linearization"]

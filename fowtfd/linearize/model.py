@@ -115,11 +115,22 @@ class LinearModel:
         return mode_table(self.A, self.state_names, self.blocks)
 
     def summary(self) -> dict:
+        """The model in a JSON-able dict.  ``stable``: every eigenvalue in the open left half
+        plane; where not, ``unstable_modes`` (a positive real part) and ``marginal_modes``
+        (a zero eigenvalue, e.g. the torque integrator a closed loop freezes above rated) say
+        which."""
+        modes = self.modes()
+        brief = lambda m: {k: m[k] for k in ("name", "frequency_hz", "damping_ratio",
+                                             "participation")}
+        zero = [m for m in modes if abs(complex(*m["eigenvalue"])) <= 1e-12]
         return {"wind_speed_m_s": self.wind_speed_m_s, "states": list(self.state_names),
                 "inputs": list(self.input_names), "outputs": list(self.output_names),
                 "n_states": self.n_states, "delay_s": self.delay_s,
                 "closed_loop": self.closed_loop, "operating_point": self.operating_point,
-                "modes": [m for m in self.modes() if m["name"] not in ("excitation", "radiation")],
+                "modes": [m for m in modes if m["name"] not in ("excitation", "radiation")],
+                "unstable_modes": [brief(m) for m in modes
+                                   if m["eigenvalue"][0] > 0 and m not in zero],
+                "marginal_modes": [brief(m) for m in zero],
                 **{f"{b}_states": self.blocks[b].stop - self.blocks[b].start
                    for b in ("radiation", "excitation", "balanced") if b in self.blocks},
                 "stable": bool(np.all(np.linalg.eigvals(self.A).real < 0)),
