@@ -19,7 +19,7 @@ becomes ``h - A``), numbered after the originals (node ``k`` of copy ``i`` is
 ``i n_nodes + k``).  MAP++ numbers nodes and lines by their row, so they must be 1, 2, ... here.
 
 The result is the MoorDyn reader's :class:`~.moordyn_file.MoorDynFile` (``kind = "MAP++"``),
-which :func:`fowtfd.importers.openfast._mooring` turns into the catenary model.  What the
+which :func:`fowtfd.importers.mooring.mooring` turns into the catenary model.  What the
 catenary model cannot hold is an :class:`InputError` naming ``file:line`` (``LINEAR_SPRING`` and
 ``OMIT_CONTACT`` lines, ``REF_POSITION`` off the origin, unknown node types, negative ``CB``) or
 a warning in ``MoorDynFile.warnings`` (``DAMAGE_TIME``, ``LM_MODEL``, node masses, buoyancies

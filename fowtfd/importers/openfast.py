@@ -45,9 +45,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from .deck import DeckFile, line_of, read_fast, read_matrix, resolve
+from .deck import DeckFile, read_fast, resolve
+from .hydrodyn import hydrodyn
 from .map_file import read_map
 from .moordyn_file import read_moordyn
+from .mooring import mooring
 from .rosco import controller as _controller
 
 __all__ = ["import_openfast", "StationPolars", "aerodyn_blade", "deck_blade"]
@@ -171,97 +173,6 @@ def _write_csv(path: Path, header: str, x, y) -> None:
             fh.write(f"{float(a)!r},{float(b)!r}\n")
 
 
-# the section and column names each reader's file uses, for the sources in the TOML
-_LABELS = {"MoorDyn": {"types": "LINE TYPES", "points": "POINTS", "lines": "LINES",
-                       "fixed": "Fixed", "vessel": "Vessel", "mass": "MassDen"},
-           "MAP++": {"types": "LINE DICTIONARY", "points": "NODE PROPERTIES",
-                     "lines": "LINE PROPERTIES", "fixed": "fix", "vessel": "vessel",
-                     "mass": "MassDenInAir"}}
-
-
-def _mooring(md, depth: float, toml: _Toml, name: str) -> None:
-    """MoorDyn's or MAP++'s lines as fowtfd's spread mooring of identical radial lines (or an
-    error)."""
-    lab = _LABELS[md.kind]
-    if not md.lines:
-        raise InputError(f"{name} {lab['lines']}", 0, "at least one line")
-    first = md.lines[0]
-    lt = md.line_types[first.line_type]
-    anchors, fairs, heads = [], [], []
-    for ln in md.lines:
-        where = f"{name}:{ln.line}"
-        if ln.line_type != first.line_type or abs(ln.unstretched_length_m
-                                                  - first.unstretched_length_m) > 1e-6:
-            raise InputError(where, f"line {ln.id}", f"the line type and length of line "
-                             f"{first.id}", "fowtfd's catenary model holds identical lines")
-        pa, pb = md.points[ln.point_a], md.points[ln.point_b]
-        kinds = {pa.kind, pb.kind}
-        if kinds != {"fixed", "vessel"}:
-            raise InputError(where, f"line {ln.id}: {pa.kind}-{pb.kind}",
-                             f"a line from a {lab['fixed']} anchor to a {lab['vessel']} "
-                             "fairlead",
-                             "free points (clump weights, buoys) are not modelled")
-        anc, fl = (pa, pb) if pa.kind == "fixed" else (pb, pa)
-        ha, hf = math.atan2(anc.xyz_m[1], anc.xyz_m[0]), math.atan2(fl.xyz_m[1], fl.xyz_m[0])
-        if abs(math.remainder(ha - hf, 2 * math.pi)) > math.radians(0.01):
-            raise InputError(f"{name}:{fl.line}", f"point {fl.id}",
-                             "a fairlead on the radial line of its anchor (same heading)")
-        anchors.append((math.hypot(*anc.xyz_m[:2]), -anc.xyz_m[2], anc.line))
-        fairs.append((math.hypot(*fl.xyz_m[:2]), fl.xyz_m[2], fl.line))
-        heads.append(math.degrees(ha) % 360.0)
-    for what, vals in (("anchor", anchors), ("fairlead", fairs)):
-        for r, z, n in vals:
-            if abs(r - vals[0][0]) > 1e-3 or abs(z - vals[0][1]) > 1e-3:
-                raise InputError(f"{name}:{n}", f"{what} at radius {r:.3f} m, z {z:.3f} m",
-                                 f"every {what} at one radius and height",
-                                 "fowtfd's mooring has identical radial lines")
-    if anchors[0][1] > depth + 1e-6:
-        raise InputError(f"{name}:{anchors[0][2]}", anchors[0][1],
-                         f"an anchor depth <= the water depth {depth} m")
-    pts = ", ".join(str(ln.point_a) + "-" + str(ln.point_b) for ln in md.lines)
-    P, F, V = lab["points"], lab["fixed"], lab["vessel"]
-    rep = f" (MAP++ repeat {md.options['repeat']}: copies turned about z)" \
-        if md.options.get("repeat") else ""
-    toml.set("mooring", "line_angles_deg", [round(h, 9) for h in heads],
-             f"{name} {P}: heading atan2(Y, X) of each line's {F} point (lines {pts}){rep}")
-    toml.set("mooring", "upwind_heading_deg", 0.0, "derivation: line_angles_deg are the "
-             "headings themselves")
-    toml.set("mooring", "anchor_radius_m", anchors[0][0], f"{name}:{anchors[0][2]} {P}, "
-             f"{F} point: hypot(X, Y)")
-    toml.set("mooring", "anchor_depth_m", anchors[0][1], f"{name}:{anchors[0][2]} {P}, "
-             f"{F} point: -Z" + (" (Z = depth: the .fst's WtrDpth)" if md.kind == "MAP++"
-                                 else ""))
-    toml.set("mooring", "fairlead_radius_m", fairs[0][0], f"{name}:{fairs[0][2]} {P}, "
-             f"{V} point: hypot(X, Y)")
-    toml.set("mooring", "fairlead_height_m", fairs[0][1], f"{name}:{fairs[0][2]} {P}, "
-             f"{V} point: Z")
-    toml.set("mooring", "unstretched_length_m", first.unstretched_length_m,
-             f"{name}:{first.line} {lab['lines']} UnstrLen")
-    toml.set("mooring", "diameter_m", lt.diameter_m, f"{name}:{lt.line} {lab['types']} Diam "
-             f"(volume-equivalent, as {md.kind} reads it)")
-    toml.set("mooring", "mass_per_length_kg_m", lt.mass_per_length_kg_m,
-             f"{name}:{lt.line} {lab['types']} {lab['mass']}")
-    toml.set("mooring", "axial_stiffness_N", lt.axial_stiffness_N, f"{name}:{lt.line} "
-             f"{lab['types']} EA")
-    if lt.seabed_friction is not None:
-        toml.set("mooring", "seabed_friction", lt.seabed_friction, f"{name}:{lt.line} "
-                 f"{lab['types']} CB (MAP++'s seabed friction coefficient)")
-    else:
-        toml.set("mooring", "seabed_friction", 0.0, f"{name}: MoorDyn's seabed (kbot, cbot) "
-                 "has no friction")
-    for key, val, col in (("moordyn_internal_damping", lt.internal_damping, "BA/-zeta"),
-                          ("moordyn_cd", lt.cd, "Cd"), ("moordyn_ca", lt.ca, "Ca"),
-                          ("moordyn_cd_axial", lt.cd_axial, "CdAx"),
-                          ("moordyn_ca_axial", lt.ca_axial, "CaAx")):
-        if val is not None:
-            toml.set("mooring", key, val, f"{name}:{lt.line} LINE TYPES {col}")
-    for key, opt in (("moordyn_seabed_stiffness_Pa_m", "kbot"),
-                     ("moordyn_seabed_damping_Pa_s_m", "cbot")):
-        v = {k.lower(): x for k, x in md.options.items()}.get(opt)
-        if v is not None:
-            toml.set("mooring", key, v, f"{name} OPTIONS {opt}")
-
-
 @dataclass(frozen=True)
 class _Rotor:
     """What the later deck parts need of ElastoDyn's rotor, drivetrain and tower, and AeroDyn."""
@@ -287,8 +198,8 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     One function per deck part, each adding its keys to the TOML in the order they are written:
     :func:`_environment` (``.fst``), :func:`_rotor` (ElastoDyn rotor, drivetrain, blade and
     tower files; AeroDyn15), :func:`_platform` (ElastoDyn platform and nacelle),
-    :func:`_hydro` (HydroDyn and its WAMIT files), :func:`_mooring` (MoorDyn),
-    :func:`.rosco.controller` (ServoDyn + ROSCO), then the rotor table and the files."""
+    :func:`.hydrodyn.hydrodyn` (HydroDyn and its WAMIT files), :func:`.mooring.mooring`
+    (MoorDyn or MAP++), :func:`.rosco.controller` (ServoDyn + ROSCO), then the rotor table and the files."""
     from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR
 
     fst, out = Path(fst).resolve(), Path(out)
@@ -304,7 +215,7 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     g, rho_w, depth, rho_air = _environment(main, fst, t)
     rotor = _rotor(main, fst, rho_air, t, files, warnings)
     _platform(rotor, t, warnings)
-    hd, db, drift = _hydro(main, g, rho_w, depth, t, files, warnings)
+    hd, db, drift = hydrodyn(main, g, rho_w, depth, t, files, warnings)
     md_path = main.file("MooringFile")
     if int(main.number("CompMooring")) == 1:
         files["MAP++"] = str(md_path)
@@ -315,7 +226,7 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     else:
         files["MoorDyn"] = str(md_path)
         md = read_moordyn(md_path)
-    _mooring(md, depth, t, md_path.name)
+    mooring(md, depth, t, md_path.name)
     dc, tsr_opt = _controller(main, rotor.gearbox_ratio, pitch_grid, t, files, warnings)
     _plant_and_sensors(hd, dc, t)
 
@@ -504,101 +415,6 @@ def _platform(rotor: _Rotor, t: _Toml, warnings: list) -> None:
     t.set(p, "tower_base_height_m", rotor.tower_base_m, f"{edn} TowerBsHt")
     t.set(p, "tower_mass_file", "tower_mass.csv", f"{rotor.tower_mass[2]} TowProp: TowerBsHt + "
           "HtFract x (TowerHt - TowerBsHt), TMassDen x AdjTwMa")
-
-
-def _hydro(main: DeckFile, g: float, rho_w: float, depth: float, t: _Toml, files: dict,
-           warnings: list):
-    """HydroDyn: the WAMIT database, the mean-drift coefficients of Newman's slow drift when
-    second-order forces are on, the additional loads: ``(hd, database, drift or None)``."""
-    import dataclasses
-
-    from ..errors import ConfigError
-    from ..models.hydro.wamit import read_wamit
-
-    hd = read_fast(main.file("HydroFile"), "HydroDyn")
-    files["HydroDyn"] = str(hd.path)
-    hdn, p = hd.path.name, "platform"
-    if int(hd.number("PotMod")) != 1:
-        raise InputError(hd.where("PotMod"), hd["PotMod"], "1 (WAMIT potential flow)")
-    if int(hd.number("NBody", 1)) != 1:
-        raise InputError(hd.where("NBody"), hd["NBody"], "1", "a multi-body HydroDyn is not "
-                         "modelled: the platform is one rigid body")
-    for key in ("PtfmRefxt", "PtfmRefyt", "PtfmRefzt", "PtfmRefztRot"):
-        if abs(hd.number(key, 0.0)) > 1e-9:
-            raise InputError(hd.where(key), hd[key], "0 (the WAMIT body at the reference point)")
-    drift_src = None
-    for key in ("NewmanApp", "DiffQTF", "MnDrift"):
-        v = int(hd.number(key, 0))
-        if v == 12 and drift_src is None:
-            drift_src = key
-            if key != "NewmanApp":
-                warnings.append(f"{hd.where(key)} = 12: fowtfd's plant takes the slow drift by "
-                                "Newman's approximation from the .12d file's diagonal"
-                                + (" (the full QTF is not used)" if key == "DiffQTF" else
-                                   " (slowly varying, not only the mean)"))
-        elif v != 0:
-            warnings.append(f"{hd.where(key)} = {v}: only WAMIT file 12 (.12d) is read for "
-                            "second-order forces; this one is left out")
-    if int(hd.number("SumQTF", 0)) != 0:
-        warnings.append(f"{hd.where('SumQTF')}: sum-frequency forces are not modelled")
-    if int(hd.number("NMembers", 0)) > 0:
-        warnings.append(f"{hd.where('NMembers')} = {int(hd.number('NMembers'))}: HydroDyn's "
-                        "strip-theory members (Morison drag) are not imported")
-    ulen = hd.number("WAMITULEN", 1.0, lo=1e-9)
-    rho_h = hd.number("WtrDens", rho_w)
-    depth_h = hd.number("WtrDpth", depth)
-    heading = hd.number("WaveDir", 0.0)
-    pot = resolve(hd, "PotFile", str(hd["PotFile"]).strip('"') + ".1")
-    base = pot.with_suffix("")
-    for suf in (".3", ".hst"):
-        resolve(hd, "PotFile", str(base) + suf)
-    try:
-        db = read_wamit(base, rho=rho_h, g=g, water_depth=depth_h, ulen=ulen,
-                        wave_heading_deg=heading)
-    except ConfigError as exc:
-        raise InputError(f"{hd.where('PotFile')}", str(base), f"readable WAMIT files ({exc})") \
-            from None
-    vol = hd.number("PtfmVol0", lo=0.0)
-    cob = (hd.number("PtfmCOBxt", 0.0), hd.number("PtfmCOByt", 0.0), float("nan"))
-    db = dataclasses.replace(db, displaced_volume_m3=vol, center_of_buoyancy=cob,
-                             waterplane_area_m2=float(db.hydrostatic_stiffness[2, 2]
-                                                      / (rho_h * g)),
-                             metadata={**db.metadata, "source": f"WAMIT {base.name}.1/.3/.hst "
-                                       f"via {hdn} PotFile, WAMITULEN {ulen}, WaveDir {heading}",
-                                       "PtfmVol0": vol,
-                                       # fewer states than the deck's own .ss/.ssexctn at a
-                                       # better fit (docs/identify_compact.md)
-                                       "identification": "compact"})
-    files["WAMIT"] = str(base) + ".1/.3/.hst"
-    drift = None
-    if drift_src is not None:
-        from ..models.hydro.qtf import read_wamit_mean_drift
-        qtf = resolve(hd, "PotFile", str(hd["PotFile"]).strip('"') + ".12d")
-        drift = (read_wamit_mean_drift(qtf, rho=rho_h, g=g, ulen=ulen, heading_deg=heading),
-                 f"{qtf} diagonal, heading {heading} deg")
-        files["WAMIT QTF"] = str(qtf)
-        t.set("plant", "second_order", "newman", f"{hdn} {drift_src} = 12: Newman's "
-              "approximation from the mean-drift coefficients")
-        t.set("plant", "mean_drift_file", "mean_drift.csv", f"WAMIT {qtf.name}: rows PER_i = "
-              f"PER_j at heading {heading} deg (the QTF's diagonal), x rho g ULEN^m")
-    t.set(p, "displacement_m3", vol, f"{hdn} PtfmVol0")
-    t.set(p, "hydro_database_file", "hydro.h5", f"{hdn} PotFile (WAMIT .1, .3 at WaveDir = "
-          f"{heading} deg, .hst; WAMITULEN = {ulen})")
-    f0 = read_matrix(hd.path, "AddF0", 6)
-    t.set(p, "additional_preload", [r[0] for r in f0], f"{hdn} AddF0")
-    for key, label in (("additional_stiffness", "AddCLin"),
-                       ("additional_linear_damping", "AddBLin"),
-                       ("additional_quadratic_damping", "AddBQuad")):
-        m = read_matrix(hd.path, label, 6)
-        if any(len(r) < 6 for r in m):
-            raise InputError(f"{hdn}:{line_of(hd.path, label)} {label}", None, "six rows of six")
-        t.set(p, key, [list(r[:6]) for r in m], f"{hdn} {label}")
-        if label == "AddBQuad" and any(x != 0.0 for r in m for x in r[:6]):
-            t.set("linearize", "drag_linearization", "stochastic", f"{hdn} AddBQuad is nonzero: "
-                  "the linear model gets its equivalent linear damping (Borgman, for the "
-                  "[linearize] sea state; fowtfd.linearize.drag), which the exact "
-                  "linearization at rest drops")
-    return hd, db, drift
 
 
 def _plant_and_sensors(hd: DeckFile, dc: DeckFile, t: _Toml) -> None:
