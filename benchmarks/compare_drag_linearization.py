@@ -52,15 +52,20 @@ def main(argv=None) -> dict:
         cfg = dataclasses.replace(cfg0, plant=dataclasses.replace(cfg0.plant, second_order=so))
         dt = cfg.plant.output_step_s
         k0 = int(round(a.settle / dt))
+        plant = Plant(cfg)
         for wind in (float(w) for w in a.winds.split(",")):
             print(f"[compare] second_order = {so}, {wind:g} m/s", file=sys.stderr)
-            run = Plant(cfg).run(wind=wind, duration_s=a.duration, seed=a.seed, hs=2.66, tp=7.42)
+            run = plant.run(wind=wind, duration_s=a.duration, seed=a.seed, hs=2.66, tp=7.42)
             row = {"second_order": so, "wind_m_s": wind,
                    "plant_std": {n: float(np.std(run.outputs[n][k0:])) for n in OUT}}
+            m = None
             for mode in ("none", "stochastic"):
-                lin = linearize(cfg, wind, closed_loop=True, drag_linearization=mode, outputs=OUT)
-                m = measure(run, noiseless(cfg.sensors), seed=a.seed, run_id=0,
-                            preview_horizon_s=lin.delay_s)
+                # without the slow-drift inputs: this compares the drag's damping alone
+                lin = linearize(cfg, wind, closed_loop=True, drag_linearization=mode, outputs=OUT,
+                                slow_drift=False)
+                if m is None:           # the preview at the identification's delay, both modes
+                    m = measure(run, noiseless(cfg.sensors), seed=a.seed, run_id=0,
+                                preview_horizon_s=lin.delay_s)
                 y = lin.simulate(np.column_stack([np.zeros(len(run.time)), m["wave_preview"]]), dt)
                 ref = np.column_stack([run.outputs[n] - lin.y_op[k] for k, n in enumerate(OUT)])
                 e = y[k0:] - ref[k0:]

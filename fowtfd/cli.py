@@ -139,17 +139,17 @@ def _cmd_study(args) -> dict:
         winds = args.winds_turb or [12.0, 16.0, 20.0, 24.0]
         per_run_h = (args.duration - 200.0) / 3600
         healthy = max(0, math.ceil(args.hours / per_run_h / len(winds)))
+        given = {k: v for k, v in (("fault_seeds", args.seeds),
+                                   ("schedule_winds", args.schedule_winds)) if v is not None}
         return run_turbulence_study(cfg, args.out or "results/turbulence", winds=winds,
                                     turbulence_class=args.turbulence_class, seed=args.seed,
                                     duration_s=args.duration, healthy_runs=healthy,
                                     calibration_runs=args.calibration_runs_turb,
-                                    fault_seeds=2 if args.seeds is None else args.seeds,
                                     target_years=args.target_years,
                                     preview=args.preview, jobs=args.jobs,
                                     observer_model=args.observer_model,
                                     scheduler=args.scheduler, float32=args.float32,
-                                    observer_states=args.observer_states,
-                                    schedule_winds=args.schedule_winds or range(8, 26))
+                                    observer_states=args.observer_states, **given)
     if args.name == "turbulence-baseline":
         from .studies.turbulence_baseline import run_turbulence_baseline
         return run_turbulence_baseline(cfg, args.out or "results/turbulence_baseline",

@@ -173,13 +173,8 @@ def _cmd_codegen(args) -> dict:
         obs = obs.with_detector(fd.detector_params(stats, args.far))
         t_cal = time.perf_counter() - t1
     t1 = time.perf_counter()
-    files = generate(obs, args.out, float32=args.float32)
-    from .models.hydro.qtf import drift_filter_for
-    drift = drift_filter_for(obs.input_names, cfg.plant.mean_drift_file, dt=obs.dt,
-                             preview_s=obs.delay_s)
-    if drift is not None:          # the drift inputs' FIR for the caller (fowtfd_slow_drift.h)
-        from .observer.codegen_drift import generate_drift
-        files.update(generate_drift(drift, args.out, float32=args.float32))
+    files = generate(obs, args.out, float32=args.float32,
+                     mean_drift_file=cfg.plant.mean_drift_file)
     out = {"out_dir": args.out, "files": files, "states": obs.n, "inputs": list(obs.input_names),
            "outputs": list(obs.output_names), "wind_speed_m_s": args.wind,
            "preview_s": obs.delay_s, "float32": args.float32,

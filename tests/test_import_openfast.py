@@ -827,16 +827,12 @@ def test_the_linear_model_takes_the_slow_drift_through_the_wave_load_columns(cfg
     # the generated C of the paper's observer takes them from the caller, and says so
     from fowtfd.observer import design_observer
     from fowtfd.observer.codegen import generate
-    files = generate(design_observer(lin), tmp_path)
+    files = generate(design_observer(lin), tmp_path, mean_drift_file=cfg.plant.mean_drift_file)
     head = Path(files["fowtfd_observer.h"]).read_text()
     assert "slow_drift_pitch" in head and "SlowDriftFilter" in head
     assert "#define FOWTFD_OBSERVER_NU 7" in head
     # the FIR written beside it (as fowtfd codegen does) goes into the library the Makefile builds
     import subprocess
-    from fowtfd.models.hydro.qtf import drift_filter_for
-    from fowtfd.observer.codegen_drift import generate_drift
-    generate_drift(drift_filter_for(lin.input_names, cfg.plant.mean_drift_file, dt=0.1,
-                                    preview_s=lin.delay_s), tmp_path)
     subprocess.run(["make", "-s", "-C", str(tmp_path), "libfowtfd_observer.a"], check=True)
     syms = subprocess.run(["nm", str(tmp_path / "libfowtfd_observer.a")], capture_output=True,
                           text=True, check=True).stdout

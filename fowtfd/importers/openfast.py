@@ -250,26 +250,25 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
                            "(fowtfd.models.hydro.wamit)", "PyYAML": "ROSCO tuning .yaml"},
                "rotor_radius_m": tables.rotor_radius_m, "cp_max": float(tables.cp.max()),
                "hub_height_m": rotor.hub_height_m}
-    _write(out, fst, t, summary, tables, db, drift, ident, rotor, files)
+    _write(out, fst, t, summary, tables, db, drift, ident, rotor)
     summary["config"] = str(out / "fowtfd.toml")
     return summary
 
 
 def _environment(main: DeckFile, fst: Path, t: _Toml) -> tuple[float, float, float, float]:
     """The ``.fst``: the modules fowtfd reads (an error for the others) and the environment."""
-    checks = {"CompElast": (1, "BeamDyn blades (CompElast = 2) are not supported: fowtfd's rotor "
-                               "is rigid; use ElastoDyn blades"),
-              "CompSub": (0, "SubDyn (CompSub /= 0) is not supported: the platform is one rigid "
-                             "body"),
-              "CompHydro": (1, "HydroDyn is required (CompHydro = 1)"),
-              "CompAero": (2, "AeroDyn15 is required (CompAero = 2)"),
-              "CompServo": (1, "ServoDyn is required (CompServo = 1)"),
+    checks = {"CompElast": ((1,), "BeamDyn blades (CompElast = 2) are not supported: fowtfd's "
+                                  "rotor is rigid; use ElastoDyn blades"),
+              "CompSub": ((0,), "SubDyn (CompSub /= 0) is not supported: the platform is one "
+                                "rigid body"),
+              "CompHydro": ((1,), "HydroDyn is required (CompHydro = 1)"),
+              "CompAero": ((2,), "AeroDyn15 is required (CompAero = 2)"),
+              "CompServo": ((1,), "ServoDyn is required (CompServo = 1)"),
               "CompMooring": ((1, 3), "MAP++ (CompMooring = 1) and MoorDyn (3) are read")}
     for key, (want, why) in checks.items():
         v = int(main.number(key))
-        if v not in (want if isinstance(want, tuple) else (want,)):
-            raise InputError(main.where(key), v, " or ".join(map(str, want))
-                             if isinstance(want, tuple) else f"{want}", why)
+        if v not in want:
+            raise InputError(main.where(key), v, " or ".join(map(str, want)), why)
     if int(main.number("MHK", 0)) != 0:
         raise InputError(main.where("MHK"), main["MHK"], "0", "marine turbines are not modelled")
     g = main.number("Gravity", lo=0.1)
@@ -452,7 +451,7 @@ def _rotor_table(rotor: _Rotor, tsr: np.ndarray, pitch_grid: np.ndarray, dc: Dec
 
 
 def _write(out: Path, fst: Path, t: _Toml, summary: dict, tables, db, drift, ident,
-           rotor: _Rotor, files: dict) -> None:
+           rotor: _Rotor) -> None:
     """Every file into a temporary folder beside ``out``, checked to load, renamed into place."""
     from ..config import load_config
     from ..models.rotor import save_tables

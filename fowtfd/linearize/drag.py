@@ -49,6 +49,7 @@ import numpy as np
 
 from ..config import Config
 from ..errors import ConvergenceError
+from .model import WAVE_INPUT
 
 __all__ = ["DragTerm", "drag_terms", "gaussian_mean_jacobian", "equivalent_damping",
            "response_covariance", "fixed_point", "FixedPoint", "stochastic_damping"]
@@ -197,16 +198,15 @@ def fixed_point(A: np.ndarray, B_F: np.ndarray, rate_rows, inputs, terms, *,
     for it in range(1, max_iterations + 1):
         Ad = A - B_F @ D @ Cr
         new = response_covariance(Ad, Cr, inputs)
-        _, covs_new = equivalent_damping(terms, new)
+        D_new, covs_new = equivalent_damping(terms, new)
         change = 0.0
         for su, sn in zip(covs_used, covs_new):
             a, b = np.sqrt(np.clip(np.diag(su), 0, None)), np.sqrt(np.clip(np.diag(sn), 0, None))
             change = max(change, float(np.max(np.abs(b - a)) / max(a.max(), 1e-300)))
         history.append(change)
         if change < tolerance:
-            D, covs = equivalent_damping(terms, new)
-            return FixedPoint(D, new, [np.sqrt(np.diag(c)).tolist() for c in covs], history, it,
-                              True)
+            return FixedPoint(D_new, new, [np.sqrt(np.diag(c)).tolist() for c in covs_new],
+                              history, it, True)
         used = used + RELAX * (new - used)
         D, covs_used = equivalent_damping(terms, used)
     return FixedPoint(D, used, [np.sqrt(np.diag(c)).tolist() for c in covs_used], history,
@@ -218,7 +218,7 @@ def _inputs(config: Config, lin, db, wind_speed: float) -> tuple[list, dict]:
     lc = config.linearize
     band = (float(db.omega[0]), float(db.omega[-1]))
     hs, tp, gamma = lc.drag_sea_hs_m, lc.drag_sea_tp_s, lc.drag_sea_gamma
-    j = lin.input_names.index("wave_elevation_preview")
+    j = lin.input_names.index(WAVE_INPUT)
     inputs = [(lin.B[:, j], lambda w: jonswap(w, hs, tp, gamma), band)]
     info = {"sea": {"hs_m": hs, "tp_s": tp, "gamma": gamma, "band_rad_s": list(band)}}
     if lc.drag_turbulence_class:

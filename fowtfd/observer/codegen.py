@@ -464,9 +464,13 @@ clean:
 """
 
 
-def generate(obs, out_dir: str | Path, *, float32: bool = False) -> dict:
+def generate(obs, out_dir: str | Path, *, float32: bool = False,
+             mean_drift_file: str = "") -> dict:
     """Write the C library of ``obs`` (an :class:`fowtfd.observer.Observer`, with its detector)
-    into ``out_dir``; returns the paths."""
+    into ``out_dir``; returns the paths.  Given ``mean_drift_file`` (the configuration's
+    ``[plant] mean_drift_file``), an observer with slow-drift inputs also gets their FIR,
+    ``fowtfd_slow_drift.{h,c}`` (:mod:`.codegen_drift`), which its Makefile builds into the
+    library; without it the caller supplies those inputs (the header says how)."""
     real = "float" if float32 else "double"
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -480,7 +484,14 @@ def generate(obs, out_dir: str | Path, *, float32: bool = False) -> dict:
         tmp = out / f".{name}.part"
         tmp.write_text(text)
         os.replace(tmp, out / name)
-    return {k: str(out / k) for k in files}
+    paths = {k: str(out / k) for k in files}
+    from ..models.hydro.qtf import drift_filter_for
+    drift = drift_filter_for(obs.input_names, mean_drift_file, dt=obs.dt,
+                             preview_s=obs.delay_s) if mean_drift_file else None
+    if drift is not None:
+        from .codegen_drift import generate_drift
+        paths.update(generate_drift(drift, out, float32=float32))
+    return paths
 
 
 @dataclass

@@ -311,9 +311,12 @@ def _run(cmd, cwd, what, timeout=600):
     return proc
 
 
-def build_firmware(out_dir, library: str = "fowtfd_observer") -> dict:
+def build_firmware(out_dir, library: str = "fowtfd_observer", *,
+                   relink_flash_bytes: int | None = None) -> dict:
     """Cross-compile and link ``replay.elf`` around ``library.c``; its section sizes, the
-    functions' static stack (``-fstack-usage``) and whether it fits 256 kB flash / 64 kB RAM."""
+    functions' static stack (``-fstack-usage``) and whether it fits 256 kB flash / 64 kB RAM.
+    ``relink_flash_bytes``: when the link with ``link.ld`` fails (the program does not fit),
+    ``link.ld`` is rewritten with that much flash and the same objects are linked again."""
     d = Path(out_dir)
     objs = []
     for src, extra in ((f"{library}.c", ["-pedantic", "-fstack-usage"]),
@@ -322,9 +325,17 @@ def build_firmware(out_dir, library: str = "fowtfd_observer") -> dict:
         obj = src.replace(".c", ".o")
         _run([CC, *CFLAGS, *extra, "-c", src, "-o", obj], d, f"compiling {src}", timeout=1800)
         objs.append(obj)
-    _run([CC, *ARCH, "-nostartfiles", "--specs=nano.specs", "-T", "link.ld",
-          "-Wl,--gc-sections", "-Wl,-Map=replay.map", *objs, "-lm", "-o", "replay.elf"],
-         d, "linking replay.elf (it must fit the link script's flash and 64 kB RAM)")
+    link = [CC, *ARCH, "-nostartfiles", "--specs=nano.specs", "-T", "link.ld",
+            "-Wl,--gc-sections", "-Wl,-Map=replay.map", *objs, "-lm", "-o", "replay.elf"]
+    what = "linking replay.elf (it must fit the link script's flash and 64 kB RAM)"
+    try:
+        _run(link, d, what)
+    except FowtfdError:
+        if relink_flash_bytes is None:
+            raise
+        with atomic_path(d / "link.ld") as tmp:
+            tmp.write_text(_link(relink_flash_bytes))
+        _run(link, d, what)
     sizes = {}
     for line in _run(["arm-none-eabi-size", "-A", "replay.elf"], d, "size").stdout.splitlines():
         parts = line.split()
@@ -377,13 +388,7 @@ def replay_check(obs, U, Y, out_dir, *, cusum=None, wind0: float | None = None) 
     d = Path(out_dir)
     lib = "fowtfd_sched" if sched else "fowtfd_observer"
     write_firmware(obs, d, cusum=cusum, wind0=wind0)
-    try:
-        fw = build_firmware(d, lib)
-    except FowtfdError:
-        if not sched:
-            raise
-        write_firmware(obs, d, cusum=cusum, wind0=wind0, flash_bytes=BOARD_FLASH_BYTES)
-        fw = build_firmware(d, lib)
+    fw = build_firmware(d, lib, relink_flash_bytes=BOARD_FLASH_BYTES if sched else None)
     fw["linked_flash_bytes"] = FLASH_BYTES if fw["flash_bytes"] <= FLASH_BYTES else \
         BOARD_FLASH_BYTES
     U32, Y32 = np.asarray(U, np.float32), np.asarray(Y, np.float32)

@@ -215,6 +215,7 @@ class ScheduledObserver:
         if nl:
             f_nl, h = self.structural_function(), self.hydro
             rs, ws = h["radiation"], h["excitation"]
+            jd = list(h.get("drift_dofs") or ())        # the drift inputs' DOFs, U[:, 3:]
         z, d2 = np.zeros((N, p)), np.zeros(N)
         wind_hat, wind_sched = np.empty(N), np.empty(N)
         X = np.empty((N, self.n))
@@ -243,8 +244,8 @@ class ScheduledObserver:
                 dxn = b * (M[i] @ w) + a * (M[i + 1] @ w)
                 if nl and d2[k] <= self.nl_gate:   # what the linear model misses, held
                     fw = h["exc_C"] @ x[ws] + h["exc_D"] * U[k, 2]
-                    if h.get("drift_dofs"):       # the slow drift, a known platform load
-                        fw[list(h["drift_dofs"])] += U[k, 3:3 + len(h["drift_dofs"])]
+                    if jd:                      # the slow drift, a known platform load
+                        fw[jd] += U[k, 3:3 + len(jd)]
                     d = np.concatenate([fw, h["rad_C"] @ x[rs]])
                     f = f_nl(x[:13], np.array([U[k, 0], x[self.wind_state], U[k, 1]]), d)
                     r = f - ((b * self.Acs[i] + a * self.Acs[i + 1]) @ dx
@@ -325,6 +326,10 @@ def _kalman(pt: dict, v: float):
     if not rho < 1:
         raise FowtfdError(f"wind-estimating observer at {v:g} m/s unstable (rho {rho:.6f})")
     return L, S
+
+
+def _symmetric(Q: np.ndarray) -> np.ndarray:
+    return 0.5 * (Q + Q.T)
 
 
 def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: str = "B",
@@ -421,8 +426,8 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
         if basis is not None:
             T, Wp = basis["T"], basis["W"]
             pt = dict(pt, Ad=Wp @ pt["Ad"] @ T, Bd=Wp @ pt["Bd"], C=pt["C"] @ T,
-                      Q=0.5 * (Wp @ pt["Q"] @ Wp.T + (Wp @ pt["Q"] @ Wp.T).T), x_op=Wp @ pt["x_op"], Acs=pt["Acs"] @ T,
-                      Gam=Wp @ pt["Gam"])
+                      Q=_symmetric(Wp @ pt["Q"] @ Wp.T), x_op=Wp @ pt["x_op"],
+                      Acs=pt["Acs"] @ T, Gam=Wp @ pt["Gam"])
         L, S = _kalman(pt, v)
         C = pt["C"]
         for key, val in (("A", pt["Ad"]), ("B", pt["Bd"]), ("L", L),

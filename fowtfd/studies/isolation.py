@@ -65,14 +65,9 @@ def _log(msg: str, progress: bool) -> None:
 def _fault_model(ctx: dict, wind: float, sensors: str):
     """This process's fault model of ``wind`` and ``sensors`` (built once, kept)."""
     from ..fd.isolability import fault_model
-    from ..identify import identification_for
-    from ..models.hydro.database import database_for
     key = (ctx["config_hash"], float(wind), sensors)
-    if key not in _FMS:
-        db = database_for(ctx["config"])
-        _FMS[key] = fault_model(ctx["config"], wind, sensors=sensors,
-                                ident=identification_for(
-                                    db, ctx["config"].platform.identification_file), db=db)
+    if key not in _FMS:             # its database and identification: the configuration's
+        _FMS[key] = fault_model(ctx["config"], wind, sensors=sensors)
     return _FMS[key]
 
 
@@ -257,7 +252,7 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
     thresholds = {f"{w:g}/{inf}/{s}": float(cals[f"{w:g}/{inf}"]["det"][s].threshold)
                   for w in winds for inf in inflows for s in sensors}
     summary = _summarise(rows, sensors, window_s)
-    summary["by_fault"] = _by_fault(rows, sensors, tables, thresholds)
+    summary["by_fault"] = _by_fault(rows, sensors)
     rs = np.array(run_seconds, float)
     summary.update(winds_m_s=list(winds), inflows=list(inflows), lines=list(lines),
                    drags_m=list(drags), seeds=seeds, seed=seed, window_s=window_s,
@@ -417,7 +412,7 @@ def _summarise(rows, sensors, window_s) -> dict:
     return {"by_sensors": out}
 
 
-def _by_fault(rows, sensors, tables, thresholds) -> dict:
+def _by_fault(rows, sensors) -> dict:
     """Per sensor set and fault (line, kind, drag), over winds, inflows and seeds: how many
     runs alarmed, what the table says (detectable over the window, the largest one-sample
     distance against the detector's threshold, distinguishable) and how many were right."""

@@ -46,6 +46,7 @@ import scipy.fft
 import scipy.signal
 
 from ...errors import ConfigError, InputError
+from .database import DOF_NAMES
 
 __all__ = ["MeanDrift", "read_wamit_mean_drift", "load_mean_drift", "slow_drift_record",
            "SlowDriftFilter", "slow_drift_filter", "drift_dofs", "DOF_NAMES", "DRIFT_INPUT",
@@ -53,8 +54,6 @@ __all__ = ["MeanDrift", "read_wamit_mean_drift", "load_mean_drift", "slow_drift_
 
 #: the linear model's slow-drift inputs are DRIFT_INPUT + a DOF name (slow_drift_surge, ...)
 DRIFT_INPUT = "slow_drift_"
-
-DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 
 @dataclass(frozen=True)

@@ -143,16 +143,16 @@ class ControllerDesign:
     ramp_slope_Nm_s: float = 0.0          # slope of the region-2.5 ramp (0: torque_kp_Nm_s)
     floating_gain_s: tuple[float, ...] = ()      # floating feedback gain (empty: off) ...
     floating_wind_m_s: tuple[float, ...] = ()    # ... scheduled over the filtered wind
-    floating_lowpass_rad_s: float = 0.213
-    floating_lowpass_damping: float = 1.0
-    floating_highpass_rad_s: float = 0.01042
+    floating_lowpass_rad_s: float         # the feedback's filters ([controller], from DISCON.IN)
+    floating_lowpass_damping: float
+    floating_highpass_rad_s: float
     floating_notch_rad_s: tuple[float, ...] = ()         # tower-top notches of the feedback ...
     floating_notch_beta_num: tuple[float, ...] = ()      # ... their numerator and ...
     floating_notch_beta_den: tuple[float, ...] = ()      # ... denominator damping
     setpoint_smoothing: bool = False      # ROSCO's SS_Mode = 1 (off: no state, no shift)
-    smoother_torque_gain: float = 1.0     # SS_VSGain
-    smoother_pitch_gain: float = 0.001    # SS_PCGain
-    smoother_corner_rad_s: float = 0.6283  # F_SSCornerFreq
+    smoother_torque_gain: float           # SS_VSGain
+    smoother_pitch_gain: float            # SS_PCGain
+    smoother_corner_rad_s: float          # F_SSCornerFreq
 
     @property
     def floating_feedback(self) -> bool:
