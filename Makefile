@@ -41,7 +41,7 @@ bench: $(STAMP_STUDY)
 # under QEMU (needs gcc-arm-none-eabi, libnewlib-arm-none-eabi, qemu-system-arm): sizes, stack,
 # outputs against the host build.
 embedded: $(STAMP_STUDY)
-	$(PY) -m fowtfd.observer.embedded --observer both --out build/embedded --json
+	$(PY) -m fowtfd.targets.embedded --observer both --out build/embedded --json
 
 clean:
 	rm -rf $(VENV) results build *.egg-info

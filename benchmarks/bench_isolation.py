@@ -27,7 +27,7 @@ def main():
     from fowtfd.fd.isolation import calibrate, isolate_sequential
     from fowtfd.models.mooring.faults import Fault, FaultKind
     from fowtfd.models.simulate import Plant
-    from fowtfd.studies.paper import SEA, measured
+    from fowtfd.runs.signals import SEA, measured
 
     import dataclasses
     cfg = load_config()

@@ -27,7 +27,8 @@ from fowtfd.models.hydro.database import load_database
 from fowtfd.models.mooring.faults import Fault, FaultKind
 from fowtfd.models.simulate import Plant
 from fowtfd.observer import design_observer
-from fowtfd.studies.paper import _observe, _plant_runs, load_cases
+from fowtfd.runs.signals import observe as _observe
+from fowtfd.studies.paper import _plant_runs, load_cases
 
 BAND = np.linspace(0.3, 1.5, 121)
 

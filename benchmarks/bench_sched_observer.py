@@ -27,7 +27,7 @@ from pathlib import Path
 from _callgrind import build_and_measure, self_instructions
 from fowtfd.config import load_config
 from fowtfd.fd.cusum import CusumParams
-from fowtfd.observer.codegen_scheduled import generate_scheduled
+from fowtfd.targets.scheduled_c import generate_scheduled
 from fowtfd.observer.scheduled import design_scheduled_observer
 
 HARNESS = r"""

@@ -1,6 +1,6 @@
 """The long fuzz of the observer library that ``fowtfd codegen`` ships (issue 20 item 5): the
 float64 and float32 builds at -O2 and -O0, each of the four ``--steps`` steps (default 400 000)
-in ``--seeds`` seeded runs (default 2), under ASan + UBSan (:mod:`fowtfd.observer.fuzz`): 1.6
+in ``--seeds`` seeded runs (default 2), under ASan + UBSan (:mod:`fowtfd.targets.fuzz`): 1.6
 million steps, about 9 minutes on one core; the header as C++.  ``--observer scheduled`` fuzzes
 the turbulence study's scheduled observer instead (designed as the study does, 8-25 m/s, its
 CasADi structural model inside; ``both``: the two).
@@ -19,8 +19,8 @@ from fowtfd import fd
 from fowtfd.config import load_config
 from fowtfd.linearize import linearize
 from fowtfd.observer import design_observer
-from fowtfd.observer.fuzz import check_cplusplus, run_fuzz
-from fowtfd.studies.paper import calibration_residuals
+from fowtfd.targets.fuzz import check_cplusplus, run_fuzz
+from fowtfd.runs.signals import calibration_residuals
 
 
 def main():
@@ -38,7 +38,7 @@ def main():
             calibration_residuals(cfg, obs, 16.0, seed=1)), 0.01))
     if a.observer in ("scheduled", "both"):
         import dataclasses
-        from fowtfd.studies.turbulence import design_new_observer
+        from fowtfd.runs.turbulent import design_new_observer
         c = dataclasses.replace(cfg, sensors=dataclasses.replace(cfg.sensors,
                                                                  wave_preview="radar"))
         observers["scheduled"] = design_new_observer(c)

@@ -35,7 +35,7 @@ def main():
     from fowtfd.models.inflow.wind import run_wind
     from fowtfd.models.mooring.faults import Fault, FaultKind
     from fowtfd.models.simulate import Plant
-    from fowtfd.studies.paper import SEA, measured
+    from fowtfd.runs.signals import SEA, measured
 
     t0 = time.perf_counter()
     cfg = load_config()

@@ -8,7 +8,7 @@ configuration in :mod:`fowtfd.config`.
 
 from .errors import ConfigError, ConvergenceError, FowtfdError, InputError
 
-__version__ = "0.1.0"
+from .version import __version__
 
 __all__ = ["ConfigError", "ConvergenceError", "FowtfdError", "InputError", "__version__",
            "linear_model", "sweep", "load_config"]

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from .version import __version__
 from .cli_pipeline import (_cmd_codegen, _cmd_linearize, _cmd_simulate, _cmd_study_paper,
                            _cmd_sweep)
 from .config import load_config

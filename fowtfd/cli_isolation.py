@@ -44,7 +44,7 @@ def _cmd_isolability(args) -> dict:
     if args.calibrate:
         from .fd.isolation import calibrate
         from .models.simulate import Plant
-        from .studies.paper import SEA, measured
+        from .runs.signals import SEA, measured
         run = Plant(cfg).run(wind=args.wind, duration_s=1000.0, seed=args.seed + 1000, **SEA)
         U, Y = measured(run, fm.obs, args.seed, 1000)
         cal = calibrate(fm, [fm.obs.run(U, Y)["z"][2000:]], window_s=args.window)

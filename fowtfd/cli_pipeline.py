@@ -158,7 +158,7 @@ def _cmd_codegen(args) -> dict:
     from .linearize import linearize
     from .linearize.reduce import observer_model
     from .observer import design_observer
-    from .observer.codegen import generate
+    from .targets.observer_c import generate
 
     t0 = time.perf_counter()
     cfg = load_config(args.config)
@@ -166,7 +166,7 @@ def _cmd_codegen(args) -> dict:
     t_cal = 0.0
     if not args.no_detector:
         from . import fd
-        from .studies.paper import calibration_residuals
+        from .runs.signals import calibration_residuals
         print("[codegen] calibrating the detector on 2 healthy plant runs", file=sys.stderr)
         t1 = time.perf_counter()
         stats = fd.calibrate(calibration_residuals(cfg, obs, args.wind, seed=args.seed))

@@ -22,7 +22,10 @@ import casadi as ca
 
 from .errors import FowtfdError
 
-__all__ = ["cache_dir", "generate_c", "compile_function", "CompiledFunction", "compile_library",
+#: the strict C99 flags every generated library (observer, drift, scheduled) is compiled with
+STRICT = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2")
+
+__all__ = ["STRICT", "cache_dir", "generate_c", "compile_function", "CompiledFunction", "compile_library",
            "embedded_source", "DirectCall", "c_table"]
 
 

@@ -43,7 +43,7 @@ def provenance(config=None) -> dict:
     """HDF5 attributes naming what produced a file: versions, time, and the configuration."""
     import casadi
 
-    from . import __version__
+    from .version import __version__
 
     attrs = {"fowtfd_version": __version__, "casadi_version": casadi.__version__,
              "created_utc": _now().isoformat()}

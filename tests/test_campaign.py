@@ -305,7 +305,7 @@ def test_cusum_detector_beside_the_papers(client, tmp_path, config):
     from fowtfd.fd.cusum import SECONDS_PER_YEAR, calibrate_cusum
     from fowtfd.linearize import linearize
     from fowtfd.observer import design_observer
-    from fowtfd.studies.paper import calibration_residuals
+    from fowtfd.runs.signals import calibration_residuals
 
     d = parse_design(TWO_DETECTORS, name="test")
     assert len(d.tasks) == 4 and len(d.calibrations) == 1
@@ -348,7 +348,7 @@ def test_engine_in_process_and_on_workers_bit_identical(client, config):
     """The studies' engine: runs in this process (workers = 1, no dask) and on the dask
     workers of a scheduler (the --scheduler path; each worker builds its own plant) give the
     same results bit for bit, in the order of the specs, with a shared object shipped once."""
-    from fowtfd.studies.campaign.runs import Engine, PlantSpec
+    from fowtfd.runs.engine import Engine, PlantSpec
     ps = PlantSpec.of(config)
     with Engine(ps, workers=1) as local:
         assert local.client is None and local.where == "in this process"

@@ -4,8 +4,8 @@ runs when arm-none-eabi-gcc, newlib and qemu-system-arm are installed, skips oth
 import numpy as np
 import pytest
 
-from fowtfd.observer.embedded import (FLASH_BYTES, RAM_BYTES, paper_run, replay_check,
-                                      toolchain_missing)
+from fowtfd.targets.embedded import (FLASH_BYTES, RAM_BYTES, paper_run, replay_check,
+                                     toolchain_missing)
 
 pytestmark = pytest.mark.skipif(toolchain_missing() is not None,
                                 reason=f"embedded toolchain: {toolchain_missing()}")
@@ -41,7 +41,7 @@ def test_cortex_m4_replay_of_a_scheduled_turbulent_fault_run(tmp_path):
     at 220 s, replayed on the emulated M4: outputs equal to the host's float32 build of the same
     loops (-DFOWTFD_SCALAR: the M4 has no SIMD) to 1e-5 relative, the same alarms and status
     codes; the sizes reported (it does not fit 256 kB of flash: 61 kB of tables per grid point)."""
-    from fowtfd.observer.embedded import RECORD_SCHED, scheduled_run
+    from fowtfd.targets.embedded import RECORD_SCHED, scheduled_run
     sobs, cus, U, Y = scheduled_run(duration_s=300.0, fault_time_s=220.0,
                                     schedule_winds=(14.0, 16.0, 18.0), settle_s=100.0)
     r = replay_check(sobs, U, Y, tmp_path, cusum=cus, wind0=16.0)
@@ -60,7 +60,7 @@ def test_cortex_m4_reduced_scheduled_observer_fits_256k(tmp_path):
     basis (``states=32``): within 256 kB of flash and 64 kB of RAM (measured 249,712 B and
     10,616 B), outputs bit-identical to the host's scalar float32 build on a 300 s class-B run
     in which line 1 parts at 220 s, and the break seen on the target."""
-    from fowtfd.observer.embedded import RECORD_SCHED, scheduled_run
+    from fowtfd.targets.embedded import RECORD_SCHED, scheduled_run
     sobs, cus, U, Y = scheduled_run(duration_s=300.0, fault_time_s=220.0, settle_s=100.0,
                                     states=32)
     assert sobs.n == 32 and len(sobs.winds) == 18

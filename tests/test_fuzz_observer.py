@@ -7,7 +7,7 @@ import pytest
 from fowtfd.errors import FowtfdError
 from fowtfd.linearize import linearize
 from fowtfd.observer import DetectorParams, design_observer
-from fowtfd.observer.fuzz import check_cplusplus, run_fuzz
+from fowtfd.targets.fuzz import check_cplusplus, run_fuzz
 
 
 @pytest.fixture(scope="module")

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fowtfd.targets.scheduled_c import run_compiled
 from fowtfd.config import load_config
 from fowtfd.errors import InputError
 
@@ -826,7 +827,7 @@ def test_the_linear_model_takes_the_slow_drift_through_the_wave_load_columns(cfg
         linearize(load_config(), 16.0, slow_drift=True)
     # the generated C of the paper's observer takes them from the caller, and says so
     from fowtfd.observer import design_observer
-    from fowtfd.observer.codegen import generate
+    from fowtfd.targets.observer_c import generate
     files = generate(design_observer(lin), tmp_path, mean_drift_file=cfg.plant.mean_drift_file)
     head = Path(files["fowtfd_observer.h"]).read_text()
     assert "slow_drift_pitch" in head and "SlowDriftFilter" in head
@@ -845,9 +846,9 @@ def test_scheduled_observer_takes_the_slow_drift_in_python_and_in_c(cfg, tmp_pat
     generated C (which takes them from the caller, its header says so) equals :meth:`run`."""
     from fowtfd.models.sensors import measure
     from fowtfd.models.simulate import Plant
-    from fowtfd.observer.codegen_scheduled import generate_scheduled
+    from fowtfd.targets.scheduled_c import generate_scheduled
     from fowtfd.observer.scheduled import design_scheduled_observer
-    from fowtfd.studies.paper import SEA, drift_inputs
+    from fowtfd.runs.signals import SEA, drift_inputs
 
     sobs = design_scheduled_observer(cfg, winds=(15.0, 17.0))
     assert sobs.input_names == ("blade_pitch", "generator_torque", "wave_elevation_preview",
@@ -858,7 +859,7 @@ def test_scheduled_observer_takes_the_slow_drift_in_python_and_in_c(cfg, tmp_pat
     U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"],
                          drift_inputs(cfg, sobs, m["wave_preview"], run.dt)])
     Y = np.column_stack([m[n] for n in sobs.output_names])
-    py, c = sobs.run(U, Y, wind0=16.0), sobs.run_compiled(U, Y, 16.0)
+    py, c = sobs.run(U, Y, wind0=16.0), run_compiled(sobs, U, Y, 16.0)
     assert py["nonlinear_dropped"] == 0 == c["nonlinear_dropped"]
     scale = np.std(py["z"], axis=0)
     np.testing.assert_allclose(c["z"], py["z"], rtol=0, atol=1e-9 * scale.max())

@@ -205,7 +205,7 @@ def test_plant_anchor_drag_isolated_and_sized():
     from fowtfd.fd.isolation import calibrate
     from fowtfd.models.mooring.faults import Fault, FaultKind
     from fowtfd.models.simulate import Plant
-    from fowtfd.studies.paper import SEA, measured
+    from fowtfd.runs.signals import SEA, measured
 
     fm = fault_model(wind_speed=WIND, sensors="platform6")
     plant = Plant(fm.config)

@@ -10,8 +10,8 @@ from fowtfd.errors import InputError
 from fowtfd.linearize import linearize
 from fowtfd.models.simulate import Plant
 from fowtfd.observer import DetectorParams, design_observer
-from fowtfd.observer.codegen import build, generate
-from fowtfd.studies.paper import measured
+from fowtfd.targets.observer_c import build, generate
+from fowtfd.runs.signals import measured
 
 
 @pytest.fixture(scope="module")

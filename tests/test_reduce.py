@@ -7,7 +7,8 @@ from fowtfd.config import load_config
 from fowtfd.errors import ConfigError, InputError
 from fowtfd.linearize import linearize, reduce_model
 from fowtfd.linearize.reduce import observer_model
-from fowtfd.observer import DEFAULT_TUNING, design_observer
+from fowtfd.linearize.noise import DEFAULT_TUNING
+from fowtfd.observer import design_observer
 
 
 @pytest.fixture(scope="module")

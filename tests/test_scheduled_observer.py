@@ -11,6 +11,7 @@ from fowtfd.models.inflow.wind import run_wind
 from fowtfd.models.sensors import measure
 from fowtfd.models.simulate import Plant
 from fowtfd.observer.scheduled import design_scheduled_observer, rews_wind_model
+from fowtfd.targets.scheduled_c import run_compiled
 
 WINDS = tuple(range(12, 21))
 
@@ -102,7 +103,7 @@ def test_generated_c_agrees_and_is_nan_safe(setup, turbulent, tmp_path, nonlinea
     nonlinear prediction (the default; CasADi's C of the structural model inside) and the
     linear one (on a 3-point grid, to keep the test short)."""
     from fowtfd.fd.cusum import calibrate_cusum, cusum
-    from fowtfd.observer.codegen_scheduled import build_scheduled
+    from fowtfd.targets.scheduled_c import build_scheduled
     config, sobs, _ = setup
     if not nonlinear:
         sobs = design_scheduled_observer(config, winds=(14.0, 16.0, 18.0), nonlinear=False)
@@ -126,7 +127,7 @@ def test_generated_c_agrees_and_is_nan_safe(setup, turbulent, tmp_path, nonlinea
     assert np.sum(c["status"] == 2) == o["nonlinear_dropped"]
     assert c["g"][5000] == c["g"][4999]
     assert c["outside"] == o["outside_envelope"]
-    r = sobs.run_compiled(U, Y, 16.0)                 # the study's path: the same library
+    r = run_compiled(sobs, U, Y, 16.0)                 # the study's path: the same library
     assert np.array_equal(np.isnan(r["d2"]), ~ok)
     assert np.max(np.abs(r["d2"][ok] - o["d2"][ok])) < 1e-9 * np.max(o["d2"][ok])
 
@@ -146,7 +147,7 @@ def test_wind_given_stays_given(setup):
     assert np.mean(ok["d2"][1000:]) < 4.0
     # a wind given per sample (the study's "told the wind"): Python and the C library agree
     wind = 16.0 + 0.5 * np.sin(np.arange(len(U)) * 0.01)
-    pw, cw = known.run(U, Y, wind0=16.0, wind=wind), known.run_compiled(U, Y, 16.0, wind=wind)
+    pw, cw = known.run(U, Y, wind0=16.0, wind=wind), run_compiled(known, U, Y, 16.0, wind=wind)
     assert np.max(np.abs(pw["wind_hat"] - wind)) < 1e-12
     assert np.max(np.abs(cw["d2"] - pw["d2"])) < 1e-9 * np.max(pw["d2"])
 
@@ -171,7 +172,7 @@ def test_absurd_inputs_restart_not_poison(setup, tmp_path):
     thousands of steps: the C library restarts at the operating point instead (status 3, the
     CUSUM holds) and Python does the same; the state stays finite and sane and both agree."""
     from fowtfd.fd.cusum import CusumParams
-    from fowtfd.observer.codegen_scheduled import build_scheduled
+    from fowtfd.targets.scheduled_c import build_scheduled
     config, sobs, plant = setup
     run = plant.run(wind=16.0, duration_s=100.0)
     U, Y = _signals(run, sobs, config)
@@ -195,14 +196,14 @@ def test_float32_library_matches_float64(setup, turbulent):
     from fowtfd.fd.cusum import calibrate_cusum
     from fowtfd.models.inflow.wind import run_wind
     from fowtfd.models.mooring.faults import Fault, FaultKind
-    from fowtfd.observer.codegen_scheduled import float32_check
+    from fowtfd.targets.scheduled_c import float32_check
     config, sobs, plant = setup
     field = run_wind(config, wind=16.0, duration_s=600.0, turbulence="B", turbulence_seed=4)
     fault = plant.run(wind=field, duration_s=600.0, hs=2.66, tp=7.42, seed=4,
                       faults=(Fault(line=1, kind=FaultKind.FAIRLEAD, time_s=400.0),))
     Uh, Yh = _signals(turbulent, sobs, config)
     Uf, Yf = _signals(fault, sobs, config)
-    cal = calibrate_cusum([sobs.run_compiled(Uh, Yh, 16.0)["d2"][2000:]], 0.1, 3)
+    cal = calibrate_cusum([run_compiled(sobs, Uh, Yh, 16.0)["d2"][2000:]], 0.1, 3)
     r = float32_check(sobs, cal, [(Uh, Yh, 16.0), (Uf, Yf, 16.0)], healthy=[True, False])
     assert r["worst"] < 0.01, r["max_residual_difference_over_healthy_std"]
     assert r["worst"] > 0                      # it is a float32 build
@@ -216,9 +217,9 @@ def test_float32_library_matches_float64(setup, turbulent):
 def test_fuzzed_step_keeps_its_contract(setup, tmp_path, float32):
     """Issue 20 item 5 for the scheduled library (CasADi's structural C inside): seeded random,
     extreme, NaN, inf and denormal rows and restarts at random winds under ASan + UBSan
-    (:mod:`fowtfd.observer.fuzz`): no finding, the state always finite, every status code seen
+    (:mod:`fowtfd.targets.fuzz`): no finding, the state always finite, every status code seen
     and consistent with its inputs; the header compiles as C++ and links to a C++ caller."""
-    from fowtfd.observer.fuzz import check_cplusplus, run_fuzz
+    from fowtfd.targets.fuzz import check_cplusplus, run_fuzz
     _, sobs, _ = setup
     r = run_fuzz(sobs, tmp_path, steps=6000, seed=3, float32=float32)
     assert r["steps"] == 6000 and all(r[f"status_{k}"] > 0 for k in range(4)), r
@@ -228,7 +229,7 @@ def test_fuzzed_step_keeps_its_contract(setup, tmp_path, float32):
 def test_fuzz_catches_a_broken_scheduled_library(setup, tmp_path):
     """Without the restart, absurd finite inputs leave a non-finite state: the harness says so."""
     from fowtfd.errors import FowtfdError
-    from fowtfd.observer.fuzz import run_fuzz
+    from fowtfd.targets.fuzz import run_fuzz
     _, sobs, _ = setup
     with pytest.raises(FowtfdError, match="non-finite|contract"):
         run_fuzz(sobs, tmp_path, steps=6000, seed=3,
@@ -243,7 +244,7 @@ def test_reduced_on_one_basis_keeps_the_residuals(setup, turbulent):
     millimetres per second, d2 keeps the chi-square(3) mean, and the generated C agrees with Python on it (the
     reduced loads ``rad_C T``, ``exc_C T`` of the shared hydro coordinates)."""
     from fowtfd.errors import InputError
-    from fowtfd.observer.codegen_scheduled import build_scheduled
+    from fowtfd.targets.scheduled_c import build_scheduled
     config, sobs, _ = setup
     red = design_scheduled_observer(config, winds=WINDS, linear_models=LINS, states=32)
     assert red.n == 32 and red.meta["hydro_states_kept"] == 18 and red.meta["full_states"] == 108
@@ -253,7 +254,7 @@ def test_reduced_on_one_basis_keeps_the_residuals(setup, turbulent):
     assert np.all(red.x_op[:, 13:-1] == 0)
     assert np.array_equal(red.C[:, kept], sobs.C[:, kept])
     U, Y = _signals(turbulent, sobs, config)
-    full, o = sobs.run_compiled(U, Y, 16.0), red.run_compiled(U, Y, 16.0)
+    full, o = run_compiled(sobs, U, Y, 16.0), run_compiled(red, U, Y, 16.0)
     k = 2000
     dz = np.std(o["z"][k:] - full["z"][k:], axis=0) / np.std(full["z"][k:], axis=0)
     assert np.all(dz < 0.15), dz

@@ -138,7 +138,7 @@ def test_generated_c_of_the_fir_equals_python_and_is_nan_safe(drift, tmp_path):
     largest), a non-finite preview sample taken as 0."""
     import subprocess
 
-    from fowtfd.observer.codegen_drift import build_drift, generate_drift
+    from fowtfd.targets.drift_c import build_drift, generate_drift
 
     f = slow_drift_filter(drift, dt=DT, preview_s=18.0)
     waves = wave_components(2.66, 7.42, seed=3, record_s=600.0, omega_band=(0.05, 5.0))

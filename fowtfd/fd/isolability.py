@@ -55,7 +55,7 @@ import numpy as np
 from ..config import Config, load_config
 from ..errors import InputError
 from ..models.fowt import DOFS
-from ..observer import ObserverTuning
+from ..linearize.noise import ObserverTuning
 
 __all__ = ["SENSOR_SETS", "HYPOTHESES", "FaultModel", "fault_model", "innovation_responses",
            "static_shift", "pose_error_responses", "isolability_table", "plot_isolability", "D_MIN", "EPS_MODEL"]

@@ -49,7 +49,7 @@ import numpy as np
 
 from ..config import Config
 from ..errors import ConvergenceError
-from .model import WAVE_INPUT
+from .names import WAVE_INPUT
 
 __all__ = ["DragTerm", "drag_terms", "gaussian_mean_jacobian", "equivalent_damping",
            "response_covariance", "fixed_point", "FixedPoint", "stochastic_damping"]
@@ -238,19 +238,17 @@ def _inputs(config: Config, lin, db, wind_speed: float) -> tuple[list, dict]:
     return inputs, info
 
 
-def stochastic_damping(config: Config, wind_speed: float, B_F13: np.ndarray, pose, *, ident,
-                       db, faults=()) -> tuple[np.ndarray, dict]:
+def stochastic_damping(config: Config, wind_speed: float, B_F13: np.ndarray, pose, *,
+                       closed_loop, db) -> tuple[np.ndarray, dict]:
     """``B_eq`` (6x6) of the configuration's drags at ``wind_speed`` and its report, from the
-    closed-loop linear model without it (``B_F13``: ``d xdot / d F`` of the 13 structural
-    states; ``pose``: the operating pose)."""
-    from .model import linearize
-
+    closed-loop linear model without it (``closed_loop``: a callable returning that
+    :class:`~fowtfd.linearize.LinearModel`, called only if the configuration has drag terms;
+    ``B_F13``: ``d xdot / d F`` of the 13 structural states; ``pose``: the operating pose)."""
     terms = drag_terms(config, pose)
     if not terms:
         return np.zeros((6, 6)), {"method": "stochastic", "terms": 0,
                                   "note": "the configuration has no quadratic drag"}
-    cl = linearize(config, wind_speed, ident=ident, db=db, closed_loop=True, faults=faults,
-                   drag_linearization="none")
+    cl = closed_loop()
     B_F = np.zeros((cl.n_states, 6))
     B_F[:13] = B_F13[:13]
     inputs, info = _inputs(config, cl, db, wind_speed)

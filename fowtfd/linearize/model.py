@@ -48,11 +48,11 @@ from ..io import atomic_path, provenance
 from ..models.fowt import DOFS, FowtModel, fowt_model
 from ..models.hydro.qtf import drift_dofs, drift_input_names, load_mean_drift
 from ..models.steady import steady_state
+from .drag import stochastic_damping
+from .names import PAPER_OUTPUTS, WAVE_INPUT
 
 __all__ = ["LinearModel", "linearize", "PAPER_OUTPUTS", "mode_table"]
 
-PAPER_OUTPUTS = ("rotor_speed", "surge", "pitch")
-WAVE_INPUT = "wave_elevation_preview"
 
 
 @dataclass(frozen=True)
@@ -331,9 +331,11 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
         blocks["controller"] = slice(13, ns)
     meta = {}
     if drag_mode == "stochastic":       # Borgman's equivalent damping, -B_F B_eq xi' (.drag)
-        from .drag import stochastic_damping
         D_eq, meta["drag_linearization"] = stochastic_damping(
-            config, wind_speed, B3, steady.x[7:13], ident=ident, db=db, faults=faults)
+            config, wind_speed, B3, steady.x[7:13], db=db,
+            closed_loop=lambda: linearize(config, wind_speed, ident=ident, db=db,
+                                          closed_loop=True, faults=faults,
+                                          drag_linearization="none"))
         A[:ns, 1:7] -= B3 @ D_eq
     x_op = np.concatenate([steady.x, np.zeros(nr + nw)])
     u_op = np.concatenate([steady.u, [0.0], np.zeros(len(drift))])

@@ -69,7 +69,7 @@ def _split(A: np.ndarray, margin: float):
 def reduce_model(lin, states: int, *, tuning=None, margin: float = 1e-9):
     """``lin`` balanced-truncated to ``states`` states (module docstring)."""
     from ..identify.radiation import _balanced_truncation, truncation
-    from ..observer import DEFAULT_TUNING
+    from .noise import DEFAULT_TUNING
 
     tuning = tuning if tuning is not None else DEFAULT_TUNING
     n = lin.n_states

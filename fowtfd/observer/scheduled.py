@@ -9,7 +9,7 @@ those of the rotor-averaged IEC Kaimal spectrum of the design class at that wind
 the anemometer: rotor speed, blade pitch and generator torque (and the platform's motion) tell the
 Kalman filter what the wind did.  Inputs: blade pitch, generator torque, previewed elevation
 (and for a plant with slow drift its load, computed from that preview:
-:func:`fowtfd.studies.paper.drift_inputs`); outputs: as the linear model's (rotor speed, surge,
+:func:`fowtfd.runs.signals.drift_inputs`); outputs: as the linear model's (rotor speed, surge,
 pitch).  At 16 m/s the linear wind state alone tracks the class-B REWS with a correlation of
 0.98 (error std 0.26-0.33 m/s) and whitened residuals whose squared norm follows chi-square(3)
 to 1e-4 in its tail; near rated it does not, hence the nonlinear prediction below.
@@ -67,12 +67,15 @@ import scipy.linalg
 from scipy.integrate import quad
 
 from ..errors import FowtfdError, InputError
-from ..linearize.model import WAVE_INPUT
-from .codegen_scheduled import RESET_D2
-from . import DEFAULT_TUNING, ObserverTuning
+from ..linearize.names import WAVE_INPUT
+from ..linearize.noise import DEFAULT_TUNING, ObserverTuning
 
 __all__ = ["WindModel", "rews_wind_model", "ScheduledObserver", "design_scheduled_observer",
            "DEFAULT_WINDS"]
+
+#: a whitened residual beyond any fault's (a line break's stays below 1e8): the inputs are absurd
+#: (the generated C's status 3, :mod:`fowtfd.targets.scheduled_c`, restarts there too)
+RESET_D2 = 1e12
 
 DEFAULT_WINDS = tuple(float(v) for v in range(11, 26))
 
@@ -147,22 +150,6 @@ class ScheduledObserver:
         if "f_nl" not in self.meta:
             self.meta["f_nl"] = structural_dynamics(*self.model_source)
         return self.meta["f_nl"]
-
-    def run_compiled(self, U: np.ndarray, Y: np.ndarray, wind0: float | None = None,
-                     wind: np.ndarray | None = None) -> dict:
-        """:meth:`run` through the generated C library (:mod:`.codegen_scheduled`; built once per
-        process, cached by its source's hash): ``z``, ``d2`` (NaN where the update was skipped),
-        ``wind_hat``, ``outside_envelope``; agrees with :meth:`run` to 1e-12
-        (``tests/test_scheduled_observer.py``) at a fifth of its time."""
-        from .codegen_scheduled import build_scheduled
-        if "lib" not in self.meta:          # the CUSUM is not used here: no threshold needed
-            self.meta["lib"] = build_scheduled(self, None)
-        v = float(np.median(self.winds) if wind0 is None else wind0)
-        c = self.meta["lib"].run(U, Y, v, wind=wind)
-        d2 = np.where((c["status"] == 0) | (c["status"] == 2), c["d2"], np.nan)
-        return {"z": c["z"], "d2": d2, "wind_hat": c["wind_hat"],
-                "outside_envelope": c["outside"],
-                "nonlinear_dropped": int(np.sum(c["status"] == 2))}
 
     def structural_casadi(self):
         """The CasADi Function behind :meth:`structural_function` (for the generated C)."""

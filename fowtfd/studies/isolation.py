@@ -16,9 +16,9 @@ measurement set (:data:`fowtfd.fd.isolability.SENSOR_SETS`):
    60 s after the alarm (the first window that isolates: the time from alarm to isolation) and
    sizes a drag on ``size_window_s`` after the alarm.
 
-**On the campaign engine** (:class:`fowtfd.studies.campaign.runs.Engine`): the calibrations,
+**On the campaign engine** (:class:`fowtfd.runs.engine.Engine`): the calibrations,
 then the fault runs, each one task (the plant run and the isolation with every measurement
-set), in this process below :data:`~.campaign.runs.MIN_RUNS_FOR_CLUSTER` runs, else on a dask
+set), in this process below :data:`~fowtfd.runs.engine.MIN_RUNS_FOR_CLUSTER` runs, else on a dask
 ``LocalCluster`` (``jobs``) or an existing scheduler (``scheduler``).  Every run is seeded, so
 the rows do not depend on where they ran.  **Resumable**: each finished fault run's rows are
 written at once (``rows/<case>.json``, atomically); a study started again in the same ``out_dir``
@@ -26,7 +26,7 @@ with the same settings (``study.json``) runs only the missing ones (the calibrat
 recomputed).  Progress (done, rate, ETA) on stderr.
 
 The instruments are ``[sensors]`` with noise; the observer is given the rotor-effective wind and
-the previewed elevation (the paper's assumptions, :func:`fowtfd.studies.paper.measured`).
+the previewed elevation (the paper's assumptions, :func:`fowtfd.runs.signals.measured`).
 
 Outputs in ``out_dir``: ``summary.json`` (returned), ``summary.md``, ``results.h5`` (one row per
 case and sensor set, the isolability tables as JSON attributes), ``confusion.png`` and
@@ -49,7 +49,7 @@ from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
 from ..io import atomic_path, provenance
-from .paper import SEA, measured
+from ..runs.signals import SEA, measured
 
 __all__ = ["run_isolation_study"]
 
@@ -140,9 +140,9 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
                         far: float = 0.01, jobs: int | None = None,
                         scheduler: str | None = None, progress: bool = True) -> dict:
     from ..fd.isolability import SENSOR_SETS
-    from .campaign.design import config_hash
-    from .campaign.progress import Progress
-    from .campaign.runs import Engine, PlantSpec, default_workers
+    from ..runs.plants import config_hash
+    from ..runs.progress import Progress
+    from ..runs.engine import Engine, PlantSpec, default_workers
 
     t_start = time.perf_counter()
     config = config if config is not None else load_config()

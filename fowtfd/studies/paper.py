@@ -35,11 +35,10 @@ from ..config import Config, load_config
 from ..errors import InputError
 from ..io import atomic_path, provenance
 from ..models.mooring.faults import Fault, FaultKind
+from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured, observe
 
 __all__ = ["PAPER_CASES", "run_paper_study", "load_cases", "calibration_residuals", "measured",
            "WIND_SOURCES"]
-
-SEA = dict(hs=2.66, tp=7.42)        # the paper's JONSWAP sea
 
 #: case -> (line, kind, theta_m, the paper's detection time [s])
 PAPER_CASES = {1: (1, "fairlead", None, 6.0), 2: (1, "anchor", 150.0, 2.6),
@@ -64,85 +63,6 @@ def load_cases(lines, theta: float, n_lines: int) -> list[dict]:
     return sorted(cases, key=lambda c: c["case"])
 
 
-WIND_SOURCES = ("rews", "anemometer", "anemometer-ntf", "mean")
-
-
-def _ntf(config, wind: float) -> float:
-    """The steady nacelle transfer function's factor at ``wind``: ``1 - k a`` with ``a`` the
-    momentum-theory induction of the operating point's thrust coefficient (what an operator's
-    calibrated nacelle anemometer divides by)."""
-    from ..models.rotor import operating_point
-    from ..models.sensors import axial_induction
-    a = float(axial_induction(config, operating_point(config, wind).thrust_N, wind))
-    return 1 - config.sensors.anemometer_induction_fraction * a
-
-
-def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
-             wind_source: str = "rews", m=None):
-    """Observer inputs U (blade pitch, wind, generator torque, previewed elevation, and the
-    slow-drift load computed from it if the model has it, :func:`drift_inputs`) and
-    measurements Y (``obs.output_names``), all read from the configured instruments
-    (:mod:`fowtfd.models.sensors`; noise-free with ``sensor_noise=False``).
-
-    ``wind_source``: what the observer is told the wind is: ``rews`` the true rotor-effective
-    wind (the paper's assumption), ``anemometer`` the nacelle anemometer as read,
-    ``anemometer-ntf`` the same divided by the steady nacelle transfer function of the operating
-    point (its mean induction bias removed, as a calibrated anemometer is), ``mean`` the constant
-    wind of the observer's operating point.  ``m``: the run's readings if already taken (the
-    same seeds and preview horizon), not taken again."""
-    from ..models.sensors import measure, noiseless
-    if wind_source not in WIND_SOURCES:
-        raise InputError("--observer-wind", wind_source, f"one of {', '.join(WIND_SOURCES)}")
-    if m is None:
-        s = run.config.sensors if sensor_noise else noiseless(run.config.sensors)
-        m = measure(run, s, seed=seed, run_id=run_id, preview_horizon_s=obs.delay_s)
-    wind = {"rews": lambda: run.wind, "anemometer": lambda: m["anemometer"],
-            "anemometer-ntf": lambda: m["anemometer"] / _ntf(run.config, float(obs.u_op[1])),
-            "mean": lambda: np.full(len(run.time), obs.u_op[1])}[wind_source]()
-    U = np.column_stack([m["blade_pitch"], wind, m["generator_torque"], m["wave_preview"],
-                         drift_inputs(run.config, obs, m["wave_preview"], run.dt)])
-    Y = np.column_stack([m[n] for n in obs.output_names])
-    return U, Y
-
-
-def drift_inputs(config, obs, preview, dt: float) -> np.ndarray:
-    """The slow-drift inputs of ``obs`` (none for a model without them) from the preview it is
-    given: Newman's load by the causal FIR of :class:`fowtfd.models.hydro.qtf.SlowDriftFilter`
-    over the observer's own preview ``obs.delay_s``, never from the plant's wave components."""
-    from ..models.hydro.qtf import slow_drift_inputs
-    return slow_drift_inputs(obs.input_names, config.plant.mean_drift_file, preview, dt=dt,
-                             preview_s=obs.delay_s)
-
-
-def calibration_residuals(config: Config, obs, wind: float, *, seed: int = 1, runs: int = 2,
-                          plant=None, duration_s: float = 1600.0, settle_s: float = 200.0,
-                          sensor_noise: bool = True, progress: bool = False) -> list:
-    """Observer residuals of ``runs`` healthy plant runs (seeds ``seed + 1000 + i``)."""
-    from ..models.simulate import Plant
-    plant = plant if plant is not None else Plant(config)
-    out = []
-    for i in range(runs):
-        _log(f"healthy calibration run {i + 1}/{runs} (seed {seed + 1000 + i})", progress)
-        out.append(calibration_residual(plant, obs, wind, i, seed=seed, duration_s=duration_s,
-                                        settle_s=settle_s, sensor_noise=sensor_noise))
-    return out
-
-
-def calibration_residual(plant, obs, wind: float, i: int, *, seed: int = 1,
-                         duration_s: float = 1600.0, settle_s: float = 200.0,
-                         sensor_noise: bool = True):
-    """The ``i``-th run of :func:`calibration_residuals` alone (its residual after settling)."""
-    run = plant.run(wind=wind, duration_s=duration_s, seed=seed + 1000 + i, **SEA)
-    k = int(round(settle_s / plant.dt))
-    return _observe(run, obs, seed, 1000 + i, sensor_noise)[2]["z"][k:]
-
-
-def _observe(run, obs, seed: int, run_id: int, sensor_noise: bool, wind_source: str = "rews"):
-    """``(U, Y, observer output)`` of one plant run (:func:`measured`, then ``obs.run``)."""
-    U, Y = measured(run, obs, seed, run_id, sensor_noise, wind_source)
-    return U, Y, obs.run(U, Y)
-
-
 def _run_one(plant, spec):
     wind, duration_s, s, faults, inflow = spec
     field = None
@@ -160,7 +80,7 @@ def _plant_runs(engine, specs: dict, wind: float, duration_s: float, progress: b
                 inflow: dict | None = None):
     """Every plant run of the study, ``{key: (seed, faults)}``, yielded in order as
     ``SimulationResult``s (a generator, so that a long Monte Carlo is not held in memory), on the
-    campaign engine (:class:`fowtfd.studies.campaign.runs.Engine`: in this process, or on dask
+    campaign engine (:class:`fowtfd.runs.engine.Engine`: in this process, or on dask
     workers, each with its own compiled plant).  The runs are submitted now, so that the workers
     run them while this process designs the observer.  Each run is seeded, so the results do not
     depend on the number of workers.  Closing the generator closes the engine."""
@@ -201,7 +121,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     from ..linearize.reduce import observer_model
     from ..models.hydro.database import database_for
     from ..observer import design_observer
-    from .campaign.runs import Engine, PlantSpec, default_workers
+    from ..runs.engine import Engine, PlantSpec, default_workers
 
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
@@ -272,7 +192,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
         raise
 
     # --- calibration
-    stats = fd.calibrate([_observe(next(results), obs, seed, 1000 + i, sensor_noise,
+    stats = fd.calibrate([observe(next(results), obs, seed, 1000 + i, sensor_noise,
                                    observer_wind)[2]["z"][k_settle:]
                           for i in range(calibration_runs)])
     det = fd.detector_params(stats, far, method)
@@ -281,7 +201,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
 
     # --- healthy test run and fault runs
     def residuals(run, run_id):
-        return (run, *_observe(run, obs, seed, run_id, sensor_noise, observer_wind))
+        return (run, *observe(run, obs, seed, run_id, sensor_noise, observer_wind))
 
     runs = {"healthy": (*residuals(next(results), 0), None)}
     for c in cases:
@@ -323,7 +243,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     # --- generated C agrees with the Python detector
     c_check = None
     if check_c or float32:
-        from ..observer.codegen import build
+        from ..targets.observer_c import build
         _log("compiling the generated C observer (cached)", progress)
         comp = build(obs)
         worst, same = 0.0, True
@@ -372,7 +292,7 @@ def _float32_check(obs, comp64, runs, stats, thr, k_fault, dt, persistence, prog
     """Every run through the float32 build of the generated library against the float64 one:
     the worst residual difference in units of each residual's healthy standard deviation (the
     calibration's), alarms and detection times."""
-    from ..observer.codegen import build
+    from ..targets.observer_c import build
     _log("compiling the float32 C observer (cached)", progress)
     comp32 = build(obs, float32=True)
     std = np.sqrt(np.diag(stats.sigma))

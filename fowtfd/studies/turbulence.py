@@ -47,7 +47,9 @@ from ..fd.cusum import (SECONDS_PER_YEAR, calibrate_cusum, cusum, excursion_maxi
                         first_alarm)
 from ..io import atomic_path, provenance
 from ..models.mooring.faults import Fault, FaultKind
-from .paper import SEA, calibration_residuals, drift_inputs, measured
+from ..runs.signals import SEA, calibration_residuals, drift_inputs, measured
+from ..runs.turbulent import design_new_observer, preview_error_std, turbulent_run
+from ..targets.scheduled_c import run_compiled
 
 __all__ = ["run_turbulence_study", "FAULTS", "WINDS", "design_new_observer", "turbulent_run",
            "preview_error_std"]
@@ -70,58 +72,6 @@ def _log(msg, progress):
         print(f"[study turbulence] {msg}", file=sys.stderr, flush=True)
 
 
-def preview_error_std(config, horizon_s: float) -> float:
-    """The std of the configured wave preview's error [m] in the study's sea (what the new
-    observer's design models): 0 for a perfect preview, the radar's ``2 (1 - g) m0`` with
-    ``g = exp(-horizon / coherence)`` (the horizon the excitation model previews, the
-    identification's delay: the one the plant's preview is measured at,
-    :func:`fowtfd.models.sensors.measure`), the whole sea ``m0 = (Hs / 4)^2`` without a preview."""
-    s = config.sensors
-    g = math.exp(-horizon_s / s.wave_preview_coherence_s)
-    m0 = (SEA["hs"] / 4) ** 2
-    return math.sqrt({"perfect": 0.0, "radar": 2 * (1 - g) * m0, "none": m0}[s.wave_preview])
-
-
-def design_new_observer(config, schedule_winds=range(8, 26), turbulence_class: str = "B", *,
-                        linear: bool = False, wind_known: bool = False, ident=None, db=None,
-                        linear_models: dict | None = None, states: int = 0):
-    """The new detector's scheduled wind-estimating observer as the study designs it (the
-    preview's error modelled; the linear prediction with the cautious noise near rated);
-    ``states``: 0 the full model, n its common-basis reduction (:mod:`fowtfd.observer.reduce_scheduled`)."""
-    from ..identify import identification_for
-    from ..models.hydro.database import database_for
-    from ..observer.scheduled import design_scheduled_observer
-    if ident is None:
-        db = db if db is not None else database_for(config)
-        ident = identification_for(db, config.platform.identification_file)
-    horizon = ident.excitation.delay_s
-    return design_scheduled_observer(config, winds=schedule_winds,
-                                     turbulence_class=turbulence_class, ident=ident, db=db,
-                                     preview_error_std_m=preview_error_std(config, horizon),
-                                     preview_error_scale=10.0, nonlinear=not linear,
-                                     near_rated_scale=10.0 if linear else None,
-                                     wind_known=wind_known, linear_models=linear_models,
-                                     states=states)
-
-
-def turbulent_run(config, plant, sobs, wind: float, seed: int, run_id, duration_s: float,
-                  turbulence_class: str = "B", fault=None):
-    """One of the study's runs: the turbulent field (its seed the wave seed), the plant in the
-    study's sea, the readings; returns ``(run, readings, U, Y)`` with the new observer's inputs
-    ``U`` (blade pitch, generator torque, previewed elevation, and the slow drift's load computed
-    from that preview when the model has it) and measurements ``Y``."""
-    from ..models.inflow.wind import run_wind
-    from ..models.sensors import measure
-    field = run_wind(config, wind=wind, duration_s=duration_s, turbulence=turbulence_class,
-                     turbulence_seed=seed)
-    run = plant.run(wind=field, duration_s=duration_s, seed=seed,
-                    faults=(fault,) if fault else (), **SEA)
-    m = measure(run, seed=seed, run_id=run_id, preview_horizon_s=sobs.delay_s)
-    U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"],
-                         drift_inputs(config, sobs, m["wave_preview"], run.dt)])
-    return run, m, U, np.column_stack([m[n] for n in sobs.output_names])
-
-
 def _one(spec):
     """One plant run and every detector's statistics on it (runs in a worker)."""
     c = _CTX
@@ -129,14 +79,14 @@ def _one(spec):
     cfg, plant, sobs = c["config"], c["plant"], c["sobs"]
     run, m, U, Y = turbulent_run(cfg, plant, sobs, wind, seed, run_id, c["duration_s"],
                                  c["class"], fault)
-    o = sobs.run_compiled(U, Y, wind0=wind)          # the generated C library
+    o = run_compiled(sobs, U, Y, wind0=wind)          # the generated C library
     k0 = c["k_settle"]
     obs = c["paper_obs"][wind]
     same = m if obs.delay_s == sobs.delay_s else None    # the readings, taken once
     given = {}
     for src in GIVEN_SOURCES:                        # the same observer told the wind
         wv = measured(run, obs, seed, run_id, True, src, m=same)[0][:, 1]
-        given[src] = c["sobs_given"].run_compiled(U, Y, wind0=wind, wind=wv)["d2"]
+        given[src] = run_compiled(c["sobs_given"], U, Y, wind0=wind, wind=wv)["d2"]
     out = {"spec": {k: v for k, v in spec.items() if k != "fault"}, "status": run.status,
            "fault": str(fault) if fault else "", "d2": o["d2"].astype(np.float64),
            "outside_envelope": o["outside_envelope"],
@@ -167,7 +117,7 @@ def _on_engine(plant, spec, ctx):
 
 def _pool(engine, ctx, specs, progress, label):
     """:func:`_one` of every spec, in order, on the campaign engine
-    (:class:`fowtfd.studies.campaign.runs.Engine`); seeded, so independent of the workers."""
+    (:class:`fowtfd.runs.engine.Engine`); seeded, so independent of the workers."""
     for i, r in enumerate(engine.map(_on_engine, specs, ctx)):
         _log(f"{label}: {i + 1}/{len(specs)} ({engine.where})",
              progress and ((i + 1) % 10 == 0 or i + 1 == len(specs)))
@@ -188,7 +138,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     from ..models.hydro.database import database_for
     from ..models.simulate import Plant
     from ..observer import design_observer
-    from .campaign.runs import Engine, PlantSpec, default_workers
+    from ..runs.engine import Engine, PlantSpec, default_workers
 
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
@@ -236,7 +186,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
                                      wind_known=True, ident=ident, db=db, linear_models=lins,
                                      states=observer_states)
     for so in (sobs, sobs_given):                 # built before the workers start
-        so.run_compiled(np.zeros((1, len(so.input_names))), np.zeros((1, 3)))
+        run_compiled(so, np.zeros((1, len(so.input_names))), np.zeros((1, 3)))
     paper_obs, tension = {}, {}
     from ..models.steady import steady_state
     for w in winds:
@@ -298,7 +248,7 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, duration_s, settle_s,
                         cus_given)
     if float32:            # the new detector's float32 C library against the float64 one
-        from ..observer.codegen_scheduled import float32_check
+        from ..targets.scheduled_c import float32_check
         _log("the float32 C library of the new detector against the float64 one", progress)
         every = cal + results
         summary["float32"] = float32_check(
@@ -358,7 +308,7 @@ def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True, state
                         preview_horizon_s=sobs.delay_s)
             U = np.column_stack([m["blade_pitch"], m["generator_torque"], m["wave_preview"],
                                  drift_inputs(cfg, sobs, m["wave_preview"], run.dt)])
-            o = sobs.run_compiled(U, np.column_stack([m[n] for n in sobs.output_names]),
+            o = run_compiled(sobs, U, np.column_stack([m[n] for n in sobs.output_names]),
                                   wind0=16.0)
             g = np.zeros(len(o["d2"]))
             g[k0:] = cusum(o["d2"][k0:], cus.p, cus.variance_ratio)

@@ -31,7 +31,7 @@ from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
 from ..io import atomic_path, provenance
-from .paper import SEA, WIND_SOURCES, calibration_residuals, measured
+from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured
 
 __all__ = ["run_turbulence_baseline", "CLASSES"]
 

@@ -73,7 +73,7 @@ MAX_STRAIN = 0.2
 RESIDUAL_TOL = 1e-9
 
 #: the floor of a divisor or a logarithm's argument: representable in float too (the observer's
-#: float32 C, :mod:`fowtfd.observer.codegen_scheduled`, where 1e-300 is 0 and 0 / 0 NaN); every
+#: float32 C, :mod:`fowtfd.targets.scheduled_c`, where 1e-300 is 0 and 0 / 0 NaN); every
 #: quantity it floors is 0 or far above it, so double results are those of any smaller floor
 _TINY = 1e-30
 

@@ -35,18 +35,12 @@ from pathlib import Path
 
 from ...config import Config, load_config
 from ...errors import ConfigError, InputError
+from ...runs.plants import config_hash
 from .detectors import DETECTORS
 from .factors import FACTORS, MAX_TASKS, SETTINGS, check_setting, check_value, expand_values
 
 __all__ = ["Task", "CalibrationSpec", "Design", "CampaignSettings", "load_design",
            "parse_design", "config_hash", "check_design_unchanged"]
-
-
-def config_hash(config: Config) -> str:
-    """sha256 of the configuration's content (``to_dict`` without its ``source`` path)."""
-    d = config.to_dict()
-    d.pop("source", None)
-    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 
 def _hash(obj) -> str:

@@ -64,7 +64,7 @@ class CalibrationData:
 @dataclass(frozen=True)
 class RunContext:
     """One evaluated run: the task, the plant's result, the observer's inputs ``U`` and
-    measurements ``Y`` (:func:`fowtfd.studies.paper.measured`), the observer (without
+    measurements ``Y`` (:func:`fowtfd.runs.signals.measured`), the observer (without
     detector), the output step ``dt`` and the sample indices of the settle time and the fault
     (``None`` for a healthy run)."""
 

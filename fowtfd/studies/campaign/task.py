@@ -24,12 +24,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .detectors import DETECTORS, STANDARD_COLUMNS, CalibrationData, RunContext
+from ...runs.plants import clear_plants, plant_for, warm_plant
 from .store import write_row
 
 __all__ = ["Calibration", "calibrate", "execute_task", "plant_for", "warm_plant",
            "clear_caches"]
 
-_PLANTS: dict = {}              # (config hash, mooring, options) -> Plant
 _CALIBRATIONS: dict = {}        # calibration key -> Calibration (the last few)
 _MAX_CALIBRATIONS = 16
 
@@ -50,7 +50,7 @@ class Calibration:
 
 
 def clear_caches() -> None:
-    _PLANTS.clear()
+    clear_plants()
     _CALIBRATIONS.clear()
 
 
@@ -62,31 +62,9 @@ def _worker_name() -> str:
         return "local"
 
 
-def plant_for(config, chash: str, mooring: str, options: tuple = ()):
-    """This process's plant of this configuration, mooring model and plant options (keyword
-    arguments of the plant's class as sorted ``(name, value)`` pairs; a campaign's tasks use
-    none), built on first use and kept."""
-    key = (chash, mooring, options)
-    if key not in _PLANTS:
-        if mooring == "moordyn":
-            from ...models.simulate_moordyn import MoorDynPlant
-            _PLANTS[key] = MoorDynPlant(config, **dict(options))
-        else:
-            from ...models.simulate import Plant
-            _PLANTS[key] = Plant(config, **dict(options))
-    return _PLANTS[key]
-
-
-def warm_plant(config, chash: str, mooring: str, options: tuple = ()) -> float:
-    """Build (load) the plant on this worker ahead of its first task; returns the seconds."""
-    t0 = time.perf_counter()
-    plant_for(config, chash, mooring, options)
-    return time.perf_counter() - t0
-
-
 def calibrate(spec) -> Calibration:
     """The observer at ``spec.wind_m_s`` and the detectors' states from the healthy calibration
-    runs (:func:`fowtfd.studies.paper.calibration_residuals`)."""
+    runs (:func:`fowtfd.runs.signals.calibration_residuals`)."""
     if spec.key in _CALIBRATIONS:
         return _CALIBRATIONS[spec.key]
     t0 = time.perf_counter()
@@ -114,7 +92,7 @@ def calibrate(spec) -> Calibration:
 
 
 def _calibration_run(spec, obs, i: int):
-    from ..paper import calibration_residual
+    from ...runs.signals import calibration_residual
     plant = plant_for(spec.config, spec.config_hash, spec.mooring)
     return calibration_residual(plant, obs, spec.wind_m_s, i, seed=spec.seed,
                                 duration_s=spec.duration_s, settle_s=spec.settle_s,
@@ -150,7 +128,7 @@ def _fault(task):
 def compute(task, cal: Calibration, settings, series_path: Path | None) -> dict:
     """One task's result columns (the detector's and ``plant_status``, ``setup_s``)."""
     from ...models.inflow.wind import run_wind
-    from ..paper import measured
+    from ...runs.signals import measured
     if cal.error:
         raise RuntimeError(cal.error)
     t0 = time.perf_counter()
@@ -211,7 +189,7 @@ def execute_task(task, cal, out_dir: str, campaign: str, settings, custom=None) 
 
     ``custom``: a function ``(task, settings) -> columns`` replacing the computation (used by the
     benchmark to time the machinery with trivial tasks)."""
-    from ... import __version__
+    from ...version import __version__
     t0, c0 = time.perf_counter(), time.process_time()
     started = datetime.datetime.now(datetime.timezone.utc).isoformat()
     row = _base_row(task, campaign, settings)

@@ -46,13 +46,12 @@ import numpy as np
 from ..codegen import c_table, compile_library, embedded_source
 from ..errors import FowtfdError
 from ..io import atomic_path
-from .codegen import STRICT
+from ..codegen import STRICT
+from ..observer.scheduled import RESET_D2
 
-__all__ = ["generate_scheduled", "build_scheduled", "CompiledScheduled", "RESET_D2",
-           "float32_check", "state_struct"]
+__all__ = ["generate_scheduled", "build_scheduled", "CompiledScheduled",
+           "float32_check", "state_struct", "run_compiled"]
 
-#: a whitened residual beyond any fault's (a line break's stays below 1e8): the inputs are absurd
-RESET_D2 = 1e12
 
 
 _HEADER = """/* fowtfd: the scheduled wind-estimating observer with its CUSUM detector (generated). */
@@ -461,7 +460,7 @@ def _input_doc(sobs) -> str:
     return ("/* u = [" + ", ".join(sobs.input_names) + "]: u[3..] the slow-drift loads [N, N m]\n"
             " * on the platform, Newman's from the preview u[2] (the caller computes them: the\n"
             " * causal FIR of fowtfd.models.hydro.qtf.SlowDriftFilter, as C by\n"
-            " * fowtfd.observer.codegen_drift: fowtfd_drift_step(&s, u[2], u + 3)) */\n")
+            " * fowtfd.targets.drift_c: fowtfd_drift_step(&s, u[2], u + 3)) */\n")
 
 
 def _drift_lines(sobs) -> str:
@@ -592,3 +591,20 @@ def float32_check(sobs, cusum_params, runs, *, settle_steps: int = 2000,
                 zip(sobs.output_names, map(float, whole))),
             "first_alarm_step": first, "runs": len(runs),
             "alarm_runs": int(sum(f["float64"] is not None for f in first))}
+
+
+def run_compiled(sobs, U: np.ndarray, Y: np.ndarray, wind0: float | None = None,
+                 wind: np.ndarray | None = None) -> dict:
+    """``sobs.run`` (:meth:`fowtfd.observer.scheduled.ScheduledObserver.run`) through the
+    generated C library (built once per process and kept in ``sobs.meta``, cached on disk by its
+    source's hash): ``z``, ``d2`` (NaN where the update was skipped), ``wind_hat``,
+    ``outside_envelope``; agrees with ``sobs.run`` to 1e-12 (``tests/test_scheduled_observer.py``)
+    at a fifth of its time."""
+    if "lib" not in sobs.meta:          # the CUSUM is not used here: no threshold needed
+        sobs.meta["lib"] = build_scheduled(sobs, None)
+    v = float(np.median(sobs.winds) if wind0 is None else wind0)
+    c = sobs.meta["lib"].run(U, Y, v, wind=wind)
+    d2 = np.where((c["status"] == 0) | (c["status"] == 2), c["d2"], np.nan)
+    return {"z": c["z"], "d2": d2, "wind_hat": c["wind_hat"],
+            "outside_envelope": c["outside"],
+            "nonlinear_dropped": int(np.sum(c["status"] == 2))}

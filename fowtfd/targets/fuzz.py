@@ -1,6 +1,6 @@
 """Fuzzing the generated observer step under AddressSanitizer and UndefinedBehaviorSanitizer.
 
-``run_fuzz`` generates the library of an observer (:mod:`fowtfd.observer.codegen`), compiles it
+``run_fuzz`` generates the library of an observer (:mod:`fowtfd.targets.observer_c`), compiles it
 with a harness (``-O2 -fsanitize=address,undefined,float-cast-overflow,float-divide-by-zero
 -fno-sanitize-recover=all``: the first finding aborts the run) and drives ``fowtfd_observer_step``
 and ``fowtfd_observer_run`` with seeded random inputs and measurements in episodes of a thousand
@@ -15,7 +15,7 @@ After every call it checks the contract of ``fowtfd_observer.h``:
 * status 1: ``z``, ``d`` and ``alarm`` are 0; otherwise ``y_hat`` and ``z`` are finite, ``d`` is
   >= 0 and not NaN (it may be +inf when a finite residual's distance overflows), alarm 0 or 1.
 
-The scheduled observer's library (:mod:`fowtfd.observer.codegen_scheduled`, the CasADi C of
+The scheduled observer's library (:mod:`fowtfd.targets.scheduled_c`, the CasADi C of
 its structural model inside) goes through the same generators, episodes and batch calls, with
 half of the realistic rows near its last prediction (so that the nonlinear model runs, not only
 the linear fallback beyond the gate) and restarts at random or absurd winds; the contract of
@@ -48,8 +48,8 @@ from typing import Callable
 import numpy as np
 
 from ..errors import FowtfdError
-from . import DEFAULT_TUNING
-from .codegen import generate
+from ..linearize.noise import DEFAULT_TUNING
+from .observer_c import generate
 
 __all__ = ["run_fuzz", "check_cplusplus", "SANITIZE", "SANITIZE_SCHED"]
 
@@ -341,11 +341,12 @@ def _reals(float32: bool) -> str:
 
 
 def _target(obs) -> _Target:
-    """The observer's library (:mod:`.codegen`) or the scheduled one's (:mod:`.codegen_scheduled`)."""
-    from .scheduled import ScheduledObserver
+    """The observer's library (:mod:`.observer_c`) or the scheduled one's (:mod:`.scheduled_c`)."""
+    from ..observer.scheduled import ScheduledObserver
     if isinstance(obs, ScheduledObserver):
         from ..fd.cusum import CusumParams
-        from .codegen_scheduled import RESET_D2, generate_scheduled
+        from ..observer.scheduled import RESET_D2
+        from .scheduled_c import generate_scheduled
         cus = CusumParams(**_FUZZ_CUSUM)
         j = len(obs.winds) // 2
         sigma = DEFAULT_TUNING.measurement_std(obs.output_names)

@@ -46,13 +46,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..codegen import c_table, compile_library
+from ..codegen import STRICT, c_table, compile_library
 from ..errors import FowtfdError
-from . import DetectorParams
+from ..observer import DetectorParams
 
 __all__ = ["generate", "CompiledObserver", "build"]
 
-STRICT = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2")
 
 
 #: rows per block of the state update: 24 accumulators (twelve of SSE2's sixteen registers of
@@ -469,7 +468,7 @@ def generate(obs, out_dir: str | Path, *, float32: bool = False,
     """Write the C library of ``obs`` (an :class:`fowtfd.observer.Observer`, with its detector)
     into ``out_dir``; returns the paths.  Given ``mean_drift_file`` (the configuration's
     ``[plant] mean_drift_file``), an observer with slow-drift inputs also gets their FIR,
-    ``fowtfd_slow_drift.{h,c}`` (:mod:`.codegen_drift`), which its Makefile builds into the
+    ``fowtfd_slow_drift.{h,c}`` (:mod:`.drift_c`), which its Makefile builds into the
     library; without it the caller supplies those inputs (the header says how)."""
     real = "float" if float32 else "double"
     out = Path(out_dir)
@@ -489,7 +488,7 @@ def generate(obs, out_dir: str | Path, *, float32: bool = False,
     drift = drift_filter_for(obs.input_names, mean_drift_file, dt=obs.dt,
                              preview_s=obs.delay_s) if mean_drift_file else None
     if drift is not None:
-        from .codegen_drift import generate_drift
+        from .drift_c import generate_drift
         paths.update(generate_drift(drift, out, float32=float32))
     return paths
 

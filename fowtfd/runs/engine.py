@@ -6,13 +6,13 @@
 * ``workers = 1`` (and no scheduler): this process, one run after the other, no dask (nothing to
   start, nothing to ship);
 * ``workers = N``: a dask ``LocalCluster`` of N worker processes on 127.0.0.1
-  (:func:`.runner.connect`, as ``fowtfd campaign run --workers N``);
+  (:func:`.cluster.connect`, as ``fowtfd campaign run --workers N``);
 * ``scheduler = "tcp://HOST:PORT"``: an existing dask cluster (``dask scheduler`` /
   ``dask worker``, dask-jobqueue); it must answer within ``connect_timeout`` seconds.
 
 :meth:`Engine.map` runs ``fn(plant, spec, *shared)`` for every spec and yields the results in the
 order of the specs.  ``plant`` is the calling process's plant of the engine's
-:class:`PlantSpec`, built on first use and kept (:func:`.task.plant_for`: the campaign tasks'
+:class:`PlantSpec`, built on first use and kept (:func:`.plants.plant_for`: the campaign tasks'
 per-worker cache; the compiled C comes from fowtfd's disk cache).  ``shared`` objects (observers,
 the study's settings) go through :meth:`Engine.share`: on a cluster one dask future each, shipped
 to a worker once and kept in its memory while the engine holds it, as a campaign's calibration is.
@@ -35,8 +35,8 @@ import uuid
 from collections import deque
 from dataclasses import dataclass, field
 
-from .design import config_hash
-from .task import plant_for
+from .cluster import connect
+from .plants import config_hash, plant_for
 
 __all__ = ["PlantSpec", "Engine", "default_workers", "MIN_RUNS_FOR_CLUSTER"]
 
@@ -72,7 +72,7 @@ class PlantSpec:
         return cls(config, config_hash(config), mooring, tuple(sorted(options.items())))
 
     def plant(self):
-        """This process's plant (:func:`.task.plant_for`)."""
+        """This process's plant (:func:`.plants.plant_for`)."""
         return plant_for(self.config, self.config_hash, self.mooring, self.options)
 
 
@@ -91,7 +91,6 @@ class Engine:
     def __init__(self, plant: PlantSpec, *, workers: int | None = None,
                  scheduler: str | None = None, connect_timeout: float = 10.0,
                  local_plant=None, window: int | None = None):
-        from .runner import connect
         self.pspec, self.client, self.cluster = plant, None, None
         self._local = local_plant
         self._window = window

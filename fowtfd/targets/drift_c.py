@@ -30,7 +30,7 @@ import numpy as np
 
 from ..codegen import c_table, compile_library
 from ..io import atomic_path
-from .codegen import STRICT
+from ..codegen import STRICT
 
 __all__ = ["generate_drift", "build_drift", "CompiledDrift"]
 

@@ -1,6 +1,6 @@
 """The float32 observer library on an ARM Cortex-M4F, run under QEMU (``make embedded``).
 
-``write_firmware`` puts next to the generated float32 library (:mod:`fowtfd.observer.codegen`)
+``write_firmware`` puts next to the generated float32 library (:mod:`fowtfd.targets.observer_c`)
 everything a bare-metal build needs, written here (no vendor files): ``startup.c`` (the vector
 table, the reset handler that enables the FPU, copies ``.data``, zeroes ``.bss``, paints the stack,
 calls ``main`` and reports the stack's high-water mark), ``semihost.c`` (ARM semihosting: ``bkpt
@@ -16,13 +16,13 @@ two builds add the same terms in the same order) and ``-fno-math-errno`` (``sqrt
 ``vsqrt.f32``).  ``replay_check`` compares the outputs with the host's float32 build of the same
 library on the same float32 inputs.
 
-Run: ``python -m fowtfd.observer.embedded --out build/embedded --json`` (a paper-study fault run:
+Run: ``python -m fowtfd.targets.embedded --out build/embedded --json`` (a paper-study fault run:
 16 m/s, the paper's sea, line 1 parting at the fairlead at 1500 s, the detector calibrated as
 ``fowtfd codegen`` does); needs ``gcc-arm-none-eabi``, ``libnewlib-arm-none-eabi`` and
 ``qemu-system-arm`` (Debian packages).
 
 ``--observer scheduled`` (``both``: the two; ``make embedded``) does the same for the turbulence
-study's scheduled observer (:mod:`.codegen_scheduled`, CasADi's structural model inside, in
+study's scheduled observer (:mod:`.scheduled_c`, CasADi's structural model inside, in
 float): a class-B fault run (:func:`scheduled_run`), compared with the host's float32 build of
 the M4's loops (``-DFOWTFD_SCALAR``); it does not fit 256 kB of flash at the study's grid (61 kB
 of tables per grid point), so it is then linked with the board's 4 MB of code memory and the
@@ -44,7 +44,8 @@ import numpy as np
 
 from ..errors import FowtfdError
 from ..io import atomic_path
-from .codegen import build, generate
+from .observer_c import build, generate
+from .scheduled_c import run_compiled
 
 __all__ = ["toolchain_missing", "write_firmware", "build_firmware", "run_on_qemu",
            "replay_check", "paper_run", "scheduled_run", "FLASH_BYTES", "RAM_BYTES",
@@ -274,20 +275,20 @@ def toolchain_missing() -> str | None:
 
 
 def _is_scheduled(obs) -> bool:
-    from .scheduled import ScheduledObserver
+    from ..observer.scheduled import ScheduledObserver
     return isinstance(obs, ScheduledObserver)
 
 
 def write_firmware(obs, out_dir, *, cusum=None, wind0: float | None = None,
                    flash_bytes: int = FLASH_BYTES) -> Path:
     """The float32 library of ``obs`` and the bare-metal replay program around it.  ``obs``:
-    the paper's :class:`~fowtfd.observer.Observer` (:mod:`.codegen`) or a
-    :class:`~fowtfd.observer.scheduled.ScheduledObserver` (:mod:`.codegen_scheduled`, with the
+    the paper's :class:`~fowtfd.observer.Observer` (:mod:`.observer_c`) or a
+    :class:`~fowtfd.observer.scheduled.ScheduledObserver` (:mod:`.scheduled_c`, with the
     CUSUM ``cusum`` and the replay started at ``wind0``); ``flash_bytes``: the flash the link
     script gives it."""
     out = Path(out_dir)
     if _is_scheduled(obs):
-        from .codegen_scheduled import generate_scheduled
+        from .scheduled_c import generate_scheduled
         generate_scheduled(obs, cusum, out, float32=True)
         v = float(np.median(obs.winds) if wind0 is None else wind0)
         files = {"replay_arm.c": _REPLAY_SCHED_C,
@@ -397,8 +398,8 @@ def replay_check(obs, U, Y, out_dir, *, cusum=None, wind0: float | None = None) 
     extra = {}
     if sched:       # the host's build of the target's loops: the scalar products (as on the M4,
         # which has no SIMD), not the SSE/AVX ones that regroup the sums by lanes
-        from .codegen import STRICT
-        from .codegen_scheduled import build_scheduled
+        from ..codegen import STRICT
+        from .scheduled_c import build_scheduled
         v = np.float32(np.median(obs.winds) if wind0 is None else wind0)
         ref = build_scheduled(obs, cusum, float32=True,
                               flags=(*STRICT, "-DFOWTFD_SCALAR")).run(U32, Y32, v)
@@ -447,8 +448,8 @@ def paper_run(duration_s: float = 1600.0, fault_time_s: float = 1500.0, seed: in
     from ..linearize.reduce import observer_model
     from ..models.mooring.faults import Fault, FaultKind
     from ..models.simulate import Plant
-    from ..studies.paper import SEA, calibration_residuals, measured
-    from . import design_observer
+    from ..runs.signals import SEA, calibration_residuals, measured
+    from ..observer import design_observer
     cfg = load_config()
     obs = design_observer(observer_model(linearize(cfg, 16.0), cfg))   # as fowtfd codegen ships it
     plant = Plant(cfg)
@@ -475,14 +476,14 @@ def scheduled_run(duration_s: float = 1600.0, fault_time_s: float = 1200.0, seed
     from ..fd.cusum import calibrate_cusum
     from ..models.mooring.faults import Fault, FaultKind
     from ..models.simulate import Plant
-    from ..studies.turbulence import design_new_observer, turbulent_run
+    from ..runs.turbulent import design_new_observer, turbulent_run
     cfg = load_config()
     cfg = dataclasses.replace(cfg, sensors=dataclasses.replace(cfg.sensors, wave_preview="radar"))
     plant = Plant(cfg)
     sobs = design_new_observer(cfg, schedule_winds, states=states)
     k0 = int(round(settle_s / plant.dt))
     _, _, Uc, Yc = turbulent_run(cfg, plant, sobs, wind, seed + 5000, 5000, duration_s)
-    cus = calibrate_cusum([sobs.run_compiled(Uc, Yc, wind)["d2"][k0:]], plant.dt,
+    cus = calibrate_cusum([run_compiled(sobs, Uc, Yc, wind)["d2"][k0:]], plant.dt,
                           len(sobs.output_names))
     fault = Fault(line=1, kind=FaultKind.FAIRLEAD, magnitude_m=0.0, time_s=fault_time_s)
     _, _, U, Y = turbulent_run(cfg, plant, sobs, wind, seed + 20000, 20000, duration_s,
@@ -498,7 +499,7 @@ def _detection(out, dt, fault_time_s, settle_s=200.0) -> dict:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m fowtfd.observer.embedded",
+    ap = argparse.ArgumentParser(prog="python -m fowtfd.targets.embedded",
                                  description="Cross-compile the float32 observer for a Cortex-M4F, "
                                  "replay a fault run on QEMU's mps2-an386 and compare with the "
                                  "host's float32 build: the paper's observer on a paper-study "

@@ -1,0 +1,40 @@
+"""The noise model of the linear model: the measurement noise of each measured output and the
+process noise on the velocity states (what a Kalman design weighs by, and what a balanced
+truncation for an observer normalises by, :mod:`fowtfd.linearize.reduce`).
+
+Values and their sources: :mod:`fowtfd.observer.kalman`'s module docstring (the encoder, RTK GNSS
+and motion reference unit's stds; the process noise tuned for a consistent filter on the healthy
+16 m/s paper case, ``tests/test_observer.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["ObserverTuning", "DEFAULT_TUNING"]
+
+
+@dataclass(frozen=True)
+class ObserverTuning:
+    rotor_speed_std: float = 1e-3          # rad/s
+    surge_std: float = 0.05                # m
+    pitch_std: float = 1.7e-4              # rad
+    rotor_accel_std: float = 2e-3          # rad/s^2
+    platform_accel_std: tuple = (2e-3, 2e-3, 2e-3, 2e-5, 2e-5, 2e-5)   # m/s^2, rad/s^2
+    state_floor: float = 1e-10
+
+    def measurement_std(self, outputs) -> np.ndarray:
+        table = {"rotor_speed": self.rotor_speed_std, "surge": self.surge_std,
+                 "pitch": self.pitch_std}
+        try:
+            return np.array([table[o] for o in outputs])
+        except KeyError as exc:
+            raise InputError("observer outputs", list(outputs),
+                             f"measured outputs among {sorted(table)}") from exc
+
+
+DEFAULT_TUNING = ObserverTuning()
