@@ -38,7 +38,6 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import math
 import sys
 import time
 from pathlib import Path
@@ -48,10 +47,19 @@ import numpy as np
 from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
+from ..fd.isolability import fault_model, isolability_table
+from ..fd.isolation import calibrate as calibrate_isolator
+from ..fd.isolation import isolate_sequential
 from ..io import atomic_path, provenance
+from ..models.inflow.wind import run_wind
+from ..models.mooring.faults import Fault, FaultKind
+from ..runs.engine import Engine, PlantSpec, default_workers
+from ..runs.plants import config_hash
+from ..runs.progress import Progress
 from ..runs.signals import SEA, measured
+from .settings import IsolationSettings
 
-__all__ = ["run_isolation_study"]
+__all__ = ["run_isolation_study", "IsolationSettings"]
 
 LABELS = ("1:fairlead", "1:anchor", "2:fairlead", "2:anchor", "3:fairlead", "3:anchor")
 _FMS: dict = {}             # this process's fault models: (config hash, wind, sensors)
@@ -64,7 +72,6 @@ def _log(msg: str, progress: bool) -> None:
 
 def _fault_model(ctx: dict, wind: float, sensors: str):
     """This process's fault model of ``wind`` and ``sensors`` (built once, kept)."""
-    from ..fd.isolability import fault_model
     key = (ctx["config_hash"], float(wind), sensors)
     if key not in _FMS:             # its database and identification: the configuration's
         _FMS[key] = fault_model(ctx["config"], wind, sensors=sensors)
@@ -72,7 +79,6 @@ def _fault_model(ctx: dict, wind: float, sensors: str):
 
 
 def _plant_run(plant, ctx, wind, inflow, s, dur, faults=()):
-    from ..models.inflow.wind import run_wind
     f = None if inflow == "constant" else run_wind(
         ctx["config"], wind=wind, duration_s=dur, turbulence=inflow, turbulence_seed=s)
     run = plant.run(wind=wind if f is None else f, duration_s=dur, seed=s,
@@ -85,8 +91,6 @@ def _plant_run(plant, ctx, wind, inflow, s, dur, faults=()):
 def _calibration_task(plant, spec: dict, ctx: dict) -> dict:
     """One wind and inflow: the healthy run, each sensor set's calibration, detector and
     isolability table (on the engine)."""
-    from ..fd.isolability import isolability_table
-    from ..fd.isolation import calibrate
     wind, inflow = spec["wind"], spec["inflow"]
     healthy = _plant_run(plant, ctx, wind, inflow, ctx["seed"] + 1000, ctx["calibration_s"])
     k_settle = int(round(ctx["settle_s"] / plant.dt))
@@ -95,7 +99,7 @@ def _calibration_task(plant, spec: dict, ctx: dict) -> dict:
         fm = _fault_model(ctx, wind, s)
         U, Y = measured(healthy, fm.obs, ctx["seed"], 1000)
         z = fm.obs.run(U, Y)["z"][k_settle:]
-        out["cal"][s] = calibrate(fm, [z], window_s=ctx["window_s"])
+        out["cal"][s] = calibrate_isolator(fm, [z], window_s=ctx["window_s"])
         out["det"][s] = fd.detector_params(fd.calibrate([z]), ctx["far"])
         out["tables"][s] = isolability_table(fm, window_s=ctx["window_s"], drags=ctx["drags"],
                                              sigma=out["cal"][s].sigma,
@@ -105,8 +109,6 @@ def _calibration_task(plant, spec: dict, ctx: dict) -> dict:
 
 def _fault_task(plant, spec: dict, ctx: dict, cals: dict) -> dict:
     """One fault run and its isolation with every sensor set (on the engine): the rows."""
-    from ..fd.isolation import isolate_sequential
-    from ..models.mooring.faults import Fault, FaultKind
     t0, c0 = time.perf_counter(), time.process_time()
     wind, inflow, line, kind, theta = (spec[k] for k in ("wind", "inflow", "line", "kind",
                                                          "theta"))
@@ -131,62 +133,77 @@ def _settings_hash(settings: dict) -> str:
 
 
 def run_isolation_study(config: Config | None = None, out_dir: str | Path = "results/isolation",
-                        *, winds=(12.0, 16.0, 20.0), inflows=("constant", "B"), lines=(1, 2, 3),
-                        drags=(50.0, 100.0, 150.0, 250.0), seeds: int = 3, seed: int = 1,
-                        sensors=("platform6", "paper"), window_s: float = 60.0,
-                        steps_s=(10.0, 20.0, 30.0, 45.0), size_window_s: float = 240.0,
-                        fault_time_s: float = 400.0, max_delay_s: float = 30.0,
-                        calibration_s: float = 1000.0, settle_s: float = 200.0,
-                        far: float = 0.01, jobs: int | None = None,
-                        scheduler: str | None = None, progress: bool = True) -> dict:
-    from ..fd.isolability import SENSOR_SETS
-    from ..runs.plants import config_hash
-    from ..runs.progress import Progress
-    from ..runs.engine import Engine, PlantSpec, default_workers
+                        settings: IsolationSettings | None = None, **kwargs) -> dict:
+    """Isolation and identification after the alarm (the module's description).
 
+    Parameters
+    ----------
+    config : Config, optional
+        The configuration (default: the built-in one).
+    out_dir : str or Path
+        The study's directory (resumable: ``study.json``, ``rows/``, then the outputs).
+    settings : IsolationSettings, optional
+        The study's settings (default: ``IsolationSettings()``).
+    **kwargs
+        Fields of ``IsolationSettings`` replacing those of ``settings`` (an unknown one is an
+        :class:`~fowtfd.errors.InputError`).
+
+    Returns
+    -------
+    dict
+        The summary (also ``summary.json``).
+    """
     t_start = time.perf_counter()
+    st = IsolationSettings.resolve(settings, kwargs)
     config = config if config is not None else load_config()
-    fd._check_far(far)
-    for s in sensors:
-        if s not in SENSOR_SETS:
-            raise InputError("--sensors", s, f"among {', '.join(SENSOR_SETS)}")
-    for inf in inflows:
-        if inf not in ("constant", "A+", "A", "B", "C"):
-            raise InputError("--inflows", inf, "constant or an IEC class (A+, A, B, C)")
-    for ln in lines:
-        if ln not in (1, 2, 3):
-            raise InputError("--lines", ln, "lines among 1, 2, 3")
-    if not (isinstance(seeds, int) and 1 <= seeds <= 100):
-        raise InputError("--seeds", seeds, "an integer in [1, 100]")
-    if not (math.isfinite(fault_time_s) and settle_s + 60 <= fault_time_s <= 3600):
-        raise InputError("fault time", fault_time_s, f"[{settle_s + 60}, 3600] s")
-    if not (math.isfinite(size_window_s) and window_s <= size_window_s <= 600):
-        raise InputError("size window", size_window_s, f"[{window_s:g}, 600] s after the alarm")
-    if scheduler is not None and jobs is not None:
-        raise InputError("--jobs", jobs, "not with --scheduler (the cluster's workers are "
-                         "started by dask worker or dask-jobqueue)")
-    if jobs is not None and not (isinstance(jobs, int) and 1 <= jobs <= 1024):
-        raise InputError("--jobs", jobs, "an integer in [1, 1024]")
-    if any("tension" in s for s in sensors) and not config.sensors.tension_cells:
+    if any("tension" in s for s in st.sensors) and not config.sensors.tension_cells:
         # the fairlead load cells are read only where fitted (the other channels' noise is
         # drawn from their own seeds, so it is the same with or without them)
         config = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
                                                                           tension_cells=True))
-    steps = sorted({float(s) for s in steps_s if 0 < s < window_s} | {float(window_s)})
-    duration = fault_time_s + max_delay_s + max(window_s, size_window_s) + 10.0
-    cases = []
-    for line in lines:
-        cases.append((line, "fairlead", 0.0))
-        cases.extend((line, "anchor", float(t)) for t in drags)
-    ctx = {"config": config, "config_hash": config_hash(config), "sensors": tuple(sensors),
-           "seed": seed, "calibration_s": calibration_s, "settle_s": settle_s,
-           "window_s": window_s, "steps_s": steps, "size_window_s": size_window_s,
-           "drags": tuple(drags), "far": far, "fault_time_s": fault_time_s,
-           "max_delay_s": max_delay_s, "duration_s": duration}
-    settings = {k: v for k, v in ctx.items() if k != "config"}
-    settings.update(winds=list(winds), inflows=list(inflows), lines=list(lines), seeds=seeds)
-    settings = json.loads(json.dumps(settings))
+    ctx, cases = _context(config, st)
     out = Path(out_dir)
+    rows_dir = _open_study(out, ctx, st)
+    specs = [{"key": (f"{wind:g}_{inflow}_{line}{kind}" + (f"{theta:g}" if kind == "anchor"
+                                                            else "") + f"_s{st.seed + i}"),
+              "wind": float(wind), "inflow": inflow, "i_case": i_case, "line": line,
+              "kind": kind, "theta": theta, "seed": st.seed + i}
+             for wind in st.winds for inflow in st.inflows
+             for i_case, (line, kind, theta) in enumerate(cases) for i in range(st.seeds)]
+    cals, n_todo, where = _engine_runs(config, st, ctx, specs, rows_dir)
+    summary, rows, tables = _collect(st, specs, rows_dir, cals, n_todo, where, t_start)
+    _write(out, rows, tables, summary)
+    _figures(out, rows, st.sensors)
+    summary["files"] = [str(out / f) for f in ("results.h5", "summary.json", "summary.md",
+                                               "confusion.png", "size_errors.png")]
+    with atomic_path(out / "summary.json") as tmp:
+        tmp.write_text(json.dumps(summary, indent=2))
+    _summary_md(out / "summary.md", summary)
+    return summary
+
+
+def _context(config, st: IsolationSettings) -> tuple[dict, list]:
+    """The context every task is given, and the cases (line, kind, drag) of each wind."""
+    steps = sorted({float(s) for s in st.steps_s if 0 < s < st.window_s} | {float(st.window_s)})
+    duration = st.fault_time_s + st.max_delay_s + max(st.window_s, st.size_window_s) + 10.0
+    cases = []
+    for line in st.lines:
+        cases.append((line, "fairlead", 0.0))
+        cases.extend((line, "anchor", float(t)) for t in st.drags)
+    ctx = {"config": config, "config_hash": config_hash(config), "sensors": tuple(st.sensors),
+           "seed": st.seed, "calibration_s": st.calibration_s, "settle_s": st.settle_s,
+           "window_s": st.window_s, "steps_s": steps, "size_window_s": st.size_window_s,
+           "drags": tuple(st.drags), "far": st.far, "fault_time_s": st.fault_time_s,
+           "max_delay_s": st.max_delay_s, "duration_s": duration}
+    return ctx, cases
+
+
+def _open_study(out: Path, ctx: dict, st: IsolationSettings) -> Path:
+    """``out``'s rows directory; its ``study.json`` written, or checked to hold these settings."""
+    settings = {k: v for k, v in ctx.items() if k != "config"}
+    settings.update(winds=list(st.winds), inflows=list(st.inflows), lines=list(st.lines),
+                    seeds=st.seeds)
+    settings = json.loads(json.dumps(settings))
     out.mkdir(parents=True, exist_ok=True)
     rows_dir = out / "rows"
     rows_dir.mkdir(exist_ok=True)
@@ -201,33 +218,28 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
         with atomic_path(stored) as tmp:
             tmp.write_text(json.dumps({"hash": _settings_hash(settings), "settings": settings},
                                       indent=1))
-    specs = []
-    for wind in winds:
-        for inflow in inflows:
-            for i_case, (line, kind, theta) in enumerate(cases):
-                for i in range(seeds):
-                    key = (f"{wind:g}_{inflow}_{line}{kind}" + (f"{theta:g}" if kind == "anchor"
-                                                                else "") + f"_s{seed + i}")
-                    specs.append({"key": key, "wind": float(wind), "inflow": inflow,
-                                  "i_case": i_case, "line": line, "kind": kind,
-                                  "theta": theta, "seed": seed + i})
+    return rows_dir
+
+
+def _engine_runs(config, st: IsolationSettings, ctx, specs, rows_dir):
+    """The calibrations, then the fault runs not done before (each one's rows written at
+    once), on the campaign engine: ``(calibrations, runs done now, where)``."""
     done = {p.stem for p in rows_dir.glob("*.json")}
     todo = [sp for sp in specs if sp["key"] not in done]
-    n_cal = len(winds) * len(inflows)
-    workers = None if scheduler is not None else \
-        default_workers(len(todo) + n_cal) if jobs is None else max(1, min(jobs, len(todo) + n_cal))
+    n_cal = len(st.winds) * len(st.inflows)
+    workers = None if st.scheduler is not None else default_workers(len(todo) + n_cal) \
+        if st.jobs is None else max(1, min(st.jobs, len(todo) + n_cal))
     _log(f"{len(specs)} fault runs ({len(specs) - len(todo)} done before), {n_cal} "
-         f"calibrations, sensors {', '.join(sensors)}: "
-         + ("in this process" if workers == 1 else "starting dask workers"), progress)
-    timings = []
-    with Engine(PlantSpec.of(config), workers=workers, scheduler=scheduler) as engine:
+         f"calibrations, sensors {', '.join(st.sensors)}: "
+         + ("in this process" if workers == 1 else "starting dask workers"), st.progress)
+    with Engine(PlantSpec.of(config), workers=workers, scheduler=st.scheduler) as engine:
         sctx = engine.share(ctx)
-        cal_specs = [{"wind": float(w), "inflow": inf} for w in winds for inf in inflows]
+        cal_specs = [{"wind": float(w), "inflow": inf} for w in st.winds for inf in st.inflows]
         cals = {}
         for sp, c in zip(cal_specs, engine.map(_calibration_task, cal_specs, sctx)):
             cals[f"{sp['wind']:g}/{sp['inflow']}"] = c
-            _log(f"calibration {sp['wind']:g} m/s, {sp['inflow']} ({engine.where})", progress)
-        prog = Progress(len(specs), len(specs) - len(todo), enabled=progress)
+            _log(f"calibration {sp['wind']:g} m/s, {sp['inflow']} ({engine.where})", st.progress)
+        prog = Progress(len(specs), len(specs) - len(todo), enabled=st.progress)
         n_done = 0
         if todo:
             scals = engine.share(cals)
@@ -238,7 +250,12 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
                 prog.update(n_done, min(engine.workers, len(todo) - n_done), 0, 0)
         prog.update(n_done, 0, 0, 0, final=True)
         where = engine.where
-    rows, run_seconds = [], []
+    return cals, len(todo), where
+
+
+def _collect(st: IsolationSettings, specs, rows_dir, cals, n_todo, where, t_start):
+    """``(summary, rows, isolability tables)`` of every run's rows."""
+    rows, run_seconds, timings = [], [], []
     for sp in specs:
         res = json.loads((rows_dir / f"{sp['key']}.json").read_text())
         rows.extend(res["rows"])
@@ -247,31 +264,23 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
         if r["seconds_60"] is not None:
             timings.append((r["seconds_60"], r["cpu_seconds_60"], r.get("decision_cpu_s"),
                             r.get("size_cpu_s")))
-    tables = {f"{w:g}/{inf}/{s}": cals[f"{w:g}/{inf}"]["tables"][s]
-              for w in winds for inf in inflows for s in sensors}
-    thresholds = {f"{w:g}/{inf}/{s}": float(cals[f"{w:g}/{inf}"]["det"][s].threshold)
-                  for w in winds for inf in inflows for s in sensors}
-    summary = _summarise(rows, sensors, window_s)
-    summary["by_fault"] = _by_fault(rows, sensors)
+    keys = [(f"{w:g}/{inf}", s) for w in st.winds for inf in st.inflows for s in st.sensors]
+    tables = {f"{c}/{s}": cals[c]["tables"][s] for c, s in keys}
+    thresholds = {f"{c}/{s}": float(cals[c]["det"][s].threshold) for c, s in keys}
+    summary = _summarise(rows, st.sensors, st.window_s)
+    summary["by_fault"] = _by_fault(rows, st.sensors)
     rs = np.array(run_seconds, float)
-    summary.update(winds_m_s=list(winds), inflows=list(inflows), lines=list(lines),
-                   drags_m=list(drags), seeds=seeds, seed=seed, window_s=window_s,
-                   size_window_s=size_window_s, fault_time_s=fault_time_s, far=far, sea=SEA,
-                   sensors=list(sensors), detector_thresholds=thresholds,
+    summary.update(winds_m_s=list(st.winds), inflows=list(st.inflows), lines=list(st.lines),
+                   drags_m=list(st.drags), seeds=st.seeds, seed=st.seed, window_s=st.window_s,
+                   size_window_s=st.size_window_s, fault_time_s=st.fault_time_s, far=st.far,
+                   sea=SEA, sensors=list(st.sensors), detector_thresholds=thresholds,
                    isolation_seconds=_timing(timings),
                    fault_run_seconds={"runs": len(rs), "wall_median": float(np.median(rs[:, 0])),
                                       "cpu_median": float(np.median(rs[:, 1])),
                                       "cpu_total": float(rs[:, 1].sum())},
-                   ran_now=len(todo), where=where, seconds=time.perf_counter() - t_start)
+                   ran_now=n_todo, where=where, seconds=time.perf_counter() - t_start)
     summary = json.loads(json.dumps(summary, default=_plain))      # numpy scalars -> JSON
-    _write(out, rows, tables, summary)
-    _figures(out, rows, sensors)
-    summary["files"] = [str(out / f) for f in ("results.h5", "summary.json", "summary.md",
-                                               "confusion.png", "size_errors.png")]
-    with atomic_path(out / "summary.json") as tmp:
-        tmp.write_text(json.dumps(summary, indent=2))
-    _summary_md(out / "summary.md", summary)
-    return summary
+    return summary, rows, tables
 
 
 def _timing(t) -> dict:

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 import sys
 import time
 from pathlib import Path
@@ -33,12 +32,21 @@ import numpy as np
 from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
+from ..identify import identification_for
 from ..io import atomic_path, provenance
+from ..linearize import linearize
+from ..linearize.reduce import observer_model
+from ..models.hydro.database import database_for
+from ..models.inflow.wind import run_wind
 from ..models.mooring.faults import Fault, FaultKind
+from ..observer import design_observer
+from ..runs.engine import Engine, PlantSpec, default_workers
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured, observe
+from ..targets.observer_c import build
+from .settings import PaperSettings
 
-__all__ = ["PAPER_CASES", "run_paper_study", "load_cases", "calibration_residuals", "measured",
-           "WIND_SOURCES"]
+__all__ = ["PAPER_CASES", "PaperSettings", "run_paper_study", "load_cases",
+           "calibration_residuals", "measured", "WIND_SOURCES"]
 
 #: case -> (line, kind, theta_m, the paper's detection time [s])
 PAPER_CASES = {1: (1, "fairlead", None, 6.0), 2: (1, "anchor", 150.0, 2.6),
@@ -67,7 +75,6 @@ def _run_one(plant, spec):
     wind, duration_s, s, faults, inflow = spec
     field = None
     if inflow is not None:              # turbulence: each run its own field (seeded)
-        from ..models.inflow.wind import run_wind
         opts = dict(inflow)
         # the run's turbulence seed is offset from the study's as its wave seed is
         opts["turbulence_seed"] += s - opts.pop("study_seed")
@@ -103,112 +110,158 @@ def _log(msg: str, progress: bool) -> None:
         print(f"[study paper] {msg}", file=sys.stderr, flush=True)
 
 
-def run_paper_study(config: Config | None = None, out_dir: str | Path = "results/paper", *,
-                    wind: float = 16.0, seed: int = 1, lines=(1, 2), far: float = 0.01,
-                    theta: float = 150.0, healthy_runs: int = 0, calibration_runs: int = 2,
-                    duration_s: float = 1600.0, fault_time_s: float = 1500.0,
-                    settle_s: float = 200.0, method: str = "chebyshev", persistence: int = 1,
-                    sensor_noise: bool = True, check_c: bool = True,
-                    progress: bool = True, mooring: str = "quasi-static",
-                    segments: int = 80, moordyn_dt: float = 2e-3,
-                    grounded_m: float = 250.0, anchor_fault: str = "grounded",
-                    jobs: int | None = None, turbulence: str | None = None,
-                    turbulence_seed: int | None = None, ti: float | None = None,
-                    wind_file: str | None = None, observer_wind: str = "rews",
-                    scheduler: str | None = None, float32: bool = False) -> dict:
-    from ..identify import identification_for
-    from ..linearize import linearize
-    from ..linearize.reduce import observer_model
-    from ..models.hydro.database import database_for
-    from ..observer import design_observer
-    from ..runs.engine import Engine, PlantSpec, default_workers
+def run_paper_study(config: Config | None = None, out_dir: str | Path = "results/paper",
+                    settings: PaperSettings | None = None, **kwargs) -> dict:
+    """The paper's case study, end to end (the module's description).
 
+    Parameters
+    ----------
+    config : Config, optional
+        The configuration (default: the built-in one).
+    out_dir : str or Path
+        Where ``results.h5``, the figures, ``summary.md`` and ``summary.json`` are written.
+    settings : PaperSettings, optional
+        The study's settings (default: ``PaperSettings()``).
+    **kwargs
+        Fields of :class:`~fowtfd.studies.settings.PaperSettings` replacing those of
+        ``settings`` (an unknown one is an :class:`~fowtfd.errors.InputError`).
+
+    Returns
+    -------
+    dict
+        The summary (also ``summary.json``).
+    """
     t0 = time.perf_counter()
+    st = PaperSettings.resolve(settings, kwargs)
     config = config if config is not None else load_config()
-    fd._check_far(far)
-    if not (math.isfinite(fault_time_s) and settle_s < fault_time_s < duration_s):
-        raise InputError("fault time", fault_time_s,
-                         f"after the settling time {settle_s} s and before the end {duration_s} s")
-    if not (isinstance(healthy_runs, int) and 0 <= healthy_runs <= 1000):
-        raise InputError("--healthy-runs", healthy_runs, "an integer in [0, 1000]")
-    if not (isinstance(calibration_runs, int) and 1 <= calibration_runs <= 100):
-        raise InputError("calibration runs", calibration_runs, "an integer in [1, 100]")
-    if scheduler is not None and jobs is not None:
-        raise InputError("--jobs", jobs, "not with --scheduler (the cluster's workers are "
-                         "started by dask worker or dask-jobqueue)")
-    if jobs is not None and not (isinstance(jobs, int) and 1 <= jobs <= 1024):
-        raise InputError("--jobs", jobs, "an integer in [1, 1024]")
-    cases = load_cases(list(lines), theta, config.mooring.n_lines)
-    if observer_wind not in WIND_SOURCES:
-        raise InputError("--observer-wind", observer_wind, f"one of {', '.join(WIND_SOURCES)}")
-    inflow = None
-    if turbulence is not None or ti is not None or wind_file is not None:
-        from ..models.inflow.wind import run_wind
-        inflow = {"turbulence": turbulence, "ti": ti, "wind_file": wind_file,
-                  "turbulence_seed": seed if turbulence_seed is None else turbulence_seed,
-                  "study_seed": seed}
-        # check the options once here, before any plant run (a bad class or file fails fast)
-        probe = dict(inflow)
-        probe.pop("study_seed")
-        run_wind(config, wind=wind, duration_s=duration_s, **probe)
-    if mooring not in ("quasi-static", "moordyn"):
-        raise InputError("--mooring", mooring, "'quasi-static' or 'moordyn'")
+    cases = load_cases(list(st.lines), st.theta, config.mooring.n_lines)
+    inflow = _inflow(config, st)
     out = Path(out_dir)
     dt = config.plant.output_step_s
-    k_settle, k_fault = int(round(settle_s / dt)), int(round(fault_time_s / dt))
+    k_settle, k_fault = int(round(st.settle_s / dt)), int(round(st.fault_time_s / dt))
 
     # --- every plant run (seeded: the results do not depend on how many processes run them),
     # submitted first: the workers start and run them while this process designs the observer
+    faults, specs = _design(st, cases)
+    engine, results, lin, obs = _start(config, st, specs, inflow, out, dt)
+    stats, det = _calibrate(results, obs, st, k_settle)
+    obs = obs.with_detector(det)
+    thr = det.threshold
+    runs = _test_runs(results, obs, st, cases, faults)
+    healthy_d = runs["healthy"][3]["d"]
+    healthy_fa = fd.false_alarms(healthy_d, thr, start_index=k_settle)
+    _detections(runs, cases, thr, k_settle, k_fault, dt, st.persistence)
+    vaf, y_lin = _linear_vs_plant(runs["healthy"], lin, dt, k_settle)
+    mc = _monte_carlo(results, obs, st, thr, k_settle)
+    results.close()                 # every run consumed: the workers are stopped
+    c_check = _c_check(obs, runs, stats, thr, k_fault, dt, st)
+
+    seconds = time.perf_counter() - t0
+    summary = {
+        "wind_speed_m_s": st.wind, "seed": st.seed, "far": st.far, "threshold": thr,
+        "method": st.method, "mooring": st.mooring, "plant_runs_on": engine.where,
+        **({"moordyn": {"segments": st.segments, "dt_internal_s": st.moordyn_dt,
+                        "grounded_m": st.grounded_m, "anchor_fault": st.anchor_fault}}
+           if st.mooring == "moordyn" else {}),
+        "persistence": st.persistence, "sensor_noise": st.sensor_noise,
+        "wind": {"observer_wind": st.observer_wind, **({"source": "constant"} if inflow is None
+                 else {k: v for k, v in inflow.items() if k != "study_seed"}),
+                 "healthy_run": runs["healthy"][0].wind_info},
+        "sensors": dataclasses.asdict(config.sensors),
+        "healthy": {"samples": int(len(healthy_d) - k_settle), "false_alarms": healthy_fa,
+                    "false_alarms_per_hour": healthy_fa / ((st.duration_s - st.settle_s) / 3600)},
+        "vaf_percent": vaf, "load_cases": cases, "calibration": {**stats.to_dict(),
+                                                                "runs": st.calibration_runs},
+        "monte_carlo": mc, "c_observer": c_check, "observer_states": obs.n,
+        "observer_spectral_radius": obs.spectral_radius, "delay_s": lin.delay_s,
+        "operating_point": lin.operating_point, "seconds": seconds, "out_dir": str(out)}
+    _write_all(out, runs, thr, summary, dt, lin, y_lin, k_settle, st.fault_time_s, cases)
+    return summary
+
+
+def _inflow(config, st: PaperSettings) -> dict | None:
+    """The plant's turbulent inflow options (``None``: constant wind), checked once here,
+    before any plant run (a bad class or file fails fast)."""
+    if st.turbulence is None and st.ti is None and st.wind_file is None:
+        return None
+    inflow = {"turbulence": st.turbulence, "ti": st.ti, "wind_file": st.wind_file,
+              "turbulence_seed": st.seed if st.turbulence_seed is None else st.turbulence_seed,
+              "study_seed": st.seed}
+    probe = dict(inflow)
+    probe.pop("study_seed")
+    run_wind(config, wind=st.wind, duration_s=st.duration_s, **probe)
+    return inflow
+
+
+def _design(st: PaperSettings, cases: list) -> tuple[dict, dict]:
+    """The faults of the load cases and every plant run, ``{key: (seed, faults)}``, in the
+    order they are consumed: calibration, healthy, the cases, Monte Carlo."""
     faults = {}
     for c in cases:
         kind = FaultKind.FAIRLEAD if c["fault"] == "fairlead" else FaultKind.ANCHOR
         faults[c["case"]] = Fault(line=c["line"], kind=kind, magnitude_m=c["theta_m"] or 0.0,
-                                  time_s=fault_time_s)
+                                  time_s=st.fault_time_s)
+    seed = st.seed
     specs = {f"calibration {i + 1} (seed {seed + 1000 + i})": (seed + 1000 + i, ())
-             for i in range(calibration_runs)}
+             for i in range(st.calibration_runs)}
     specs[f"healthy (seed {seed})"] = (seed, ())
     specs.update({f"case {c}: {flt}": (seed, (flt,)) for c, flt in faults.items()})
     specs.update({f"Monte Carlo {i + 1} (seed {seed + 2000 + i})": (seed + 2000 + i, ())
-                  for i in range(healthy_runs)})
-    options = dict(segments=segments, dt_internal=moordyn_dt, grounded_m=grounded_m,
-                   anchor_fault=anchor_fault) if mooring == "moordyn" else {}
-    workers = None if scheduler is not None else \
-        default_workers(len(specs)) if jobs is None else max(1, min(jobs, len(specs)))
+                  for i in range(st.healthy_runs)})
+    return faults, specs
+
+
+def _start(config, st: PaperSettings, specs: dict, inflow, out: Path, dt: float):
+    """The engine with every plant run submitted, then (while they run) the observer:
+    ``(engine, results, linear model, observer)``; once the runs are consumed, the results'
+    generator closes the engine."""
+    options = dict(segments=st.segments, dt_internal=st.moordyn_dt, grounded_m=st.grounded_m,
+                   anchor_fault=st.anchor_fault) if st.mooring == "moordyn" else {}
+    workers = None if st.scheduler is not None else \
+        default_workers(len(specs)) if st.jobs is None else max(1, min(st.jobs, len(specs)))
     _log("the plant runs: " + ("in this process (the plant compiled once, cached)"
-                               if workers == 1 else "starting dask workers"), progress)
-    engine = Engine(PlantSpec.of(config, mooring, **options), workers=workers,
-                    scheduler=scheduler)
-    try:        # once the runs are consumed, the generator closes the engine
+                               if workers == 1 else "starting dask workers"), st.progress)
+    engine = Engine(PlantSpec.of(config, st.mooring, **options), workers=workers,
+                    scheduler=st.scheduler)
+    try:
         out.mkdir(parents=True, exist_ok=True)
-        results = _plant_runs(engine, specs, wind, duration_s, progress, inflow)
+        results = _plant_runs(engine, specs, st.wind, st.duration_s, st.progress, inflow)
         db = database_for(config)
-        _log("identification (cached after the first run)", progress)
+        _log("identification (cached after the first run)", st.progress)
         ident = identification_for(db, config.platform.identification_file)
-        _log(f"linearizing at {wind} m/s", progress)
-        lin = observer_model(linearize(config, wind, ident=ident, db=db), config)
+        _log(f"linearizing at {st.wind} m/s", st.progress)
+        lin = observer_model(linearize(config, st.wind, ident=ident, db=db), config)
         obs = design_observer(lin, dt=dt)
     except BaseException:
         engine.close()
         raise
+    return engine, results, lin, obs
 
-    # --- calibration
-    stats = fd.calibrate([observe(next(results), obs, seed, 1000 + i, sensor_noise,
-                                   observer_wind)[2]["z"][k_settle:]
-                          for i in range(calibration_runs)])
-    det = fd.detector_params(stats, far, method)
-    obs = obs.with_detector(det)
-    thr = det.threshold
 
-    # --- healthy test run and fault runs
-    def residuals(run, run_id):
-        return (run, *observe(run, obs, seed, run_id, sensor_noise, observer_wind))
+def _residuals(run, obs, st: PaperSettings, run_id: int) -> tuple:
+    """``(run, U, Y, observer output)`` of one plant run."""
+    return (run, *observe(run, obs, st.seed, run_id, st.sensor_noise, st.observer_wind))
 
-    runs = {"healthy": (*residuals(next(results), 0), None)}
+
+def _calibrate(results, obs, st: PaperSettings, k_settle: int):
+    """The residual statistics of the calibration runs and the detector set on them."""
+    stats = fd.calibrate([_residuals(next(results), obs, st, 1000 + i)[3]["z"][k_settle:]
+                          for i in range(st.calibration_runs)])
+    return stats, fd.detector_params(stats, st.far, st.method)
+
+
+def _test_runs(results, obs, st: PaperSettings, cases, faults) -> dict:
+    """The healthy test run and the fault runs: ``{name: (run, U, Y, output, fault)}``."""
+    runs = {"healthy": (*_residuals(next(results), obs, st, 0), None)}
     for c in cases:
-        runs[f"case_{c['case']}"] = (*residuals(next(results), c["case"]), faults[c["case"]])
+        runs[f"case_{c['case']}"] = (*_residuals(next(results), obs, st, c["case"]),
+                                     faults[c["case"]])
+    return runs
 
-    healthy_d = runs["healthy"][3]["d"]
-    healthy_fa = fd.false_alarms(healthy_d, thr, start_index=k_settle)
+
+def _detections(runs, cases, thr, k_settle, k_fault, dt, persistence) -> None:
+    """Each case's detection time, false alarms before the fault and largest distance after
+    it (into ``cases``)."""
     for c in cases:
         o = runs[f"case_{c['case']}"][3]
         c["detection_time_s"] = fd.detect(o["d"], thr, k_fault, dt, persistence)
@@ -216,68 +269,60 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                                                         start_index=k_settle)
         c["d_max_after_fault"] = float(np.max(o["d"][k_fault:]))
 
-    # --- linear model vs plant (the paper's Fig. 3)
-    run, U, Y, o, _ = runs["healthy"]
-    du = U - lin.u_op
-    y_lin = lin.simulate(du, dt)
+
+def _linear_vs_plant(healthy, lin, dt, k_settle):
+    """The linear model against the plant on the healthy run (the paper's Fig. 3): the
+    variance accounted for per output [%] and the model's outputs."""
+    run, U, _, _, _ = healthy
+    y_lin = lin.simulate(U - lin.u_op, dt)
     vaf = {}
     for k, name in enumerate(lin.output_names):
         ref = run.outputs[name][k_settle:] - lin.y_op[k]
         vaf[name] = float(100 * (1 - np.var(y_lin[k_settle:, k] - ref) / np.var(ref)))
+    return vaf, y_lin
 
-    # --- Monte Carlo false-alarm rate
-    mc = None
-    if healthy_runs:
-        exceed, total, per_run = 0, 0, []
-        for i in range(healthy_runs):
-            dd = residuals(next(results), 2000 + i)[3]["d"][k_settle:]
-            exceed += int(np.sum(dd > thr))
-            total += len(dd)
-            per_run.append(fd.false_alarms(dd, thr))
-        mc = {"runs": healthy_runs, "samples": total, "exceedances": exceed,
-              "empirical_rate": exceed / total, "design_rate": far,
-              "chebyshev_bound": far, "false_alarms_per_run": per_run,
-              "note": "the Chebyshev bound is the design rate: P(d - mu_d >= alpha S_d) <= far"}
-    results.close()                 # every run consumed: the workers are stopped
 
-    # --- generated C agrees with the Python detector
-    c_check = None
-    if check_c or float32:
-        from ..targets.observer_c import build
-        _log("compiling the generated C observer (cached)", progress)
-        comp = build(obs)
-        worst, same = 0.0, True
-        for key in runs:
-            _, U, Y, o, _ = runs[key]
-            comp.reset()
-            oc = comp.run(U, Y)
-            worst = max(worst, float(np.max(np.abs(oc["d"] - o["d"]))),
-                        float(np.max(np.abs(oc["z"] - o["z"]))))
-            same &= bool(np.array_equal(oc["alarm"], o["alarm"]))
-        c_check = {"max_abs_difference": worst, "alarms_identical": same}
-        if float32:
-            c_check["float32"] = _float32_check(obs, comp, runs, stats, thr, k_fault, dt,
-                                                persistence, progress)
+def _monte_carlo(results, obs, st: PaperSettings, thr, k_settle) -> dict | None:
+    """The Monte Carlo false-alarm rate of the healthy runs (``None`` without them)."""
+    if not st.healthy_runs:
+        return None
+    exceed, total, per_run = 0, 0, []
+    for i in range(st.healthy_runs):
+        dd = _residuals(next(results), obs, st, 2000 + i)[3]["d"][k_settle:]
+        exceed += int(np.sum(dd > thr))
+        total += len(dd)
+        per_run.append(fd.false_alarms(dd, thr))
+    return {"runs": st.healthy_runs, "samples": total, "exceedances": exceed,
+            "empirical_rate": exceed / total, "design_rate": st.far,
+            "chebyshev_bound": st.far, "false_alarms_per_run": per_run,
+            "note": "the Chebyshev bound is the design rate: P(d - mu_d >= alpha S_d) <= far"}
 
-    seconds = time.perf_counter() - t0
-    summary = {
-        "wind_speed_m_s": wind, "seed": seed, "far": far, "threshold": thr, "method": method,
-        "mooring": mooring, "plant_runs_on": engine.where,
-        **({"moordyn": {"segments": segments, "dt_internal_s": moordyn_dt,
-                        "grounded_m": grounded_m, "anchor_fault": anchor_fault}}
-           if mooring == "moordyn" else {}),
-        "persistence": persistence, "sensor_noise": sensor_noise,
-        "wind": {"observer_wind": observer_wind, **({"source": "constant"} if inflow is None
-                 else {k: v for k, v in inflow.items() if k != "study_seed"}),
-                 "healthy_run": runs["healthy"][0].wind_info},
-        "sensors": dataclasses.asdict(config.sensors),
-        "healthy": {"samples": int(len(healthy_d) - k_settle), "false_alarms": healthy_fa,
-                    "false_alarms_per_hour": healthy_fa / ((duration_s - settle_s) / 3600)},
-        "vaf_percent": vaf, "load_cases": cases, "calibration": {**stats.to_dict(),
-                                                                "runs": calibration_runs},
-        "monte_carlo": mc, "c_observer": c_check, "observer_states": obs.n,
-        "observer_spectral_radius": obs.spectral_radius, "delay_s": lin.delay_s,
-        "operating_point": lin.operating_point, "seconds": seconds, "out_dir": str(out)}
+
+def _c_check(obs, runs, stats, thr, k_fault, dt, st: PaperSettings) -> dict | None:
+    """The generated C observer against the Python one on every run (and the float32 build
+    against the float64 one); ``None`` when not asked."""
+    if not (st.check_c or st.float32):
+        return None
+    _log("compiling the generated C observer (cached)", st.progress)
+    comp = build(obs)
+    worst, same = 0.0, True
+    for key in runs:
+        _, U, Y, o, _ = runs[key]
+        comp.reset()
+        oc = comp.run(U, Y)
+        worst = max(worst, float(np.max(np.abs(oc["d"] - o["d"]))),
+                    float(np.max(np.abs(oc["z"] - o["z"]))))
+        same &= bool(np.array_equal(oc["alarm"], o["alarm"]))
+    c_check = {"max_abs_difference": worst, "alarms_identical": same}
+    if st.float32:
+        c_check["float32"] = _float32_check(obs, comp, runs, stats, thr, k_fault, dt,
+                                            st.persistence, st.progress)
+    return c_check
+
+
+def _write_all(out, runs, thr, summary, dt, lin, y_lin, k_settle, fault_time_s, cases) -> None:
+    """``results.h5``, the figures, ``summary.md`` and ``summary.json`` (the file list added
+    to ``summary``)."""
     _write_results(out / "results.h5", runs, thr, summary, dt, lin, y_lin)
     _figures(out, runs, thr, lin, y_lin, dt, k_settle, fault_time_s, cases)
     _summary_md(out / "summary.md", summary)
@@ -285,14 +330,12 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
                                                 "fig4_detection.png", "summary.md")]
     with atomic_path(out / "summary.json") as tmp:
         tmp.write_text(json.dumps(summary, indent=2))
-    return summary
 
 
 def _float32_check(obs, comp64, runs, stats, thr, k_fault, dt, persistence, progress) -> dict:
     """Every run through the float32 build of the generated library against the float64 one:
     the worst residual difference in units of each residual's healthy standard deviation (the
     calibration's), alarms and detection times."""
-    from ..targets.observer_c import build
     _log("compiling the float32 C observer (cached)", progress)
     comp32 = build(obs, float32=True)
     std = np.sqrt(np.diag(stats.sigma))

@@ -45,16 +45,26 @@ from ..config import Config, load_config
 from ..errors import InputError
 from ..fd.cusum import (SECONDS_PER_YEAR, calibrate_cusum, cusum, excursion_maxima,
                         first_alarm)
+from ..identify import identification_for
 from ..io import atomic_path, provenance
+from ..linearize import linearize
+from ..models.hydro.database import database_for
 from ..models.mooring.faults import Fault, FaultKind
+from ..models.sensors import measure
+from ..models.simulate import Plant
+from ..models.steady import steady_state
+from ..observer import design_observer
+from ..observer.scheduled import design_scheduled_observer
+from ..runs.engine import Engine, PlantSpec, default_workers
 from ..runs.signals import SEA, calibration_residuals, drift_inputs, measured
 from ..runs.turbulent import design_new_observer, preview_error_std, turbulent_run
-from ..targets.scheduled_c import run_compiled
+from ..targets.scheduled_c import float32_check, run_compiled
+from .paper import PAPER_CASES
+from .settings import WINDS, TurbulenceSettings
 
-__all__ = ["run_turbulence_study", "FAULTS", "WINDS", "design_new_observer", "turbulent_run",
-           "preview_error_std"]
+__all__ = ["run_turbulence_study", "TurbulenceSettings", "FAULTS", "WINDS",
+           "design_new_observer", "turbulent_run", "preview_error_std"]
 
-WINDS = (12.0, 16.0, 20.0, 24.0)
 #: (label, line, kind, drag [m])
 FAULTS = (("L1 fairlead", 1, "fairlead", 0.0), ("L2 fairlead", 2, "fairlead", 0.0),
           ("L3 fairlead", 3, "fairlead", 0.0), ("L1 anchor 150 m", 1, "anchor", 150.0),
@@ -124,151 +134,67 @@ def _pool(engine, ctx, specs, progress, label):
         yield r
 
 
-def run_turbulence_study(config: Config | None = None, out_dir="results/turbulence", *,
-                         winds=WINDS, turbulence_class: str = "B", seed: int = 1,
-                         duration_s: float = 1600.0, settle_s: float = 200.0,
-                         calibration_runs: int = 4, healthy_runs: int = 4, fault_seeds: int = 2,
-                         target_years: float = 1.0, far: float = 0.01, jobs: int | None = None,
-                         preview: str | None = "radar", schedule_winds=range(8, 26),
-                         observer_model: str = "nonlinear", progress: bool = True,
-                         scheduler: str | None = None, float32: bool = False,
-                         observer_states: int = 0) -> dict:
-    from ..identify import identification_for
-    from ..linearize import linearize
-    from ..models.hydro.database import database_for
-    from ..models.simulate import Plant
-    from ..observer import design_observer
-    from ..runs.engine import Engine, PlantSpec, default_workers
+def run_turbulence_study(config: Config | None = None, out_dir="results/turbulence",
+                         settings: TurbulenceSettings | None = None, **kwargs) -> dict:
+    """Fault detection in turbulence without a wind sensor (the module's description).
 
+    Parameters
+    ----------
+    config : Config, optional
+        The configuration (default: the built-in one).
+    out_dir : str or Path
+        Where ``summary.json``, ``summary.md``, ``results.h5`` and the figure are written.
+    settings : TurbulenceSettings, optional
+        The study's settings (default: ``TurbulenceSettings()``).
+    **kwargs
+        Fields of :class:`~fowtfd.studies.settings.TurbulenceSettings` replacing those of
+        ``settings`` (an unknown one is an :class:`~fowtfd.errors.InputError`).
+
+    Returns
+    -------
+    dict
+        The summary (also ``summary.json``).
+    """
     t0 = time.perf_counter()
+    st = TurbulenceSettings.resolve(settings, kwargs)
     config = config if config is not None else load_config()
-    if turbulence_class not in ("A+", "A", "B", "C"):
-        raise InputError("--class", turbulence_class, "an IEC class A+, A, B or C")
-    grid = [float(w) for w in schedule_winds]
-    if len(grid) < 2 or any(b <= a for a, b in zip(grid, grid[1:])) \
-            or not all(math.isfinite(w) and 0.0 < w <= 50.0 for w in grid):
-        raise InputError("--schedule-winds", schedule_winds, "two or more increasing mean "
-                         "winds in (0, 50] m/s")
-    lo, hi = grid[0], grid[-1]
-    for w in winds:
-        if not lo <= w <= hi:
-            raise InputError("--turbulence-winds", w, f"mean winds inside the scheduled envelope "
-                             f"{lo:g}-{hi:g} m/s")
-    for name, v, least in (("--calibration-runs", calibration_runs, 1), ("--healthy-runs",
-                        healthy_runs, 0), ("--seeds", fault_seeds, 0)):
-        if not (isinstance(v, int) and least <= v <= 10000):
-            raise InputError(name, v, f"an integer in [{least}, 10000]")
-    if scheduler is not None and jobs is not None:
-        raise InputError("--jobs", jobs, "not with --scheduler (the cluster's workers are "
-                         "started by dask worker or dask-jobqueue)")
-    if jobs is not None and not (isinstance(jobs, int) and 1 <= jobs <= 1024):
-        raise InputError("--jobs", jobs, "an integer in [1, 1024]")
-    if observer_model not in ("nonlinear", "linear"):
-        raise InputError("--observer-model", observer_model, "nonlinear or linear")
-    linear = observer_model == "linear"
-    if preview is not None:
-        if preview not in ("perfect", "radar", "none"):
-            raise InputError("--preview", preview, "perfect, radar or none")
-        config = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
-                                                                          wave_preview=preview))
+    if st.preview is not None:
+        config = dataclasses.replace(config, sensors=dataclasses.replace(
+            config.sensors, wave_preview=st.preview))
     db = database_for(config)
     ident = identification_for(db, config.platform.identification_file)
     plant = Plant(config, db=db)
-    s = config.sensors
     var_e = preview_error_std(config, ident.excitation.delay_s) ** 2
-    _log(f"designing the scheduled wind-estimating observer ({lo:g}-{hi:g} m/s, preview "
-         f"'{s.wave_preview}', {observer_model} prediction)", progress)
-    lins: dict = {}                      # linearized once for both designs
-    sobs = design_new_observer(config, schedule_winds, turbulence_class, linear=linear,
-                               ident=ident, db=db, linear_models=lins, states=observer_states)
-    _log("the same observer told the wind (no wind state noise), and their C libraries", progress)
-    sobs_given = design_new_observer(config, schedule_winds, turbulence_class, linear=linear,
-                                     wind_known=True, ident=ident, db=db, linear_models=lins,
-                                     states=observer_states)
-    for so in (sobs, sobs_given):                 # built before the workers start
-        run_compiled(so, np.zeros((1, len(so.input_names))), np.zeros((1, 3)))
-    paper_obs, tension = {}, {}
-    from ..models.steady import steady_state
-    for w in winds:
-        _log(f"the paper's observer and detector at {w:g} m/s (2 constant-wind runs)", progress)
-        obs = design_observer(linearize(config, w, ident=ident, db=db), dt=plant.dt)
-        stats = fd.calibrate(calibration_residuals(config, obs, w, seed=seed, plant=plant,
-                                                   duration_s=duration_s, settle_s=settle_s))
-        paper_obs[w] = obs.with_detector(fd.detector_params(stats, far))
-        st = steady_state(plant.model, w)
-        tension[w] = [float(st.y[plant.model.output_index(f"fairlead_tension_{i + 1}")])
-                      for i in range(config.mooring.n_lines)]
-    k_settle = int(round(settle_s / plant.dt))
-    n_runs = len(winds) * (calibration_runs + healthy_runs + len(FAULTS) * fault_seeds)
-    engine = Engine(PlantSpec.of(config), local_plant=plant, scheduler=scheduler,
-                    workers=None if scheduler else default_workers(n_runs) if jobs is None
-                    else max(1, min(jobs, n_runs)))
-    try:
-        ctx = engine.share({"config": config, "sobs": sobs, "sobs_given": sobs_given,
-                            "paper_obs": paper_obs,
-                            "duration_s": duration_s, "class": turbulence_class,
-                            "k_settle": k_settle, "tension": tension, "keep_inputs": float32})
-        cal_specs = [{"wind": w, "seed": seed + 5000 + 100 * j + i, "run_id": 5000 + i}
-                     for j, w in enumerate(winds) for i in range(calibration_runs)]
-        cal = list(_pool(engine, ctx, cal_specs, progress, "calibration runs"))
-        cus = calibrate_cusum([r["d2"][k_settle:] for r in cal], plant.dt, len(sobs.output_names),
-                              target_mtbfa_s=target_years * SECONDS_PER_YEAR)
-        _log(f"CUSUM threshold {cus.threshold:.2f} nats for one false alarm per "
-             f"{target_years:g} year(s) (extrapolated x{cus.extrapolation_factor:.0f})", progress)
-        cus_given, given_notes = {}, {}
-        for src in GIVEN_SOURCES:
-            try:
-                cus_given[src] = calibrate_cusum(
-                    [r["new_given"][src][k_settle:] for r in cal], plant.dt,
-                    len(sobs.output_names), target_mtbfa_s=target_years * SECONDS_PER_YEAR)
-            except InputError:            # its healthy CUSUM does not come back: no budget
-                d2c = np.concatenate([r["new_given"][src][k_settle:] for r in cal])
-                n_exc = sum(len(excursion_maxima(cusum(r["new_given"][src][k_settle:],
-                                                       len(sobs.output_names))))
-                            for r in cal)
-                given_notes[src] = (f"not calibratable for a false-alarm budget: {n_exc} CUSUM "
-                                    f"excursions in {len(d2c) * plant.dt / 3600:.1f} healthy "
-                                    f"hours (mean d2 {np.nanmean(d2c):.3g}; healthy: 3)")
-                _log(f"the new observer given {src}: {given_notes[src]}", progress)
-        specs = [{"wind": w, "seed": seed + 10000 + 100 * j + i, "run_id": 10000 + i,
-                  "kind": "healthy"} for j, w in enumerate(winds) for i in range(healthy_runs)]
-        for j, w in enumerate(winds):
-            for f_i, (label, line, kind, drag) in enumerate(FAULTS):
-                for i in range(fault_seeds):
-                    rid = 20000 + 1000 * f_i + i
-                    rng = np.random.default_rng([seed, rid, j])
-                    t_f = round(float(rng.uniform(0.5, 0.9) * duration_s), 1)
-                    flt = Fault(line=line, kind=FaultKind.FAIRLEAD if kind == "fairlead" else
-                                FaultKind.ANCHOR, magnitude_m=drag, time_s=t_f)
-                    specs.append({"wind": w, "seed": seed + 20000 + 100 * j + 10 * f_i + i,
-                                  "run_id": rid, "kind": label, "fault": flt, "fault_time": t_f})
-        results = list(_pool(engine, ctx, specs, progress, "test runs"))
-    finally:
-        engine.close()
-    summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, duration_s, settle_s,
+    sobs, sobs_given = _design_new(config, st, ident, db)
+    paper_obs, tension = _paper_detectors(config, st, plant, ident, db)
+    k_settle = int(round(st.settle_s / plant.dt))
+    cal, results, cus, cus_given, given_notes = _runs(config, st, plant, sobs, sobs_given,
+                                                      paper_obs, tension, k_settle)
+    summary = _evaluate(results, cus, paper_obs, plant.dt, k_settle, st.duration_s, st.settle_s,
                         cus_given)
-    if float32:            # the new detector's float32 C library against the float64 one
-        from ..targets.scheduled_c import float32_check
-        _log("the float32 C library of the new detector against the float64 one", progress)
+    if st.float32:            # the new detector's float32 C library against the float64 one
+        _log("the float32 C library of the new detector against the float64 one", st.progress)
         every = cal + results
         summary["float32"] = float32_check(
             sobs, cus, [(*r.pop("inputs"), r["spec"]["wind"]) for r in every],
             settle_steps=k_settle,
             healthy=[r["spec"].get("kind", "healthy") == "healthy" for r in every])
-    _log("the paper's conditions: constant 16 m/s, perfect preview, cases 1-4", progress)
-    summary["paper_conditions"] = _paper_conditions(config, plant, cus, ident, db, seed,
-                                                    not linear, observer_states)
-    summary.update({"winds_m_s": list(winds), "turbulence_class": turbulence_class,
-                    "seed": seed, "duration_s": duration_s, "settle_s": settle_s,
-                    "wave_preview": s.wave_preview, "preview_error_std_m": math.sqrt(var_e),
-                    "cusum": cus.to_dict(), "target_years": target_years,
+    _log("the paper's conditions: constant 16 m/s, perfect preview, cases 1-4", st.progress)
+    summary["paper_conditions"] = _paper_conditions(config, plant, cus, ident, db, st.seed,
+                                                    st.observer_model != "linear",
+                                                    st.observer_states)
+    summary.update({"winds_m_s": list(st.winds), "turbulence_class": st.turbulence_class,
+                    "seed": st.seed, "duration_s": st.duration_s, "settle_s": st.settle_s,
+                    "wave_preview": config.sensors.wave_preview,
+                    "preview_error_std_m": math.sqrt(var_e),
+                    "cusum": cus.to_dict(), "target_years": st.target_years,
                     "cusum_given_wind": {k: v.to_dict() for k, v in cus_given.items()},
                     "given_wind_notes": given_notes,
                     "calibration_hours": cus.healthy_seconds / 3600,
                     "scheduled_observer": {"winds": sobs.winds.tolist(), "states": sobs.n,
                                            "full_states": sobs.meta["full_states"],
                                            "inputs": list(sobs.input_names),
-                                           "prediction": observer_model,
+                                           "prediction": st.observer_model,
                                            "accel_scale": sobs.meta["accel_scale"],
                                            "near_rated_scale": sobs.meta["near_rated_scale"]},
                     "paper_thresholds": {str(w): o.detector.threshold
@@ -280,14 +206,120 @@ def run_turbulence_study(config: Config | None = None, out_dir="results/turbulen
     return summary
 
 
+def _design_new(config, st: TurbulenceSettings, ident, db):
+    """The new detector's scheduled wind-estimating observer and the same observer told the
+    wind, their C libraries built (before the workers start)."""
+    grid = [float(w) for w in st.schedule_winds]
+    _log(f"designing the scheduled wind-estimating observer ({grid[0]:g}-{grid[-1]:g} m/s, "
+         f"preview '{config.sensors.wave_preview}', {st.observer_model} prediction)",
+         st.progress)
+    linear = st.observer_model == "linear"
+    lins: dict = {}                      # linearized once for both designs
+    sobs = design_new_observer(config, st.schedule_winds, st.turbulence_class, linear=linear,
+                               ident=ident, db=db, linear_models=lins,
+                               states=st.observer_states)
+    _log("the same observer told the wind (no wind state noise), and their C libraries",
+         st.progress)
+    sobs_given = design_new_observer(config, st.schedule_winds, st.turbulence_class,
+                                     linear=linear, wind_known=True, ident=ident, db=db,
+                                     linear_models=lins, states=st.observer_states)
+    for so in (sobs, sobs_given):                 # built before the workers start
+        run_compiled(so, np.zeros((1, len(so.input_names))), np.zeros((1, 3)))
+    return sobs, sobs_given
+
+
+def _paper_detectors(config, st: TurbulenceSettings, plant, ident, db):
+    """The paper's observer and detector at each wind (calibrated on 2 constant-wind runs)
+    and the healthy fairlead tensions there: ``(paper_obs, tension)``."""
+    paper_obs, tension = {}, {}
+    for w in st.winds:
+        _log(f"the paper's observer and detector at {w:g} m/s (2 constant-wind runs)",
+             st.progress)
+        obs = design_observer(linearize(config, w, ident=ident, db=db), dt=plant.dt)
+        stats = fd.calibrate(calibration_residuals(config, obs, w, seed=st.seed, plant=plant,
+                                                   duration_s=st.duration_s,
+                                                   settle_s=st.settle_s))
+        paper_obs[w] = obs.with_detector(fd.detector_params(stats, st.far))
+        ss = steady_state(plant.model, w)
+        tension[w] = [float(ss.y[plant.model.output_index(f"fairlead_tension_{i + 1}")])
+                      for i in range(config.mooring.n_lines)]
+    return paper_obs, tension
+
+
+def _runs(config, st: TurbulenceSettings, plant, sobs, sobs_given, paper_obs, tension,
+          k_settle):
+    """The calibration runs, the CUSUM thresholds set on them, then the test runs, on the
+    campaign engine: ``(calibration results, test results, cus, cus_given, given_notes)``."""
+    n_runs = len(st.winds) * (st.calibration_runs + st.healthy_runs
+                              + len(FAULTS) * st.fault_seeds)
+    engine = Engine(PlantSpec.of(config), local_plant=plant, scheduler=st.scheduler,
+                    workers=None if st.scheduler else default_workers(n_runs) if st.jobs is None
+                    else max(1, min(st.jobs, n_runs)))
+    try:
+        ctx = engine.share({"config": config, "sobs": sobs, "sobs_given": sobs_given,
+                            "paper_obs": paper_obs,
+                            "duration_s": st.duration_s, "class": st.turbulence_class,
+                            "k_settle": k_settle, "tension": tension,
+                            "keep_inputs": st.float32})
+        cal_specs = [{"wind": w, "seed": st.seed + 5000 + 100 * j + i, "run_id": 5000 + i}
+                     for j, w in enumerate(st.winds) for i in range(st.calibration_runs)]
+        cal = list(_pool(engine, ctx, cal_specs, st.progress, "calibration runs"))
+        cus, cus_given, given_notes = _calibrate(cal, st, plant.dt, k_settle,
+                                                 len(sobs.output_names))
+        results = list(_pool(engine, ctx, _test_specs(st), st.progress, "test runs"))
+    finally:
+        engine.close()
+    return cal, results, cus, cus_given, given_notes
+
+
+def _calibrate(cal, st: TurbulenceSettings, dt, k_settle, p):
+    """The new detector's CUSUM threshold, and those of the observer told the wind (or why
+    one is not calibratable), from the healthy calibration runs."""
+    target_s = st.target_years * SECONDS_PER_YEAR
+    cus = calibrate_cusum([r["d2"][k_settle:] for r in cal], dt, p, target_mtbfa_s=target_s)
+    _log(f"CUSUM threshold {cus.threshold:.2f} nats for one false alarm per "
+         f"{st.target_years:g} year(s) (extrapolated x{cus.extrapolation_factor:.0f})",
+         st.progress)
+    cus_given, given_notes = {}, {}
+    for src in GIVEN_SOURCES:
+        try:
+            cus_given[src] = calibrate_cusum([r["new_given"][src][k_settle:] for r in cal], dt,
+                                             p, target_mtbfa_s=target_s)
+        except InputError:            # its healthy CUSUM does not come back: no budget
+            d2c = np.concatenate([r["new_given"][src][k_settle:] for r in cal])
+            n_exc = sum(len(excursion_maxima(cusum(r["new_given"][src][k_settle:], p)))
+                        for r in cal)
+            given_notes[src] = (f"not calibratable for a false-alarm budget: {n_exc} CUSUM "
+                                f"excursions in {len(d2c) * dt / 3600:.1f} healthy "
+                                f"hours (mean d2 {np.nanmean(d2c):.3g}; healthy: 3)")
+            _log(f"the new observer given {src}: {given_notes[src]}", st.progress)
+    return cus, cus_given, given_notes
+
+
+def _test_specs(st: TurbulenceSettings) -> list[dict]:
+    """The healthy test runs, then the fault runs (each its fault time drawn from
+    ``default_rng([seed, run_id, wind index])``)."""
+    seed, duration_s = st.seed, st.duration_s
+    specs = [{"wind": w, "seed": seed + 10000 + 100 * j + i, "run_id": 10000 + i,
+              "kind": "healthy"} for j, w in enumerate(st.winds) for i in range(st.healthy_runs)]
+    for j, w in enumerate(st.winds):
+        for f_i, (label, line, kind, drag) in enumerate(FAULTS):
+            for i in range(st.fault_seeds):
+                rid = 20000 + 1000 * f_i + i
+                rng = np.random.default_rng([seed, rid, j])
+                t_f = round(float(rng.uniform(0.5, 0.9) * duration_s), 1)
+                flt = Fault(line=line, kind=FaultKind.FAIRLEAD if kind == "fairlead" else
+                            FaultKind.ANCHOR, magnitude_m=drag, time_s=t_f)
+                specs.append({"wind": w, "seed": seed + 20000 + 100 * j + 10 * f_i + i,
+                              "run_id": rid, "kind": label, "fault": flt, "fault_time": t_f})
+    return specs
+
+
 def _paper_conditions(config, plant, cus, ident, db, seed, nonlinear=True, states=0):
     """The paper's case study with the new detector: constant 16 m/s, the perfect 14 s preview,
     faults at 1500 s; the observer designed for that preview, the CUSUM threshold as calibrated
     in turbulence (one false alarm per budget).  Twice: with the wind estimated (``wind_hat``,
     as in turbulence) and with it given, as the paper's detector has it (``wind_known``)."""
-    from ..models.sensors import measure
-    from ..observer.scheduled import design_scheduled_observer
-    from .paper import PAPER_CASES
     cfg = dataclasses.replace(config, sensors=dataclasses.replace(config.sensors,
                                                                   wave_preview="perfect"))
     lins: dict = {}

@@ -29,13 +29,17 @@ import numpy as np
 
 from .. import fd
 from ..config import Config, load_config
-from ..errors import InputError
+from ..identify import identification_for
 from ..io import atomic_path, provenance
+from ..linearize import linearize
+from ..models.hydro.database import database_for
+from ..models.inflow.wind import run_wind
+from ..models.simulate import Plant
+from ..observer import design_observer
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured
+from .settings import CLASSES, TurbulenceBaselineSettings
 
-__all__ = ["run_turbulence_baseline", "CLASSES"]
-
-CLASSES = ("C", "B", "A")
+__all__ = ["run_turbulence_baseline", "TurbulenceBaselineSettings", "CLASSES"]
 
 
 def _log(msg: str, progress: bool) -> None:
@@ -43,25 +47,34 @@ def _log(msg: str, progress: bool) -> None:
         print(f"[study turbulence-baseline] {msg}", file=sys.stderr, flush=True)
 
 
-def run_turbulence_baseline(config: Config | None = None, out_dir: str | Path = "results/tb", *,
-                            winds=(12.0, 16.0, 20.0), classes=CLASSES, seed: int = 1,
-                            duration_s: float = 1600.0, settle_s: float = 200.0,
-                            far: float = 0.01, progress: bool = True) -> dict:
-    from ..identify import identification_for
-    from ..linearize import linearize
-    from ..models.hydro.database import database_for
-    from ..models.inflow.wind import run_wind
-    from ..models.simulate import Plant
-    from ..observer import design_observer
+def run_turbulence_baseline(config: Config | None = None, out_dir: str | Path = "results/tb",
+                            settings: TurbulenceBaselineSettings | None = None,
+                            **kwargs) -> dict:
+    """The paper's detector, calibrated in constant wind, in turbulence (the module's
+    description).
 
+    Parameters
+    ----------
+    config : Config, optional
+        The configuration (default: the built-in one).
+    out_dir : str or Path
+        Where ``summary.json``, ``summary.md``, ``results.h5`` and the figure are written.
+    settings : TurbulenceBaselineSettings, optional
+        The study's settings (default: ``TurbulenceBaselineSettings()``).
+    **kwargs
+        Fields of :class:`~fowtfd.studies.settings.TurbulenceBaselineSettings` replacing those
+        of ``settings`` (an unknown one is an :class:`~fowtfd.errors.InputError`).
+
+    Returns
+    -------
+    dict
+        The summary (also ``summary.json``).
+    """
     t0 = time.perf_counter()
+    st = TurbulenceBaselineSettings.resolve(settings, kwargs)
+    winds, classes, seed, duration_s, settle_s, far, progress = (
+        st.winds, st.classes, st.seed, st.duration_s, st.settle_s, st.far, st.progress)
     config = config if config is not None else load_config()
-    fd._check_far(far)
-    for c in classes:
-        if c not in ("A+", "A", "B", "C"):
-            raise InputError("--classes", c, "IEC classes among A+, A, B, C")
-    if not (math.isfinite(duration_s) and settle_s < duration_s <= 36000):
-        raise InputError("--duration", duration_s, f"in ({settle_s}, 36000] s")
     db = database_for(config)
     ident = identification_for(db, config.platform.identification_file)
     plant = Plant(config, db=db)
