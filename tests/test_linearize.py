@@ -201,7 +201,8 @@ def test_sweep_tracks_modes_and_keeps_finished_points(tmp_path, config):
         assert h["modes/frequency_hz"].shape == (3, len(res.mode_names))
         assert json.loads(h.attrs["failures"])[0]["wind_speed_m_s"] == 26.0
     # the Bode figure's response, every input at once in stacked solves, is C (jwI - A)^-1 B + D
-    from fowtfd.linearize.sweep import _frequency_response, plot_bode
+    from fowtfd.linearize.sweep import _frequency_response
+    from fowtfd.plots.sweep import plot_bode
     m, w = res.models[1], np.array([0.003, 0.1, 0.63, 2.9])
     H = _frequency_response(m, w, chunk=3)
     for k, ww in enumerate(w):

@@ -58,7 +58,7 @@ from ..models.fowt import DOFS
 from ..linearize.noise import ObserverTuning
 
 __all__ = ["SENSOR_SETS", "HYPOTHESES", "FaultModel", "fault_model", "innovation_responses",
-           "static_shift", "pose_error_responses", "isolability_table", "plot_isolability", "D_MIN", "EPS_MODEL"]
+           "static_shift", "pose_error_responses", "isolability_table", "D_MIN", "EPS_MODEL"]
 
 #: the measurement sets: the paper's three, GNSS + IMU (with the turbine's rotor speed), + load cells
 SENSOR_SETS = {"paper": ("rotor_speed", "surge", "pitch"),
@@ -381,44 +381,3 @@ def mirror_check(fm: FaultModel) -> dict:
     the sign change in sway/roll/yaw)."""
     a, b = static_shift(fm, fm.g(2, "fairlead")), static_shift(fm, fm.g(3, "fairlead"))
     return {o: [float(x), float(y)] for o, x, y in zip(fm.outputs, a, b)}
-
-
-def plot_isolability(table: dict, path):
-    """Heat map of ``rel`` (colour) and ``d`` (numbers) of every fault against every
-    competitor; crosses where a pair is not distinguishable."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from pathlib import Path
-
-    from ..io import atomic_path
-    rows = table["faults"]
-    labels = [f"{r['line']}:{'break' if r['kind'] == 'fairlead' else 'drag %g' % r['theta_m']}"
-              for r in rows]
-    cols = [hypothesis_name(*h) for h in HYPOTHESES]
-    R = np.full((len(rows), len(cols)), np.nan)
-    D = np.full_like(R, np.nan)
-    bad = np.zeros_like(R, bool)
-    for i, r in enumerate(rows):
-        for c in r["competitors"]:
-            j = cols.index(c["fault"])
-            R[i, j], D[i, j], bad[i, j] = c["rel"], c["d"], not c["distinguishable"]
-    fig, ax = plt.subplots(figsize=(7.5, 0.38 * len(rows) + 2))
-    im = ax.imshow(np.minimum(R, 1.0), cmap="viridis", vmin=0, vmax=1, aspect="auto")
-    for i in range(len(rows)):
-        for j in range(len(cols)):
-            if np.isfinite(D[i, j]):
-                ax.text(j, i, f"{D[i, j]:.0f}" + (" x" if bad[i, j] else ""), ha="center",
-                        va="center", fontsize=6.5, color="w" if R[i, j] < 0.5 else "k")
-    ax.set_xticks(range(len(cols)), cols, fontsize=8)
-    ax.set_yticks(range(len(rows)), labels, fontsize=7)
-    ax.set_xlabel("competing hypothesis (its size fitted)")
-    ax.set_ylabel("true fault")
-    fig.colorbar(im, ax=ax, label="rel: unexplained part of the signature")
-    ax.set_title(f"isolability at {table['wind_speed_m_s']:g} m/s, sensors {table['sensors']}, "
-                 f"{table['window_s']:g} s; numbers: d, x: not distinguishable", fontsize=8)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return Path(path)

@@ -1,4 +1,4 @@
-"""Linearization sweeps over wind speeds: modes tracked from point to point, Campbell-style plots.
+"""Linearization sweeps over wind speeds: modes tracked from point to point (figures: fowtfd.plots).
 
 Tracking: the modes of neighbouring wind speeds are paired by the Hungarian assignment
 (``scipy.optimize.linear_sum_assignment``) on ``1 - MAC`` of their eigenvectors restricted to the
@@ -30,7 +30,7 @@ from ..errors import FowtfdError
 from ..io import atomic_path, provenance
 from .model import PAPER_OUTPUTS, LinearModel, dominant_groups, linearize
 
-__all__ = ["SweepResult", "sweep", "plot_campbell", "plot_bode"]
+__all__ = ["SweepResult", "sweep"]
 
 
 @dataclass
@@ -153,31 +153,6 @@ def sweep(config: Config | None = None, wind_speeds=(), *, ident=None, db=None,
                        damp[:, srt], failures, time.perf_counter() - t0)
 
 
-def plot_campbell(res: SweepResult, path: str | Path) -> Path:
-    """Natural frequency and damping ratio of each tracked mode against wind speed (PNG)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (a, b) = plt.subplots(2, 1, figsize=(8, 8), sharex=True)
-    for k, name in enumerate(res.mode_names):
-        a.semilogy(res.wind_speeds, res.frequency_hz[:, k], ".-", ms=3, label=name)
-        b.plot(res.wind_speeds, 100 * res.damping_ratio[:, k], ".-", ms=3, label=name)
-    a.set_ylabel("natural frequency [Hz]")
-    b.set_ylabel("damping ratio [%]")
-    b.set_xlabel("mean wind speed [m/s]")
-    b.axhline(0, color="k", lw=0.6)
-    a.legend(fontsize=7, ncol=3)
-    for ax in (a, b):
-        ax.grid(alpha=0.3, which="both")
-    a.set_title("fowtfd linearization sweep: modes of the wave-excited linear model", fontsize=9)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return Path(path)
-
-
 def _frequency_response(m, w: np.ndarray, chunk: int = 50) -> np.ndarray:
     """``C (jw I - A)^-1 B + D`` of a linear model at ``w``: (len(w), outputs, inputs), every
     input at once and ``chunk`` frequencies per stacked solve (one solve per frequency and pair
@@ -190,37 +165,3 @@ def _frequency_response(m, w: np.ndarray, chunk: int = 50) -> np.ndarray:
                             np.broadcast_to(m.B, (len(ww),) + m.B.shape))
         out[s:s + chunk] = m.C @ X + m.D
     return out
-
-
-def plot_bode(res: SweepResult, path: str | Path, winds=(8.0, 12.0, 16.0, 24.0),
-              pairs=(("blade_pitch", "rotor_speed"), ("blade_pitch", "pitch"),
-                     ("wind_speed", "surge"), ("wave_elevation_preview", "surge"),
-                     ("wave_elevation_preview", "pitch"),
-                     ("generator_torque", "rotor_speed"))) -> Path:
-    """Bode magnitude of the main input-output pairs at a few of the sweep's wind speeds."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    w = np.logspace(-3, np.log10(3.0), 400)
-    pairs = [p for p in pairs if res.models and p[0] in res.models[0].input_names
-             and p[1] in res.models[0].output_names]
-    fig, axes = plt.subplots((len(pairs) + 1) // 2, 2, figsize=(10, 3 * ((len(pairs) + 1) // 2)),
-                             squeeze=False)
-    near = sorted({int(np.argmin(np.abs(res.wind_speeds - u))) for u in winds})
-    resp = {k: _frequency_response(res.models[k], w) for k in near}
-    for ax, (inp, out) in zip(axes.flat, pairs):
-        for k in near:
-            m = res.models[k]
-            i, o = m.input_names.index(inp), m.output_names.index(out)
-            ax.loglog(w / (2 * np.pi), np.abs(resp[k][:, o, i]), lw=0.9,
-                      label=f"{m.wind_speed_m_s:g} m/s")
-        ax.set_title(f"{inp} -> {out}", fontsize=9)
-        ax.grid(alpha=0.3, which="both")
-        ax.set_xlabel("frequency [Hz]", fontsize=8)
-        ax.legend(fontsize=7)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=100, format="png")
-    plt.close(fig)
-    return Path(path)

@@ -73,8 +73,7 @@ from .mooring.faults import fault_parameters
 from .steady import steady_state
 from .waves import WaveComponents, elevation_at, excitation_record, wave_components
 
-__all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps", "plot_simulation",
-           "wave_ramp"]
+__all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps", "wave_ramp"]
 
 
 def wave_ramp(t: np.ndarray, ramp_s: float) -> np.ndarray:
@@ -438,46 +437,3 @@ def simulate(config: Config, *, wind: float, duration_s: float, hs: float, tp: f
     return Plant(config, **plant_options).run(wind=wind, duration_s=duration_s, hs=hs, tp=tp,
                                               gamma=gamma, seed=seed, faults=tuple(faults),
                                               progress=progress)
-
-
-def plot_simulation(res: SimulationResult, path: str | Path) -> Path:
-    """Rotor speed, surge, pitch, fairlead tensions and wave elevation against time (PNG)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    t, o = res.time, res.outputs
-    tens = [k for k in o if k.startswith("fairlead_tension")]
-    panels = [("wind [m/s]", [res.wind] + ([res.wind_hub] if res.wind_hub is not None else []),
-               ["REWS", "hub point"] if res.wind_hub is not None else None),
-              ("rotor speed [rpm]", [o["rotor_speed"] * 30 / np.pi], None),
-              ("blade pitch [deg]", [np.degrees(o["blade_pitch"])], None),
-              ("surge [m]", [o["surge"]], None), ("pitch [deg]", [np.degrees(o["pitch"])], None),
-              ("fairlead tension [kN]", [o[k] / 1e3 for k in tens], [k[-1] for k in tens]),
-              ("wave elevation [m]", [res.wave_elevation], None)]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 12), sharex=True)
-    for ax, (label, series, legend) in zip(axes, panels):
-        for k, v in enumerate(series):
-            lab = None if legend is None else (legend[k] if len(legend[k]) > 1
-                                                else f"line {legend[k]}")
-            ax.plot(t, v, lw=0.7, label=lab)
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-        for f in res.faults:
-            ax.axvline(f.time_s, color="r", ls="--", lw=0.8)
-        if legend:
-            ax.legend(fontsize=7, loc="upper left")
-    axes[-1].set_xlabel("time [s]")
-    wi = res.wind_info
-    axes[0].set_title(f"fowtfd plant: {np.mean(res.wind):.1f} m/s"
-                      + (f" ({wi.get('turbulence', wi.get('source'))}, seed {wi.get('seed', '-')})"
-                         if wi else "")
-                      + (f", Hs {res.waves.hs_m} m, Tp {res.waves.tp_s} s, seed {res.waves.seed}"
-                         if res.waves is not None else "")
-                      + (", faults: " + ", ".join(str(f) for f in res.faults) if res.faults else ""),
-                      fontsize=9)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return Path(path)

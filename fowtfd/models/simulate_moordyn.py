@@ -30,7 +30,7 @@ from .mooring.faults import FaultKind
 from .mooring.moordyn import ANCHOR_FAULT_MODES, MoorDynMooring, _require, _stdout_to_stderr
 from .simulate import Plant
 
-__all__ = ["MoorDynPlant", "plot_line_shapes"]
+__all__ = ["MoorDynPlant"]
 
 
 class MoorDynPlant(Plant):
@@ -132,36 +132,3 @@ class MoorDynPlant(Plant):
                   "the seabed: the coarse section is then in the water column; use a smaller "
                   "grounded_m (--grounded)", file=sys.stderr)
         return Y, X, status
-
-
-def plot_line_shapes(res, path):
-    """Line shapes (horizontal distance from the anchor against height) at the first saved time,
-    just before the first fault and at the end (PNG)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from ..io import atomic_path
-
-    t, nodes = res.extra["line_time"], res.extra["line_nodes"]
-    picks = [0]
-    if res.faults:
-        before = np.flatnonzero(t < min(f.time_s for f in res.faults))
-        if len(before):
-            picks.append(int(before[-1]))
-    picks.append(len(t) - 1)
-    fig, axes = plt.subplots(1, nodes.shape[1], figsize=(4 * nodes.shape[1], 3.5), squeeze=False)
-    for li, ax in enumerate(axes[0]):
-        for k in dict.fromkeys(picks):
-            p = nodes[k, li]
-            dist = np.hypot(p[:, 0] - p[0, 0], p[:, 1] - p[0, 1])
-            ax.plot(dist, p[:, 2], lw=1, label=f"t = {t[k]:.0f} s")
-        ax.set_title(f"line {li + 1}", fontsize=9)
-        ax.set_xlabel("distance from the anchor [m]")
-        ax.grid(alpha=0.3)
-    axes[0, 0].set_ylabel("z [m]")
-    axes[0, 0].legend(fontsize=7)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=100, format="png")
-    plt.close(fig)
-    return path

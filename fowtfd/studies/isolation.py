@@ -49,6 +49,7 @@ from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
 from ..io import atomic_path, provenance
+from ..plots.isolation import isolation_figures
 from ..runs.signals import SEA, measured
 
 __all__ = ["run_isolation_study"]
@@ -265,7 +266,7 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
                    ran_now=len(todo), where=where, seconds=time.perf_counter() - t_start)
     summary = json.loads(json.dumps(summary, default=_plain))      # numpy scalars -> JSON
     _write(out, rows, tables, summary)
-    _figures(out, rows, sensors)
+    isolation_figures(out, rows, sensors, LABELS)
     summary["files"] = [str(out / f) for f in ("results.h5", "summary.json", "summary.md",
                                                "confusion.png", "size_errors.png")]
     with atomic_path(out / "summary.json") as tmp:
@@ -483,63 +484,6 @@ def _write(out: Path, rows, tables, summary) -> None:
         t = h.create_group("isolability")
         for k, tab in tables.items():
             t.attrs[k] = json.dumps(tab)
-
-
-def _figures(out: Path, rows, sensors) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    cols = LABELS + ("partial", "undetermined")
-    fig, axes = plt.subplots(1, len(sensors), figsize=(6.5 * len(sensors), 4.8), squeeze=False)
-    for ax, s in zip(axes[0], sensors):
-        M = np.zeros((len(LABELS), len(cols)))
-        for r in rows:
-            if r["sensors"] != s or r["status"] == "not detected":
-                continue
-            a = r["answer"] if r["status"] == "isolated" else r["status"]
-            M[LABELS.index(r["truth"]), cols.index(a if a in cols else "undetermined")] += 1
-        ax.imshow(M, cmap="Blues")
-        for i in range(M.shape[0]):
-            for j in range(M.shape[1]):
-                if M[i, j]:
-                    ax.text(j, i, f"{M[i, j]:.0f}", ha="center", va="center", fontsize=8)
-        ax.set_xticks(range(len(cols)), cols, rotation=40, fontsize=8)
-        ax.set_yticks(range(len(LABELS)), LABELS, fontsize=8)
-        ax.set_xlabel("answer")
-        ax.set_ylabel("true fault")
-        ax.set_title(f"sensors {s}: alarmed cases", fontsize=9)
-    fig.tight_layout()
-    with atomic_path(out / "confusion.png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    colours = dict(zip(sensors, ("C0", "C1", "C2", "C3")))
-    for i, s in enumerate(sensors):
-        rr = [r for r in rows if r["sensors"] == s and r["correct"] and r["kind"] == "anchor"
-              and r["theta_hat_m"] is not None]
-        off = lambda r: r["theta_m"] + (r["wind_m_s"] - 16) * 1.5 + 4 * (i - 1)
-        b = [r for r in rr if r["theta_std_m"] is not None]
-        lb = [r for r in rr if r["theta_std_m"] is None]
-        if b:
-            ax.errorbar([off(r) for r in b], [r["theta_hat_m"] for r in b],
-                        yerr=[[r["theta_hat_m"] - r["theta_lower_m"] for r in b],
-                              [r["theta_upper_m"] - r["theta_hat_m"] for r in b]],
-                        fmt="o", ms=3.5, lw=0.7, capsize=2, color=colours[s],
-                        label=f"{s}: size (95 % interval)")
-        if lb:
-            ax.plot([off(r) for r in lb], [r["theta_lower_m"] for r in lb], "^", ms=4,
-                    color=colours[s], mfc="none", label=f"{s}: 'at least' (line slack)")
-    ax.plot([0, 300], [0, 300], "k--", lw=0.7)
-    ax.set_xlabel("true anchor drag [m] (offset by wind)")
-    ax.set_ylabel("estimate [m]")
-    ax.grid(alpha=0.3)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    with atomic_path(out / "size_errors.png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
 
 
 def _summary_md(path: Path, s: dict) -> None:

@@ -29,6 +29,7 @@ import numpy as np
 from ..config import Config
 from ..io import atomic_path, provenance
 from ..models.mooring import Fault, FaultKind, MooringSystem
+from ..plots.mooring import mooring_report_figure
 
 __all__ = ["PAPER_FAULTS", "run_mooring_report"]
 
@@ -52,36 +53,6 @@ def _sweep(ms: MooringSystem, surge: np.ndarray, faults: tuple[Fault, ...]) -> d
         out["length_on_seabed_m"][k] = [ln.length_on_seabed_m for ln in st.lines]
         out["surge_stiffness_N_m"][k] = st.stiffness_6x6[0, 0]
     return out
-
-
-def _plot(path: Path, surge: np.ndarray, sweeps: dict) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8), constrained_layout=True)
-    for name, s in sweeps.items():
-        ls = "--" if "anchor" in name else "-"
-        axes[0, 0].plot(surge, s["force_6dof"][:, 0] / 1e3, ls, label=name)
-        axes[0, 1].plot(surge, s["surge_stiffness_N_m"] / 1e3, ls, label=name)
-    axes[0, 0].set(xlabel="surge offset [m]", ylabel="mooring surge force Fx [kN]",
-                   title="Restoring force")
-    axes[0, 1].set(xlabel="surge offset [m]", ylabel="K_11 [kN/m]", title="Surge stiffness (AD)")
-    h = sweeps["healthy"]
-    for i in range(h["fairlead_tension_N"].shape[1]):
-        axes[1, 0].plot(surge, h["fairlead_tension_N"][:, i] / 1e6, label=f"line {i + 1}")
-        axes[1, 1].plot(surge, h["length_on_seabed_m"][:, i], label=f"line {i + 1}")
-    axes[1, 0].set(xlabel="surge offset [m]", ylabel="fairlead tension [MN]",
-                   title="Healthy line tensions")
-    axes[1, 1].set(xlabel="surge offset [m]", ylabel="length on seabed [m]",
-                   title="Healthy line length on the seabed")
-    for ax in axes.flat:
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle("fowtfd mooring report: TripleSpar, 3 catenary lines (paper Table 1)")
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110)
-    plt.close(fig)
 
 
 def run_mooring_report(config: Config, out_dir: str | Path, *, surge_range_m: float = 40.0,
@@ -121,7 +92,7 @@ def run_mooring_report(config: Config, out_dir: str | Path, *, surge_range_m: fl
                 c.create_dataset(key, data=val).attrs["units"] = units[key]
     png = out_dir / "mooring_report.png"
     if plot:
-        _plot(png, surge, sweeps)
+        mooring_report_figure(png, surge, sweeps)
     zero = n_points // 2
     summary = {
         "report": "mooring",

@@ -35,6 +35,7 @@ from ..config import Config, load_config
 from ..errors import InputError
 from ..io import atomic_path, provenance
 from ..models.mooring.faults import Fault, FaultKind
+from ..plots.paper import paper_figures
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured, observe
 
 __all__ = ["PAPER_CASES", "run_paper_study", "load_cases", "calibration_residuals", "measured",
@@ -279,7 +280,7 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
         "observer_spectral_radius": obs.spectral_radius, "delay_s": lin.delay_s,
         "operating_point": lin.operating_point, "seconds": seconds, "out_dir": str(out)}
     _write_results(out / "results.h5", runs, thr, summary, dt, lin, y_lin)
-    _figures(out, runs, thr, lin, y_lin, dt, k_settle, fault_time_s, cases)
+    paper_figures(out, runs, thr, lin, y_lin, fault_time_s, cases)
     _summary_md(out / "summary.md", summary)
     summary["files"] = [str(out / n) for n in ("results.h5", "fig3_linear_vs_plant.png",
                                                 "fig4_detection.png", "summary.md")]
@@ -333,53 +334,6 @@ def _write_results(path, runs, thr, summary, dt, lin, y_lin):
             for k in ("y_hat", "z", "d", "alarm", "status"):
                 g.create_dataset(k, data=o[k])
         h.create_dataset("runs/healthy/linear_model_y", data=y_lin + lin.y_op)
-
-
-def _figures(out, runs, thr, lin, y_lin, dt, k_settle, t_fault, cases):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    run = runs["healthy"][0]
-    t = run.time
-    labels = {"rotor_speed": ("rotor speed [rpm]", 30 / np.pi), "surge": ("surge [m]", 1.0),
-              "pitch": ("pitch [deg]", 180 / np.pi)}
-    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-    for k, name in enumerate(lin.output_names):
-        lab, sc = labels[name]
-        axes[k].plot(t, (run.outputs[name] - lin.y_op[k]) * sc, lw=0.8, label="nonlinear plant")
-        axes[k].plot(t, y_lin[:, k] * sc, lw=0.8, ls="--", label="wave-excited linear model")
-        axes[k].set_ylabel(f"variation of {lab}")
-        axes[k].grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("time [s]")
-    axes[0].set_title(f"Fig. 3: plant vs linear model, {lin.wind_speed_m_s:g} m/s, "
-                      "Hs 2.66 m, Tp 7.42 s", fontsize=9)
-    fig.tight_layout()
-    with atomic_path(out / "fig3_linear_vs_plant.png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-
-    n = len(cases)
-    fig, axes = plt.subplots(n, 1, figsize=(9, 2.2 * n + 1), sharex=True, squeeze=False)
-    for ax, c in zip(axes[:, 0], cases):
-        o = runs[f"case_{c['case']}"][3]
-        ax.semilogy(t, np.maximum(o["d"], 1e-3), lw=0.7, label="d (Mahalanobis distance)")
-        ax.axhline(thr, color="r", lw=1, label=f"threshold {thr:.2f}")
-        ax.axvline(t_fault, color="k", ls="--", lw=0.8)
-        det = c["detection_time_s"]
-        ax.set_title(f"load case {c['case']}: line {c['line']} {c['fault']}"
-                     + (f" ({c['theta_m']:g} m)" if c["theta_m"] else "")
-                     + (f", detected after {det:.1f} s" if det is not None else ", not detected"),
-                     fontsize=9)
-        ax.set_xlim(t_fault - 150, t[-1])
-        ax.grid(alpha=0.3, which="both")
-    axes[0, 0].legend(fontsize=7, loc="upper left")
-    axes[-1, 0].set_xlabel("time [s]")
-    fig.tight_layout()
-    with atomic_path(out / "fig4_detection.png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
 
 
 def _moordyn_text(s: dict) -> str:

@@ -47,6 +47,7 @@ from ..fd.cusum import (SECONDS_PER_YEAR, calibrate_cusum, cusum, excursion_maxi
                         first_alarm)
 from ..io import atomic_path, provenance
 from ..models.mooring.faults import Fault, FaultKind
+from ..plots.turbulence import turbulence_figure
 from ..runs.signals import SEA, calibration_residuals, drift_inputs, measured
 from ..runs.turbulent import design_new_observer, preview_error_std, turbulent_run
 from ..targets.scheduled_c import run_compiled
@@ -506,40 +507,4 @@ def _write(out, s, results, cus, k0):
         tmp.write_text("\n".join(lines))
     with atomic_path(out / "summary.json") as tmp:
         tmp.write_text(json.dumps(s, indent=2, default=float))
-    _figure(out / "turbulence_study.png", s, results, k0)
-
-
-def _figure(path, s, results, k0):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
-    thr = s["cusum"]["threshold"]
-    for r in results:
-        if r["spec"]["kind"] == "healthy":
-            axes[0].plot(np.arange(len(r["g"]))[k0:] * 0.1, r["g"][k0:], lw=0.4, color="0.5")
-    axes[0].axhline(thr, color="r", lw=1, label=f"threshold {thr:.1f} (1 per "
-                    f"{s['target_years']:g} y)")
-    axes[0].set_xlabel("time [s]")
-    axes[0].set_ylabel("CUSUM g [nats]")
-    axes[0].set_title("healthy runs", fontsize=9)
-    axes[0].legend(fontsize=7)
-    labels, med = [], {k: [] for k in ("cusum", "paper_rews", "paper_mean")}
-    for r in s["faults"]:
-        labels.append(f"{r['fault']} @ {r['wind_m_s']:g}")
-        for k in med:
-            c = r[k]
-            med[k].append(c["max_s"] if c["detected"] == r["runs"] else np.nan)
-    x = np.arange(len(labels))
-    for j, (k, lab) in enumerate((("cusum", "new (CUSUM)"), ("paper_rews", "paper, true REWS"),
-                                  ("paper_mean", "paper, mean wind"))):
-        axes[1].bar(x + (j - 1) * 0.27, med[k], 0.27, label=lab)
-    axes[1].set_xticks(x, labels, rotation=75, fontsize=6)
-    axes[1].set_ylabel("worst detection delay [s] (blank: missed in a run)")
-    axes[1].set_yscale("log")
-    axes[1].legend(fontsize=7)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-
+    turbulence_figure(out / "turbulence_study.png", s, results, k0)

@@ -31,6 +31,7 @@ from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
 from ..io import atomic_path, provenance
+from ..plots.turbulence_baseline import turbulence_baseline_figure
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured
 
 __all__ = ["run_turbulence_baseline", "CLASSES"]
@@ -148,40 +149,4 @@ Total time {s['seconds']:.1f} s.
         tmp.write_text(text)
     with atomic_path(out / "summary.json") as tmp:
         tmp.write_text(json.dumps(s, indent=2))
-    _figure(out / "turbulence_baseline.png", s)
-
-
-def _figure(path: Path, s: dict) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    runs = s["runs"]
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    labels = [f"{r['wind_speed_m_s']:g}/{r['turbulence']}" for r in runs]
-    x = np.arange(len(runs))
-    for j, src in enumerate(WIND_SOURCES):
-        axes[0].bar(x + (j - 1.5) * 0.2, [100 * r["false_alarms"][src]["fraction"] for r in runs],
-                    0.2, label={"rews": "true REWS", "anemometer": "nacelle anemometer",
-                                "anemometer-ntf": "anemometer / NTF", "mean": "mean wind"}[src])
-    axes[0].axhline(100 * s["far"], color="k", lw=0.8, ls="--", label="design rate")
-    axes[0].set_ylabel("healthy samples above the threshold [%]")
-    for j, (k, sc, lab) in enumerate((("surge", 1.0, "surge [m]"),
-                                      ("pitch", 180 / math.pi, "pitch [deg]"),
-                                      ("rotor_speed", 30 / math.pi, "rotor speed [rpm]"))):
-        axes[1].bar(x + (j - 1) * 0.27, [r["std"][k] * sc for r in runs], 0.27, label=lab)
-    axes[1].set_ylabel("standard deviation")
-    axes[1].set_yscale("log")
-    axes[0].set_ylim(0, 125)
-    for ax in axes:
-        ax.set_xticks(x, labels, rotation=60, fontsize=7)
-        ax.set_xlabel("mean wind [m/s] / IEC class")
-        ax.legend(fontsize=7, loc="upper center", ncol=3)
-        ax.grid(alpha=0.3, axis="y")
-    axes[1].set_ylim(top=100)
-    axes[0].set_title("the paper's detector (calibrated in constant wind)", fontsize=9)
-    axes[1].set_title("platform and rotor response", fontsize=9)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+    turbulence_baseline_figure(out / "turbulence_baseline.png", s, WIND_SOURCES)

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ...io import atomic_path
+from ...plots.campaign import campaign_figures
 from .store import load_results
 
 __all__ = ["write_report", "summarise"]
@@ -128,81 +129,12 @@ def _markdown(s: dict, name: str) -> str:
     return "\n".join(parts) + "\n"
 
 
-def _save(fig, path: Path) -> str:
-    import matplotlib.pyplot as plt
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return str(path)
-
-
-def _figures(df, s: dict, out: Path) -> list[str]:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    files = []
-    dets = sorted({r["detector"] for r in s["detectors"]})
-    colours = {d: f"C{i}" for i, d in enumerate(dets)}
-    fig, ax = plt.subplots(figsize=(7.5, 5.5))
-    pts = [r for r in s["tradeoff"] if r["delay_median_s"] is not None]
-    cases = sorted({r["case"] for r in pts})
-    marks = {c: "osv^DPX*<>"[i % 10] for i, c in enumerate(cases)}
-    for r in pts:
-        ax.scatter(r["false_alarms_per_hour"] or 0.0, r["delay_median_s"], alpha=0.7,
-                   color=colours[r["detector"]], marker=marks[r["case"]])
-    for d in dets:
-        ax.scatter([], [], color=colours[d], marker="o", label=f"detector {d}")
-    for c in cases:
-        ax.scatter([], [], color="0.4", marker=marks[c], label=c)
-    ax.set_xscale("symlog", linthresh=0.1)
-    ax.set_xlim(left=-0.05)
-    ax.set_xlabel("false alarms per hour (pooled, before the fault)")
-    ax.set_ylabel("median detection delay [s]")
-    ax.set_title("false alarms against detection delay: one point per fault and operating "
-                 "condition\n(observer wind, turbulence, mean wind, Hs)", fontsize=9)
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    files.append(_save(fig, out / "far_vs_delay.png"))
-
+def _delay_groups(df) -> list:
+    """Per (detector, fault case) the detection times of the fault runs that ran [s]."""
     ok = df[(df["status"] == "ok") & (df["fault_kind"] != "none")]
-    groups = [((d, c), g["detection_time_s"].to_numpy(float))
-              for (d, c), g in ok.assign(_case=[_case(r) for _, r in ok.iterrows()])
-              .groupby(["detector", "_case"], sort=True)] if len(ok) else []
-    fig, ax = plt.subplots(figsize=(max(6, 1.2 * len(groups) + 2), 4.5))
-    if groups:
-        data = [v[np.isfinite(v)] for _, v in groups]
-        ax.boxplot([d if len(d) else [np.nan] for d in data], showfliers=True)
-        ax.set_xticks(range(1, len(groups) + 1),
-                      [f"{d}\n{c}\n{len(v)}/{len(raw)} detected"
-                       for ((d, c), raw), v in zip(groups, data)], fontsize=7)
-    ax.set_ylabel("detection delay [s]")
-    ax.set_title("detection delay per fault (detected runs)", fontsize=9)
-    ax.grid(alpha=0.3, axis="y")
-    files.append(_save(fig, out / "delay_by_fault.png"))
-
-    rows = s["map"]
-    fig, axes = plt.subplots(max(len(dets), 1), 2, figsize=(10, 3.8 * max(len(dets), 1)),
-                             squeeze=False)
-    for i, d in enumerate(dets):
-        rr = [r for r in rows if r["detector"] == d]
-        for j, (key, label, cmap) in enumerate(
-                (("false_alarms_per_hour", "false alarms per hour", "viridis"),
-                 ("detection_rate", "detection rate", "RdYlGn"))):
-            ax = axes[i, j]
-            vals = np.array([np.nan if r[key] is None else r[key] for r in rr], float)
-            sc = ax.scatter([r["wind_m_s"] for r in rr], [r["hs_m"] for r in rr], c=vals,
-                            cmap=cmap, marker="s", s=400, edgecolors="k",
-                            **({"vmin": 0, "vmax": 1} if j else {}))
-            fig.colorbar(sc, ax=ax, label=label)
-            ax.set_xlabel("mean wind [m/s]")
-            ax.set_ylabel("Hs [m]")
-            ax.set_title(f"{d}: {label}", fontsize=9)
-            ax.margins(0.2)
-            ax.grid(alpha=0.3)
-    files.append(_save(fig, out / "map_wind_sea.png"))
-    return files
+    return [((d, c), g["detection_time_s"].to_numpy(float))
+            for (d, c), g in ok.assign(_case=[_case(r) for _, r in ok.iterrows()])
+            .groupby(["detector", "_case"], sort=True)] if len(ok) else []
 
 
 def write_report(out_dir: str | Path, out: str | Path | None = None) -> dict:
@@ -223,7 +155,7 @@ def write_report(out_dir: str | Path, out: str | Path | None = None) -> dict:
     s["campaign"] = name
     if design.exists():
         s["design_tasks"] = json.loads(design.read_text()).get("tasks")
-    files = _figures(df, s, rep) if s["rows"] else []
+    files = campaign_figures(s, _delay_groups(df), rep) if s["rows"] else []
     with atomic_path(rep / "summary.md") as tmp:
         tmp.write_text(_markdown(s, name))
     s["files"] = [str(out_dir / "results.parquet"), str(rep / "summary.md"),
