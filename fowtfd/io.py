@@ -1,4 +1,5 @@
-"""Small I/O helpers shared by every writer: atomic files and provenance attributes.
+"""Small I/O helpers shared by every writer: atomic files, provenance attributes and HDF5
+datasets with their units.
 
 Results are written to a temporary name beside the target and renamed when complete, so an
 interrupted run never leaves a half-written file under the real name (and the temporary is removed
@@ -14,7 +15,9 @@ import os
 from pathlib import Path
 from typing import Iterator
 
-__all__ = ["atomic_path", "provenance"]
+from .errors import InputError
+
+__all__ = ["atomic_path", "dataset", "provenance"]
 
 
 @contextlib.contextmanager
@@ -28,6 +31,45 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def dataset(group, name: str, data, *, units: str, description: str, **kw):
+    """Create an HDF5 dataset that says what it holds: attributes ``units`` and ``description``.
+
+    Parameters
+    ----------
+    group : h5py.Group or h5py.File
+        Where to create it.
+    name : str
+        The dataset's name (a path relative to ``group``).
+    data : array_like
+        The values, stored as ``group.create_dataset`` stores them (dtype and shape unchanged).
+    units : str
+        SI units (``"1"`` for a dimensionless quantity; for columns of different units, the
+        units in column order or a pointer to the attribute naming them).
+    description : str
+        What the values are.
+    **kw
+        Passed on to ``create_dataset`` (e.g. ``dtype``).
+
+    Returns
+    -------
+    h5py.Dataset
+        The dataset (further attributes may be added).
+
+    Raises
+    ------
+    InputError
+        ``units`` or ``description`` empty.
+    """
+    for key, value in (("units", units), ("description", description)):
+        if not isinstance(value, str) or not value.strip():
+            raise InputError(f"dataset {name!r}: {key}", value,
+                             "a non-empty string (units: SI, \"1\" if dimensionless)")
+    ds = group.create_dataset(name, data=data, **kw)
+    ds.attrs["units"] = units
+    ds.attrs["description"] = description
+    return ds
 
 
 def _now() -> datetime.datetime:

@@ -44,7 +44,7 @@ import numpy as np
 
 from ..config import Config, load_config
 from ..errors import InputError
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from ..models.fowt import DOFS, FowtModel, fowt_model
 from ..models.hydro.qtf import drift_dofs, drift_input_names, load_mean_drift
 from ..models.steady import steady_state
@@ -141,14 +141,12 @@ class LinearModel:
     def to_hdf5(self, path: str | Path) -> Path:
         import h5py
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
-            for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op"):
-                h.create_dataset(k, data=getattr(self, k))
+            _write_matrices(h, self)
             for k in ("noise_input", "noise_floor_shape"):
                 if getattr(self, k) is not None:
-                    h.create_dataset(k, data=getattr(self, k))
-            for k, names in (("state_names", self.state_names), ("input_names", self.input_names),
-                             ("output_names", self.output_names)):
-                h.create_dataset(k, data=np.array(names, dtype=h5py.string_dtype()))
+                    dataset(h, k, getattr(self, k), units="SI (see state_names)",
+                            description=_DESCRIPTIONS[k])
+            _write_names(h, self)
             h.attrs.update({"wind_speed_m_s": self.wind_speed_m_s, "delay_s": self.delay_s,
                             "closed_loop": self.closed_loop,
                             "operating_point": json.dumps(self.operating_point),
@@ -351,3 +349,36 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
                              "faults": [str(f) for f in faults], **meta,
                              **({"slow_drift_dofs": list(drift)} if drift else {}),
                              "seconds": time.perf_counter() - t0})
+
+
+_DESCRIPTIONS = {
+    "A": "state matrix of x' = A x + B u (deviations from the operating point)",
+    "B": "input matrix of x' = A x + B u",
+    "C": "output matrix of y = C x + D u",
+    "D": "feedthrough matrix of y = C x + D u",
+    "x_op": "the operating point's states",
+    "u_op": "the operating point's inputs",
+    "y_op": "the operating point's outputs",
+    "noise_input": "process noise input matrix (states, 7)",
+    "noise_floor_shape": "the shape of the process-noise floor on the states (states, states)",
+    "state_names": "names of the states, in order", "input_names": "names of the inputs, in order",
+    "output_names": "names of the outputs, in order"}
+_MATRIX_UNITS = {"A": "SI (1/s, see state_names)", "B": "SI (see state_names, input_names)",
+                 "C": "SI (see output_names, state_names)",
+                 "D": "SI (see output_names, input_names)", "x_op": "SI (see state_names)",
+                 "u_op": "SI (see input_names)", "y_op": "SI (see output_names)"}
+
+
+def _write_matrices(group, m: LinearModel) -> None:
+    """``A, B, C, D`` and the operating point of ``m`` as datasets of ``group`` (with units)."""
+    for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op"):
+        dataset(group, k, getattr(m, k), units=_MATRIX_UNITS[k], description=_DESCRIPTIONS[k])
+
+
+def _write_names(group, m: LinearModel) -> None:
+    """The state, input and output names of ``m`` as string datasets of ``group``."""
+    import h5py
+    for k, names in (("state_names", m.state_names), ("input_names", m.input_names),
+                     ("output_names", m.output_names)):
+        dataset(group, k, np.array(names, dtype=h5py.string_dtype()), units="1",
+                description=_DESCRIPTIONS[k])

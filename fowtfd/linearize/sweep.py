@@ -27,8 +27,9 @@ from scipy.optimize import linear_sum_assignment
 
 from ..config import Config, load_config
 from ..errors import FowtfdError
-from ..io import atomic_path, provenance
-from .model import PAPER_OUTPUTS, LinearModel, dominant_groups, linearize
+from ..io import atomic_path, dataset, provenance
+from .model import (PAPER_OUTPUTS, LinearModel, _write_matrices, _write_names, dominant_groups,
+                    linearize)
 
 __all__ = ["SweepResult", "sweep"]
 
@@ -53,23 +54,23 @@ class SweepResult:
     def to_hdf5(self, path: str | Path) -> Path:
         import h5py
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
-            h.create_dataset("wind_speed", data=self.wind_speeds).attrs["units"] = "m/s"
+            dataset(h, "wind_speed", self.wind_speeds, units="m/s",
+                    description="mean wind speeds of the points that succeeded")
             g = h.create_group("modes")
-            g.create_dataset("names", data=np.array(self.mode_names, dtype=h5py.string_dtype()))
-            g.create_dataset("frequency_hz", data=self.frequency_hz).attrs["units"] = "Hz"
-            g.create_dataset("damping_ratio", data=self.damping_ratio).attrs["units"] = "-"
+            dataset(g, "names", np.array(self.mode_names, dtype=h5py.string_dtype()), units="1",
+                    description="names of the tracked modes (their dominant group)")
+            dataset(g, "frequency_hz", self.frequency_hz, units="Hz",
+                    description="natural frequency of each tracked mode (points, modes)")
+            dataset(g, "damping_ratio", self.damping_ratio, units="1",
+                    description="damping ratio of each tracked mode (points, modes)")
             pts = h.create_group("points")
             for k, m in enumerate(self.models):
                 p = pts.create_group(f"{k:03d}")
                 p.attrs["wind_speed_m_s"] = m.wind_speed_m_s
-                for key in ("A", "B", "C", "D", "x_op", "u_op", "y_op"):
-                    p.create_dataset(key, data=getattr(m, key))
+                _write_matrices(p, m)
                 p.attrs["operating_point"] = json.dumps(m.operating_point)
             if self.models:
-                m = self.models[0]
-                for key, names in (("state_names", m.state_names), ("input_names", m.input_names),
-                                   ("output_names", m.output_names)):
-                    h.create_dataset(key, data=np.array(names, dtype=h5py.string_dtype()))
+                _write_names(h, self.models[0])
             h.attrs["failures"] = json.dumps(self.failures)
             h.attrs.update(provenance())
         return Path(path)

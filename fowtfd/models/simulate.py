@@ -34,7 +34,8 @@ What the plant computes, and how:
 The run starts from the steady operating point of the mean wind (:mod:`.steady`): rotor speed,
 pitch, torque, controller states and the platform's mean offset, at rest, with an empty memory.
 
-HDF5 layout of :meth:`SimulationResult.to_hdf5` (every dataset has a ``units`` attribute)::
+HDF5 layout of :meth:`SimulationResult.to_hdf5` (every dataset has ``units`` and ``description``
+attributes)::
 
     /time                         (N,)  s
     /outputs/<name>               (N,)  every model output (rotor_speed, surge .. yaw,
@@ -64,7 +65,7 @@ import numpy as np
 from ..codegen import compile_function
 from ..config import Config
 from ..errors import InputError
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from .fowt import FowtModel, fowt_model, unit_of
 from .inflow.turbulence import WindField
 from .hydro.database import HydroDatabase, database_for
@@ -379,34 +380,36 @@ class SimulationResult:
     def to_hdf5(self, path: str | Path) -> Path:
         import h5py
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
-            h.create_dataset("time", data=self.time).attrs["units"] = "s"
+            dataset(h, "time", self.time, units="s", description="output sample times")
             g = h.create_group("outputs")
             for k, v in self.outputs.items():
-                g.create_dataset(k, data=v).attrs["units"] = unit_of(k) or (
-                    "N" if k.startswith("radiation_memory_") and k[-1] in "eyv" else "N or N m")
+                dataset(g, k, v, units=_output_unit(k),
+                        description=f"plant output {k} at the output times")
             gi = h.create_group("inputs")
-            for k, v in (("blade_pitch", self.outputs["blade_pitch"]),
-                         ("generator_torque", self.outputs["generator_torque"]),
-                         ("wind_speed", self.wind), ("wave_elevation", self.wave_elevation)):
-                gi.create_dataset(k, data=v).attrs["units"] = unit_of(k)
+            for k, v, what in (
+                    ("blade_pitch", self.outputs["blade_pitch"], "blade pitch (controller)"),
+                    ("generator_torque", self.outputs["generator_torque"],
+                     "generator torque (controller)"),
+                    ("wind_speed", self.wind,
+                     "rotor-effective wind speed (REWS), the rotor model's input"
+                     if self.wind_info else "constant wind speed"),
+                    ("wave_elevation", self.wave_elevation, "wave elevation at the platform")):
+                dataset(gi, k, v, units=unit_of(k), description=what)
             if self.wind_hub is not None:
-                ds = gi.create_dataset("wind_hub", data=self.wind_hub)
-                ds.attrs["units"] = "m/s"
-                ds.attrs["description"] = "streamwise wind at the hub point of the field"
-            gi["wind_speed"].attrs["description"] = (
-                "rotor-effective wind speed (REWS), the rotor model's input" if self.wind_info
-                else "constant wind speed")
+                dataset(gi, "wind_hub", self.wind_hub, units="m/s",
+                        description="streamwise wind at the hub point of the field")
             if self.waves is not None:
                 gw = h.create_group("waves")
-                for k, v, un in (("omega", self.waves.omega, "rad/s"),
-                                 ("amplitude", self.waves.amplitude, "m"),
-                                 ("phase", self.waves.phase, "rad")):
-                    gw.create_dataset(k, data=v).attrs["units"] = un
+                for k, v, un, what in (
+                        ("omega", self.waves.omega, "rad/s", "wave component frequencies"),
+                        ("amplitude", self.waves.amplitude, "m", "wave component amplitudes"),
+                        ("phase", self.waves.phase, "rad", "wave component phases")):
+                    dataset(gw, k, v, units=un, description=what)
                 gw.attrs.update(self.waves.to_attrs())
                 h.attrs.update({k: v for k, v in self.waves.to_attrs().items()})
-            ds = h.create_dataset("states", data=self.states)
+            ds = dataset(h, "states", self.states, units="SI (see names)",
+                         description="plant states at the output times (time, state)")
             ds.attrs["names"] = json.dumps(list(self.state_names))
-            ds.attrs["units"] = "SI (see names)"
             h.attrs["config"] = json.dumps(self.config.to_dict())
             h.attrs["faults"] = json.dumps([str(f) for f in self.faults])
             h.attrs["dt_s"] = self.dt
@@ -421,13 +424,22 @@ class SimulationResult:
             h.attrs["provenance"] = json.dumps(provenance())
             if "line_nodes" in self.extra:      # MoorDyn plant with save_lines
                 gl = h.create_group("lines")
-                gl.create_dataset("time", data=self.extra["line_time"]).attrs["units"] = "s"
-                ds = gl.create_dataset("nodes", data=self.extra["line_nodes"])
-                ds.attrs["units"] = "m"
+                dataset(gl, "time", self.extra["line_time"], units="s",
+                        description="times of the saved line shapes")
+                ds = dataset(gl, "nodes", self.extra["line_nodes"], units="m",
+                             description="MoorDyn line node positions (inertial frame)")
                 ds.attrs["dims"] = "time, line, node (anchor to fairlead), xyz"
             if "moordyn" in self.extra:
                 h.attrs["moordyn"] = json.dumps(self.extra["moordyn"])
         return Path(path)
+
+
+def _output_unit(name: str) -> str:
+    """The SI unit of a plant output (the radiation memory: a force or, about the rotations, a
+    moment)."""
+    if name.startswith("radiation_memory_"):
+        return "N" if name.rsplit("_", 1)[1] in ("surge", "sway", "heave") else "N m"
+    return unit_of(name) or "N or N m"
 
 
 def simulate(config: Config, *, wind: float, duration_s: float, hs: float, tp: float,

@@ -48,7 +48,7 @@ import numpy as np
 from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from ..plots.isolation import isolation_figures
 from ..runs.signals import SEA, measured
 
@@ -450,6 +450,52 @@ def _by_fault(rows, sensors) -> dict:
     return out
 
 
+
+#: ``units`` and ``description`` of the per-case datasets of results.h5 (one value per case;
+#: numbers NaN where the case has none).
+_CASE_ATTRS = {
+    "kind": ("1", "the true fault's kind (fairlead: break, anchor: drag)"),
+    "truth": ("1", "the true fault, line:kind"),
+    "status": ("1", "the outcome: isolated, partial, undetermined or not detected"),
+    "answer": ("1", "the isolator's answer, line:kind"),
+    "reason": ("1", "why the isolator answered so"),
+    "inflow": ("1", "the inflow (constant or a turbulence class)"),
+    "sensors": ("1", "the sensor set"),
+    "line": ("1", "the faulted line (1-based)"),
+    "theta_m": ("m", "the true anchor drag (NaN: a break)"),
+    "detection_s": ("s", "the detection delay after the onset"),
+    "theta_hat_m": ("m", "the estimated anchor drag"),
+    "theta_std_m": ("m", "the standard deviation of the estimated drag"),
+    "theta_lower_m": ("m", "the lower bound of the drag's 95 % interval"),
+    "theta_upper_m": ("m", "the upper bound of the drag's 95 % interval; NaN: no upper bound "
+                           "(the line is slack)"),
+    "onset_error_s": ("s", "the estimated onset minus the true onset"),
+    "time_to_isolation_s": ("s", "the time to isolation (NaN: not isolated)"),
+    "seconds_60": ("s", "wall time of the isolation sequence (60 s of data)"),
+    "cpu_seconds_60": ("s", "CPU time of the isolation sequence (60 s of data)"),
+    "decision_cpu_s": ("s", "CPU time of the decision"),
+    "size_cpu_s": ("s", "CPU time of the size estimate"),
+    "size_window_s": ("s", "the data window of the size estimate"),
+    "taut_margin": ("1", "the refined size's taut-line margin (part of the signature)"),
+    "peak_sample_distance": ("1", "the isolability table's largest one-sample distance of the "
+                             "fault"),
+    "threshold": ("1", "the per-sample detector's threshold (Mahalanobis distance)"),
+    "d_max_after_fault": ("1", "the largest Mahalanobis distance after the onset"),
+    "wind_m_s": ("m/s", "the mean wind speed"),
+    "seed": ("1", "the run's random seed"),
+    "distinguishable": ("1", "the isolability table: distinguishable from every competitor"),
+    "detectable": ("1", "the isolability table: detectable over the window"),
+    "slack_at_theta": ("1", "the dragged line is slack at the true drag"),
+    "size_identifiable": ("1", "the drag's size is identifiable (the line taut)"),
+    "correct": ("1", "the isolator's answer is the true line and kind"),
+    "confident_wrong": ("1", "the isolator answered confidently and wrongly")}
+
+
+def _case_attrs(key: str) -> dict:
+    units, description = _CASE_ATTRS[key]
+    return {"units": units, "description": description}
+
+
 def _write(out: Path, rows, tables, summary) -> None:
     import h5py
     with atomic_path(out / "results.h5") as tmp, h5py.File(tmp, "w") as h:
@@ -466,20 +512,13 @@ def _write(out: Path, rows, tables, summary) -> None:
         bool_keys = ("distinguishable", "detectable", "slack_at_theta", "size_identifiable",
                      "correct", "confident_wrong")
         for k in str_keys:
-            g.create_dataset(k, data=np.array([str(r.get(k) or "") for r in rows],
-                                              dtype=h5py.string_dtype()))
+            dataset(g, k, np.array([str(r.get(k) or "") for r in rows],
+                                   dtype=h5py.string_dtype()), **_case_attrs(k))
         for k in num_keys:
-            g.create_dataset(k, data=np.array([np.nan if r.get(k) is None else float(r[k])
-                                               for r in rows]))
+            dataset(g, k, np.array([np.nan if r.get(k) is None else float(r[k]) for r in rows]),
+                    **_case_attrs(k))
         for k in bool_keys:
-            g.create_dataset(k, data=np.array([bool(r.get(k)) for r in rows]))
-        for k in ("theta_m", "theta_hat_m", "theta_std_m", "theta_lower_m", "theta_upper_m"):
-            g[k].attrs["units"] = "m"
-        g["theta_upper_m"].attrs["description"] = "NaN: no upper bound (the line is slack)"
-        for k in ("detection_s", "onset_error_s", "time_to_isolation_s", "seconds_60",
-                  "cpu_seconds_60"):
-            g[k].attrs["units"] = "s"
-        g["wind_m_s"].attrs["units"] = "m/s"
+            dataset(g, k, np.array([bool(r.get(k)) for r in rows]), **_case_attrs(k))
         g.attrs["candidates"] = json.dumps([r["candidates"] for r in rows])
         t = h.create_group("isolability")
         for k, tab in tables.items():

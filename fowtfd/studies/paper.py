@@ -33,7 +33,8 @@ import numpy as np
 from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
+from ..models.fowt import unit_of
 from ..models.mooring.faults import Fault, FaultKind
 from ..plots.paper import paper_figures
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured, observe
@@ -314,8 +315,24 @@ def _float32_check(obs, comp64, runs, stats, thr, k_fault, dt, persistence, prog
             "detection_time_s": det32}
 
 
+#: The observer's datasets of every run in results.h5: name, units ("": the outputs'), what.
+_OBSERVER_DATASETS = (
+    ("y_hat", "", "the observer's output estimate, columns as measured_y"),
+    ("z", "", "the innovation measured_y - y_hat, columns as measured_y"),
+    ("d", "1", "the Mahalanobis distance of the innovation (the detector's statistic)"),
+    ("alarm", "1", "the detector's alarm per sample (1: alarm)"),
+    ("status", "1", "the detector's status code per sample"))
+_PREVIEW_UNITS = {"wave_elevation_preview": "m"}
+
+
+def _column_units(names) -> str:
+    """The SI units of named columns, in order (comma-separated)."""
+    return ", ".join(unit_of(n) or _PREVIEW_UNITS.get(n, "SI") for n in names)
+
+
 def _write_results(path, runs, thr, summary, dt, lin, y_lin):
     import h5py
+    y_units = _column_units(lin.output_names)
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
         h.attrs["summary"] = json.dumps(summary)
         h.attrs.update(provenance())
@@ -323,17 +340,22 @@ def _write_results(path, runs, thr, summary, dt, lin, y_lin):
         for name, (run, U, Y, o, flt) in runs.items():
             g = h.create_group(f"runs/{name}")
             g.attrs["fault"] = str(flt) if flt else ""
-            g.create_dataset("time", data=run.time).attrs["units"] = "s"
+            dataset(g, "time", run.time, units="s", description="sample times of the run")
             for k in ("rotor_speed", "surge", "pitch", "blade_pitch", "generator_torque") + tuple(
                     k for k in run.outputs if k.startswith("fairlead")):
-                g.create_dataset(f"plant/{k}", data=run.outputs[k])
-            g.create_dataset("measured_y", data=Y).attrs["columns"] = json.dumps(
-                list(lin.output_names))
-            g.create_dataset("inputs_u", data=U).attrs["columns"] = json.dumps(
+                dataset(g, f"plant/{k}", run.outputs[k], units=unit_of(k),
+                        description=f"the nonlinear plant's {k} (noise-free)")
+            dataset(g, "measured_y", Y, units=y_units,
+                    description="the measured outputs (sensor noise on) given to the observer"
+                    ).attrs["columns"] = json.dumps(list(lin.output_names))
+            dataset(g, "inputs_u", U, units=_column_units(lin.input_names),
+                    description="the inputs given to the observer").attrs["columns"] = json.dumps(
                 list(lin.input_names))
-            for k in ("y_hat", "z", "d", "alarm", "status"):
-                g.create_dataset(k, data=o[k])
-        h.create_dataset("runs/healthy/linear_model_y", data=y_lin + lin.y_op)
+            for k, un, what in _OBSERVER_DATASETS:
+                dataset(g, k, o[k], units=un or y_units, description=what)
+        dataset(h, "runs/healthy/linear_model_y", y_lin + lin.y_op, units=y_units,
+                description="the wave-excited linear model's outputs on the healthy run "
+                            "(absolute: operating point added), columns as measured_y")
 
 
 def _moordyn_text(s: dict) -> str:

@@ -45,7 +45,7 @@ from ..config import Config, load_config
 from ..errors import InputError
 from ..fd.cusum import (SECONDS_PER_YEAR, calibrate_cusum, cusum, excursion_maxima,
                         first_alarm)
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from ..models.mooring.faults import Fault, FaultKind
 from ..plots.turbulence import turbulence_figure
 from ..runs.signals import SEA, calibration_residuals, drift_inputs, measured
@@ -420,8 +420,10 @@ def _write(out, s, results, cus, k0):
             gr.attrs["fault"] = r["fault"]
             gr.attrs["wind_error_std_m_s"] = r["wind_error_std"]
             if r["fault"]:
-                gr.create_dataset("d2", data=r["d2"].astype(np.float32))
-                gr.create_dataset("cusum", data=r["g"].astype(np.float32))
+                dataset(gr, "d2", r["d2"].astype(np.float32), units="1",
+                        description="the squared Mahalanobis distance of the innovation")
+                dataset(gr, "cusum", r["g"].astype(np.float32), units="1",
+                        description="the CUSUM statistic g (nats)")
     fa = s["false_alarms"]
     so = s["scheduled_observer"]
     lines = [f"# fowtfd: fault detection in turbulence (class {s['turbulence_class']}, "

@@ -30,7 +30,7 @@ import numpy as np
 from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from ..plots.turbulence_baseline import turbulence_baseline_figure
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured
 
@@ -111,6 +111,20 @@ def run_turbulence_baseline(config: Config | None = None, out_dir: str | Path = 
     return summary
 
 
+_SERIES = {"wind": ("m/s", "the rotor-effective wind speed (REWS) of the plant"),
+           "rotor_speed": ("rad/s", "the plant's rotor speed"),
+           "surge": ("m", "the plant's surge"), "pitch": ("rad", "the plant's pitch")}
+
+
+def _series_attrs(key: str) -> dict:
+    """``units`` and ``description`` of a run's series in results.h5."""
+    if key.startswith("d_"):
+        return {"units": "1", "description": "the Mahalanobis distance of the innovation after "
+                f"the settling time, observer wind from '{key[2:]}'"}
+    units, description = _SERIES[key]
+    return {"units": units, "description": description}
+
+
 def _write(out: Path, s: dict, series: dict, dt: float) -> None:
     import h5py
     with atomic_path(out / "results.h5") as tmp, h5py.File(tmp, "w") as h:
@@ -120,7 +134,7 @@ def _write(out: Path, s: dict, series: dict, dt: float) -> None:
             g = h.create_group(f"runs/{key}")
             g.attrs["dt_s"] = dt
             for k, v in d.items():
-                g.create_dataset(k, data=v)
+                dataset(g, k, v, **_series_attrs(k))
     rows = ["| wind [m/s] | turbulence | REWS std [m/s] | surge std [m] | pitch std [deg] | "
             "rotor speed std [rpm] | false alarms: true REWS | anemometer | anemometer, NTF | "
             "mean wind |",
