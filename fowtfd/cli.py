@@ -281,7 +281,8 @@ def _cmd_identify(args) -> dict:
     out["file"] = args.out
     if not args.no_plot:
         png = str(Path(args.out).with_suffix(".png"))
-        result.plot(db, png)
+        from .plots.identify import plot_identification
+        plot_identification(result, db, png)
         out["figure"] = png
     return out
 

@@ -32,7 +32,8 @@ def _cmd_isolability(args) -> dict:
 
     from .config import load_config
     from .errors import InputError
-    from .fd.isolability import fault_model, isolability_table, plot_isolability
+    from .fd.isolability import fault_model, isolability_table
+    from .plots.isolability import plot_isolability
     from .io import atomic_path
 
     cfg = load_config(args.config)

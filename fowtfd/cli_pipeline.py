@@ -13,7 +13,8 @@ from .models.hydro.database import database_for, load_database
 
 def _cmd_simulate(args) -> dict:
     from .models.mooring import parse_fault
-    from .models.simulate import Plant, plot_simulation
+    from .models.simulate import Plant
+    from .plots.simulation import plot_simulation
 
     cfg = load_config(args.config)
     faults = tuple(parse_fault(f) for f in args.fault)
@@ -47,7 +48,7 @@ def _cmd_simulate(args) -> dict:
         plot_simulation(res, png)
         out["figure"] = png
         if "line_nodes" in res.extra:
-            from .models.simulate_moordyn import plot_line_shapes
+            from .plots.simulation import plot_line_shapes
             lines_png = str(Path(args.out).with_name(Path(args.out).stem + "_lines.png"))
             plot_line_shapes(res, lines_png)
             out["line_figure"] = lines_png
@@ -110,7 +111,7 @@ def _cmd_linearize(args) -> dict:
 
 def _cmd_sweep(args) -> dict:
     from .linearize import sweep
-    from .linearize.sweep import plot_bode, plot_campbell
+    from .plots.sweep import plot_bode, plot_campbell
 
     cfg = load_config(args.config)
     db = load_database(args.hydro) if args.hydro else database_for(cfg)

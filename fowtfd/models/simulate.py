@@ -34,7 +34,8 @@ What the plant computes, and how:
 The run starts from the steady operating point of the mean wind (:mod:`.steady`): rotor speed,
 pitch, torque, controller states and the platform's mean offset, at rest, with an empty memory.
 
-HDF5 layout of :meth:`SimulationResult.to_hdf5` (every dataset has a ``units`` attribute)::
+HDF5 layout of :meth:`SimulationResult.to_hdf5` (every dataset has ``units`` and ``description``
+attributes)::
 
     /time                         (N,)  s
     /outputs/<name>               (N,)  every model output (rotor_speed, surge .. yaw,
@@ -64,7 +65,7 @@ import numpy as np
 from ..codegen import compile_function
 from ..config import Config
 from ..errors import InputError
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from .fowt import FowtModel, fowt_model, unit_of
 from .inflow.turbulence import WindField
 from .hydro.database import HydroDatabase, database_for
@@ -73,8 +74,7 @@ from .mooring.faults import fault_parameters
 from .steady import steady_state
 from .waves import WaveComponents, elevation_at, excitation_record, wave_components
 
-__all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps", "plot_simulation",
-           "wave_ramp"]
+__all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps", "wave_ramp"]
 
 
 def wave_ramp(t: np.ndarray, ramp_s: float) -> np.ndarray:
@@ -380,34 +380,36 @@ class SimulationResult:
     def to_hdf5(self, path: str | Path) -> Path:
         import h5py
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
-            h.create_dataset("time", data=self.time).attrs["units"] = "s"
+            dataset(h, "time", self.time, units="s", description="output sample times")
             g = h.create_group("outputs")
             for k, v in self.outputs.items():
-                g.create_dataset(k, data=v).attrs["units"] = unit_of(k) or (
-                    "N" if k.startswith("radiation_memory_") and k[-1] in "eyv" else "N or N m")
+                dataset(g, k, v, units=_output_unit(k),
+                        description=f"plant output {k} at the output times")
             gi = h.create_group("inputs")
-            for k, v in (("blade_pitch", self.outputs["blade_pitch"]),
-                         ("generator_torque", self.outputs["generator_torque"]),
-                         ("wind_speed", self.wind), ("wave_elevation", self.wave_elevation)):
-                gi.create_dataset(k, data=v).attrs["units"] = unit_of(k)
+            for k, v, what in (
+                    ("blade_pitch", self.outputs["blade_pitch"], "blade pitch (controller)"),
+                    ("generator_torque", self.outputs["generator_torque"],
+                     "generator torque (controller)"),
+                    ("wind_speed", self.wind,
+                     "rotor-effective wind speed (REWS), the rotor model's input"
+                     if self.wind_info else "constant wind speed"),
+                    ("wave_elevation", self.wave_elevation, "wave elevation at the platform")):
+                dataset(gi, k, v, units=unit_of(k), description=what)
             if self.wind_hub is not None:
-                ds = gi.create_dataset("wind_hub", data=self.wind_hub)
-                ds.attrs["units"] = "m/s"
-                ds.attrs["description"] = "streamwise wind at the hub point of the field"
-            gi["wind_speed"].attrs["description"] = (
-                "rotor-effective wind speed (REWS), the rotor model's input" if self.wind_info
-                else "constant wind speed")
+                dataset(gi, "wind_hub", self.wind_hub, units="m/s",
+                        description="streamwise wind at the hub point of the field")
             if self.waves is not None:
                 gw = h.create_group("waves")
-                for k, v, un in (("omega", self.waves.omega, "rad/s"),
-                                 ("amplitude", self.waves.amplitude, "m"),
-                                 ("phase", self.waves.phase, "rad")):
-                    gw.create_dataset(k, data=v).attrs["units"] = un
+                for k, v, un, what in (
+                        ("omega", self.waves.omega, "rad/s", "wave component frequencies"),
+                        ("amplitude", self.waves.amplitude, "m", "wave component amplitudes"),
+                        ("phase", self.waves.phase, "rad", "wave component phases")):
+                    dataset(gw, k, v, units=un, description=what)
                 gw.attrs.update(self.waves.to_attrs())
                 h.attrs.update({k: v for k, v in self.waves.to_attrs().items()})
-            ds = h.create_dataset("states", data=self.states)
+            ds = dataset(h, "states", self.states, units="SI (see names)",
+                         description="plant states at the output times (time, state)")
             ds.attrs["names"] = json.dumps(list(self.state_names))
-            ds.attrs["units"] = "SI (see names)"
             h.attrs["config"] = json.dumps(self.config.to_dict())
             h.attrs["faults"] = json.dumps([str(f) for f in self.faults])
             h.attrs["dt_s"] = self.dt
@@ -422,13 +424,22 @@ class SimulationResult:
             h.attrs["provenance"] = json.dumps(provenance())
             if "line_nodes" in self.extra:      # MoorDyn plant with save_lines
                 gl = h.create_group("lines")
-                gl.create_dataset("time", data=self.extra["line_time"]).attrs["units"] = "s"
-                ds = gl.create_dataset("nodes", data=self.extra["line_nodes"])
-                ds.attrs["units"] = "m"
+                dataset(gl, "time", self.extra["line_time"], units="s",
+                        description="times of the saved line shapes")
+                ds = dataset(gl, "nodes", self.extra["line_nodes"], units="m",
+                             description="MoorDyn line node positions (inertial frame)")
                 ds.attrs["dims"] = "time, line, node (anchor to fairlead), xyz"
             if "moordyn" in self.extra:
                 h.attrs["moordyn"] = json.dumps(self.extra["moordyn"])
         return Path(path)
+
+
+def _output_unit(name: str) -> str:
+    """The SI unit of a plant output (the radiation memory: a force or, about the rotations, a
+    moment)."""
+    if name.startswith("radiation_memory_"):
+        return "N" if name.rsplit("_", 1)[1] in ("surge", "sway", "heave") else "N m"
+    return unit_of(name) or "N or N m"
 
 
 def simulate(config: Config, *, wind: float, duration_s: float, hs: float, tp: float,
@@ -438,46 +449,3 @@ def simulate(config: Config, *, wind: float, duration_s: float, hs: float, tp: f
     return Plant(config, **plant_options).run(wind=wind, duration_s=duration_s, hs=hs, tp=tp,
                                               gamma=gamma, seed=seed, faults=tuple(faults),
                                               progress=progress)
-
-
-def plot_simulation(res: SimulationResult, path: str | Path) -> Path:
-    """Rotor speed, surge, pitch, fairlead tensions and wave elevation against time (PNG)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    t, o = res.time, res.outputs
-    tens = [k for k in o if k.startswith("fairlead_tension")]
-    panels = [("wind [m/s]", [res.wind] + ([res.wind_hub] if res.wind_hub is not None else []),
-               ["REWS", "hub point"] if res.wind_hub is not None else None),
-              ("rotor speed [rpm]", [o["rotor_speed"] * 30 / np.pi], None),
-              ("blade pitch [deg]", [np.degrees(o["blade_pitch"])], None),
-              ("surge [m]", [o["surge"]], None), ("pitch [deg]", [np.degrees(o["pitch"])], None),
-              ("fairlead tension [kN]", [o[k] / 1e3 for k in tens], [k[-1] for k in tens]),
-              ("wave elevation [m]", [res.wave_elevation], None)]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 12), sharex=True)
-    for ax, (label, series, legend) in zip(axes, panels):
-        for k, v in enumerate(series):
-            lab = None if legend is None else (legend[k] if len(legend[k]) > 1
-                                                else f"line {legend[k]}")
-            ax.plot(t, v, lw=0.7, label=lab)
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-        for f in res.faults:
-            ax.axvline(f.time_s, color="r", ls="--", lw=0.8)
-        if legend:
-            ax.legend(fontsize=7, loc="upper left")
-    axes[-1].set_xlabel("time [s]")
-    wi = res.wind_info
-    axes[0].set_title(f"fowtfd plant: {np.mean(res.wind):.1f} m/s"
-                      + (f" ({wi.get('turbulence', wi.get('source'))}, seed {wi.get('seed', '-')})"
-                         if wi else "")
-                      + (f", Hs {res.waves.hs_m} m, Tp {res.waves.tp_s} s, seed {res.waves.seed}"
-                         if res.waves is not None else "")
-                      + (", faults: " + ", ".join(str(f) for f in res.faults) if res.faults else ""),
-                      fontsize=9)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    return Path(path)

@@ -48,11 +48,11 @@ from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
 from ..fd.isolability import fault_model, isolability_table
-from ..fd.isolation import calibrate as calibrate_isolator
-from ..fd.isolation import isolate_sequential
-from ..io import atomic_path, provenance
+from ..fd.isolation import calibrate as calibrate_isolator, isolate_sequential
+from ..io import atomic_path, dataset, provenance
 from ..models.inflow.wind import run_wind
 from ..models.mooring.faults import Fault, FaultKind
+from ..plots.isolation import isolation_figures
 from ..runs.engine import Engine, PlantSpec, default_workers
 from ..runs.plants import config_hash
 from ..runs.progress import Progress
@@ -173,7 +173,7 @@ def run_isolation_study(config: Config | None = None, out_dir: str | Path = "res
     cals, n_todo, where = _engine_runs(config, st, ctx, specs, rows_dir)
     summary, rows, tables = _collect(st, specs, rows_dir, cals, n_todo, where, t_start)
     _write(out, rows, tables, summary)
-    _figures(out, rows, st.sensors)
+    isolation_figures(out, rows, st.sensors, LABELS)
     summary["files"] = [str(out / f) for f in ("results.h5", "summary.json", "summary.md",
                                                "confusion.png", "size_errors.png")]
     with atomic_path(out / "summary.json") as tmp:
@@ -458,6 +458,52 @@ def _by_fault(rows, sensors) -> dict:
     return out
 
 
+
+#: ``units`` and ``description`` of the per-case datasets of results.h5 (one value per case;
+#: numbers NaN where the case has none).
+_CASE_ATTRS = {
+    "kind": ("1", "the true fault's kind (fairlead: break, anchor: drag)"),
+    "truth": ("1", "the true fault, line:kind"),
+    "status": ("1", "the outcome: isolated, partial, undetermined or not detected"),
+    "answer": ("1", "the isolator's answer, line:kind"),
+    "reason": ("1", "why the isolator answered so"),
+    "inflow": ("1", "the inflow (constant or a turbulence class)"),
+    "sensors": ("1", "the sensor set"),
+    "line": ("1", "the faulted line (1-based)"),
+    "theta_m": ("m", "the true anchor drag (NaN: a break)"),
+    "detection_s": ("s", "the detection delay after the onset"),
+    "theta_hat_m": ("m", "the estimated anchor drag"),
+    "theta_std_m": ("m", "the standard deviation of the estimated drag"),
+    "theta_lower_m": ("m", "the lower bound of the drag's 95 % interval"),
+    "theta_upper_m": ("m", "the upper bound of the drag's 95 % interval; NaN: no upper bound "
+                           "(the line is slack)"),
+    "onset_error_s": ("s", "the estimated onset minus the true onset"),
+    "time_to_isolation_s": ("s", "the time to isolation (NaN: not isolated)"),
+    "seconds_60": ("s", "wall time of the isolation sequence (60 s of data)"),
+    "cpu_seconds_60": ("s", "CPU time of the isolation sequence (60 s of data)"),
+    "decision_cpu_s": ("s", "CPU time of the decision"),
+    "size_cpu_s": ("s", "CPU time of the size estimate"),
+    "size_window_s": ("s", "the data window of the size estimate"),
+    "taut_margin": ("1", "the refined size's taut-line margin (part of the signature)"),
+    "peak_sample_distance": ("1", "the isolability table's largest one-sample distance of the "
+                             "fault"),
+    "threshold": ("1", "the per-sample detector's threshold (Mahalanobis distance)"),
+    "d_max_after_fault": ("1", "the largest Mahalanobis distance after the onset"),
+    "wind_m_s": ("m/s", "the mean wind speed"),
+    "seed": ("1", "the run's random seed"),
+    "distinguishable": ("1", "the isolability table: distinguishable from every competitor"),
+    "detectable": ("1", "the isolability table: detectable over the window"),
+    "slack_at_theta": ("1", "the dragged line is slack at the true drag"),
+    "size_identifiable": ("1", "the drag's size is identifiable (the line taut)"),
+    "correct": ("1", "the isolator's answer is the true line and kind"),
+    "confident_wrong": ("1", "the isolator answered confidently and wrongly")}
+
+
+def _case_attrs(key: str) -> dict:
+    units, description = _CASE_ATTRS[key]
+    return {"units": units, "description": description}
+
+
 def _write(out: Path, rows, tables, summary) -> None:
     import h5py
     with atomic_path(out / "results.h5") as tmp, h5py.File(tmp, "w") as h:
@@ -474,81 +520,17 @@ def _write(out: Path, rows, tables, summary) -> None:
         bool_keys = ("distinguishable", "detectable", "slack_at_theta", "size_identifiable",
                      "correct", "confident_wrong")
         for k in str_keys:
-            g.create_dataset(k, data=np.array([str(r.get(k) or "") for r in rows],
-                                              dtype=h5py.string_dtype()))
+            dataset(g, k, np.array([str(r.get(k) or "") for r in rows],
+                                   dtype=h5py.string_dtype()), **_case_attrs(k))
         for k in num_keys:
-            g.create_dataset(k, data=np.array([np.nan if r.get(k) is None else float(r[k])
-                                               for r in rows]))
+            dataset(g, k, np.array([np.nan if r.get(k) is None else float(r[k]) for r in rows]),
+                    **_case_attrs(k))
         for k in bool_keys:
-            g.create_dataset(k, data=np.array([bool(r.get(k)) for r in rows]))
-        for k in ("theta_m", "theta_hat_m", "theta_std_m", "theta_lower_m", "theta_upper_m"):
-            g[k].attrs["units"] = "m"
-        g["theta_upper_m"].attrs["description"] = "NaN: no upper bound (the line is slack)"
-        for k in ("detection_s", "onset_error_s", "time_to_isolation_s", "seconds_60",
-                  "cpu_seconds_60"):
-            g[k].attrs["units"] = "s"
-        g["wind_m_s"].attrs["units"] = "m/s"
+            dataset(g, k, np.array([bool(r.get(k)) for r in rows]), **_case_attrs(k))
         g.attrs["candidates"] = json.dumps([r["candidates"] for r in rows])
         t = h.create_group("isolability")
         for k, tab in tables.items():
             t.attrs[k] = json.dumps(tab)
-
-
-def _figures(out: Path, rows, sensors) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    cols = LABELS + ("partial", "undetermined")
-    fig, axes = plt.subplots(1, len(sensors), figsize=(6.5 * len(sensors), 4.8), squeeze=False)
-    for ax, s in zip(axes[0], sensors):
-        M = np.zeros((len(LABELS), len(cols)))
-        for r in rows:
-            if r["sensors"] != s or r["status"] == "not detected":
-                continue
-            a = r["answer"] if r["status"] == "isolated" else r["status"]
-            M[LABELS.index(r["truth"]), cols.index(a if a in cols else "undetermined")] += 1
-        ax.imshow(M, cmap="Blues")
-        for i in range(M.shape[0]):
-            for j in range(M.shape[1]):
-                if M[i, j]:
-                    ax.text(j, i, f"{M[i, j]:.0f}", ha="center", va="center", fontsize=8)
-        ax.set_xticks(range(len(cols)), cols, rotation=40, fontsize=8)
-        ax.set_yticks(range(len(LABELS)), LABELS, fontsize=8)
-        ax.set_xlabel("answer")
-        ax.set_ylabel("true fault")
-        ax.set_title(f"sensors {s}: alarmed cases", fontsize=9)
-    fig.tight_layout()
-    with atomic_path(out / "confusion.png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    colours = dict(zip(sensors, ("C0", "C1", "C2", "C3")))
-    for i, s in enumerate(sensors):
-        rr = [r for r in rows if r["sensors"] == s and r["correct"] and r["kind"] == "anchor"
-              and r["theta_hat_m"] is not None]
-        off = lambda r: r["theta_m"] + (r["wind_m_s"] - 16) * 1.5 + 4 * (i - 1)
-        b = [r for r in rr if r["theta_std_m"] is not None]
-        lb = [r for r in rr if r["theta_std_m"] is None]
-        if b:
-            ax.errorbar([off(r) for r in b], [r["theta_hat_m"] for r in b],
-                        yerr=[[r["theta_hat_m"] - r["theta_lower_m"] for r in b],
-                              [r["theta_upper_m"] - r["theta_hat_m"] for r in b]],
-                        fmt="o", ms=3.5, lw=0.7, capsize=2, color=colours[s],
-                        label=f"{s}: size (95 % interval)")
-        if lb:
-            ax.plot([off(r) for r in lb], [r["theta_lower_m"] for r in lb], "^", ms=4,
-                    color=colours[s], mfc="none", label=f"{s}: 'at least' (line slack)")
-    ax.plot([0, 300], [0, 300], "k--", lw=0.7)
-    ax.set_xlabel("true anchor drag [m] (offset by wind)")
-    ax.set_ylabel("estimate [m]")
-    ax.grid(alpha=0.3)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    with atomic_path(out / "size_errors.png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
 
 
 def _summary_md(path: Path, s: dict) -> None:

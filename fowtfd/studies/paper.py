@@ -33,13 +33,15 @@ from .. import fd
 from ..config import Config, load_config
 from ..errors import InputError
 from ..identify import identification_for
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from ..linearize import linearize
 from ..linearize.reduce import observer_model
+from ..models.fowt import unit_of
 from ..models.hydro.database import database_for
 from ..models.inflow.wind import run_wind
 from ..models.mooring.faults import Fault, FaultKind
 from ..observer import design_observer
+from ..plots.paper import paper_figures
 from ..runs.engine import Engine, PlantSpec, default_workers
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured, observe
 from ..targets.observer_c import build
@@ -324,7 +326,7 @@ def _write_all(out, runs, thr, summary, dt, lin, y_lin, k_settle, fault_time_s, 
     """``results.h5``, the figures, ``summary.md`` and ``summary.json`` (the file list added
     to ``summary``)."""
     _write_results(out / "results.h5", runs, thr, summary, dt, lin, y_lin)
-    _figures(out, runs, thr, lin, y_lin, dt, k_settle, fault_time_s, cases)
+    paper_figures(out, runs, thr, lin, y_lin, fault_time_s, cases)
     _summary_md(out / "summary.md", summary)
     summary["files"] = [str(out / n) for n in ("results.h5", "fig3_linear_vs_plant.png",
                                                 "fig4_detection.png", "summary.md")]
@@ -356,8 +358,24 @@ def _float32_check(obs, comp64, runs, stats, thr, k_fault, dt, persistence, prog
             "detection_time_s": det32}
 
 
+#: The observer's datasets of every run in results.h5: name, units ("": the outputs'), what.
+_OBSERVER_DATASETS = (
+    ("y_hat", "", "the observer's output estimate, columns as measured_y"),
+    ("z", "", "the innovation measured_y - y_hat, columns as measured_y"),
+    ("d", "1", "the Mahalanobis distance of the innovation (the detector's statistic)"),
+    ("alarm", "1", "the detector's alarm per sample (1: alarm)"),
+    ("status", "1", "the detector's status code per sample"))
+_PREVIEW_UNITS = {"wave_elevation_preview": "m"}
+
+
+def _column_units(names) -> str:
+    """The SI units of named columns, in order (comma-separated)."""
+    return ", ".join(unit_of(n) or _PREVIEW_UNITS.get(n, "SI") for n in names)
+
+
 def _write_results(path, runs, thr, summary, dt, lin, y_lin):
     import h5py
+    y_units = _column_units(lin.output_names)
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
         h.attrs["summary"] = json.dumps(summary)
         h.attrs.update(provenance())
@@ -365,64 +383,22 @@ def _write_results(path, runs, thr, summary, dt, lin, y_lin):
         for name, (run, U, Y, o, flt) in runs.items():
             g = h.create_group(f"runs/{name}")
             g.attrs["fault"] = str(flt) if flt else ""
-            g.create_dataset("time", data=run.time).attrs["units"] = "s"
+            dataset(g, "time", run.time, units="s", description="sample times of the run")
             for k in ("rotor_speed", "surge", "pitch", "blade_pitch", "generator_torque") + tuple(
                     k for k in run.outputs if k.startswith("fairlead")):
-                g.create_dataset(f"plant/{k}", data=run.outputs[k])
-            g.create_dataset("measured_y", data=Y).attrs["columns"] = json.dumps(
-                list(lin.output_names))
-            g.create_dataset("inputs_u", data=U).attrs["columns"] = json.dumps(
+                dataset(g, f"plant/{k}", run.outputs[k], units=unit_of(k),
+                        description=f"the nonlinear plant's {k} (noise-free)")
+            dataset(g, "measured_y", Y, units=y_units,
+                    description="the measured outputs (sensor noise on) given to the observer"
+                    ).attrs["columns"] = json.dumps(list(lin.output_names))
+            dataset(g, "inputs_u", U, units=_column_units(lin.input_names),
+                    description="the inputs given to the observer").attrs["columns"] = json.dumps(
                 list(lin.input_names))
-            for k in ("y_hat", "z", "d", "alarm", "status"):
-                g.create_dataset(k, data=o[k])
-        h.create_dataset("runs/healthy/linear_model_y", data=y_lin + lin.y_op)
-
-
-def _figures(out, runs, thr, lin, y_lin, dt, k_settle, t_fault, cases):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    run = runs["healthy"][0]
-    t = run.time
-    labels = {"rotor_speed": ("rotor speed [rpm]", 30 / np.pi), "surge": ("surge [m]", 1.0),
-              "pitch": ("pitch [deg]", 180 / np.pi)}
-    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-    for k, name in enumerate(lin.output_names):
-        lab, sc = labels[name]
-        axes[k].plot(t, (run.outputs[name] - lin.y_op[k]) * sc, lw=0.8, label="nonlinear plant")
-        axes[k].plot(t, y_lin[:, k] * sc, lw=0.8, ls="--", label="wave-excited linear model")
-        axes[k].set_ylabel(f"variation of {lab}")
-        axes[k].grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("time [s]")
-    axes[0].set_title(f"Fig. 3: plant vs linear model, {lin.wind_speed_m_s:g} m/s, "
-                      "Hs 2.66 m, Tp 7.42 s", fontsize=9)
-    fig.tight_layout()
-    with atomic_path(out / "fig3_linear_vs_plant.png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-
-    n = len(cases)
-    fig, axes = plt.subplots(n, 1, figsize=(9, 2.2 * n + 1), sharex=True, squeeze=False)
-    for ax, c in zip(axes[:, 0], cases):
-        o = runs[f"case_{c['case']}"][3]
-        ax.semilogy(t, np.maximum(o["d"], 1e-3), lw=0.7, label="d (Mahalanobis distance)")
-        ax.axhline(thr, color="r", lw=1, label=f"threshold {thr:.2f}")
-        ax.axvline(t_fault, color="k", ls="--", lw=0.8)
-        det = c["detection_time_s"]
-        ax.set_title(f"load case {c['case']}: line {c['line']} {c['fault']}"
-                     + (f" ({c['theta_m']:g} m)" if c["theta_m"] else "")
-                     + (f", detected after {det:.1f} s" if det is not None else ", not detected"),
-                     fontsize=9)
-        ax.set_xlim(t_fault - 150, t[-1])
-        ax.grid(alpha=0.3, which="both")
-    axes[0, 0].legend(fontsize=7, loc="upper left")
-    axes[-1, 0].set_xlabel("time [s]")
-    fig.tight_layout()
-    with atomic_path(out / "fig4_detection.png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+            for k, un, what in _OBSERVER_DATASETS:
+                dataset(g, k, o[k], units=un or y_units, description=what)
+        dataset(h, "runs/healthy/linear_model_y", y_lin + lin.y_op, units=y_units,
+                description="the wave-excited linear model's outputs on the healthy run "
+                            "(absolute: operating point added), columns as measured_y")
 
 
 def _moordyn_text(s: dict) -> str:

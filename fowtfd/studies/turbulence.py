@@ -46,7 +46,7 @@ from ..errors import InputError
 from ..fd.cusum import (SECONDS_PER_YEAR, calibrate_cusum, cusum, excursion_maxima,
                         first_alarm)
 from ..identify import identification_for
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from ..linearize import linearize
 from ..models.hydro.database import database_for
 from ..models.mooring.faults import Fault, FaultKind
@@ -55,6 +55,7 @@ from ..models.simulate import Plant
 from ..models.steady import steady_state
 from ..observer import design_observer
 from ..observer.scheduled import design_scheduled_observer
+from ..plots.turbulence import turbulence_figure
 from ..runs.engine import Engine, PlantSpec, default_workers
 from ..runs.signals import SEA, calibration_residuals, drift_inputs, measured
 from ..runs.turbulent import design_new_observer, preview_error_std, turbulent_run
@@ -451,8 +452,10 @@ def _write(out, s, results, cus, k0):
             gr.attrs["fault"] = r["fault"]
             gr.attrs["wind_error_std_m_s"] = r["wind_error_std"]
             if r["fault"]:
-                gr.create_dataset("d2", data=r["d2"].astype(np.float32))
-                gr.create_dataset("cusum", data=r["g"].astype(np.float32))
+                dataset(gr, "d2", r["d2"].astype(np.float32), units="1",
+                        description="the squared Mahalanobis distance of the innovation")
+                dataset(gr, "cusum", r["g"].astype(np.float32), units="1",
+                        description="the CUSUM statistic g (nats)")
     fa = s["false_alarms"]
     so = s["scheduled_observer"]
     lines = [f"# fowtfd: fault detection in turbulence (class {s['turbulence_class']}, "
@@ -538,40 +541,4 @@ def _write(out, s, results, cus, k0):
         tmp.write_text("\n".join(lines))
     with atomic_path(out / "summary.json") as tmp:
         tmp.write_text(json.dumps(s, indent=2, default=float))
-    _figure(out / "turbulence_study.png", s, results, k0)
-
-
-def _figure(path, s, results, k0):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
-    thr = s["cusum"]["threshold"]
-    for r in results:
-        if r["spec"]["kind"] == "healthy":
-            axes[0].plot(np.arange(len(r["g"]))[k0:] * 0.1, r["g"][k0:], lw=0.4, color="0.5")
-    axes[0].axhline(thr, color="r", lw=1, label=f"threshold {thr:.1f} (1 per "
-                    f"{s['target_years']:g} y)")
-    axes[0].set_xlabel("time [s]")
-    axes[0].set_ylabel("CUSUM g [nats]")
-    axes[0].set_title("healthy runs", fontsize=9)
-    axes[0].legend(fontsize=7)
-    labels, med = [], {k: [] for k in ("cusum", "paper_rews", "paper_mean")}
-    for r in s["faults"]:
-        labels.append(f"{r['fault']} @ {r['wind_m_s']:g}")
-        for k in med:
-            c = r[k]
-            med[k].append(c["max_s"] if c["detected"] == r["runs"] else np.nan)
-    x = np.arange(len(labels))
-    for j, (k, lab) in enumerate((("cusum", "new (CUSUM)"), ("paper_rews", "paper, true REWS"),
-                                  ("paper_mean", "paper, mean wind"))):
-        axes[1].bar(x + (j - 1) * 0.27, med[k], 0.27, label=lab)
-    axes[1].set_xticks(x, labels, rotation=75, fontsize=6)
-    axes[1].set_ylabel("worst detection delay [s] (blank: missed in a run)")
-    axes[1].set_yscale("log")
-    axes[1].legend(fontsize=7)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
-
+    turbulence_figure(out / "turbulence_study.png", s, results, k0)

@@ -30,12 +30,13 @@ import numpy as np
 from .. import fd
 from ..config import Config, load_config
 from ..identify import identification_for
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from ..linearize import linearize
 from ..models.hydro.database import database_for
 from ..models.inflow.wind import run_wind
 from ..models.simulate import Plant
 from ..observer import design_observer
+from ..plots.turbulence_baseline import turbulence_baseline_figure
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured
 from .settings import CLASSES, TurbulenceBaselineSettings
 
@@ -123,6 +124,20 @@ def run_turbulence_baseline(config: Config | None = None, out_dir: str | Path = 
     return summary
 
 
+_SERIES = {"wind": ("m/s", "the rotor-effective wind speed (REWS) of the plant"),
+           "rotor_speed": ("rad/s", "the plant's rotor speed"),
+           "surge": ("m", "the plant's surge"), "pitch": ("rad", "the plant's pitch")}
+
+
+def _series_attrs(key: str) -> dict:
+    """``units`` and ``description`` of a run's series in results.h5."""
+    if key.startswith("d_"):
+        return {"units": "1", "description": "the Mahalanobis distance of the innovation after "
+                f"the settling time, observer wind from '{key[2:]}'"}
+    units, description = _SERIES[key]
+    return {"units": units, "description": description}
+
+
 def _write(out: Path, s: dict, series: dict, dt: float) -> None:
     import h5py
     with atomic_path(out / "results.h5") as tmp, h5py.File(tmp, "w") as h:
@@ -132,7 +147,7 @@ def _write(out: Path, s: dict, series: dict, dt: float) -> None:
             g = h.create_group(f"runs/{key}")
             g.attrs["dt_s"] = dt
             for k, v in d.items():
-                g.create_dataset(k, data=v)
+                dataset(g, k, v, **_series_attrs(k))
     rows = ["| wind [m/s] | turbulence | REWS std [m/s] | surge std [m] | pitch std [deg] | "
             "rotor speed std [rpm] | false alarms: true REWS | anemometer | anemometer, NTF | "
             "mean wind |",
@@ -161,40 +176,4 @@ Total time {s['seconds']:.1f} s.
         tmp.write_text(text)
     with atomic_path(out / "summary.json") as tmp:
         tmp.write_text(json.dumps(s, indent=2))
-    _figure(out / "turbulence_baseline.png", s)
-
-
-def _figure(path: Path, s: dict) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    runs = s["runs"]
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    labels = [f"{r['wind_speed_m_s']:g}/{r['turbulence']}" for r in runs]
-    x = np.arange(len(runs))
-    for j, src in enumerate(WIND_SOURCES):
-        axes[0].bar(x + (j - 1.5) * 0.2, [100 * r["false_alarms"][src]["fraction"] for r in runs],
-                    0.2, label={"rews": "true REWS", "anemometer": "nacelle anemometer",
-                                "anemometer-ntf": "anemometer / NTF", "mean": "mean wind"}[src])
-    axes[0].axhline(100 * s["far"], color="k", lw=0.8, ls="--", label="design rate")
-    axes[0].set_ylabel("healthy samples above the threshold [%]")
-    for j, (k, sc, lab) in enumerate((("surge", 1.0, "surge [m]"),
-                                      ("pitch", 180 / math.pi, "pitch [deg]"),
-                                      ("rotor_speed", 30 / math.pi, "rotor speed [rpm]"))):
-        axes[1].bar(x + (j - 1) * 0.27, [r["std"][k] * sc for r in runs], 0.27, label=lab)
-    axes[1].set_ylabel("standard deviation")
-    axes[1].set_yscale("log")
-    axes[0].set_ylim(0, 125)
-    for ax in axes:
-        ax.set_xticks(x, labels, rotation=60, fontsize=7)
-        ax.set_xlabel("mean wind [m/s] / IEC class")
-        ax.legend(fontsize=7, loc="upper center", ncol=3)
-        ax.grid(alpha=0.3, axis="y")
-    axes[1].set_ylim(top=100)
-    axes[0].set_title("the paper's detector (calibrated in constant wind)", fontsize=9)
-    axes[1].set_title("platform and rotor response", fontsize=9)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+    turbulence_baseline_figure(out / "turbulence_baseline.png", s, WIND_SOURCES)
