@@ -18,13 +18,15 @@ def __getattr__(name):
     """Lazy top-level API: ``fowtfd.linear_model(config, wind_speed)`` (the wave-excited linear
     model, :func:`fowtfd.linearize.linearize`), ``fowtfd.sweep(config, wind_speeds)``,
     ``fowtfd.load_config(path)``.  (``fowtfd.linearize`` is the subpackage.)"""
+    # lazy: start-up time; ``import fowtfd`` (and every ``import fowtfd.x``, which runs this
+    # file first) stays cheap: the linearize layer pulls in casadi, scipy and the models
     if name == "linear_model":
-        from .linearize import linearize
+        from .linearize import linearize  # lazy: start-up time (see above)
         return linearize
     if name == "sweep":
-        from .linearize import sweep
+        from .linearize import sweep  # lazy: start-up time (see above)
         return sweep
     if name == "load_config":
-        from .config import load_config
+        from .config import load_config  # lazy: start-up time (see above)
         return load_config
     raise AttributeError(f"module 'fowtfd' has no attribute {name!r}")

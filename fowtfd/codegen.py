@@ -10,8 +10,10 @@ library behind.
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -19,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
+import numpy as np
 
 from .errors import FowtfdError
 
@@ -50,7 +53,6 @@ def generate_c(functions: list[ca.Function], name: str, directory: Path) -> Path
 def c_table(name: str, values, *, float32: bool = False, per_line: int = 4) -> str:
     """A flat ``static const`` C array of ``values`` in hexadecimal floating literals (the
     numbers are the Python ones bit for bit; rounded once to float for ``float32``)."""
-    import numpy as np
     flat = np.asarray(values, np.float32 if float32 else np.float64).ravel()
     if not np.all(np.isfinite(flat)):
         raise FowtfdError(f"table {name} has non-finite entries")
@@ -134,8 +136,6 @@ class DirectCall:
     with a few thousand inputs).  Inputs and outputs are dense, column-major (CasADi's layout)."""
 
     def __init__(self, compiled: CompiledFunction, f: ca.Function):
-        import ctypes
-        import numpy as np
         self._np, self._ct = np, ctypes
         self.lib = ctypes.CDLL(str(compiled.library))
         self.fn = getattr(self.lib, f.name())
@@ -178,7 +178,6 @@ def embedded_source(f: ca.Function, *, prefix: str, real: str = "double") -> str
     exported wrapper API; helper symbols prefixed ``prefix``; unused parameters marked so the
     strict flags (``-Wall -Wextra -Werror -pedantic``) hold.  No heap: CasADi's generated code
     allocates nothing, its rootfinders included."""
-    import re
     with tempfile.TemporaryDirectory() as tmp:
         cg = ca.CodeGenerator("embedded.c", {"with_header": False, "casadi_real": real,
                                              "casadi_int": "long"})

@@ -14,6 +14,10 @@ import os
 from pathlib import Path
 from typing import Iterator
 
+import casadi
+
+from .version import __version__
+
 __all__ = ["atomic_path", "provenance"]
 
 
@@ -41,10 +45,6 @@ def _now() -> datetime.datetime:
 
 def provenance(config=None) -> dict:
     """HDF5 attributes naming what produced a file: versions, time, and the configuration."""
-    import casadi
-
-    from .version import __version__
-
     attrs = {"fowtfd_version": __version__, "casadi_version": casadi.__version__,
              "created_utc": _now().isoformat()}
     if config is not None:

@@ -29,6 +29,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.stats import chi2
 
 from ..errors import InputError
 from ..observer import DetectorParams
@@ -93,7 +94,6 @@ def threshold(stats: ResidualStats, far: float, method: str = "chebyshev") -> fl
     if method == "chebyshev":
         return stats.d_mean + chebyshev_alpha(far) * stats.d_std
     if method == "chi2":
-        from scipy.stats import chi2
         return float(math.sqrt(chi2.ppf(1 - far, len(stats.z_mean))))
     raise InputError("threshold method", method, "'chebyshev' or 'chi2'")
 

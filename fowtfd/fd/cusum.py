@@ -41,6 +41,7 @@ import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from scipy.stats import chi2
 
 from ..errors import InputError
 
@@ -123,7 +124,6 @@ def calibrate_cusum(healthy_d2: list, dt: float, p: int, *, variance_ratio: floa
     h = u + beta * math.log(max(rate_u * target_mtbfa_s, 1.0))
     # the exponential MLE's sampling law, 2 n beta_hat / beta ~ chi-square(2 n): beta's and so
     # h's 90 % interval (the tail's start u and the rate above it taken as known)
-    from scipy.stats import chi2
     nt = len(tail)
     b_lo, b_hi = (2 * nt * beta / chi2.ppf(q, 2 * nt) for q in (0.95, 0.05))
     ln = math.log(max(rate_u * target_mtbfa_s, 1.0))

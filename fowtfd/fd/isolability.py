@@ -51,10 +51,16 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
+import scipy.linalg
 
 from ..config import Config, load_config
 from ..errors import InputError
-from ..models.fowt import DOFS
+from ..identify import identification_for
+from ..linearize import linearize
+from ..models.fowt import DOFS, fowt_model
+from ..models.hydro.database import database_for
+from ..models.steady import steady_state
+from ..observer import design_observer
 from ..linearize.noise import ObserverTuning
 
 __all__ = ["SENSOR_SETS", "HYPOTHESES", "FaultModel", "fault_model", "innovation_responses",
@@ -173,13 +179,6 @@ class FaultModel:
 def fault_model(config: Config | None = None, wind_speed: float = 16.0, *,
                 sensors: str = "platform6", ident=None, db=None) -> FaultModel:
     """Linearize at ``wind_speed`` with the outputs of ``sensors`` and build the fault inputs."""
-    from ..identify import identification_for
-    from ..linearize import linearize
-    from ..models.fowt import fowt_model
-    from ..models.hydro.database import database_for
-    from ..models.steady import steady_state
-    from ..observer import design_observer
-
     if sensors not in SENSOR_SETS:
         raise InputError("--sensors", sensors, f"one of {', '.join(SENSOR_SETS)}")
     config = config if config is not None else load_config()
@@ -224,7 +223,6 @@ def fault_model(config: Config | None = None, wind_speed: float = 16.0, *,
 
 
 def _innovation_covariance(obs, tuning: ObserverTuning) -> np.ndarray:
-    import scipy.linalg
     n, dt = obs.n, obs.dt
     R = np.diag(tuning.measurement_std(obs.output_names) ** 2)
     q = np.full(n, tuning.state_floor)

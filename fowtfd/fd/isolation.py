@@ -34,9 +34,12 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from . import calibrate as residual_stats
 from ..errors import InputError
+from ..models.fowt import DOFS
 from .isolability import (D_MIN, EPS_MODEL, HYPOTHESES, FaultModel, _whitener,
                           hypothesis_name, innovation_responses)
+from .isolability import pose_error_responses
 
 __all__ = ["Calibration", "IsolationResult", "calibrate", "isolate", "isolate_sequential",
            "model_calibration",
@@ -85,7 +88,6 @@ def calibrate(fm: FaultModel, residuals: list, *, window_s: float = 60.0,
     for every hypothesis' unit signature ``s`` over ``window_s``, the variance of ``s . z_w`` over
     the healthy windows ``z_w`` (whitened, every ``stride_s``) is ``gamma_h`` (1 if the residual
     were white); ``gamma`` is the largest (conservative)."""
-    from . import calibrate as residual_stats
     st = residual_stats(residuals)
     W = _whitener(st.sigma)
     n = int(round(window_s / fm.dt))
@@ -440,8 +442,6 @@ def _pose_track(fm: FaultModel, Y, x_hat, k0: int, k_end: int, g: np.ndarray) ->
     """The platform's pose over ``[k0, k_end)`` (L, 6) under a hypothesis with input ``g``: the
     measured DOFs from ``Y``; the others from the observer's estimate plus the part of the
     fault's motion it misses (:func:`~.isolability.pose_error_responses`)."""
-    from ..models.fowt import DOFS
-    from .isolability import pose_error_responses
     L = k_end - k0
     P = np.asarray(x_hat, float)[k0:k_end, 7:13] + fm.lin.x_op[7:13]
     P = P + pose_error_responses(fm, L) @ g

@@ -24,6 +24,7 @@ docs/identify_compact.md).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 from dataclasses import dataclass
@@ -32,10 +33,11 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..codegen import cache_dir
 from ..errors import ConfigError
 from ..io import atomic_path, provenance
 from .compact import fit_excitation_compact, fit_radiation_compact
-from .excitation import ExcitationModel, fit_excitation
+from .excitation import ExcitationModel, fit_excitation, impulse_response
 from .radiation import RadiationModel, fit_radiation, retardation_frf
 
 __all__ = ["Identification", "identify", "fit_radiation", "fit_excitation", "RadiationModel",
@@ -99,9 +101,9 @@ class Identification:
         return path
 
     def plot(self, db, path: str | Path) -> Path:
-        import matplotlib
+        import matplotlib  # lazy: start-up time (matplotlib takes about 0.3 s to import)
         matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        import matplotlib.pyplot as plt  # lazy: start-up time (matplotlib takes about 0.3 s to import)
 
         K = retardation_frf(db)
         H = self.radiation.frequency_response(db.omega)
@@ -128,7 +130,6 @@ class Identification:
             last[1].plot(db.omega, np.degrees(np.angle(He[:, d])), "-", color=c)
         last[0].set_title(f"excitation, delay {self.excitation.delay_s:.1f} s", fontsize=9)
         last[0].legend(fontsize=7)
-        from .excitation import impulse_response
         t, x = impulse_response(db.omega, db.excitation[:, [0, 2, 4]])
         for k, c in enumerate(("C0", "C1", "C2")):
             sc = np.abs(x[:, k]).max()
@@ -198,7 +199,6 @@ def load_identification(path: str | Path, db=None) -> Identification:
 
 
 def _code_hash() -> str:
-    import hashlib
     h = hashlib.sha256()
     for name in sorted(Path(__file__).parent.glob("*.py")):
         h.update(name.read_bytes())
@@ -208,7 +208,6 @@ def _code_hash() -> str:
 def cache_path(db, method: str | None = None) -> Path:
     """Where :func:`identification_for` caches the identification of ``db`` by ``method``
     (``None``: the one the database asks for)."""
-    from ..codegen import cache_dir
     method = method or db.metadata.get("identification", "default")
     tag = "" if method == "default" else f"_{method}"
     return cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}{tag}.h5"

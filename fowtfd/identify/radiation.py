@@ -34,6 +34,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg as sl
+from scipy.linalg import expm
+from scipy.optimize import minimize
 
 from ..errors import FowtfdError, InputError
 from .vectfit import RationalModel, enforce_passivity, passivity_grid, r2_complex, vector_fit
@@ -118,7 +121,6 @@ class RadiationModel:
                          for w in omega])
 
     def impulse_response(self, t: np.ndarray) -> np.ndarray:
-        from scipy.linalg import expm
         return np.array([self.C @ expm(self.A * tk) @ self.B for tk in t])
 
 
@@ -222,7 +224,6 @@ def _balanced_truncation(A, B, C):
     """Square-root balanced realization (A stable): Gramian factors ``Lc``, ``Lo`` and the SVD
     ``U s Vt`` of ``Lo^T Lc`` (``s`` the Hankel singular values); :func:`truncation` gives the
     order-k projection."""
-    import scipy.linalg as sl
     Lc = gramian_factor(sl.solve_continuous_lyapunov(A, -B @ B.T))
     Lo = gramian_factor(sl.solve_continuous_lyapunov(A.T, -C.T @ C))
     U, s, Vt = np.linalg.svd(Lo.T @ Lc)
@@ -244,7 +245,6 @@ def _enforce_passivity_mimo(A, B, C, omega, max_iter: int = 20, data=None,
     ``v``, the linear constraint ``v^H (H + H^H)/2 v >= 0`` is added (and ``C A^-1 B = 0``, so
     that ``K(0) = 0`` stays exact), and ``C`` moves least in the fit's own norm,
     ``sum_w ||dC X(w)||^2`` (``X = (jwI - A)^-1 B``), under all constraints so far (SLSQP)."""
-    from scipy.optimize import minimize
     k, m = B.shape
     p = C.shape[0]
     X = [np.linalg.solve(1j * w * np.eye(k) - A, B) for w in omega]

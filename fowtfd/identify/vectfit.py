@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import minimize
 
 __all__ = ["RationalModel", "vector_fit", "vector_fit_common", "enforce_passivity", "passivity_grid",
            "r2_complex"]
@@ -198,8 +199,6 @@ def _residue_ls(Phi, h, w, dc_row=None, passive_rows=None):
         N = q[:, 1:]                                   # basis of {c : dc_row . c = 0}
     z = _real_ls(Phi @ N, h, w)
     if passive_rows is not None and (passive_rows @ (N @ z)).min() < 0:
-        from scipy.optimize import minimize
-
         Mw = Phi @ N * w[:, None]
         Ar, br = np.vstack([Mw.real, Mw.imag]), np.concatenate([(h * w).real, (h * w).imag])
         G = passive_rows @ N

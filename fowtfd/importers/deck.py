@@ -16,6 +16,7 @@ Readers and their limits (measured on the IEA 15 MW / VolturnUS-S deck, OpenFAST
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from ..errors import InputError
@@ -93,7 +94,7 @@ def resolve(owner: DeckFile, key: str, value) -> Path:
 
 def read_fast(path: Path, role: str) -> DeckFile:
     """An OpenFAST input file via ``weio``; any failure becomes an InputError naming the file."""
-    from weio.fast_input_file import FASTInputFile
+    from weio.fast_input_file import FASTInputFile  # lazy: optional dependency (weio, extra "openfast")
 
     path = Path(path)
     if not path.exists():
@@ -110,7 +111,6 @@ def read_fast(path: Path, role: str) -> DeckFile:
 def _where_count(path: Path, msg: str) -> str:
     """``file:line KEY`` of the count a short table announces (weio says "... lines instead of
     N"), else the file's name."""
-    import re
     m = re.search(r"instead of (\d+)", msg)
     if m:
         for n, raw in enumerate(path.read_text(errors="replace").splitlines(), 1):
@@ -130,7 +130,7 @@ def is_number(tok: str) -> bool:
 
 
 def read_discon(path: Path) -> DeckFile:
-    from weio.rosco_discon_file import ROSCODISCONFile
+    from weio.rosco_discon_file import ROSCODISCONFile  # lazy: optional dependency (weio, extra "openfast")
 
     path = Path(path)
     if not path.exists():

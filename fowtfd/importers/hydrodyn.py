@@ -6,7 +6,11 @@ annotated TOML writer (``t.set(section, key, value, source)``)."""
 
 from __future__ import annotations
 
-from ..errors import InputError
+import dataclasses
+
+from ..errors import ConfigError, InputError
+from ..models.hydro.qtf import read_wamit_mean_drift
+from ..models.hydro.wamit import read_wamit
 from .deck import DeckFile, line_of, read_fast, read_matrix, resolve
 
 __all__ = ["hydrodyn"]
@@ -16,11 +20,6 @@ def hydrodyn(main: DeckFile, g: float, rho_w: float, depth: float, t, files: dic
              warnings: list):
     """HydroDyn: the WAMIT database, the mean-drift coefficients of Newman's slow drift when
     second-order forces are on, the additional loads: ``(hd, database, drift or None)``."""
-    import dataclasses
-
-    from ..errors import ConfigError
-    from ..models.hydro.wamit import read_wamit
-
     hd = read_fast(main.file("HydroFile"), "HydroDyn")
     files["HydroDyn"] = str(hd.path)
     hdn, p = hd.path.name, "platform"
@@ -78,7 +77,6 @@ def hydrodyn(main: DeckFile, g: float, rho_w: float, depth: float, t, files: dic
     files["WAMIT"] = str(base) + ".1/.3/.hst"
     drift = None
     if drift_src is not None:
-        from ..models.hydro.qtf import read_wamit_mean_drift
         qtf = resolve(hd, "PotFile", str(hd["PotFile"]).strip('"') + ".12d")
         drift = (read_wamit_mean_drift(qtf, rho=rho_h, g=g, ulen=ulen, heading_deg=heading),
                  f"{qtf} diagonal, heading {heading} deg")

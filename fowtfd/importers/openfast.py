@@ -44,7 +44,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..config import load_config
 from ..errors import InputError
+from ..identify import identification_for
+from ..models.rotor import BEMSettings, compute_tables, save_tables
+from ..models.rotor.blade import Blade
+from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR, aero_interpolants
 from .deck import DeckFile, read_fast, resolve
 from .hydrodyn import hydrodyn
 from .map_file import read_map
@@ -121,8 +126,6 @@ def _polar(path: Path, warnings: list) -> np.ndarray:
 def aerodyn_blade(ad_blade: DeckFile, polars: list[np.ndarray], hub_radius_m: float,
                   n_blades: int, cone_rad: float, tilt_rad: float, af_names: list[str]):
     """A :class:`fowtfd.models.rotor.blade.Blade` from AeroDyn's blade table and polars."""
-    from ..models.rotor.blade import Blade
-
     n = int(ad_blade.number("NumBlNds"))
     tab = np.asarray(ad_blade["BldAeroNodes"], float)
     if tab.ndim != 2 or tab.shape[0] != n or tab.shape[1] < 7:
@@ -200,8 +203,6 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
     tower files; AeroDyn15), :func:`_platform` (ElastoDyn platform and nacelle),
     :func:`.hydrodyn.hydrodyn` (HydroDyn and its WAMIT files), :func:`.mooring.mooring`
     (MoorDyn or MAP++), :func:`.rosco.controller` (ServoDyn + ROSCO), then the rotor table and the files."""
-    from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR
-
     fst, out = Path(fst).resolve(), Path(out)
     if out.exists() and any(out.iterdir()) and not force:
         raise InputError("--out", str(out), "a new or empty folder", "add --force to replace it")
@@ -234,7 +235,6 @@ def import_openfast(fst: str | Path, out: str | Path, *, force: bool = False,
                           pitch_grid, dc, tsr_opt, t, say)
     ident = None
     if identify:
-        from ..identify import identification_for
         say("[import] identifying the radiation and excitation models (minutes; cached by the "
             "database's fingerprint)")
         ident = identification_for(db)
@@ -430,14 +430,11 @@ def _rotor_table(rotor: _Rotor, tsr: np.ndarray, pitch_grid: np.ndarray, dc: Dec
                  tsr_opt, t: _Toml, say):
     """fowtfd's BEM table of the AeroDyn blade; with ROSCO's TSR tracking, the ``k omega^2``
     gain of the same steady state on that table."""
-    from ..models.rotor import BEMSettings, compute_tables
-
     say(f"[import] BEM rotor table over {len(rotor.blade.span_m)} AeroDyn nodes")
     tables = compute_tables(rotor.blade, tsr, pitch_grid,
                             BEMSettings(air_density_kg_m3=rotor.air_density_kg_m3), log=say,
                             source=rotor.aero_source)
     if tsr_opt is not None:
-        from ..models.rotor.tables import aero_interpolants
         fine = math.radians(dc.number("PC_FinePit", 0.0))
         cp_opt = float(aero_interpolants(tables)["cp"]([tsr_opt, fine]))
         R, rho = tables.rotor_radius_m, rotor.air_density_kg_m3
@@ -453,9 +450,6 @@ def _rotor_table(rotor: _Rotor, tsr: np.ndarray, pitch_grid: np.ndarray, dc: Dec
 def _write(out: Path, fst: Path, t: _Toml, summary: dict, tables, db, drift, ident,
            rotor: _Rotor) -> None:
     """Every file into a temporary folder beside ``out``, checked to load, renamed into place."""
-    from ..config import load_config
-    from ..models.rotor import save_tables
-
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:

@@ -25,7 +25,7 @@ def _yaml_tuning(discon: Path, warnings: list) -> dict:
         warnings.append(f"{discon.name}: no ROSCO tuning .yaml beside it; the pitch loop's "
                         "natural frequency and damping keep fowtfd's defaults")
         return {}
-    import yaml
+    import yaml  # lazy: optional dependency (pyyaml, extra "openfast")
     try:
         data = yaml.safe_load(cands[0].read_text()) or {}
     except yaml.YAMLError as exc:

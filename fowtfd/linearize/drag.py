@@ -46,9 +46,15 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+import scipy.linalg
 
 from ..config import Config
 from ..errors import ConvergenceError
+from ..models.fowt import DOFS, drag_strips
+from ..models.inflow.turbulence import iec_sigma, length_scale, rews_theory, rotor_points
+from ..models.inflow.wind import rotor_radius
+from ..models.kinematics import point_velocity, rotation_matrix
+from ..models.waves import jonswap
 from .names import WAVE_INPUT
 
 __all__ = ["DragTerm", "drag_terms", "gaussian_mean_jacobian", "equivalent_damping",
@@ -86,9 +92,6 @@ def gaussian_mean_jacobian(cov: np.ndarray) -> np.ndarray:
 
 def drag_terms(config: Config, pose) -> list[DragTerm]:
     """The configuration's quadratic drags at the operating ``pose`` (module docstring)."""
-    from ..models.fowt import DOFS, drag_strips
-    from ..models.kinematics import point_velocity, rotation_matrix
-
     terms = []
     Bq = np.array(config.platform.additional_quadratic_damping, float).reshape(-1, 6)
     for j in range(6):
@@ -142,7 +145,6 @@ def _grid(lam: np.ndarray, band: tuple[float, float], n_base: int = 1500) -> np.
 def _schur_response(A: np.ndarray, C: np.ndarray, b: np.ndarray, om: np.ndarray) -> np.ndarray:
     """``C (j omega I - A)^-1 b`` at every ``om`` through the complex Schur form ``A = Z T Z^*``:
     back substitution in ``(j omega I - T) y = Z^* b``, vectorised over the frequencies."""
-    import scipy.linalg
     T, Z = scipy.linalg.schur(A.astype(complex), output="complex")
     n, r = len(A), Z.conj().T @ b
     Y = np.zeros((n, len(om)), complex)
@@ -214,7 +216,6 @@ def fixed_point(A: np.ndarray, B_F: np.ndarray, rate_rows, inputs, terms, *,
 
 
 def _inputs(config: Config, lin, db, wind_speed: float) -> tuple[list, dict]:
-    from ..models.waves import jonswap
     lc = config.linearize
     band = (float(db.omega[0]), float(db.omega[-1]))
     hs, tp, gamma = lc.drag_sea_hs_m, lc.drag_sea_tp_s, lc.drag_sea_gamma
@@ -222,8 +223,6 @@ def _inputs(config: Config, lin, db, wind_speed: float) -> tuple[list, dict]:
     inputs = [(lin.B[:, j], lambda w: jonswap(w, hs, tp, gamma), band)]
     info = {"sea": {"hs_m": hs, "tp_s": tp, "gamma": gamma, "band_rad_s": list(band)}}
     if lc.drag_turbulence_class:
-        from ..models.inflow.turbulence import iec_sigma, length_scale, rews_theory, rotor_points
-        from ..models.inflow.wind import rotor_radius
         inf, zh = config.inflow, config.rotor.hub_height_m
         y, z, wts = rotor_points(rotor_radius(config), zh, inf.rings, inf.points_per_ring)
         lam1 = inf.lambda_1_m or length_scale(zh)
@@ -260,7 +259,6 @@ def stochastic_damping(config: Config, wind_speed: float, B_F13: np.ndarray, pos
             f"linearize.drag_linearization = 'stochastic': no fixed point in "
             f"{lc.drag_max_iterations} iterations at {wind_speed} m/s (last relative changes "
             f"{[round(h, 5) for h in fp.history[-3:]]}); raise linearize.drag_max_iterations")
-    from ..models.fowt import DOFS
     rate_sigma = dict(zip(DOFS, np.sqrt(np.diag(fp.rate_cov)).tolist()))
     return fp.damping, {"method": "stochastic", "terms": len(terms), **info,
                         "iterations": fp.iterations, "relative_change": fp.history,

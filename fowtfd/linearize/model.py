@@ -40,13 +40,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import casadi as ca
+import h5py
 import numpy as np
+import scipy.io
+import scipy.linalg
 
 from ..config import Config, load_config
 from ..errors import InputError
+from ..identify import identification_for, load_identification
 from ..io import atomic_path, provenance
 from ..models.fowt import DOFS, FowtModel, fowt_model
+from ..models.hydro.database import database_for
 from ..models.hydro.qtf import drift_dofs, drift_input_names, load_mean_drift
+from ..models.mooring.faults import fault_parameters
 from ..models.steady import steady_state
 from .drag import stochastic_damping
 from .names import PAPER_OUTPUTS, WAVE_INPUT
@@ -84,7 +90,7 @@ class LinearModel:
 
     def to_statespace(self):
         """A python-control ``StateSpace`` with the signal names."""
-        import control
+        import control  # lazy: start-up time (python-control takes about a second to import)
         return control.ss(self.A, self.B, self.C, self.D, states=list(self.state_names),
                           inputs=list(self.input_names), outputs=list(self.output_names),
                           name=f"fowtfd_{self.wind_speed_m_s:g}mps")
@@ -92,7 +98,6 @@ class LinearModel:
     def discretize(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """Zero-order-hold ``(A_d, B_d)`` at sample time ``dt`` (matrix exponential of the
         augmented ``[[A, B], [0, 0]]``): exact for inputs held over each sample."""
-        import scipy.linalg
         n, m = self.B.shape
         M = np.zeros((n + m, n + m))
         M[:n, :n], M[:n, n:] = self.A, self.B
@@ -139,7 +144,6 @@ class LinearModel:
 
     # ---------------------------------------------------------------- files
     def to_hdf5(self, path: str | Path) -> Path:
-        import h5py
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
             for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op"):
                 h.create_dataset(k, data=getattr(self, k))
@@ -161,7 +165,6 @@ class LinearModel:
 
     @classmethod
     def from_hdf5(cls, path: str | Path) -> "LinearModel":
-        import h5py
         with h5py.File(path, "r") as h:
             arr = {k: h[k][()] for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op")}
             for k in ("noise_input", "noise_floor_shape"):
@@ -178,7 +181,6 @@ class LinearModel:
 
     def to_mat(self, path: str | Path) -> Path:
         """MATLAB file with A, B, C, D, x_op, u_op, y_op and the names as cell arrays."""
-        import scipy.io
         data = {k: getattr(self, k) for k in ("A", "B", "C", "D", "x_op", "u_op", "y_op")}
         for k in ("state_names", "input_names", "output_names"):
             data[k] = np.array(getattr(self, k), dtype=object)
@@ -274,10 +276,6 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     drift (:func:`fowtfd.models.hydro.qtf.drift_dofs`), through the wave load's columns ``B_3``;
     the caller computes them from the preview
     (:func:`~fowtfd.models.hydro.qtf.slow_drift_inputs`)."""
-    from ..identify import identification_for, load_identification
-    from ..models.hydro.database import database_for
-    from ..models.mooring.faults import fault_parameters
-
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
     drag_mode = config.linearize.drag_linearization if drag_linearization is None \

@@ -36,6 +36,8 @@ import numpy as np
 import scipy.linalg as sl
 
 from ..errors import InputError
+from ..identify.radiation import _balanced_truncation, truncation
+from .noise import DEFAULT_TUNING
 
 __all__ = ["reduce_model", "process_noise_input", "observer_model"]
 
@@ -68,9 +70,6 @@ def _split(A: np.ndarray, margin: float):
 
 def reduce_model(lin, states: int, *, tuning=None, margin: float = 1e-9):
     """``lin`` balanced-truncated to ``states`` states (module docstring)."""
-    from ..identify.radiation import _balanced_truncation, truncation
-    from .noise import DEFAULT_TUNING
-
     tuning = tuning if tuning is not None else DEFAULT_TUNING
     n = lin.n_states
     if not (isinstance(states, int) and not isinstance(states, bool) and 1 <= states <= n):

@@ -22,12 +22,15 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import h5py
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..config import Config, load_config
 from ..errors import FowtfdError
+from ..identify import identification_for
 from ..io import atomic_path, provenance
+from ..models.hydro.database import database_for
 from .model import PAPER_OUTPUTS, LinearModel, dominant_groups, linearize
 
 __all__ = ["SweepResult", "sweep", "plot_campbell", "plot_bode"]
@@ -51,7 +54,6 @@ class SweepResult:
                 "failures": self.failures, "seconds": self.seconds}
 
     def to_hdf5(self, path: str | Path) -> Path:
-        import h5py
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
             h.create_dataset("wind_speed", data=self.wind_speeds).attrs["units"] = "m/s"
             g = h.create_group("modes")
@@ -88,9 +90,6 @@ def _tracked_vectors(model: LinearModel):
 def sweep(config: Config | None = None, wind_speeds=(), *, ident=None, db=None,
           closed_loop: bool = False, outputs=PAPER_OUTPUTS, progress: bool = False) -> SweepResult:
     """Linearize at each of ``wind_speeds`` and track the modes (module docstring)."""
-    from ..identify import identification_for
-    from ..models.hydro.database import database_for
-
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
     db = db if db is not None else database_for(config)

@@ -59,7 +59,9 @@ import numpy as np
 from ..config import Config
 from .hydro.database import HydroDatabase, database_for
 from .kinematics import angular_velocity, point_velocity, rotation_matrix
-from .mooring.system import line_set, mooring_loads
+from .mooring import MooringSystem
+from .mooring.catenary import catenary_function
+from .mooring.system import _line_geometry, line_set, mooring_loads
 from .platform import MassBudget, additional_loads, buoyancy_load, gravity_load, mass_budget
 from .rotor.aero import aero_loads, hub_relative_wind
 from .rotor.controller import controller_ode, optional_states
@@ -156,9 +158,6 @@ def mooring_with_stiffness(lines) -> ca.Function:
     catenary's 2x2 Jacobian of ``(H, V)`` with respect to its spans (implicit function theorem,
     CasADi) times the geometry's derivatives (SX).  1.5x cheaper than differentiating the whole
     MX graph in six directions, and equal to it to rounding (``tests/test_fowt.py``)."""
-    from .mooring.catenary import catenary_function
-    from .mooring.system import _line_geometry
-
     n = lines.n_lines
     cat = catenary_function()
     xz, rest = ca.MX.sym("xz", 2), ca.MX.sym("rest", 7)
@@ -336,7 +335,6 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
 
 
 def _neutral_mooring_vertical(config: Config) -> float:
-    from .mooring import MooringSystem
     return -float(MooringSystem(config).evaluate().force_6dof[2])
 
 

@@ -35,9 +35,11 @@ import numpy as np
 
 from ..config import Config
 from ..errors import InputError
+from .hydro.database import database_for
 from .kinematics import rotation_matrix
+from .mooring import MooringSystem
 from .rotor.blade import data_dir, read_st
-from .rotor.drivetrain import drivetrain
+from .rotor.drivetrain import drivetrain, mass_distribution
 
 __all__ = ["MassItem", "MassBudget", "mass_budget", "gravity_load", "buoyancy_load",
            "gravity_stiffness",
@@ -114,7 +116,6 @@ def _solid_cylinder(m, R, L):
 def _tower(config: Config) -> MassItem:
     p = config.platform
     if p.tower_mass_file:
-        from .rotor.drivetrain import mass_distribution
         z_land, m_land = mass_distribution(p.tower_mass_file, "tower")
     else:
         st = read_st(data_dir() / "DTU_10MW_RWT_Tower_st.dat")
@@ -135,7 +136,6 @@ def mass_budget(config: Config, mooring_vertical_force_N: float | None = None) -
     """The budget of the module docstring; the ballast closes the vertical balance."""
     p, rot, env = config.platform, config.rotor, config.environment
     if mooring_vertical_force_N is None:
-        from .mooring import MooringSystem
         mooring_vertical_force_N = -float(MooringSystem(config).evaluate().force_6dof[2])
     dt = drivetrain(config)
     hub = np.array(rot.hub_position_body_m())
@@ -324,9 +324,6 @@ def natural_periods_with_added_mass(M_rb: np.ndarray, K: np.ndarray, db, n_iter:
 
 def platform_report(config: Config, db=None) -> dict:
     """Mass budget, restoring stiffness (buoyancy, gravity, mooring) and natural periods."""
-    from .hydro.database import database_for
-    from .mooring import MooringSystem
-
     db = db if db is not None else database_for(config)
     moor = MooringSystem(config).evaluate()
     budget = mass_budget(config, -float(moor.force_6dof[2]))

@@ -43,6 +43,9 @@ import numpy as np
 
 from ..config import SensorsConfig
 from ..errors import InputError
+from .inflow.wind import rotor_radius
+from .simulate import wave_ramp
+from .waves import elevation_at
 
 __all__ = ["Measurements", "measure", "CHANNELS", "noiseless", "axial_induction"]
 
@@ -87,7 +90,6 @@ def axial_induction(config, thrust_N, wind_m_s):
     """Momentum-theory axial induction ``a = (1 - sqrt(1 - C_T)) / 2`` of a thrust at a wind
     speed, ``C_T = T / (rho/2 pi R^2 U^2)`` capped at 0.96 (the nacelle anemometer's bias, and the
     steady nacelle transfer function that removes it)."""
-    from .inflow.wind import rotor_radius
     rho, R = config.rotor.air_density_kg_m3, rotor_radius(config)
     u = np.maximum(wind_m_s, 0.5)
     ct = np.clip(np.asarray(thrust_N) / (0.5 * rho * math.pi * R**2 * u**2), 0.0, 0.96)
@@ -115,8 +117,6 @@ def _preview(run, s: SensorsConfig, horizon_s: float, rng) -> np.ndarray:
         return eta
     g = math.exp(-horizon_s / s.wave_preview_coherence_s)
     other = dataclasses.replace(run.waves, phase=rng.uniform(0, 2 * np.pi, len(run.waves.phase)))
-    from .simulate import wave_ramp
-    from .waves import elevation_at
     nu = elevation_at(other, t) * wave_ramp(t, run.config.plant.wave_ramp_s)
     return g * eta + math.sqrt(1 - g * g) * nu
 

@@ -59,15 +59,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import casadi as ca
+import h5py
 import numpy as np
 
 from ..codegen import compile_function
 from ..config import Config
 from ..errors import InputError
+from ..identify.radiation import retardation_kernel
 from ..io import atomic_path, provenance
 from .fowt import FowtModel, fowt_model, unit_of
 from .inflow.turbulence import WindField
 from .hydro.database import HydroDatabase, database_for
+from .hydro.qtf import load_mean_drift, slow_drift_record
 from .mooring.faults import Fault
 from .mooring.faults import fault_parameters
 from .steady import steady_state
@@ -97,7 +100,6 @@ def retardation_taps(db: HydroDatabase, dt: float, memory_s: float) -> np.ndarra
     true yaw damping at the 343 s yaw period (~1e3), enough to destabilise the slow modes.  With the
     window the low-frequency errors are below 2e4 (surge ~1e2 N s/m, pitch ~1e3 N m s/rad) while
     the damping in the wave band is kept within 1 % (``tests/test_simulate.py``)."""
-    from ..identify.radiation import retardation_kernel
     n = int(round(memory_s / dt))
     t = np.arange(n + 1) * dt
     K = retardation_kernel(db, t)
@@ -292,7 +294,6 @@ class Plant:
             ramp = wave_ramp(np.arange(n_fine) * dt / (2 * ns), self.config.plant.wave_ramp_s)
             eta_fine, F_fine = eta_fine[:n_fine] * ramp, F_fine[:n_fine] * ramp[:, None]
             if self.config.plant.second_order == "newman":      # slow drift ~ amplitude^2
-                from .hydro.qtf import load_mean_drift, slow_drift_record
                 drift = slow_drift_record(waves, load_mean_drift(self.config.plant.mean_drift_file),
                                           dt / (2 * ns))
                 F_fine = F_fine + drift[:n_fine] * (ramp**2)[:, None]
@@ -378,7 +379,6 @@ class SimulationResult:
         return elevation_at(self.waves, t) * wave_ramp(t, self.config.plant.wave_ramp_s)
 
     def to_hdf5(self, path: str | Path) -> Path:
-        import h5py
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as h:
             h.create_dataset("time", data=self.time).attrs["units"] = "s"
             g = h.create_group("outputs")

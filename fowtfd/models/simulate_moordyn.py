@@ -26,6 +26,7 @@ import numpy as np
 from ..codegen import DirectCall, compile_function
 from ..config import Config
 from ..errors import FowtfdError
+from ..io import atomic_path
 from .mooring.faults import FaultKind
 from .mooring.moordyn import ANCHOR_FAULT_MODES, MoorDynMooring, _require, _stdout_to_stderr
 from .simulate import Plant
@@ -137,10 +138,9 @@ class MoorDynPlant(Plant):
 def plot_line_shapes(res, path):
     """Line shapes (horizontal distance from the anchor against height) at the first saved time,
     just before the first fault and at the end (PNG)."""
-    import matplotlib
+    import matplotlib  # lazy: start-up time (matplotlib takes about 0.3 s to import)
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from ..io import atomic_path
+    import matplotlib.pyplot as plt  # lazy: start-up time (matplotlib takes about 0.3 s to import)
 
     t, nodes = res.extra["line_time"], res.extra["line_nodes"]
     picks = [0]

@@ -62,13 +62,24 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
 import scipy.linalg
 from scipy.integrate import quad
+from scipy.stats import chi2
 
+from ..codegen import DirectCall, compile_function
 from ..errors import FowtfdError, InputError
+from ..identify import identification_for
+from ..linearize import linearize
 from ..linearize.names import WAVE_INPUT
 from ..linearize.noise import DEFAULT_TUNING, ObserverTuning
+from ..models.fowt import fowt_model
+from ..models.hydro.database import database_for
+from ..models.inflow.turbulence import TurbulenceSpec, length_scale, rews_theory, rotor_points
+from ..models.inflow.wind import rotor_radius
+from ..models.mooring.faults import fault_parameters
+from .reduce_scheduled import N_KEPT, common_basis
 
 __all__ = ["WindModel", "rews_wind_model", "ScheduledObserver", "design_scheduled_observer",
            "DEFAULT_WINDS"]
@@ -91,9 +102,6 @@ class WindModel:
 def rews_wind_model(config, wind: float, turbulence_class: str = "B") -> WindModel:
     """Variance and correlation time of the REWS under IEC NTM ``turbulence_class`` at ``wind``,
     from the Kaimal spectrum and IEC coherence over the disc's quadrature points."""
-    from ..models.inflow.turbulence import (TurbulenceSpec, length_scale, rews_theory,
-                                            rotor_points)
-    from ..models.inflow.wind import rotor_radius
     inf = config.inflow
     sigma = TurbulenceSpec(turbulence_class=turbulence_class).sigma(wind)
     lam = inf.lambda_1_m or length_scale(config.rotor.hub_height_m)
@@ -281,9 +289,6 @@ def _augment(lin, wm: WindModel, dt: float):
 def structural_casadi(config, db, a_inf_correction):
     """``f(x_s (13), [pitch, wind, torque], d (12: wave load, radiation load)) -> x_s'``: the
     healthy open-loop model of :mod:`fowtfd.models.fowt`, its implicit catenary included."""
-    import casadi as ca
-    from ..models.fowt import fowt_model
-    from ..models.mooring.faults import fault_parameters
     model = fowt_model(config, db=db, added_mass_inf_correction=a_inf_correction)
     xs, u, d = ca.MX.sym("x", model.nx), ca.MX.sym("u", 3), ca.MX.sym("d", 12)
     p = ca.DM(fault_parameters((), config.mooring.n_lines))
@@ -293,7 +298,6 @@ def structural_casadi(config, db, a_inf_correction):
 def structural_dynamics(config, db, a_inf_correction):
     """:func:`structural_casadi` generated as C, compiled once (:mod:`fowtfd.codegen`) and
     called directly (a few microseconds per step): ``f(x, u, d) -> x'`` on numpy arrays."""
-    from ..codegen import DirectCall, compile_function
     f = structural_casadi(config, db, a_inf_correction)
     call = DirectCall(compile_function(f, name=f.name()), f)
     return lambda *args: call(*args)[0].ravel()
@@ -350,16 +354,12 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     ``n`` states on one basis for the whole grid, the structural and wind states kept and the
     hydrodynamic ones balanced-truncated (:mod:`.reduce_scheduled`): 32 fits a microcontroller
     with 256 kB of flash over the study's 18 points (``docs/embedded.md``)."""
-    from ..identify import identification_for
-    from ..linearize import linearize
-    from ..models.hydro.database import database_for
     near_rated_scale = accel_scale if near_rated_scale is None else near_rated_scale
     winds = np.asarray(sorted(float(w) for w in winds))
     if len(winds) < 2 or np.any(np.diff(winds) <= 0):
         raise InputError("scheduling winds", winds.tolist(), "at least two increasing speeds")
     if not 0 < schedule_filter_s <= 600:
         raise InputError("schedule_filter_s", schedule_filter_s, "(0, 600] s")
-    from .reduce_scheduled import N_KEPT
     if not (isinstance(states, int) and not isinstance(states, bool)
             and (states == 0 or N_KEPT < states <= 10000)):
         raise InputError("scheduled observer states", states,
@@ -403,7 +403,6 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     full_n = points[0]["Ad"].shape[0]
     basis = None
     if states and states < full_n:
-        from .reduce_scheduled import common_basis
         basis = common_basis(points, states, lin.blocks, [_kalman(pt, v)[0] for pt, v in
                                                           zip(points, winds)])
     elif states and states != full_n:
@@ -429,7 +428,6 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
         # beyond a residual the healthy model gives once in 1e12 samples, the plant is no longer
         # the healthy model (a fault, after its alarm): the nonlinear term is left out so that
         # the estimate stays that of the stable linear observer and never diverges
-        from scipy.stats import chi2
         hydro = {"rad_C": np.asarray(ident.radiation.C, float),
                  "exc_C": np.asarray(ident.excitation.C, float),
                  "exc_D": np.asarray(ident.excitation.D, float).ravel(),

@@ -18,7 +18,8 @@ def connect(scheduler: str | None = None, workers: int | None = None,
     (``cluster`` is then to be closed by the caller; ``None`` for an existing scheduler).
     ``workers_flag``: the option an error names for ``workers`` (``--jobs`` for the studies)."""
     try:        # lazy: start-up time (distributed takes about a second to import)
-        import dask
+        import dask  # lazy: start-up time (dask takes about a second to import)
+        # lazy: start-up time (distributed takes about a second to import)
         from distributed import Client, LocalCluster
     except ImportError:
         raise InputError(workers_flag if scheduler is None else "--scheduler",

@@ -31,6 +31,7 @@ with ``jobs > 1`` needs the ``if __name__ == "__main__":`` guard of ``multiproce
 
 from __future__ import annotations
 
+import os
 import uuid
 from collections import deque
 from dataclasses import dataclass, field
@@ -51,7 +52,6 @@ MIN_RUNS_FOR_CLUSTER = 16
 def default_workers(runs: int) -> int:
     """The studies' default ``--jobs``: 1 (this process) for fewer than
     :data:`MIN_RUNS_FOR_CLUSTER` runs, else one worker per core (at most one per run)."""
-    import os
     if runs < MIN_RUNS_FOR_CLUSTER:
         return 1
     return max(1, min(os.cpu_count() or 1, runs))

@@ -15,6 +15,10 @@ import numpy as np
 
 from ..config import Config
 from ..errors import InputError
+from ..models.hydro.qtf import slow_drift_inputs
+from ..models.rotor import operating_point
+from ..models.sensors import axial_induction, measure, noiseless
+from ..models.simulate import Plant
 
 __all__ = ["SEA", "WIND_SOURCES", "measured", "drift_inputs", "observe",
            "calibration_residuals", "calibration_residual"]
@@ -30,8 +34,6 @@ def _ntf(config, wind: float) -> float:
     """The steady nacelle transfer function's factor at ``wind``: ``1 - k a`` with ``a`` the
     momentum-theory induction of the operating point's thrust coefficient (what an operator's
     calibrated nacelle anemometer divides by)."""
-    from ..models.rotor import operating_point
-    from ..models.sensors import axial_induction
     a = float(axial_induction(config, operating_point(config, wind).thrust_N, wind))
     return 1 - config.sensors.anemometer_induction_fraction * a
 
@@ -49,7 +51,6 @@ def measured(run, obs, seed: int, run_id: int, sensor_noise: bool = True,
     point (its mean induction bias removed, as a calibrated anemometer is), ``mean`` the constant
     wind of the observer's operating point.  ``m``: the run's readings if already taken (the
     same seeds and preview horizon), not taken again."""
-    from ..models.sensors import measure, noiseless
     if wind_source not in WIND_SOURCES:
         raise InputError("--observer-wind", wind_source, f"one of {', '.join(WIND_SOURCES)}")
     if m is None:
@@ -68,7 +69,6 @@ def drift_inputs(config, obs, preview, dt: float) -> np.ndarray:
     """The slow-drift inputs of ``obs`` (none for a model without them) from the preview it is
     given: Newman's load by the causal FIR of :class:`fowtfd.models.hydro.qtf.SlowDriftFilter`
     over the observer's own preview ``obs.delay_s``, never from the plant's wave components."""
-    from ..models.hydro.qtf import slow_drift_inputs
     return slow_drift_inputs(obs.input_names, config.plant.mean_drift_file, preview, dt=dt,
                              preview_s=obs.delay_s)
 
@@ -77,7 +77,6 @@ def calibration_residuals(config: Config, obs, wind: float, *, seed: int = 1, ru
                           plant=None, duration_s: float = 1600.0, settle_s: float = 200.0,
                           sensor_noise: bool = True, progress: bool = False) -> list:
     """Observer residuals of ``runs`` healthy plant runs (seeds ``seed + 1000 + i``)."""
-    from ..models.simulate import Plant
     plant = plant if plant is not None else Plant(config)
     out = []
     for i in range(runs):

@@ -32,6 +32,7 @@ report says it does not fit.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import re
 import shutil
@@ -42,10 +43,22 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import fd
+from ..codegen import STRICT
+from ..config import load_config
 from ..errors import FowtfdError
+from ..fd.cusum import calibrate_cusum
 from ..io import atomic_path
+from ..linearize import linearize
+from ..linearize.reduce import observer_model
+from ..models.mooring.faults import Fault, FaultKind
+from ..models.simulate import Plant
+from ..observer import design_observer
+from ..observer.scheduled import ScheduledObserver
+from ..runs.signals import SEA, calibration_residuals, measured
+from ..runs.turbulent import design_new_observer, turbulent_run
 from .observer_c import build, generate
-from .scheduled_c import run_compiled
+from .scheduled_c import build_scheduled, generate_scheduled, run_compiled
 
 __all__ = ["toolchain_missing", "write_firmware", "build_firmware", "run_on_qemu",
            "replay_check", "paper_run", "scheduled_run", "FLASH_BYTES", "RAM_BYTES",
@@ -275,7 +288,6 @@ def toolchain_missing() -> str | None:
 
 
 def _is_scheduled(obs) -> bool:
-    from ..observer.scheduled import ScheduledObserver
     return isinstance(obs, ScheduledObserver)
 
 
@@ -288,7 +300,6 @@ def write_firmware(obs, out_dir, *, cusum=None, wind0: float | None = None,
     script gives it."""
     out = Path(out_dir)
     if _is_scheduled(obs):
-        from .scheduled_c import generate_scheduled
         generate_scheduled(obs, cusum, out, float32=True)
         v = float(np.median(obs.winds) if wind0 is None else wind0)
         files = {"replay_arm.c": _REPLAY_SCHED_C,
@@ -398,8 +409,6 @@ def replay_check(obs, U, Y, out_dir, *, cusum=None, wind0: float | None = None) 
     extra = {}
     if sched:       # the host's build of the target's loops: the scalar products (as on the M4,
         # which has no SIMD), not the SSE/AVX ones that regroup the sums by lanes
-        from ..codegen import STRICT
-        from .scheduled_c import build_scheduled
         v = np.float32(np.median(obs.winds) if wind0 is None else wind0)
         ref = build_scheduled(obs, cusum, float32=True,
                               flags=(*STRICT, "-DFOWTFD_SCALAR")).run(U32, Y32, v)
@@ -442,14 +451,6 @@ def paper_run(duration_s: float = 1600.0, fault_time_s: float = 1500.0, seed: in
     """The observer ``fowtfd codegen`` ships (the configured ``[observer] states``, a balanced
     truncation) with its detector (calibrated as ``fowtfd codegen`` does) and the inputs of
     the paper study's load case 1 (line 1 parts at the fairlead)."""
-    from .. import fd
-    from ..config import load_config
-    from ..linearize import linearize
-    from ..linearize.reduce import observer_model
-    from ..models.mooring.faults import Fault, FaultKind
-    from ..models.simulate import Plant
-    from ..runs.signals import SEA, calibration_residuals, measured
-    from ..observer import design_observer
     cfg = load_config()
     obs = design_observer(observer_model(linearize(cfg, 16.0), cfg))   # as fowtfd codegen ships it
     plant = Plant(cfg)
@@ -471,12 +472,6 @@ def scheduled_run(duration_s: float = 1600.0, fault_time_s: float = 1200.0, seed
     class-B run for one false alarm per year (``states``: the observer's, 0 the full model),
     and the inputs of a turbulent run at ``wind``
     in which line 1 parts at the fairlead at ``fault_time_s``: ``(sobs, cusum, U, Y)``."""
-    import dataclasses
-    from ..config import load_config
-    from ..fd.cusum import calibrate_cusum
-    from ..models.mooring.faults import Fault, FaultKind
-    from ..models.simulate import Plant
-    from ..runs.turbulent import design_new_observer, turbulent_run
     cfg = load_config()
     cfg = dataclasses.replace(cfg, sensors=dataclasses.replace(cfg.sensors, wave_preview="radar"))
     plant = Plant(cfg)

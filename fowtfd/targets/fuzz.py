@@ -48,8 +48,11 @@ from typing import Callable
 import numpy as np
 
 from ..errors import FowtfdError
+from ..fd.cusum import CusumParams
 from ..linearize.noise import DEFAULT_TUNING
+from ..observer.scheduled import RESET_D2, ScheduledObserver
 from .observer_c import generate
+from .scheduled_c import generate_scheduled
 
 __all__ = ["run_fuzz", "check_cplusplus", "SANITIZE", "SANITIZE_SCHED"]
 
@@ -342,11 +345,7 @@ def _reals(float32: bool) -> str:
 
 def _target(obs) -> _Target:
     """The observer's library (:mod:`.observer_c`) or the scheduled one's (:mod:`.scheduled_c`)."""
-    from ..observer.scheduled import ScheduledObserver
     if isinstance(obs, ScheduledObserver):
-        from ..fd.cusum import CusumParams
-        from ..observer.scheduled import RESET_D2
-        from .scheduled_c import generate_scheduled
         cus = CusumParams(**_FUZZ_CUSUM)
         j = len(obs.winds) // 2
         sigma = DEFAULT_TUNING.measurement_std(obs.output_names)

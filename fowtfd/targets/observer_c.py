@@ -48,7 +48,9 @@ import numpy as np
 
 from ..codegen import STRICT, c_table, compile_library
 from ..errors import FowtfdError
+from ..models.hydro.qtf import drift_filter_for
 from ..observer import DetectorParams
+from .drift_c import generate_drift
 
 __all__ = ["generate", "CompiledObserver", "build"]
 
@@ -484,11 +486,9 @@ def generate(obs, out_dir: str | Path, *, float32: bool = False,
         tmp.write_text(text)
         os.replace(tmp, out / name)
     paths = {k: str(out / k) for k in files}
-    from ..models.hydro.qtf import drift_filter_for
     drift = drift_filter_for(obs.input_names, mean_drift_file, dt=obs.dt,
                              preview_s=obs.delay_s) if mean_drift_file else None
     if drift is not None:
-        from .drift_c import generate_drift
         paths.update(generate_drift(drift, out, float32=float32))
     return paths
 

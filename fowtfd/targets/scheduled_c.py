@@ -37,6 +37,7 @@ of the cost).
 from __future__ import annotations
 
 import ctypes
+import math
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -384,7 +385,6 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
     float, and CasADi's C of the structural model generated with ``casadi_real`` ``float``
     (its variables and tables; CasADi writes its few literals and math calls in double, which
     C evaluates in double and rounds to float on assignment)."""
-    import math
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     r = 4.0 if cusum_params is None else cusum_params.variance_ratio

@@ -35,6 +35,7 @@ import numpy as np
 
 from ...config import Config
 from ...errors import FowtfdError, InputError
+from ...io import atomic_path
 from .database import HydroDatabase
 
 __all__ = ["HullGeometry", "hull_geometry", "triplespar_mesh", "compute_database",
@@ -81,7 +82,7 @@ def default_omegas(omega_max: float = 2.5, step: float = 0.025,
 
 def triplespar_mesh(hull: HullGeometry, panel_size_m: float):
     """Capytaine mesh of the wetted hull and the lid, panels of about ``panel_size_m``."""
-    import capytaine as cpt
+    import capytaine as cpt  # lazy: optional dependency (capytaine, extra "hydro")
 
     _log_capytaine_to_stderr()
     if not 0.2 <= panel_size_m <= 20:
@@ -124,7 +125,7 @@ def panel_size_for(hull: HullGeometry, n_panels: int) -> float:
 def _mirrored(mesh):
     """The mesh as a ``ReflectionSymmetricMesh`` about y = 0 if it is one (the TripleSpar with a
     column on the x axis is): identical results to 1e-15, about half the cost.  Else unchanged."""
-    import capytaine as cpt
+    import capytaine as cpt  # lazy: optional dependency (capytaine, extra "hydro")
 
     y = mesh.faces_centers[:, 1]
     upper, lower = np.flatnonzero(y > 1e-9), np.flatnonzero(y < -1e-9)
@@ -139,7 +140,7 @@ def _mirrored(mesh):
 
 
 def _body(hull: HullGeometry, panel_size_m: float):
-    import capytaine as cpt
+    import capytaine as cpt  # lazy: optional dependency (capytaine, extra "hydro")
 
     mesh, lid = triplespar_mesh(hull, panel_size_m)
     mesh, lid = _mirrored(mesh), _mirrored(lid)
@@ -189,8 +190,8 @@ def compute_database(config: Config, *, panel_size_m: float = 1.2, omegas=None,
                      log=None, psd_tol: float = 1e-4, checkpoint=None) -> HydroDatabase:
     """Radiation (6 DOFs) and diffraction over ``omegas``, A_inf, hydrostatics, by Capytaine."""
     try:
-        import capytaine as cpt
-        import xarray as xr
+        import capytaine as cpt  # lazy: optional dependency (capytaine, extra "hydro")
+        import xarray as xr  # lazy: comes with the optional capytaine (extra "hydro")
     except ImportError:
         raise FowtfdError("Capytaine is needed to compute a database: pip install "
                           "'fowtfd[hydro]' (the shipped database needs no Capytaine)") from None
@@ -236,7 +237,6 @@ def compute_database(config: Config, *, panel_size_m: float = 1.2, omegas=None,
             log(f"[hydro] omega = {w:.3f} rad/s: non-finite results, dropped")
             B[-1] = np.full((6, 6), np.nan)
         if checkpoint is not None and (n % 10 == 9 or n == len(omegas) - 1):
-            from ...io import atomic_path
             with atomic_path(checkpoint) as tmp:
                 with open(tmp, "wb") as fh:
                     np.savez(fh, omega=omegas[:n + 1], A=np.array(A), B=np.array(B),
@@ -255,8 +255,8 @@ def assemble_database(config: Config, body, omegas, A, B, X, *, depth, wave_head
                       panel_size_m, psd_tol=1e-4, log=None, seconds=float("nan")) -> HydroDatabase:
     """From the raw BEM results over ``omegas``: drop or clip (damping check), add A_inf and the
     hydrostatics, and build the database (also used to finish a run from its ``.raw.npz``)."""
-    import capytaine as cpt
-    import xarray as xr
+    import capytaine as cpt  # lazy: optional dependency (capytaine, extra "hydro")
+    import xarray as xr  # lazy: comes with the optional capytaine (extra "hydro")
 
     log = log or (lambda m: None)
     env = config.environment

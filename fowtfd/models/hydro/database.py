@@ -22,9 +22,11 @@ HDF5 layout (all datasets carry a ``units`` attribute)::
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 
 import h5py
@@ -152,7 +154,6 @@ class HydroDatabase:
     def fingerprint(self) -> str:
         """A short hash of the numbers (grid, coefficients, stiffness, environment): identified
         models carry it so that they are never used with another database."""
-        import hashlib
         h = hashlib.sha256()
         for key in _UNITS:
             h.update(np.ascontiguousarray(getattr(self, key)).tobytes())
@@ -183,7 +184,6 @@ class HydroDatabase:
 
 def default_database_path() -> Path:
     """The shipped TripleSpar database (``fowtfd/data/triplespar_hydro.h5``)."""
-    from importlib import resources
     return Path(str(resources.files("fowtfd") / "data" / "triplespar_hydro.h5"))
 
 

@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from importlib.metadata import PackageNotFoundError, version
 
 import numpy as np
 
@@ -172,8 +173,9 @@ def generate_field(spec: TurbulenceSpec, v_hub: float, *, duration_s: float, dt_
                    points_per_ring: int = 8) -> WindField:
     """Generate the field of ``spec`` at mean hub wind ``v_hub`` for ``duration_s`` at ``dt_s``."""
     try:
-        import pandas as pd
-        from pyconturb import gen_turb
+        import pandas as pd  # lazy: optional dependency (pandas, extra "campaign")
+        from pyconturb import gen_turb  # lazy: start-up time (pyconturb pulls in pandas, about a second)
+        # lazy: start-up time (pyconturb pulls in pandas, about a second)
         from pyconturb.wind_profiles import power_profile
     except ImportError as exc:                            # pragma: no cover - a dependency
         raise InputError("turbulence generator", "pyconturb missing",
@@ -235,7 +237,6 @@ def rews_theory(f: np.ndarray, sigma: float, v_hub: float, lambda_1: float, y: n
 
 
 def _version(pkg: str) -> str:
-    from importlib.metadata import PackageNotFoundError, version
     try:
         return version(pkg)
     except PackageNotFoundError:                          # pragma: no cover

@@ -18,6 +18,8 @@ import numpy as np
 
 from ...config import Config
 from ...errors import InputError
+from ..rotor.aero import rotor_aero
+from .bts import check_covers, interpolate, read_bts
 from .turbulence import TurbulenceSpec, WindField, generate_field, rotor_points
 
 __all__ = ["run_wind", "field_from_bts", "rotor_radius"]
@@ -25,14 +27,12 @@ __all__ = ["run_wind", "field_from_bts", "rotor_radius"]
 
 def rotor_radius(config: Config) -> float:
     """Radius of the swept disc [m]: the rotor table's (blade tip, coned)."""
-    from ..rotor.aero import rotor_aero
     return float(rotor_aero(config).radius_m)
 
 
 def field_from_bts(config: Config, path: str | Path, *, duration_s: float,
                    dt_s: float) -> WindField:
     """The streamwise wind of a TurbSim file on the disc's quadrature points, at ``dt_s``."""
-    from .bts import check_covers, interpolate, read_bts
     inf = config.inflow
     box = read_bts(path)
     R, zh = rotor_radius(config), config.rotor.hub_height_m

@@ -39,8 +39,10 @@ lengthening a uniform MoorDyn line does: 610 kN of the 830 kN horizontal load go
 
 from __future__ import annotations
 
+import importlib.util
 import math
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -69,7 +71,6 @@ class _stdout_to_stderr:
         self.quiet = quiet
 
     def __enter__(self):
-        import sys
         _stdout_to_stderr._depth += 1
         self.active = _stdout_to_stderr._depth == 1
         if not self.active:
@@ -83,7 +84,6 @@ class _stdout_to_stderr:
             os.dup2(2, 1)
 
     def __exit__(self, *exc):
-        import sys
         _stdout_to_stderr._depth -= 1
         if not self.active:
             return
@@ -95,13 +95,12 @@ class _stdout_to_stderr:
 
 
 def moordyn_available() -> bool:
-    import importlib.util
     return importlib.util.find_spec("moordyn") is not None
 
 
 def _require():
     try:
-        import moordyn
+        import moordyn  # lazy: optional dependency (moordyn, extra "moordyn")
         return moordyn
     except ImportError:
         raise FowtfdError("the MoorDyn mooring needs the 'moordyn' package: "

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...config import Config
+from ...errors import ConfigError
 from .blade import data_dir, read_st
 
 __all__ = ["Drivetrain", "drivetrain"]
@@ -40,7 +41,6 @@ class Drivetrain:
 def mass_distribution(path: str, what: str) -> tuple[np.ndarray, np.ndarray]:
     """A two-column CSV (``#`` comments; position [m], mass per length [kg/m]), as
     ``fowtfd import openfast`` writes for a deck's blade and tower."""
-    from ...errors import ConfigError
     try:
         data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
     except (OSError, ValueError) as exc:

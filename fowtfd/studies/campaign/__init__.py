@@ -16,6 +16,7 @@ plant run, its measurements, the Kalman observer of its wind and one detector
 
 from .design import Design, Task, load_design, parse_design
 from .detectors import DETECTORS, Detector, register
+from .report import write_report as _write
 from .runner import run_campaign
 from .store import load_results
 
@@ -25,5 +26,4 @@ __all__ = ["Design", "Task", "load_design", "parse_design", "DETECTORS", "Detect
 
 def write_report(out_dir, **kwargs) -> dict:
     """Summary tables and figures of the campaign in ``out_dir`` (:func:`.report.write_report`)."""
-    from .report import write_report as _write
     return _write(out_dir, **kwargs)

@@ -35,6 +35,8 @@ import numpy as np
 
 from ... import fd
 from ...errors import InputError
+from ...fd.cusum import SECONDS_PER_YEAR, calibrate_cusum, cusum, first_alarm
+from ...observer import DetectorParams
 
 __all__ = ["Detector", "PaperDetector", "CusumDetector", "DETECTORS", "register", "CalibrationData", "RunContext",
            "STANDARD_COLUMNS", "standard_columns"]
@@ -183,7 +185,6 @@ class CusumDetector(Detector):
                "cusum_calibration_hours": "float64"}
 
     def calibrate(self, settings, data):
-        from ...fd.cusum import SECONDS_PER_YEAR, calibrate_cusum
         stats = fd.calibrate(list(data.residuals))
         d2 = [np.einsum("ki,ij,kj->k", z - stats.z_mean, stats.sigma_inv, z - stats.z_mean)
               for z in data.residuals]
@@ -195,8 +196,6 @@ class CusumDetector(Detector):
         return stats, params
 
     def evaluate(self, settings, state, ctx):
-        from ...fd.cusum import cusum, first_alarm
-        from ...observer import DetectorParams
         stats, params = state
         det = DetectorParams(z_mean=stats.z_mean, sigma_inv=stats.sigma_inv,
                              threshold=float("inf"))

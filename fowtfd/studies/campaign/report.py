@@ -129,7 +129,7 @@ def _markdown(s: dict, name: str) -> str:
 
 
 def _save(fig, path: Path) -> str:
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # lazy: start-up time (matplotlib takes about 0.3 s to import)
     fig.tight_layout()
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")
@@ -138,9 +138,9 @@ def _save(fig, path: Path) -> str:
 
 
 def _figures(df, s: dict, out: Path) -> list[str]:
-    import matplotlib
+    import matplotlib  # lazy: start-up time (matplotlib takes about 0.3 s to import)
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # lazy: start-up time (matplotlib takes about 0.3 s to import)
 
     files = []
     dets = sorted({r["detector"] for r in s["detectors"]})
@@ -212,7 +212,7 @@ def write_report(out_dir: str | Path, out: str | Path | None = None) -> dict:
     rep = Path(out) if out is not None else out_dir / "report"
     rep.mkdir(parents=True, exist_ok=True)
     table = load_results(out_dir, as_pandas=False)
-    import pyarrow.parquet as pq
+    import pyarrow.parquet as pq  # lazy: optional dependency (pyarrow, extra "campaign")
     with atomic_path(out_dir / "results.parquet") as tmp:
         pq.write_table(table, tmp)
     df = table.to_pandas()

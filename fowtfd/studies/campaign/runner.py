@@ -85,7 +85,7 @@ def run_campaign(design, out_dir: str | Path, *, workers: int | None = None,
 
 def _drive(client, design, todo, out: CampaignDir, summary: dict, progress: bool,
            max_in_flight: int | None, custom) -> None:
-    from distributed import wait
+    from distributed import wait  # lazy: start-up time (distributed takes about a second to import)
 
     pending = deque(todo)
     refs = Counter(t.calibration_key for t in todo)

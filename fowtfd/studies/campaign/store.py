@@ -28,6 +28,7 @@ from pathlib import Path
 
 from ...errors import FowtfdError, InputError
 from ...io import atomic_path
+from .design import check_design_unchanged
 from .detectors import DETECTORS, STANDARD_COLUMNS
 from .factors import FACTORS
 
@@ -55,7 +56,7 @@ _TYPES = ("float64", "int64", "string", "bool")
 
 
 def _schema(cols: dict):
-    import pyarrow as pa
+    import pyarrow as pa  # lazy: optional dependency (pyarrow, extra "campaign")
     types = dict(zip(_TYPES, (pa.float64(), pa.int64(), pa.string(), pa.bool_())))
     return pa.schema([(k, types[t]) for k, t in cols.items()])
 
@@ -74,8 +75,8 @@ def results_schema():
 
 def write_row(out_dir: str | Path, row: dict) -> Path:
     """Write one row atomically as ``rows/<task_id>.parquet``."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
+    import pyarrow as pa  # lazy: optional dependency (pyarrow, extra "campaign")
+    import pyarrow.parquet as pq  # lazy: optional dependency (pyarrow, extra "campaign")
     path = Path(out_dir) / "rows" / f"{row['task_id']}.parquet"
     table = pa.Table.from_pylist([row], schema=row_schema(row["detector"]))
     with atomic_path(path) as tmp:          # one row: no statistics, dictionaries, compression
@@ -88,7 +89,7 @@ def load_results(out_dir: str | Path, *, as_pandas: bool = True):
     """Every row of the campaign in ``out_dir``, sorted by task index (a pandas DataFrame, or a
     pyarrow Table with ``as_pandas=False``), in the columns of :func:`results_schema` (a
     detector's columns are null in the rows of the others)."""
-    import pyarrow.dataset as ds
+    import pyarrow.dataset as ds  # lazy: optional dependency (pyarrow, extra "campaign")
     rows = Path(out_dir) / "rows"
     if not rows.is_dir():
         raise InputError("campaign directory", str(out_dir), "a directory written by "
@@ -112,7 +113,6 @@ class CampaignDir:
 
     def open(self, design) -> "CampaignDir":
         """Create or check the directory for ``design`` and take its lock."""
-        from .design import check_design_unchanged
         if self.path.exists() and not self.path.is_dir():
             raise InputError("--out", str(self.path), "a directory")
         self.rows.mkdir(parents=True, exist_ok=True)
@@ -166,7 +166,7 @@ class CampaignDir:
         ids = {p.name[:-8] for p in os.scandir(self.rows)
                if p.name.endswith(".parquet") and not p.name.startswith(".")}
         if retry_failed and ids:
-            import pyarrow.parquet as pq
+            import pyarrow.parquet as pq  # lazy: optional dependency (pyarrow, extra "campaign")
             for i in list(ids):
                 st = pq.read_table(self.rows / f"{i}.parquet", columns=["status"])
                 if st.column("status")[0].as_py() != "ok":

@@ -23,8 +23,17 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import h5py
+
+from ...io import atomic_path
+from ...linearize import linearize
+from ...models.inflow.wind import run_wind
+from ...models.mooring.faults import Fault, FaultKind
+from ...observer import design_observer
 from .detectors import DETECTORS, STANDARD_COLUMNS, CalibrationData, RunContext
 from ...runs.plants import clear_plants, plant_for, warm_plant
+from ...runs.signals import calibration_residual, measured
+from ...version import __version__
 from .store import write_row
 
 __all__ = ["Calibration", "calibrate", "execute_task", "plant_for", "warm_plant",
@@ -56,6 +65,7 @@ def clear_caches() -> None:
 
 def _worker_name() -> str:
     try:
+        # lazy: start-up time (distributed takes about a second to import)
         from distributed import get_worker
         return str(get_worker().name)
     except (ImportError, ValueError):
@@ -69,8 +79,6 @@ def calibrate(spec) -> Calibration:
         return _CALIBRATIONS[spec.key]
     t0 = time.perf_counter()
     try:
-        from ...linearize import linearize
-        from ...observer import design_observer
         plant = plant_for(spec.config, spec.config_hash, spec.mooring)
         lin = linearize(spec.config, spec.wind_m_s)
         obs = design_observer(lin, dt=plant.dt)
@@ -92,7 +100,6 @@ def calibrate(spec) -> Calibration:
 
 
 def _calibration_run(spec, obs, i: int):
-    from ...runs.signals import calibration_residual
     plant = plant_for(spec.config, spec.config_hash, spec.mooring)
     return calibration_residual(plant, obs, spec.wind_m_s, i, seed=spec.seed,
                                 duration_s=spec.duration_s, settle_s=spec.settle_s,
@@ -104,6 +111,7 @@ def _calibration_runs(spec, obs, plant) -> list:
     tasks-from-tasks pattern, ``worker_client``: the calibration is the serial part every task of
     its key waits for), else one after another here.  The same residuals either way."""
     try:
+        # lazy: start-up time (distributed takes about a second to import)
         from distributed import get_worker, worker_client
         get_worker()
     except (ImportError, ValueError):
@@ -117,7 +125,6 @@ def _calibration_runs(spec, obs, plant) -> list:
 
 
 def _fault(task):
-    from ...models.mooring.faults import Fault, FaultKind
     if task.fault_kind == "none":
         return ()
     kind = FaultKind(task.fault_kind)
@@ -127,8 +134,6 @@ def _fault(task):
 
 def compute(task, cal: Calibration, settings, series_path: Path | None) -> dict:
     """One task's result columns (the detector's and ``plant_status``, ``setup_s``)."""
-    from ...models.inflow.wind import run_wind
-    from ...runs.signals import measured
     if cal.error:
         raise RuntimeError(cal.error)
     t0 = time.perf_counter()
@@ -158,9 +163,6 @@ def compute(task, cal: Calibration, settings, series_path: Path | None) -> dict:
 
 
 def _save_series(path: Path, run, U, Y, series: dict, task, extra_inputs=()) -> None:
-    import h5py
-
-    from ...io import atomic_path
     with atomic_path(path) as tmp:
         run.to_hdf5(tmp)
         with h5py.File(tmp, "a") as h:
@@ -189,7 +191,6 @@ def execute_task(task, cal, out_dir: str, campaign: str, settings, custom=None) 
 
     ``custom``: a function ``(task, settings) -> columns`` replacing the computation (used by the
     benchmark to time the machinery with trivial tasks)."""
-    from ...version import __version__
     t0, c0 = time.perf_counter(), time.process_time()
     started = datetime.datetime.now(datetime.timezone.utc).isoformat()
     row = _base_row(task, campaign, settings)
