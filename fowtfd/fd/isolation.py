@@ -31,21 +31,20 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import asdict, dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from . import calibrate as residual_stats
 from ..errors import InputError
-from ..models.fowt import DOFS
 from .isolability import (D_MIN, EPS_MODEL, HYPOTHESES, FaultModel, _whitener,
                           hypothesis_name, innovation_responses)
-from .isolability import pose_error_responses
+from .isolation_size import THETA_MAX  # noqa: F401 (re-exported: fowtfd.fd.isolation.THETA_MAX)
+from .isolation_size import _drag_grid, _pose_confirm, _refine_size, _size
 
 __all__ = ["Calibration", "IsolationResult", "calibrate", "isolate", "isolate_sequential",
            "model_calibration",
            "synthetic_record"]
-
-THETA_MAX = 400.0
 
 
 @dataclass(frozen=True)
@@ -135,13 +134,111 @@ class IsolationResult:
         return asdict(self)
 
 
-def _drag_grid(fm: FaultModel):
-    key = "theta_grid"
-    if key not in fm.cache:
-        thetas = np.arange(0.0, THETA_MAX + 0.5, 1.0)
-        fm.cache[key] = (thetas, {line: fm.g_grid(line, thetas)
-                                  for line in range(1, fm.n_lines + 1)})
-    return fm.cache[key]
+def _check_record(fm: FaultModel, U: np.ndarray, Y: np.ndarray, alarm_index, window_s: float,
+                  onset_span_s: float) -> int:
+    """:func:`isolate`'s arguments checked (an :class:`~fowtfd.errors.InputError` naming the
+    first one out of range); the record's length."""
+    N, p = len(Y), len(fm.outputs)
+    if Y.ndim != 2 or Y.shape[1] != p or len(U) != N:
+        raise InputError("measurements", f"U {U.shape}, Y {Y.shape}",
+                         f"U (N, {fm.obs.B.shape[1]}) and Y (N, {p}: {', '.join(fm.outputs)})")
+    if not (isinstance(alarm_index, (int, np.integer)) and 0 < alarm_index < N):
+        raise InputError("alarm index", alarm_index, f"a sample in 1..{N - 1}")
+    if not (math.isfinite(window_s) and 1.0 <= window_s <= 600.0):
+        raise InputError("window", window_s, "[1, 600] s after the alarm")
+    if not (math.isfinite(onset_span_s) and 0.0 <= onset_span_s <= 300.0):
+        raise InputError("onset span", onset_span_s, "[0, 300] s before the alarm")
+    return N
+
+
+class _Fits(NamedTuple):
+    """Every hypothesis fitted over every onset (:func:`_fit_hypotheses`)."""
+
+    k_end: int                  # the window's end (the observer's output may be shorter)
+    onsets: np.ndarray          # the onsets searched (K,)
+    Zt: np.ndarray              # the whitened innovations (k_end, p)
+    Pt: np.ndarray              # the whitened innovation responses (M, p, q)
+    Hs: np.ndarray              # H(k0) of each onset (K, q, q)
+    bs: np.ndarray              # b(k0) of each onset (K, q)
+    J_free: np.ndarray          # the unconstrained fit's J of each onset (K,)
+    thetas: np.ndarray          # the 1 m size grid of the drags
+    J: dict                     # hypothesis name -> its best J
+    best: dict                  # hypothesis name -> (onset index, size index, J over sizes)
+
+
+def _fit_hypotheses(fm: FaultModel, cal: Calibration, z, k_lo: int, k_end: int,
+                    alarm_index: int) -> _Fits:
+    """``J`` of every hypothesis minimised over the onsets ``k_lo..alarm_index`` and the drag
+    sizes, on the innovations ``z`` up to ``k_end`` (the module docstring's quadratic form)."""
+    k_end = min(k_end, len(z))
+    W = _whitener(cal.sigma) / math.sqrt(cal.gamma)
+    Zt = (np.asarray(z[:k_end], float) - cal.z_mean) @ W.T
+    Zt[~np.all(np.isfinite(Zt), axis=1)] = 0.0
+    M = k_end - k_lo
+    Pt = np.einsum("ij,mjq->miq", W, innovation_responses(fm, M))      # (M, p, q)
+    Hcum = np.cumsum(np.einsum("mpq,mpr->mqr", Pt, Pt), axis=0)         # H of windows 1..M long
+    onsets = np.arange(k_lo, alarm_index + 1)
+    Hs = np.stack([Hcum[k_end - k0 - 1] for k0 in onsets])              # (K, q, q)
+    bs = np.stack([np.einsum("mpq,mp->q", Pt[:k_end - k0], Zt[k0:k_end]) for k0 in onsets])
+    # the unconstrained fit (any load and output change): how much a fault could explain
+    free = [j for j in range(fm.q) if j < 6 or fm.outputs[j - 6].startswith("fairlead")]
+    J_free = np.array([-b[free] @ np.linalg.lstsq(H[np.ix_(free, free)], b[free],
+                                                   rcond=1e-13)[0] for H, b in zip(Hs, bs)])
+    thetas, grids = _drag_grid(fm)
+    J, best = {}, {}
+    for line, kind in HYPOTHESES:
+        name = hypothesis_name(line, kind)
+        G = fm.g(line, kind)[None] if kind == "fairlead" else grids[line]      # (T, q)
+        Jk = np.einsum("tq,kqr,tr->kt", G, Hs, G) - 2 * bs @ G.T                # (K, T)
+        ik, it = np.unravel_index(int(np.argmin(Jk)), Jk.shape)
+        J[name] = float(Jk[ik, it])
+        best[name] = (int(ik), int(it), Jk[ik])
+    return _Fits(k_end, onsets, Zt, Pt, Hs, bs, J_free, thetas, J, best)
+
+
+def _size_drag(fm: FaultModel, fit: _Fits, ls: int, Y, observed: dict, detail: dict, *,
+               refine: bool, bracket: bool, eps: float):
+    """Line ``ls``'s anchor drag sized (:func:`isolate`'s ``refine`` and ``bracket``), its
+    fits' numbers put in ``detail``: ``(theta, theta_std, interval, note)``."""
+    iks, _, prof_s = fit.best[hypothesis_name(ls, "anchor")]
+    theta, theta_std, interval, note = _size(fm, ls, fit.Hs[iks], fit.bs[iks], fit.thetas, prof_s)
+    detail["theta_linear_m"] = theta
+    if refine:
+        lin_interval = interval
+        detail["theta_linear_interval_m"] = interval
+        theta, theta_std, interval, note, margin, misfit = _refine_size(
+            fm, ls, fit.onsets[iks], fit.k_end, fit.Zt, fit.Pt, Y, observed["x_hat"], theta,
+            interval[0], slack=interval[1] is None)
+        detail["theta_refined_interval_m"] = interval
+        detail["theta_refined_m"] = theta
+        detail["taut_margin"] = margin
+        detail["size_misfit"] = misfit
+        # a size is claimed only where the data show the line taut: the fitted size's
+        # signature must differ from a slack line's by eps of itself (the table's
+        # model-error criterion).  In the first minute after a large drag the line
+        # hangs slack until the platform's drift tightens it again: at 12 m/s a 100 m
+        # drag leaves 27 kN of line 1's 1255 kN, and the pose-corrected fit alone put
+        # 100-250 m drags at 83-92 m with narrow intervals (margin 0.06-0.09)
+        if misfit > eps ** 2:
+            # the pose fit does not explain these data (with the paper's three
+            # measurements in turbulence at 12 m/s it explained nothing: J >= 0)
+            theta, theta_std, interval = None, None, [0.0, None]
+            note = (f"anchor drag size undetermined: the pose-corrected fit leaves "
+                    f"{min(misfit, 1e6):.3g} of the fault energy it explains unexplained"
+                    f" (beyond the noise; at most eps^2 = {eps ** 2:.2f})")
+        elif interval[1] is None or margin < eps or (bracket and lin_interval[1] is None):
+            interval = [min(interval[0], lin_interval[0]), None]
+            theta_std = None
+            note = (f"anchor drag of at least {interval[0]:.0f} m: the line is slack in "
+                    f"these data (its fitted load differs from a slack line's by "
+                    f"{margin:.2f} of the signature, needed {eps}"
+                    + ("; the linear fit finds it slack" if bracket and lin_interval[1]
+                       is None else "") + "; size undetermined)")
+        elif bracket:
+            interval = [min(interval[0], detail["theta_linear_m"]),
+                        max(interval[1], detail["theta_linear_m"])]
+            theta_std = 0.5 * (interval[1] - interval[0]) / 1.96
+    return theta, theta_std, interval, note
 
 
 def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alarm_index: int,
@@ -166,51 +263,20 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
     the decision (:func:`isolate_sequential`).  ``time0_s``: the time of sample 0."""
     t_start, c_start = time.perf_counter(), time.process_time()
     U, Y = np.asarray(U, float), np.asarray(Y, float)
-    N, p = len(Y), len(fm.outputs)
-    if Y.ndim != 2 or Y.shape[1] != p or len(U) != N:
-        raise InputError("measurements", f"U {U.shape}, Y {Y.shape}",
-                         f"U (N, {fm.obs.B.shape[1]}) and Y (N, {p}: {', '.join(fm.outputs)})")
-    if not (isinstance(alarm_index, (int, np.integer)) and 0 < alarm_index < N):
-        raise InputError("alarm index", alarm_index, f"a sample in 1..{N - 1}")
-    if not (math.isfinite(window_s) and 1.0 <= window_s <= 600.0):
-        raise InputError("window", window_s, "[1, 600] s after the alarm")
-    if not (math.isfinite(onset_span_s) and 0.0 <= onset_span_s <= 300.0):
-        raise InputError("onset span", onset_span_s, "[0, 300] s before the alarm")
+    N = _check_record(fm, U, Y, alarm_index, window_s, onset_span_s)
     dt = fm.dt
     k_end = min(N, alarm_index + int(round(window_s / dt)))
     k_lo = max(0, alarm_index - int(round(onset_span_s / dt)))
     if observed is None:
         observed = fm.obs.run(U[:k_end], Y[:k_end], x0=x0)
-    z = observed["z"]
-    k_end = min(k_end, len(z))
-    W = _whitener(cal.sigma) / math.sqrt(cal.gamma)
-    Zt = (np.asarray(z[:k_end], float) - cal.z_mean) @ W.T
-    Zt[~np.all(np.isfinite(Zt), axis=1)] = 0.0
-    M = k_end - k_lo
-    Pt = np.einsum("ij,mjq->miq", W, innovation_responses(fm, M))      # (M, p, q)
-    Hcum = np.cumsum(np.einsum("mpq,mpr->mqr", Pt, Pt), axis=0)         # H of windows 1..M long
-    onsets = np.arange(k_lo, alarm_index + 1)
-    Hs = np.stack([Hcum[k_end - k0 - 1] for k0 in onsets])              # (K, q, q)
-    bs = np.stack([np.einsum("mpq,mp->q", Pt[:k_end - k0], Zt[k0:k_end]) for k0 in onsets])
-    # the unconstrained fit (any load and output change): how much a fault could explain
-    free = [j for j in range(fm.q) if j < 6 or fm.outputs[j - 6].startswith("fairlead")]
-    J_free = np.array([-b[free] @ np.linalg.lstsq(H[np.ix_(free, free)], b[free],
-                                                   rcond=1e-13)[0] for H, b in zip(Hs, bs)])
-    thetas, grids = _drag_grid(fm)
-    J, best = {}, {}
-    for line, kind in HYPOTHESES:
-        name = hypothesis_name(line, kind)
-        G = fm.g(line, kind)[None] if kind == "fairlead" else grids[line]      # (T, q)
-        Jk = np.einsum("tq,kqr,tr->kt", G, Hs, G) - 2 * bs @ G.T                # (K, T)
-        ik, it = np.unravel_index(int(np.argmin(Jk)), Jk.shape)
-        J[name] = float(Jk[ik, it])
-        best[name] = (int(ik), int(it), Jk[ik])
+    fit = _fit_hypotheses(fm, cal, observed["z"], k_lo, k_end, alarm_index)
+    k_end, onsets, J, best = fit.k_end, fit.onsets, fit.J, fit.best
     order = sorted(J, key=J.get)
     h1 = order[0]
     E = -J[h1]
     ik, it, prof = best[h1]
     line1, kind1 = int(h1.split(":")[0]), h1.split(":")[1]
-    unexpl = float((J[h1] - J_free[ik]) / max(-J_free[ik], 1e-12))
+    unexpl = float((J[h1] - fit.J_free[ik]) / max(-fit.J_free[ik], 1e-12))
     detail = {"onset_search_s": [float(time0_s + k_lo * dt), float(time0_s + alarm_index * dt)],
               "window_end_s": float(time0_s + k_end * dt),
               "delta_J": {h: J[h] - J[h1] for h in order}}
@@ -231,7 +297,7 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
         if len(cands) == 1:
             status, reason = "isolated", "one hypothesis explains the data"
             if confirm:
-                chk = _pose_confirm(fm, line1, int(onsets[ik]), k_end, Zt, Pt, Y,
+                chk = _pose_confirm(fm, line1, int(onsets[ik]), k_end, fit.Zt, fit.Pt, Y,
                                     observed["x_hat"], d_min, eps)
                 detail["pose_check"] = chk
                 if chk["kind"] != kind1:
@@ -250,45 +316,9 @@ def isolate(fm: FaultModel, cal: Calibration, U: np.ndarray, Y: np.ndarray, alar
         if size_of is None and kind1 == "anchor" and h1 in cands and kind == "anchor":
             size_of = (line1, "anchor")
         if size_of is not None and size_of[1] == "anchor":
-            ls = int(size_of[0])
-            iks, _, prof_s = best[hypothesis_name(ls, "anchor")]
-            theta, theta_std, interval, note = _size(fm, ls, Hs[iks], bs[iks], thetas, prof_s)
-            detail["theta_linear_m"] = theta
-            if refine:
-                lin_interval = interval
-                detail["theta_linear_interval_m"] = interval
-                theta, theta_std, interval, note, margin, misfit = _refine_size(
-                    fm, ls, onsets[iks], k_end, Zt, Pt, Y, observed["x_hat"], theta,
-                    interval[0], slack=interval[1] is None)
-                detail["theta_refined_interval_m"] = interval
-                detail["theta_refined_m"] = theta
-                detail["taut_margin"] = margin
-                detail["size_misfit"] = misfit
-                # a size is claimed only where the data show the line taut: the fitted size's
-                # signature must differ from a slack line's by eps of itself (the table's
-                # model-error criterion).  In the first minute after a large drag the line
-                # hangs slack until the platform's drift tightens it again: at 12 m/s a 100 m
-                # drag leaves 27 kN of line 1's 1255 kN, and the pose-corrected fit alone put
-                # 100-250 m drags at 83-92 m with narrow intervals (margin 0.06-0.09)
-                if misfit > eps ** 2:
-                    # the pose fit does not explain these data (with the paper's three
-                    # measurements in turbulence at 12 m/s it explained nothing: J >= 0)
-                    theta, theta_std, interval = None, None, [0.0, None]
-                    note = (f"anchor drag size undetermined: the pose-corrected fit leaves "
-                            f"{min(misfit, 1e6):.3g} of the fault energy it explains unexplained"
-                            f" (beyond the noise; at most eps^2 = {eps ** 2:.2f})")
-                elif interval[1] is None or margin < eps or (bracket and lin_interval[1] is None):
-                    interval = [min(interval[0], lin_interval[0]), None]
-                    theta_std = None
-                    note = (f"anchor drag of at least {interval[0]:.0f} m: the line is slack in "
-                            f"these data (its fitted load differs from a slack line's by "
-                            f"{margin:.2f} of the signature, needed {eps}"
-                            + ("; the linear fit finds it slack" if bracket and lin_interval[1]
-                               is None else "") + "; size undetermined)")
-                elif bracket:
-                    interval = [min(interval[0], detail["theta_linear_m"]),
-                                max(interval[1], detail["theta_linear_m"])]
-                    theta_std = 0.5 * (interval[1] - interval[0]) / 1.96
+            theta, theta_std, interval, note = _size_drag(fm, fit, int(size_of[0]), Y, observed,
+                                                          detail, refine=refine,
+                                                          bracket=bracket, eps=eps)
             detail["size_claim"] = ("size" if theta_std is not None else "undetermined"
                                     if theta is None else "lower bound")
             if note:
@@ -385,30 +415,6 @@ def isolate_sequential(fm: FaultModel, cal: Calibration, U, Y, alarm_index: int,
     return r
 
 
-def _size(fm, line, H, b, thetas, prof):
-    """Refined drag estimate, its 1-sigma (curvature) and 95 % profile interval."""
-    it = int(np.argmin(prof))
-    lo, hi = max(0.0, thetas[it] - 1.0), min(THETA_MAX, thetas[it] + 1.0)
-    fine = np.linspace(lo, hi, 41)
-    G = fm.g_grid(line, fine)
-    Jf = np.einsum("tq,qr,tr->t", G, H, G) - 2 * G @ b
-    j = int(np.argmin(Jf))
-    th, Jmin = float(fine[j]), min(float(Jf[j]), float(prof.min()))
-    inside = np.append(thetas[prof - Jmin <= 3.84], th)
-    upper = float(inside.max()) if inside.max() < THETA_MAX else None
-    interval = [float(inside.min()), upper]
-    # curvature by the exact derivative of g: J'' = 2 g'^T H g' (Gauss-Newton)
-    gp = fm.dg_dtheta(line, th)
-    curv = 2.0 * float(gp @ H @ gp)
-    std = math.sqrt(2.0 / curv) if curv > 0 else None
-    note = ""
-    if upper is None:
-        note = (f"anchor drag of at least {interval[0]:g} m: beyond that the line is slack and "
-                "its load no longer changes (size undetermined)")
-        std = None
-    return th, std, interval, note
-
-
 def synthetic_record(fm: FaultModel, line: int, kind: str, theta_m: float = 0.0, *,
                      onset_s: float = 300.0, duration_s: float = 400.0, seed: int = 0,
                      wave_std_m: float = 0.7):
@@ -436,170 +442,3 @@ def synthetic_record(fm: FaultModel, line: int, kind: str, theta_m: float = 0.0,
         x = obs.A @ x + obs.B @ du[k] + (fm.B_Fd @ g[:6] if on else 0.0)
         x[0:7] += acc * fm.dt * rng.standard_normal(7)
     return du + obs.u_op, Y
-
-
-def _pose_track(fm: FaultModel, Y, x_hat, k0: int, k_end: int, g: np.ndarray) -> np.ndarray:
-    """The platform's pose over ``[k0, k_end)`` (L, 6) under a hypothesis with input ``g``: the
-    measured DOFs from ``Y``; the others from the observer's estimate plus the part of the
-    fault's motion it misses (:func:`~.isolability.pose_error_responses`)."""
-    L = k_end - k0
-    P = np.asarray(x_hat, float)[k0:k_end, 7:13] + fm.lin.x_op[7:13]
-    P = P + pose_error_responses(fm, L) @ g
-    for j, d in enumerate(DOFS):
-        if d in fm.outputs:
-            P[:, j] = Y[k0:k_end, fm.outputs.index(d)]
-    return P
-
-
-def _pose_input(fm: FaultModel, line: int, theta: float, poses: np.ndarray,
-                stride: int = 10, kind: str = "anchor") -> np.ndarray:
-    """The fault input along a pose track (L, q): the faulted mooring's load and tensions at
-    each pose minus what the healthy linear model gives there (its operating point and
-    stiffness), so that the linear model plus this input has the exact faulted mooring.  The
-    catenaries are solved every ``stride`` samples (10: 1 s) and the load carried to the samples in
-    between by its exact stiffness there (as the plant does within a step); the tensions are
-    interpolated."""
-    L = len(poses)
-    idx = np.arange(0, L, stride)
-    key = ("moor_map", len(idx))
-    if key not in fm.cache:
-        fm.cache[key] = fm.mooring.map(len(idx))
-    if "moor_op" not in fm.cache:
-        f0, t0, k0 = (np.asarray(v) for v in fm.mooring(fm.pose_op, fm.p0))
-        fm.cache["moor_op"] = (f0.ravel(), t0.ravel(), k0)
-    f0, t0, K0 = fm.cache["moor_op"]
-    p = fm.p_vector(line, kind, theta)
-    F, T, K = (np.asarray(v) for v in fm.cache[key](poses[idx].T,
-                                                    np.tile(p[:, None], (1, len(idx)))))
-    near = np.minimum(np.arange(L) // stride, len(idx) - 1)          # the last solved sample
-    K = K.reshape(6, len(idx), 6)                                       # K[:, i, :] = dF/dpose
-    step = poses - poses[idx][near]
-    Fj = F.T[near] + np.einsum("rim,im->ir", K[:, near, :], step)
-    dpose = poses - fm.pose_op
-    w = np.zeros((L, fm.q))
-    w[:, :6] = Fj - f0 - dpose @ K0.T
-    for j, o in enumerate(fm.outputs):
-        if o.startswith("fairlead_tension_"):
-            i = int(o.rsplit("_", 1)[1]) - 1
-            Ti = np.interp(np.arange(L), idx, T[i])
-            w[:, 6 + j] = Ti - t0[i] - dpose @ fm.lin.C[j, 7:13]
-    return w
-
-
-def _pose_objective(fm, line, kind, k0, k_end, Zt, Pt, Y, x_hat):
-    """``J(theta)`` (and the signature) of line ``line``'s fault ``kind`` (a drag of ``theta``)
-    with the faulted mooring's load along the platform's pose, over ``[k0, k_end)``: the
-    innovation signature is the convolution of the error system's impulse response with that
-    input (:func:`_pose_input`)."""
-    L = k_end - k0
-    Psi = np.diff(Pt[:L], axis=0, prepend=0.0)             # impulse responses, whitened
-    nfft = 1 << (2 * L - 1).bit_length()
-    Psi_f = np.fft.rfft(Psi, nfft, axis=0)                  # (F, p, q)
-    z = Zt[k0:k_end]
-    memo, sig = {}, {}
-    # catenaries every 1 s, at most 80 per size (every 3 s over the 240 s a size is fitted on)
-    stride = max(int(round(1.0 / fm.dt)), math.ceil(L / 80))
-
-    def signature_of(th):
-        th = 0.0 if kind == "fairlead" else float(min(max(th, 0.0), THETA_MAX))
-        if th not in sig:
-            poses = _pose_track(fm, Y, x_hat, k0, k_end, fm.g(line, kind, th))
-            w = _pose_input(fm, line, th, poses, stride, kind)
-            sig[th] = np.fft.irfft(np.einsum("fpq,fq->fp", Psi_f, np.fft.rfft(w, nfft, axis=0)),
-                                   nfft, axis=0)[:L]
-        return sig[th]
-
-    def J(th=0.0):
-        th = 0.0 if kind == "fairlead" else float(min(max(th, 0.0), THETA_MAX))
-        if th not in memo:
-            s = signature_of(th)
-            memo[th] = float(np.sum(s * s) - 2 * np.sum(s * z))
-        return memo[th]
-    return J, signature_of, z
-
-
-def _pose_confirm(fm, line, k0, k_end, Zt, Pt, Y, x_hat, d_min, eps) -> dict:
-    """Line ``line``'s break against its best drag with the pose-corrected model (the exact
-    catenary along the drift) over ``[k0, k_end)``: ``J`` of each, and the kind the criteria
-    (``d_min``, ``eps``) pick, or None.  The linear model's error grows as a failed upwind line
-    lets the platform drift (at 12 m/s in turbulence it took 100-250 m drags, on 45-60 s, for
-    breaks); the decision between a line's two faults is kept only where this agrees."""
-    Jb = _pose_objective(fm, line, "fairlead", k0, k_end, Zt, Pt, Y, x_hat)[0]()
-    Ja = _pose_objective(fm, line, "anchor", k0, k_end, Zt, Pt, Y, x_hat)[0]
-    grid = np.linspace(1.0, THETA_MAX, 13)
-    vals = [Ja(t) for t in grid]
-    i = int(np.argmin(vals))
-    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
-    gr = (math.sqrt(5) - 1) / 2
-    while hi - lo > 1.0:
-        c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
-        lo, hi = (lo, d) if Ja(c) < Ja(d) else (c, hi)
-    th = 0.5 * (lo + hi)
-    Jd = min(Ja(th), float(vals[i]))
-    best, other = min(Jb, Jd), max(Jb, Jd)
-    E = -best
-    told = E >= d_min ** 2 and other - best >= d_min ** 2 and other - best >= eps ** 2 * E
-    return {"J_break": Jb, "J_drag": Jd, "theta_drag_m": th,
-            "rel": math.sqrt(max(other - best, 0.0) / E) if E > 0 else 0.0,
-            "kind": ("fairlead" if Jb < Jd else "anchor") if told else None}
-
-
-def _refine_size(fm, line, k0, k_end, Zt, Pt, Y, x_hat, theta0, theta_lo, slack: bool):
-    """Drag size with the faulted mooring's load along the platform's pose (:func:`_pose_input`):
-    the innovation signature is the convolution of the error system's impulse response with that
-    input.  ``J(theta)`` on a grid (around the linear fit ``theta0``, or on 1 m to
-    ``THETA_MAX`` if that fit found the line slack: a line slack at the operating pose tightens
-    again as the platform drifts), then golden section.
-    The interval: the sizes whose ``J`` is within ``3.84 max(1, RSS/n) + max(RSS - n, 0)`` of
-    the best (``RSS`` the whitened misfit over ``n`` numbers: the noise's 95 % level scaled by the
-    reduced chi-square, plus the misfit beyond the noise, the model's error in this case).
-    Returns the estimate, a standard deviation (the interval's half-width / 1.96), the interval
-    (upper None: the line is slack beyond it), a note and the *taut margin*
-    ``||s(theta_hat) - s(THETA_MAX)|| / ||s(theta_hat)||``: how much of the fitted signature a
-    slack line (any larger drag) could not explain, to be compared with the model's error."""
-    k0, k_end = int(k0), int(k_end)
-    J, signature_of, z = _pose_objective(fm, line, "anchor", k0, k_end, Zt, Pt, Y, x_hat)
-    grid = (np.linspace(1.0, THETA_MAX, 13) if slack
-            else np.linspace(0.4 * theta0, min(THETA_MAX, 1.6 * theta0 + 2.0), 9))
-    vals = np.array([J(t) for t in grid])
-    i = int(np.argmin(vals))
-    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
-    gr = (math.sqrt(5) - 1) / 2
-    c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
-    while hi - lo > 0.25:                  # to a quarter metre
-        if J(c) < J(d):
-            hi, d = d, c
-            c = hi - gr * (hi - lo)
-        else:
-            lo, c = c, d
-            d = lo + gr * (hi - lo)
-    th = 0.5 * (lo + hi) if J(0.5 * (lo + hi)) <= vals[i] else float(grid[i])
-    Jmin = J(th)
-    # the misfit beyond the noise is the model's error in this case: sizes whose signatures
-    # differ from the best by less than it (plus the noise's 95 % level) are not told apart
-    rss, n = float(np.sum(z * z)) + Jmin, z.size
-    thr = 3.84 * max(1.0, rss / n) + max(rss - n, 0.0)
-
-    def crossing(a, b):             # J(a) - Jmin <= thr < J(b) - Jmin: bisection
-        for _ in range(7):
-            m = 0.5 * (a + b)
-            a, b = (m, b) if J(m) - Jmin <= thr else (a, m)
-        return 0.5 * (a + b)
-    below = [t for t in grid if t < th and J(t) - Jmin > thr]
-    lower = crossing(th, max(below)) if below else (0.0 if J(0.0) - Jmin <= thr
-                                                      else crossing(th, 0.0))
-    upper_open = J(THETA_MAX) - Jmin <= thr
-    above = [t for t in grid if t > th and J(t) - Jmin > thr]
-    upper = None if upper_open else (crossing(th, min(above)) if above
-                                     else crossing(th, THETA_MAX))
-    interval = [float(lower), None if upper is None else float(upper)]
-    std = None if upper is None else 0.5 * (upper - lower) / 1.96
-    note = ""
-    if upper_open:
-        note = (f"anchor drag of at least {interval[0]:.0f} m: beyond that the line is slack "
-                "and its load no longer changes (size undetermined)")
-    s_hat = signature_of(th)
-    margin = float(np.linalg.norm(s_hat - signature_of(THETA_MAX))
-                   / max(np.linalg.norm(s_hat), 1e-12))
-    misfit = max(rss - n, 0.0) / max(-Jmin, 1e-12)
-    return th, std, interval, note, margin, misfit
