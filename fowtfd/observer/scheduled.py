@@ -323,6 +323,58 @@ def _symmetric(Q: np.ndarray) -> np.ndarray:
     return 0.5 * (Q + Q.T)
 
 
+def _grid_point(config, lin, v: float, *, turbulence_class: str, dt: float,
+                tuning: ObserverTuning, accel_scale: float, near_rated_scale: float,
+                near_rated_until_m_s: float, preview_error_std_m: float,
+                preview_error_scale: float, wind_known: bool):
+    """One grid point of :func:`design_scheduled_observer` at the wind ``v``: its discrete model
+    (the linear model ``lin`` with the REWS state), noise covariances and operating point (a
+    dict), its wind model and the inputs kept: ``(point, wind_model, keep)``."""
+    wm = rews_wind_model(config, v, turbulence_class)
+    Ad, Bd, C, keep, Aa, Ba, Gam = _augment(lin, wm, dt)
+    n = Ad.shape[0]
+    R = np.diag(tuning.measurement_std(lin.output_names) ** 2)
+    q = np.full(n, tuning.state_floor)
+    blend = min(max(v - near_rated_until_m_s, 0.0), 1.0)
+    scale = near_rated_scale + blend * (accel_scale - near_rated_scale)
+    acc = np.concatenate([[tuning.rotor_accel_std],
+                          np.asarray(tuning.platform_accel_std, float)]) * scale
+    q[0:7] = (acc * dt) ** 2
+    q[n - 1] = 0.0 if wind_known else 2 * wm.sigma_m_s**2 * dt / wm.tau_s
+    Q = np.diag(q)
+    if preview_error_std_m > 0:          # the preview's error drives the excitation model
+        j = [lin.input_names[i] for i in keep].index(WAVE_INPUT)
+        b = Bd[:, j:j + 1]
+        Q = Q + preview_error_scale * preview_error_std_m**2 * (b @ b.T)
+    return (dict(Ad=Ad, Bd=Bd, C=C, Q=Q, R=R, x_op=np.append(lin.x_op, v), u_op=lin.u_op[keep],
+                 y_op=lin.y_op, Acs=Aa[:13], Bcs=Ba[:13], Gam=Gam), wm, keep)
+
+
+def _nonlinear_terms(config, db, ident, lin, basis, full_n: int, p: int) -> dict:
+    """The nonlinear prediction's fields of :class:`ScheduledObserver` (module docstring): the
+    gate on the ``p`` outputs' residual, the hydrodynamic output maps (on the reduced basis's
+    coordinates if ``basis``) and the model's source."""
+    rs, ws = lin.blocks["radiation"], lin.blocks["excitation"]
+    # beyond a residual the healthy model gives once in 1e12 samples, the plant is no longer
+    # the healthy model (a fault, after its alarm): the nonlinear term is left out so that
+    # the estimate stays that of the stable linear observer and never diverges
+    hydro = {"rad_C": np.asarray(ident.radiation.C, float),
+             "exc_C": np.asarray(ident.excitation.C, float),
+             "exc_D": np.asarray(ident.excitation.D, float).ravel(),
+             "radiation": rs, "excitation": ws}
+    if lin.meta.get("slow_drift_dofs"):   # inputs 3.. (after the preview): their DOFs
+        hydro["drift_dofs"] = tuple(lin.meta["slow_drift_dofs"])
+    if basis is not None:          # the loads from the reduced hydrodynamic coordinates
+        Th, h0 = basis["T"][13:full_n - 1, 13:-1], 13
+        hydro.update(rad_C=hydro["rad_C"] @ Th[rs.start - h0:rs.stop - h0],
+                     exc_C=hydro["exc_C"] @ Th[ws.start - h0:ws.stop - h0],
+                     radiation=slice(13, 13 + Th.shape[1]),
+                     excitation=slice(13, 13 + Th.shape[1]))
+    return {"nl_gate": float(chi2.isf(1e-12, p)), "hydro": hydro,
+            "model_source": (config, db, np.asarray(
+                ident.radiation.added_mass_inf_correction, float))}
+
+
 def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: str = "B",
                               dt: float = 0.1, tuning: ObserverTuning = DEFAULT_TUNING,
                               accel_scale: float = 3.0, near_rated_scale: float | None = None,
@@ -380,25 +432,14 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
             lin = linearize(config, float(v), ident=ident, db=db)
             if linear_models is not None:
                 linear_models[float(v)] = lin
-        wm = rews_wind_model(config, float(v), turbulence_class)
-        Ad, Bd, C, keep, Aa, Ba, Gam = _augment(lin, wm, dt)
-        n = Ad.shape[0]
-        R = np.diag(tuning.measurement_std(lin.output_names) ** 2)
-        q = np.full(n, tuning.state_floor)
-        blend = min(max(float(v) - near_rated_until_m_s, 0.0), 1.0)
-        scale = near_rated_scale + blend * (accel_scale - near_rated_scale)
-        acc = np.concatenate([[tuning.rotor_accel_std],
-                              np.asarray(tuning.platform_accel_std, float)]) * scale
-        q[0:7] = (acc * dt) ** 2
-        q[n - 1] = 0.0 if wind_known else 2 * wm.sigma_m_s**2 * dt / wm.tau_s
-        Q = np.diag(q)
-        if preview_error_std_m > 0:          # the preview's error drives the excitation model
-            j = [lin.input_names[i] for i in keep].index(WAVE_INPUT)
-            b = Bd[:, j:j + 1]
-            Q = Q + preview_error_scale * preview_error_std_m**2 * (b @ b.T)
-        points.append(dict(Ad=Ad, Bd=Bd, C=C, Q=Q, R=R, x_op=np.append(lin.x_op, v),
-                           u_op=lin.u_op[keep], y_op=lin.y_op, Acs=Aa[:13], Bcs=Ba[:13],
-                           Gam=Gam))
+        pt, wm, keep = _grid_point(config, lin, float(v), turbulence_class=turbulence_class,
+                                   dt=dt, tuning=tuning, accel_scale=accel_scale,
+                                   near_rated_scale=near_rated_scale,
+                                   near_rated_until_m_s=near_rated_until_m_s,
+                                   preview_error_std_m=preview_error_std_m,
+                                   preview_error_scale=preview_error_scale,
+                                   wind_known=wind_known)
+        points.append(pt)
         models.append(wm)
     full_n = points[0]["Ad"].shape[0]
     basis = None
@@ -424,25 +465,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     names = tuple(lin.input_names[j] for j in keep)
     nl = {}
     if nonlinear:
-        rs, ws = lin.blocks["radiation"], lin.blocks["excitation"]
-        # beyond a residual the healthy model gives once in 1e12 samples, the plant is no longer
-        # the healthy model (a fault, after its alarm): the nonlinear term is left out so that
-        # the estimate stays that of the stable linear observer and never diverges
-        hydro = {"rad_C": np.asarray(ident.radiation.C, float),
-                 "exc_C": np.asarray(ident.excitation.C, float),
-                 "exc_D": np.asarray(ident.excitation.D, float).ravel(),
-                 "radiation": rs, "excitation": ws}
-        if lin.meta.get("slow_drift_dofs"):   # inputs 3.. (after the preview): their DOFs
-            hydro["drift_dofs"] = tuple(lin.meta["slow_drift_dofs"])
-        if basis is not None:          # the loads from the reduced hydrodynamic coordinates
-            Th, h0 = basis["T"][13:full_n - 1, 13:-1], 13
-            hydro.update(rad_C=hydro["rad_C"] @ Th[rs.start - h0:rs.stop - h0],
-                         exc_C=hydro["exc_C"] @ Th[ws.start - h0:ws.stop - h0],
-                         radiation=slice(13, 13 + Th.shape[1]),
-                         excitation=slice(13, 13 + Th.shape[1]))
-        nl = {"nl_gate": float(chi2.isf(1e-12, C.shape[0])), "hydro": hydro,
-              "model_source": (config, db, np.asarray(
-                  ident.radiation.added_mass_inf_correction, float))}
+        nl = _nonlinear_terms(config, db, ident, lin, basis, full_n, C.shape[0])
     else:
         for k in ("Acs", "Bcs", "Gam"):
             stacks.pop(k)
