@@ -85,26 +85,26 @@ def _read(path) -> tuple[Path, list[str]]:
         raise InputError("state-space file", str(path), "an existing file") from None
 
 
+def _state_space(path, lines, row: int, m: int) -> tuple:
+    """The state count on line ``row`` (1-based), the states per DOF on the next, then A (n, n),
+    B (n, ``m``) and C (6, n): ``(A, B, C, states_per_dof)``."""
+    n = int(_head(path, lines, row, 1)[0])
+    per = tuple(int(v) for v in _head(path, lines, row + 1, 6))
+    if sum(per) != n:
+        raise InputError(f"{path.name}:{row + 2}", per,
+                         f"states per DOF summing to {n} (line {row + 1})")
+    A = _numbers(path, lines, n, row + 2, n, n)
+    B = _numbers(path, lines, n, row + 2 + n, n, m)
+    C = _numbers(path, lines, n, row + 2 + 2 * n, 6, n)
+    return A, B, C, per
+
+
 def read_ss_radiation(path) -> OpenFastStateSpace:
     path, lines = _read(path)
-    n = int(_head(path, lines, 2, 1)[0])
-    per = tuple(int(v) for v in _head(path, lines, 3, 6))
-    if sum(per) != n:
-        raise InputError(f"{path.name}:4", per, f"states per DOF summing to {n} (line 3)")
-    A = _numbers(path, lines, n, 4, n, n)
-    B = _numbers(path, lines, n, 4 + n, n, 6)
-    C = _numbers(path, lines, n, 4 + 2 * n, 6, n)
-    return OpenFastStateSpace(A, B, C, per, 0.0, str(path))
+    return OpenFastStateSpace(*_state_space(path, lines, 2, 6), 0.0, str(path))
 
 
 def read_ss_excitation(path) -> OpenFastStateSpace:
     path, lines = _read(path)
     tc = _head(path, lines, 2, 1)[0]
-    n = int(_head(path, lines, 3, 1)[0])
-    per = tuple(int(v) for v in _head(path, lines, 4, 6))
-    if sum(per) != n:
-        raise InputError(f"{path.name}:5", per, f"states per DOF summing to {n} (line 4)")
-    A = _numbers(path, lines, n, 5, n, n)
-    B = _numbers(path, lines, n, 5 + n, n, 1)
-    C = _numbers(path, lines, n, 5 + 2 * n, 6, n)
-    return OpenFastStateSpace(A, B, C, per, tc, str(path))
+    return OpenFastStateSpace(*_state_space(path, lines, 3, 1), tc, str(path))
