@@ -24,6 +24,7 @@ docs/identify_compact.md).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 from dataclasses import dataclass
@@ -32,6 +33,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..codegen import cache_dir
 from ..errors import ConfigError
 from ..io import atomic_path, provenance
 from .compact import fit_excitation_compact, fit_radiation_compact
@@ -152,7 +154,6 @@ def load_identification(path: str | Path, db=None) -> Identification:
 
 
 def _code_hash() -> str:
-    import hashlib
     h = hashlib.sha256()
     for name in sorted(Path(__file__).parent.glob("*.py")):
         h.update(name.read_bytes())
@@ -162,7 +163,6 @@ def _code_hash() -> str:
 def cache_path(db, method: str | None = None) -> Path:
     """Where :func:`identification_for` caches the identification of ``db`` by ``method``
     (``None``: the one the database asks for)."""
-    from ..codegen import cache_dir
     method = method or db.metadata.get("identification", "default")
     tag = "" if method == "default" else f"_{method}"
     return cache_dir() / "ident" / f"{db.fingerprint()}_{_code_hash()}{tag}.h5"

@@ -62,13 +62,24 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
 import scipy.linalg
 from scipy.integrate import quad
+from scipy.stats import chi2
 
+from ..codegen import DirectCall, compile_function
 from ..errors import FowtfdError, InputError
+from ..identify import identification_for
+from ..linearize import linearize
 from ..linearize.names import WAVE_INPUT
 from ..linearize.noise import DEFAULT_TUNING, ObserverTuning
+from ..models.fowt import fowt_model
+from ..models.hydro.database import database_for
+from ..models.inflow.turbulence import TurbulenceSpec, length_scale, rews_theory, rotor_points
+from ..models.inflow.wind import rotor_radius
+from ..models.mooring.faults import fault_parameters
+from .reduce_scheduled import N_KEPT, common_basis
 
 __all__ = ["WindModel", "rews_wind_model", "ScheduledObserver", "design_scheduled_observer",
            "DEFAULT_WINDS"]
@@ -91,9 +102,6 @@ class WindModel:
 def rews_wind_model(config, wind: float, turbulence_class: str = "B") -> WindModel:
     """Variance and correlation time of the REWS under IEC NTM ``turbulence_class`` at ``wind``,
     from the Kaimal spectrum and IEC coherence over the disc's quadrature points."""
-    from ..models.inflow.turbulence import (TurbulenceSpec, length_scale, rews_theory,
-                                            rotor_points)
-    from ..models.inflow.wind import rotor_radius
     inf = config.inflow
     sigma = TurbulenceSpec(turbulence_class=turbulence_class).sigma(wind)
     lam = inf.lambda_1_m or length_scale(config.rotor.hub_height_m)
@@ -281,9 +289,6 @@ def _augment(lin, wm: WindModel, dt: float):
 def structural_casadi(config, db, a_inf_correction):
     """``f(x_s (13), [pitch, wind, torque], d (12: wave load, radiation load)) -> x_s'``: the
     healthy open-loop model of :mod:`fowtfd.models.fowt`, its implicit catenary included."""
-    import casadi as ca
-    from ..models.fowt import fowt_model
-    from ..models.mooring.faults import fault_parameters
     model = fowt_model(config, db=db, added_mass_inf_correction=a_inf_correction)
     xs, u, d = ca.MX.sym("x", model.nx), ca.MX.sym("u", 3), ca.MX.sym("d", 12)
     p = ca.DM(fault_parameters((), config.mooring.n_lines))
@@ -293,7 +298,6 @@ def structural_casadi(config, db, a_inf_correction):
 def structural_dynamics(config, db, a_inf_correction):
     """:func:`structural_casadi` generated as C, compiled once (:mod:`fowtfd.codegen`) and
     called directly (a few microseconds per step): ``f(x, u, d) -> x'`` on numpy arrays."""
-    from ..codegen import DirectCall, compile_function
     f = structural_casadi(config, db, a_inf_correction)
     call = DirectCall(compile_function(f, name=f.name()), f)
     return lambda *args: call(*args)[0].ravel()
@@ -317,6 +321,58 @@ def _kalman(pt: dict, v: float):
 
 def _symmetric(Q: np.ndarray) -> np.ndarray:
     return 0.5 * (Q + Q.T)
+
+
+def _grid_point(config, lin, v: float, *, turbulence_class: str, dt: float,
+                tuning: ObserverTuning, accel_scale: float, near_rated_scale: float,
+                near_rated_until_m_s: float, preview_error_std_m: float,
+                preview_error_scale: float, wind_known: bool):
+    """One grid point of :func:`design_scheduled_observer` at the wind ``v``: its discrete model
+    (the linear model ``lin`` with the REWS state), noise covariances and operating point (a
+    dict), its wind model and the inputs kept: ``(point, wind_model, keep)``."""
+    wm = rews_wind_model(config, v, turbulence_class)
+    Ad, Bd, C, keep, Aa, Ba, Gam = _augment(lin, wm, dt)
+    n = Ad.shape[0]
+    R = np.diag(tuning.measurement_std(lin.output_names) ** 2)
+    q = np.full(n, tuning.state_floor)
+    blend = min(max(v - near_rated_until_m_s, 0.0), 1.0)
+    scale = near_rated_scale + blend * (accel_scale - near_rated_scale)
+    acc = np.concatenate([[tuning.rotor_accel_std],
+                          np.asarray(tuning.platform_accel_std, float)]) * scale
+    q[0:7] = (acc * dt) ** 2
+    q[n - 1] = 0.0 if wind_known else 2 * wm.sigma_m_s**2 * dt / wm.tau_s
+    Q = np.diag(q)
+    if preview_error_std_m > 0:          # the preview's error drives the excitation model
+        j = [lin.input_names[i] for i in keep].index(WAVE_INPUT)
+        b = Bd[:, j:j + 1]
+        Q = Q + preview_error_scale * preview_error_std_m**2 * (b @ b.T)
+    return (dict(Ad=Ad, Bd=Bd, C=C, Q=Q, R=R, x_op=np.append(lin.x_op, v), u_op=lin.u_op[keep],
+                 y_op=lin.y_op, Acs=Aa[:13], Bcs=Ba[:13], Gam=Gam), wm, keep)
+
+
+def _nonlinear_terms(config, db, ident, lin, basis, full_n: int, p: int) -> dict:
+    """The nonlinear prediction's fields of :class:`ScheduledObserver` (module docstring): the
+    gate on the ``p`` outputs' residual, the hydrodynamic output maps (on the reduced basis's
+    coordinates if ``basis``) and the model's source."""
+    rs, ws = lin.blocks["radiation"], lin.blocks["excitation"]
+    # beyond a residual the healthy model gives once in 1e12 samples, the plant is no longer
+    # the healthy model (a fault, after its alarm): the nonlinear term is left out so that
+    # the estimate stays that of the stable linear observer and never diverges
+    hydro = {"rad_C": np.asarray(ident.radiation.C, float),
+             "exc_C": np.asarray(ident.excitation.C, float),
+             "exc_D": np.asarray(ident.excitation.D, float).ravel(),
+             "radiation": rs, "excitation": ws}
+    if lin.meta.get("slow_drift_dofs"):   # inputs 3.. (after the preview): their DOFs
+        hydro["drift_dofs"] = tuple(lin.meta["slow_drift_dofs"])
+    if basis is not None:          # the loads from the reduced hydrodynamic coordinates
+        Th, h0 = basis["T"][13:full_n - 1, 13:-1], 13
+        hydro.update(rad_C=hydro["rad_C"] @ Th[rs.start - h0:rs.stop - h0],
+                     exc_C=hydro["exc_C"] @ Th[ws.start - h0:ws.stop - h0],
+                     radiation=slice(13, 13 + Th.shape[1]),
+                     excitation=slice(13, 13 + Th.shape[1]))
+    return {"nl_gate": float(chi2.isf(1e-12, p)), "hydro": hydro,
+            "model_source": (config, db, np.asarray(
+                ident.radiation.added_mass_inf_correction, float))}
 
 
 def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: str = "B",
@@ -350,16 +406,12 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     ``n`` states on one basis for the whole grid, the structural and wind states kept and the
     hydrodynamic ones balanced-truncated (:mod:`.reduce_scheduled`): 32 fits a microcontroller
     with 256 kB of flash over the study's 18 points (``docs/embedded.md``)."""
-    from ..identify import identification_for
-    from ..linearize import linearize
-    from ..models.hydro.database import database_for
     near_rated_scale = accel_scale if near_rated_scale is None else near_rated_scale
     winds = np.asarray(sorted(float(w) for w in winds))
     if len(winds) < 2 or np.any(np.diff(winds) <= 0):
         raise InputError("scheduling winds", winds.tolist(), "at least two increasing speeds")
     if not 0 < schedule_filter_s <= 600:
         raise InputError("schedule_filter_s", schedule_filter_s, "(0, 600] s")
-    from .reduce_scheduled import N_KEPT
     if not (isinstance(states, int) and not isinstance(states, bool)
             and (states == 0 or N_KEPT < states <= 10000)):
         raise InputError("scheduled observer states", states,
@@ -380,30 +432,18 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
             lin = linearize(config, float(v), ident=ident, db=db)
             if linear_models is not None:
                 linear_models[float(v)] = lin
-        wm = rews_wind_model(config, float(v), turbulence_class)
-        Ad, Bd, C, keep, Aa, Ba, Gam = _augment(lin, wm, dt)
-        n = Ad.shape[0]
-        R = np.diag(tuning.measurement_std(lin.output_names) ** 2)
-        q = np.full(n, tuning.state_floor)
-        blend = min(max(float(v) - near_rated_until_m_s, 0.0), 1.0)
-        scale = near_rated_scale + blend * (accel_scale - near_rated_scale)
-        acc = np.concatenate([[tuning.rotor_accel_std],
-                              np.asarray(tuning.platform_accel_std, float)]) * scale
-        q[0:7] = (acc * dt) ** 2
-        q[n - 1] = 0.0 if wind_known else 2 * wm.sigma_m_s**2 * dt / wm.tau_s
-        Q = np.diag(q)
-        if preview_error_std_m > 0:          # the preview's error drives the excitation model
-            j = [lin.input_names[i] for i in keep].index(WAVE_INPUT)
-            b = Bd[:, j:j + 1]
-            Q = Q + preview_error_scale * preview_error_std_m**2 * (b @ b.T)
-        points.append(dict(Ad=Ad, Bd=Bd, C=C, Q=Q, R=R, x_op=np.append(lin.x_op, v),
-                           u_op=lin.u_op[keep], y_op=lin.y_op, Acs=Aa[:13], Bcs=Ba[:13],
-                           Gam=Gam))
+        pt, wm, keep = _grid_point(config, lin, float(v), turbulence_class=turbulence_class,
+                                   dt=dt, tuning=tuning, accel_scale=accel_scale,
+                                   near_rated_scale=near_rated_scale,
+                                   near_rated_until_m_s=near_rated_until_m_s,
+                                   preview_error_std_m=preview_error_std_m,
+                                   preview_error_scale=preview_error_scale,
+                                   wind_known=wind_known)
+        points.append(pt)
         models.append(wm)
     full_n = points[0]["Ad"].shape[0]
     basis = None
     if states and states < full_n:
-        from .reduce_scheduled import common_basis
         basis = common_basis(points, states, lin.blocks, [_kalman(pt, v)[0] for pt, v in
                                                           zip(points, winds)])
     elif states and states != full_n:
@@ -425,26 +465,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     names = tuple(lin.input_names[j] for j in keep)
     nl = {}
     if nonlinear:
-        rs, ws = lin.blocks["radiation"], lin.blocks["excitation"]
-        # beyond a residual the healthy model gives once in 1e12 samples, the plant is no longer
-        # the healthy model (a fault, after its alarm): the nonlinear term is left out so that
-        # the estimate stays that of the stable linear observer and never diverges
-        from scipy.stats import chi2
-        hydro = {"rad_C": np.asarray(ident.radiation.C, float),
-                 "exc_C": np.asarray(ident.excitation.C, float),
-                 "exc_D": np.asarray(ident.excitation.D, float).ravel(),
-                 "radiation": rs, "excitation": ws}
-        if lin.meta.get("slow_drift_dofs"):   # inputs 3.. (after the preview): their DOFs
-            hydro["drift_dofs"] = tuple(lin.meta["slow_drift_dofs"])
-        if basis is not None:          # the loads from the reduced hydrodynamic coordinates
-            Th, h0 = basis["T"][13:full_n - 1, 13:-1], 13
-            hydro.update(rad_C=hydro["rad_C"] @ Th[rs.start - h0:rs.stop - h0],
-                         exc_C=hydro["exc_C"] @ Th[ws.start - h0:ws.stop - h0],
-                         radiation=slice(13, 13 + Th.shape[1]),
-                         excitation=slice(13, 13 + Th.shape[1]))
-        nl = {"nl_gate": float(chi2.isf(1e-12, C.shape[0])), "hydro": hydro,
-              "model_source": (config, db, np.asarray(
-                  ident.radiation.added_mass_inf_correction, float))}
+        nl = _nonlinear_terms(config, db, ident, lin, basis, full_n, C.shape[0])
     else:
         for k in ("Acs", "Bcs", "Gam"):
             stacks.pop(k)

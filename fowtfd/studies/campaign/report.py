@@ -144,7 +144,7 @@ def write_report(out_dir: str | Path, out: str | Path | None = None) -> dict:
     rep = Path(out) if out is not None else out_dir / "report"
     rep.mkdir(parents=True, exist_ok=True)
     table = load_results(out_dir, as_pandas=False)
-    import pyarrow.parquet as pq
+    import pyarrow.parquet as pq  # lazy: optional dependency (pyarrow, extra "campaign")
     with atomic_path(out_dir / "results.parquet") as tmp:
         pq.write_table(table, tmp)
     df = table.to_pandas()
