@@ -62,7 +62,7 @@ import casadi as ca
 import numpy as np
 
 from ..codegen import compile_function
-from ..config import Config
+from ..config import PAPER_SEA, Config
 from ..errors import InputError
 from ..io import atomic_path, provenance
 from .fowt import FowtModel, fowt_model, unit_of
@@ -234,7 +234,8 @@ class Plant:
 
     # ------------------------------------------------------------------ running
     def run(self, *, wind: float | np.ndarray, duration_s: float, hs: float = 0.0,
-            tp: float = 10.0, gamma: float = 3.3, seed: int = 0, faults: tuple[Fault, ...] = (),
+            tp: float = 10.0, gamma: float = PAPER_SEA.gamma, seed: int = 0,
+            faults: tuple[Fault, ...] = (),
             progress: bool = False, x0: np.ndarray | None = None,
             wave_force: np.ndarray | None = None, open_loop_inputs: dict | None = None,
             preview_s: float = 300.0) -> "SimulationResult":
@@ -432,7 +433,7 @@ class SimulationResult:
 
 
 def simulate(config: Config, *, wind: float, duration_s: float, hs: float, tp: float,
-             gamma: float = 3.3, seed: int = 0, faults=(), progress: bool = False,
+             gamma: float = PAPER_SEA.gamma, seed: int = 0, faults=(), progress: bool = False,
              **plant_options) -> SimulationResult:
     """Build (compile, cached) the plant and run one simulation."""
     return Plant(config, **plant_options).run(wind=wind, duration_s=duration_s, hs=hs, tp=tp,

@@ -32,13 +32,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.fft
 
+from ..config import PAPER_SEA
 from ..errors import InputError
 
 __all__ = ["jonswap", "WaveComponents", "wave_components", "elevation_at", "excitation_record",
            "band_energy_fraction"]
 
 
-def jonswap(omega: np.ndarray, hs: float, tp: float, gamma: float = 3.3) -> np.ndarray:
+def jonswap(omega: np.ndarray, hs: float, tp: float,
+            gamma: float = PAPER_SEA.gamma) -> np.ndarray:
     """One-sided JONSWAP spectral density [m^2 s/rad] at ``omega`` [rad/s]."""
     w = np.asarray(omega, float)
     wp = 2 * math.pi / tp
@@ -76,7 +78,8 @@ def _check_sea(hs: float, tp: float, gamma: float) -> None:
 
 
 def wave_components(hs: float, tp: float, *, seed: int, record_s: float,
-                    omega_band: tuple[float, float], gamma: float = 3.3) -> WaveComponents:
+                    omega_band: tuple[float, float],
+                    gamma: float = PAPER_SEA.gamma) -> WaveComponents:
     """Random-phase JONSWAP components on the grid of a ``record_s`` record, inside ``omega_band``."""
     _check_sea(hs, tp, gamma)
     dw = 2 * math.pi / record_s

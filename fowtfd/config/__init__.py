@@ -1,0 +1,34 @@
+"""Configuration: TOML files loaded into frozen, keyword-only dataclasses.
+
+The default configuration (``fowtfd/data/default.toml``) is the paper's DTU 10MW turbine on the
+TripleSpar platform; every number in it carries its source in a comment.  A user passes another file
+with ``--config FILE``; a file may give only the sections and fields it changes, the rest keep their
+defaults.  Unknown sections or fields are errors (a typo must not be silently ignored).
+
+Every field is declared once (:func:`fowtfd.config.schema.param`: default, unit, range,
+description, source) in the section modules (:mod:`.environment`, :mod:`.turbine`,
+:mod:`.controller`, :mod:`.floater`, :mod:`.observation`); the range checks, the shipped TOML and
+``docs/configuration.md`` (:mod:`.render`, ``python -m fowtfd.config --write``) all follow from
+it.  :data:`PAPER_SEA` is the paper's JONSWAP sea (:mod:`.sea`).
+"""
+
+from .controller import ControllerConfig
+from .environment import Environment, InflowConfig, MooringConfig
+from .floater import PlantConfig, PlatformConfig
+from .loader import SECTIONS, Config, default_config_path, load_config
+from .observation import LinearizeConfig, ObserverConfig, SensorsConfig
+from .sea import JONSWAP_GAMMA, PAPER_SEA, SeaState
+from .turbine import DrivetrainConfig, RotorConfig
+
+__all__ = ["Environment", "MooringConfig", "RotorConfig", "DrivetrainConfig", "ControllerConfig",
+           "PlatformConfig", "PlantConfig", "InflowConfig", "SensorsConfig", "ObserverConfig",
+           "LinearizeConfig", "Config", "load_config", "default_config_path", "SECTIONS",
+           "SeaState", "PAPER_SEA", "JONSWAP_GAMMA", "render_toml", "render_markdown"]
+
+
+def __getattr__(name):
+    """``render_toml`` and ``render_markdown`` (:mod:`.render`), imported when first used."""
+    if name in ("render_toml", "render_markdown"):
+        from . import render
+        return getattr(render, name)
+    raise AttributeError(f"module 'fowtfd.config' has no attribute {name!r}")
