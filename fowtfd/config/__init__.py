@@ -12,12 +12,15 @@ description, source) in the section modules (:mod:`.environment`, :mod:`.turbine
 it.  :data:`PAPER_SEA` is the paper's JONSWAP sea (:mod:`.sea`).
 """
 
+from ..errors import ConfigError, InputError  # noqa: F401  (importable from here, as before)
 from .controller import ControllerConfig
 from .environment import Environment, InflowConfig, MooringConfig
 from .floater import PlantConfig, PlatformConfig
 from .loader import SECTIONS, Config, default_config_path, load_config
+from .loader import _PATH_FIELDS, _SECTIONS, _build, _read_toml  # noqa: F401  (the old module's)
 from .observation import LinearizeConfig, ObserverConfig, SensorsConfig
 from .sea import JONSWAP_GAMMA, PAPER_SEA, SeaState
+from .schema import check_number as _check  # noqa: F401  (the old module's range check)
 from .turbine import DrivetrainConfig, RotorConfig
 
 __all__ = ["Environment", "MooringConfig", "RotorConfig", "DrivetrainConfig", "ControllerConfig",

@@ -156,26 +156,31 @@ def render_markdown() -> str:
     return "\n".join(out)
 
 
-def docs_path() -> Path:
-    """``docs/configuration.md`` of the source tree this package is in."""
-    return Path(__file__).resolve().parents[2] / "docs" / "configuration.md"
+def docs_path() -> Path | None:
+    """``docs/configuration.md`` of the source tree this package is in (``None`` for an
+    installed package, which has no ``docs/``)."""
+    docs = Path(__file__).resolve().parents[2] / "docs"
+    return docs / "configuration.md" if docs.is_dir() else None
+
+
+def _targets(default_toml: Path | None, docs: Path | None) -> list[tuple[Path, str]]:
+    out = [(Path(default_toml) if default_toml else default_config_path(), render_toml())]
+    docs = Path(docs) if docs else docs_path()
+    if docs is not None:
+        out.append((docs, render_markdown()))
+    return out
 
 
 def stale(default_toml: Path | None = None, docs: Path | None = None) -> list[str]:
     """The generated files that differ from what the declarations give (empty: up to date)."""
-    out = []
-    for path, text in ((default_toml or default_config_path(), render_toml()),
-                       (docs or docs_path(), render_markdown())):
-        if not path.is_file() or path.read_text() != text:
-            out.append(str(path))
-    return out
+    return [str(path) for path, text in _targets(default_toml, docs)
+            if not path.is_file() or path.read_text() != text]
 
 
 def write(default_toml: Path | None = None, docs: Path | None = None) -> list[str]:
     """Write the default TOML and the reference page (atomically); their paths."""
     out = []
-    for path, text in ((default_toml or default_config_path(), render_toml()),
-                       (docs or docs_path(), render_markdown())):
+    for path, text in _targets(default_toml, docs):
         with atomic_path(path) as tmp:
             tmp.write_text(text)
         out.append(str(path))
