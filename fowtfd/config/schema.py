@@ -201,25 +201,28 @@ def section(name: str, *, note: str = ""):
     return wrap
 
 
+def _num(x) -> str:
+    """A bound for the docs: ``0``, ``0.1``, ``1e6``, ``1e-9`` or a field's name."""
+    if isinstance(x, str):
+        return x
+    return f"{x:g}".replace("e+0", "e").replace("e-0", "e-").replace("e+", "e")
+
+
 def range_text(f: dataclasses.Field, spec: Spec) -> str:
     """The allowed range of a field in interval notation, for the docs."""
     kind = kind_of(f)
-    if kind == "bool":
-        return "true or false"
-    if kind == "str":
-        return _or_list(spec.choices) if spec.choices is not None else "any (a file name)"
     lo, hi = spec.lo, spec.hi
-    if kind == "int":
+    if kind == "bool":
+        text = "true or false"
+    elif kind == "str":
+        text = _or_list(spec.choices) if spec.choices is not None else "any (a file name)"
+    elif kind == "int":
         text = f"integer in [{lo}, {hi}]" if hi is not None else f"integer >= {lo}"
     elif lo is None and hi is None:
         text = "finite"
     else:
-        left = ("(" if spec.lo_open else "[") + (f"{lo:g}" if isinstance(lo, (int, float))
-                                                 else (lo if lo is not None else "-inf"))
-        right = (f"{hi:g}" if isinstance(hi, (int, float)) else (hi or "inf")) + \
-            ("]" if hi is not None else ")")
-        if lo is None:
-            left = "(-inf"
+        left = "(-inf" if lo is None else ("(" if spec.lo_open else "[") + _num(lo)
+        right = "inf)" if hi is None else _num(hi) + "]"
         text = f"{left}, {right}"
     if kind in ("numbers", "matrix"):
         text = f"each {text}"
