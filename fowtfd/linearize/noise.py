@@ -13,15 +13,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..config import SensorsConfig
 from ..errors import InputError
 
 __all__ = ["ObserverTuning", "DEFAULT_TUNING"]
 
 
+#: the declared instruments (``[sensors]``): the paper observer's measurement noise is theirs
+_SENSORS = SensorsConfig()
+
+
 @dataclass(frozen=True)
 class ObserverTuning:
-    rotor_speed_std: float = 1e-3          # rad/s
-    surge_std: float = 0.05                # m
+    rotor_speed_std: float = _SENSORS.rotor_speed_std_rad_s     # rad/s
+    surge_std: float = _SENSORS.gnss_horizontal_std_m           # m
+    # the IMU's 0.01 deg (imu_roll_pitch_std_deg) rounded: radians(0.01) = 1.745e-4; the
+    # paper study's gain and numbers are those of 1.7e-4
     pitch_std: float = 1.7e-4              # rad
     rotor_accel_std: float = 2e-3          # rad/s^2
     platform_accel_std: tuple = (2e-3, 2e-3, 2e-3, 2e-5, 2e-5, 2e-5)   # m/s^2, rad/s^2

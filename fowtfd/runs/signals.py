@@ -13,7 +13,7 @@ import sys
 
 import numpy as np
 
-from ..config import Config
+from ..config import PAPER_SEA, Config
 from ..errors import InputError
 from ..models.hydro.qtf import slow_drift_inputs
 from ..models.rotor import operating_point
@@ -24,7 +24,8 @@ __all__ = ["SEA", "WIND_SOURCES", "measured", "drift_inputs", "observe",
            "calibration_residuals", "calibration_residual"]
 
 
-SEA = dict(hs=2.66, tp=7.42)        # the paper's JONSWAP sea
+#: the paper's JONSWAP sea as Plant.run's keywords (gamma: the plant's default, PAPER_SEA's)
+SEA = dict(hs=PAPER_SEA.hs_m, tp=PAPER_SEA.tp_s)
 
 
 WIND_SOURCES = ("rews", "anemometer", "anemometer-ntf", "mean")

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ...config import PAPER_SEA
 from ...errors import InputError
 
 __all__ = ["FactorSpec", "FACTORS", "SETTINGS", "TURBULENCE", "FAULT_KINDS", "MOORINGS",
@@ -75,8 +76,8 @@ FACTORS: dict[str, FactorSpec] = {f.name: f for f in (
        4.0, 25.0),
     _s("turbulence", "none", "IEC 61400-1 turbulence class of the wind field", TURBULENCE),
     _i("turbulence_seed", None, "seed of the turbulence field (default: the wave seed)"),
-    _f("hs_m", 2.66, "JONSWAP significant wave height [m]", 0.0, 30.0),
-    _f("tp_s", 7.42, "JONSWAP peak period [s]", 1.0, 40.0),
+    _f("hs_m", PAPER_SEA.hs_m, "JONSWAP significant wave height [m]", 0.0, 30.0),
+    _f("tp_s", PAPER_SEA.tp_s, "JONSWAP peak period [s]", 1.0, 40.0),
     _i("wave_seed", 1, "seed of the wave phases"),
     _i("noise_seed", None, "seed of the sensor noise (default: the wave seed)"),
     _s("fault_kind", "none", "mooring fault: none, a line parted at the fairlead, or an anchor "
