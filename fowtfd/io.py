@@ -14,14 +14,23 @@ import os
 from pathlib import Path
 from typing import Iterator
 
+from .errors import InputError
+
 __all__ = ["atomic_path", "provenance"]
 
 
 @contextlib.contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
-    """Yield a temporary path next to ``path``; rename it to ``path`` if the block succeeds."""
+    """Yield a temporary path next to ``path``; rename it to ``path`` if the block succeeds.
+
+    A directory that cannot be created raises :class:`~fowtfd.errors.InputError` naming
+    ``path`` (one error, not pathlib's chain of one per missing parent)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError("output file", str(path), "a path whose directory can be created",
+                         f"{exc.strerror}: {exc.filename}") from None
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.part{path.suffix}")
     try:
         yield tmp

@@ -465,7 +465,7 @@ def test_client_killed_and_resumed(tmp_path):
     path = tmp_path / "d.toml"
     path.write_text(KILL.format(series="false"))
     out = tmp_path / "c"
-    cmd = [sys.executable, "-m", "fowtfd.cli_campaign", "run", str(path), "--out", str(out),
+    cmd = [sys.executable, "-m", "fowtfd.cli", "campaign", "run", str(path), "--out", str(out),
            "--workers", "2", "--json", "--no-progress"]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
     children = []

@@ -1,5 +1,5 @@
 """The CLI runs numpy's BLAS on one thread unless the user set a thread count
-(:func:`fowtfd.cli._one_blas_thread`; why: its docstring)."""
+(:func:`fowtfd.cli.main._one_blas_thread`; why: its docstring)."""
 
 from __future__ import annotations
 

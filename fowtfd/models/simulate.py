@@ -74,7 +74,7 @@ from .steady import steady_state
 from .waves import WaveComponents, elevation_at, excitation_record, wave_components
 
 __all__ = ["Plant", "SimulationResult", "simulate", "retardation_taps", "plot_simulation",
-           "wave_ramp"]
+           "wave_ramp", "check_run"]
 
 
 def wave_ramp(t: np.ndarray, ramp_s: float) -> np.ndarray:
@@ -110,6 +110,22 @@ def retardation_taps(db: HydroDatabase, dt: float, memory_s: float) -> np.ndarra
     scale = np.sqrt(np.outer(np.diag(peak), np.diag(peak)))
     taps[:, peak < 1e-6 * scale] = 0.0
     return taps
+
+
+def check_run(duration_s: float, dt: float, faults, n_lines: int) -> None:
+    """Raise :class:`InputError` unless a run of ``duration_s`` at the output step ``dt`` with
+    ``faults`` on ``n_lines`` lines is one :meth:`Plant.run` takes (its own check, callable
+    before a plant is built: the CLI checks a command line first)."""
+    n = int(round(duration_s / dt))
+    if not (math.isfinite(duration_s) and n >= 1 and abs(n * dt - duration_s) < 1e-6 * dt
+            and duration_s <= 1e6):
+        raise InputError("duration", duration_s, f"a positive multiple of the output step "
+                         f"{dt} s, at most 1e6 s")
+    for flt in faults:
+        if not 0 <= flt.time_s <= duration_s:
+            raise InputError("fault time", flt.time_s, f"within the run [0, {duration_s}] s")
+        if flt.line > n_lines:
+            raise InputError("fault line", flt.line, f"1..{n_lines}")
 
 
 class Plant:
@@ -250,15 +266,7 @@ class Plant:
         t_start = time.perf_counter()
         dt, ns, m = self.dt, self.ns, self.model
         n = int(round(duration_s / dt))
-        if not (math.isfinite(duration_s) and n >= 1 and abs(n * dt - duration_s) < 1e-6 * dt
-                and duration_s <= 1e6):
-            raise InputError("duration", duration_s, f"a positive multiple of the output step "
-                             f"{dt} s, at most 1e6 s")
-        for flt in faults:
-            if not 0 <= flt.time_s <= duration_s:
-                raise InputError("fault time", flt.time_s, f"within the run [0, {duration_s}] s")
-            if flt.line > m.n_fault // 2:
-                raise InputError("fault line", flt.line, f"1..{m.n_fault // 2}")
+        check_run(duration_s, dt, faults, m.n_fault // 2)
         n_fine = 2 * ns * n + 1
         wfield = None
         if isinstance(wind, WindField):       # a turbulent field: the plant takes its REWS

@@ -35,7 +35,7 @@ import scipy.fft
 from ..errors import InputError
 
 __all__ = ["jonswap", "WaveComponents", "wave_components", "elevation_at", "excitation_record",
-           "band_energy_fraction"]
+           "band_energy_fraction", "check_sea"]
 
 
 def jonswap(omega: np.ndarray, hs: float, tp: float, gamma: float = 3.3) -> np.ndarray:
@@ -66,7 +66,8 @@ class WaveComponents:
                 "record_s": self.record_s}
 
 
-def _check_sea(hs: float, tp: float, gamma: float) -> None:
+def check_sea(hs: float, tp: float, gamma: float) -> None:
+    """Raise :class:`InputError` unless ``hs``, ``tp``, ``gamma`` is a JONSWAP sea the plant takes."""
     if not (math.isfinite(hs) and 0 <= hs <= 30):
         raise InputError("hs", hs, "significant wave height in [0, 30] m")
     if not (math.isfinite(tp) and 1 <= tp <= 40):
@@ -78,7 +79,7 @@ def _check_sea(hs: float, tp: float, gamma: float) -> None:
 def wave_components(hs: float, tp: float, *, seed: int, record_s: float,
                     omega_band: tuple[float, float], gamma: float = 3.3) -> WaveComponents:
     """Random-phase JONSWAP components on the grid of a ``record_s`` record, inside ``omega_band``."""
-    _check_sea(hs, tp, gamma)
+    check_sea(hs, tp, gamma)
     dw = 2 * math.pi / record_s
     k = np.arange(1, int(omega_band[1] / dw) + 1)
     w = k * dw

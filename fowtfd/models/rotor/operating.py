@@ -31,7 +31,7 @@ from .controller import ControllerDesign, min_pitch, torque_upper
 from .drivetrain import Drivetrain, drivetrain
 
 __all__ = ["OperatingPoint", "RotorModel", "rotor_model", "operating_point", "operating_points",
-           "STEADY_OUTPUTS"]
+           "STEADY_OUTPUTS", "check_wind"]
 
 STEADY_OUTPUTS = ("rotor_speed_rad_s", "blade_pitch_rad", "generator_torque_Nm", "aero_torque_Nm",
                   "thrust_N", "aero_power_W", "electrical_power_W", "region", "tsr")
@@ -239,7 +239,9 @@ def rotor_model(config: Config) -> RotorModel:
     return RotorModel(config=config, aero=aero, drivetrain=dtc, design=d, steady=steady)
 
 
-def _check_wind(config: Config, winds: np.ndarray) -> None:
+def check_wind(config: Config, winds) -> None:
+    """Raise :class:`InputError` unless every wind speed of ``winds`` [m/s] lies within the
+    operating range, cut-in to cut-out (where a steady operating point exists)."""
     c = config.controller
     for u in winds:
         if not (math.isfinite(u) and c.cut_in_wind_m_s <= u <= c.cut_out_wind_m_s):
@@ -250,7 +252,7 @@ def _check_wind(config: Config, winds: np.ndarray) -> None:
 def operating_points(config: Config, winds) -> list[OperatingPoint]:
     """Steady operating points at each wind speed of ``winds`` [m/s] (one mapped CasADi call)."""
     winds = np.atleast_1d(np.asarray(winds, dtype=float))
-    _check_wind(config, winds)
+    check_wind(config, winds)
     model = rotor_model(config)
     out = np.asarray(model.steady.map(len(winds))(winds.reshape(1, -1)))
     ops = []

@@ -1,13 +1,12 @@
-"""``fowtfd import openfast MODEL.fst --out DIR``: the command line of
-:mod:`fowtfd.importers.openfast` (:func:`add_import_parser` adds it to the subparsers of
-:func:`fowtfd.cli.build_parser`; the function follows :mod:`fowtfd.cli`'s convention)."""
+"""``fowtfd import openfast MODEL.fst --out DIR``: an OpenFAST deck as a fowtfd configuration."""
 
 from __future__ import annotations
 
 import argparse
-import sys
+from pathlib import Path
 
-__all__ = ["add_import_parser"]
+from ..errors import InputError
+from .common import add_common, check_output, log, parse_values, stderr_log
 
 _HELP = """\
 Read an OpenFAST deck (ElastoDyn, AeroDyn15, HydroDyn with WAMIT files, MoorDyn or MAP++, ServoDyn with
@@ -21,39 +20,7 @@ wave forces, ROSCO features) is a warning. DIR is written complete or not at all
 docs/import_openfast.md."""
 
 
-def _grid(spec: str, what: str):
-    import numpy as np
-
-    from .errors import InputError
-    try:
-        a, b, s = (float(v) for v in spec.split(":"))
-    except ValueError:
-        raise InputError(what, spec, "START:STOP:STEP") from None
-    if not (s > 0 and b > a):
-        raise InputError(what, spec, "STOP > START and STEP > 0")
-    return np.arange(a, b + 1e-9, s)
-
-
-def _cmd_import(args) -> dict:
-    import numpy as np
-
-    from .importers.openfast import import_openfast
-
-    s = import_openfast(args.model, args.out, force=args.force,
-                        tsr=_grid(args.tsr, "--tsr"),
-                        pitch_rad=np.radians(_grid(args.pitch_deg, "--pitch-deg")),
-                        identify=args.identify,
-                        log=lambda m: print(m, file=sys.stderr, flush=True))
-    for w in s["warnings"]:
-        print(f"[import] warning: {w}", file=sys.stderr)
-    s["_text"] = (f"wrote {s['config']} ({len(s['warnings'])} warnings, see "
-                  f"{args.out}/import.json)")
-    return s
-
-
-def add_import_parser(sub) -> None:
-    from .cli import _common
-
+def add_parser(sub) -> None:
     p = sub.add_parser("import", help="import another tool's model as a fowtfd configuration",
                        description="Import a model deck of another tool.")
     isub = p.add_subparsers(dest="import_format", required=True, metavar="FORMAT")
@@ -62,13 +29,41 @@ def add_import_parser(sub) -> None:
     q.add_argument("model", metavar="MODEL.fst", help="the OpenFAST main input file")
     q.add_argument("--out", required=True, metavar="DIR", help="output folder (new or empty)")
     q.add_argument("--force", action="store_true", help="replace DIR if it is not empty")
-    q.add_argument("--tsr", default="2:16:0.25", metavar="START:STOP:STEP",
-                   help="tip-speed-ratio grid of the BEM table (default 2:16:0.25)")
-    q.add_argument("--pitch-deg", default="-4:32:0.5", metavar="START:STOP:STEP",
+    q.add_argument("--tsr", default="2:16:0.25", metavar="SPEC",
+                   help="tip-speed-ratio grid of the BEM table, START:STOP:STEP or a,b,c "
+                   "(default 2:16:0.25)")
+    q.add_argument("--pitch-deg", default="-4:32:0.5", metavar="SPEC",
                    help="pitch grid of the BEM table [deg] (default -4:32:0.5)")
     q.add_argument("--identify", action="store_true",
                    help="also fit the radiation and excitation models of the imported database "
                    "into DIR/ident.h5 ([platform] identification_file): about 4 min on the "
                    "VolturnUS-S, which every later command on DIR/fowtfd.toml then skips")
-    _common(q)
-    q.set_defaults(func=_cmd_import)
+    add_common(q)
+    q.set_defaults(func=run)
+
+
+def _grid(spec: str, what: str):
+    """An increasing grid of at least two values (:func:`~.common.parse_values`)."""
+    import numpy as np                                          # lazy: start-up time
+    vals = parse_values(spec, what)
+    if len(vals) < 2 or any(b <= a for a, b in zip(vals, vals[1:])):
+        raise InputError(what, spec, "an increasing grid of two values or more, e.g. "
+                         "START:STOP:STEP with STOP > START")
+    return np.array(vals)
+
+
+def run(args) -> dict:
+    import numpy as np                                          # lazy: start-up time
+
+    from ..importers.openfast import import_openfast
+
+    tsr = _grid(args.tsr, "--tsr")
+    pitch = np.radians(_grid(args.pitch_deg, "--pitch-deg"))
+    check_output(Path(args.out), directory=True)
+    s = import_openfast(args.model, args.out, force=args.force, tsr=tsr, pitch_rad=pitch,
+                        identify=args.identify, log=stderr_log)
+    for w in s["warnings"]:
+        log.warning(f"[import] warning: {w}")
+    s["_text"] = (f"wrote {s['config']} ({len(s['warnings'])} warnings, see "
+                  f"{args.out}/import.json)")
+    return s

@@ -1,0 +1,72 @@
+"""``fowtfd study paper``: the paper's case study end to end."""
+
+from __future__ import annotations
+
+from ...config import load_config
+from ..common import check_output, parse_values, progress_kwargs
+from .options import add_study_options
+
+_HELP = ("The paper's case study end to end (identification, linearization, observer, healthy "
+         "calibration runs, the healthy test run and the fault runs of the paper's Table 2, "
+         "detection) into OUT (default results/paper): results.h5, fig3_linear_vs_plant.png, "
+         "fig4_detection.png, summary.md, summary.json. Prints the detection table (the whole "
+         "summary with --json).")
+
+USED = {
+    "out": dict(default="results/paper", help="output directory (results/paper)"),
+    "wind": {}, "seed": {}, "lines": {}, "far": {}, "theta": {}, "healthy_runs": {},
+    "calibration_runs": {}, "method": {}, "persistence": {}, "no_sensor_noise": {},
+    "mooring": {}, "segments": {}, "grounded": {}, "moordyn_dt": {}, "anchor_fault": {},
+    "turbulence": {}, "turbulence_seed": {}, "ti": {}, "wind_file": {}, "observer_wind": {},
+    "jobs": {}, "scheduler": {}, "no_c_check": {}, "float32": {},
+}
+HINTS = {"calibration_runs_turb": "--calibration-runs", "winds": "--wind"}
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("paper", help="the paper's case study (detection of four mooring faults)",
+                       description=_HELP)
+    add_study_options(p, USED)
+
+
+def _text(s: dict) -> str:
+    rows = [f"{'case':>4s}  {'line':>4s}  {'fault':9s}  {'theta [m]':>9s}  "
+            f"{'detected [s]':>12s}  {'paper [s]':>9s}"]
+    for c in s["load_cases"]:
+        det = "no" if c["detection_time_s"] is None else f"{c['detection_time_s']:.1f}"
+        paper = "-" if c["paper_detection_time_s"] is None else f"{c['paper_detection_time_s']:g}"
+        rows.append(f"{c['case']!s:>4s}  {c['line']!s:>4s}  {c['fault']!s:9s}  "
+                    f"{c['theta_m'] or '-'!s:>9s}  {det:>12s}  {paper:>9s}")
+    c_obs = s.get("c_observer")
+    return "\n".join([
+        f"paper study at {s['wind_speed_m_s']:g} m/s, wave seed {s['seed']}: threshold "
+        f"d > {s['threshold']:.3f} ({s['method']}, design false-alarm rate {s['far']:g})",
+        *rows,
+        f"false alarms in the healthy test run: {s['healthy']['false_alarms']}",
+        *([] if c_obs is None else [f"C observer vs Python: max |difference| "
+                                    f"{c_obs['max_abs_difference']:.2e}, alarms identical: "
+                                    f"{c_obs['alarms_identical']}"]),
+        f"{s['seconds']:.1f} s; files: " + ", ".join(s.get("files", []))])
+
+
+def run(args) -> dict:
+    from ...studies.paper import run_paper_study                # lazy: start-up time
+
+    lines = tuple(parse_values(args.lines, "--lines", int))
+    cfg = load_config(args.config)
+    check_output(args.out, directory=True)
+    s = run_paper_study(cfg, args.out, wind=args.wind, seed=args.seed,
+                        lines=lines, far=args.far, theta=args.theta,
+                        healthy_runs=args.healthy_runs, calibration_runs=args.calibration_runs,
+                        method=args.method, persistence=args.persistence,
+                        sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check,
+                        mooring=args.mooring, segments=args.segments,
+                        moordyn_dt=args.moordyn_dt, grounded_m=args.grounded,
+                        anchor_fault=args.anchor_fault, jobs=args.jobs,
+                        turbulence=args.turbulence, turbulence_seed=args.turbulence_seed,
+                        ti=args.ti, wind_file=args.wind_file,
+                        observer_wind=args.observer_wind, scheduler=args.scheduler,
+                        float32=args.float32, **progress_kwargs(args))
+    if not args.json:
+        s["_text"] = _text(s)
+    return s
