@@ -160,7 +160,7 @@ def test_cli_parser_and_dry_run(tmp_path, monkeypatch, capsys):
 
     path = tmp_path / "d.toml"
     path.write_text(SMALL.format(series="false"))
-    with_campaign = cli.build_parser            # fowtfd/cli.py adds the campaign subcommand
+    with_campaign = cli.build_parser            # fowtfd/cli/ adds the campaign subcommand
     assert cli.main(["campaign", "run", str(path), "--out", str(tmp_path / "o"), "--dry-run",
                      "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

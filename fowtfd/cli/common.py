@@ -33,6 +33,10 @@ class UsageError(FowtfdError):
     """A command line argparse refuses (unknown command or option, bad value, missing option);
     raised instead of argparse's exit when the command line has ``--json``."""
 
+    def __init__(self, prog: str, message: str, usage: str = ""):
+        self.prog, self.message, self.usage = prog, message, usage
+        super().__init__(f"{prog}: {message}")
+
 
 class FowtfdParser(argparse.ArgumentParser):
     """An ArgumentParser whose errors keep the JSON contract: with ``--json`` among the arguments
@@ -48,7 +52,7 @@ class FowtfdParser(argparse.ArgumentParser):
 
     def error(self, message):
         if self._json_errors:
-            raise UsageError(f"{self.prog}: {message}")
+            raise UsageError(self.prog, message, self.format_usage())
         super().error(message)
 
 

@@ -135,7 +135,10 @@ def _command_of(argv: list[str]) -> str:
 def _fail(command: str, exc: BaseException, want_json: bool, *, error: str | None = None,
           error_type: str | None = None) -> None:
     msg = str(exc) if error is None else error
-    print(f"fowtfd{' ' + command if command else ''}: error: {msg}", file=sys.stderr)
+    if isinstance(exc, UsageError):                 # as argparse says it
+        print(f"{exc.usage}{exc.prog}: error: {exc.message}", file=sys.stderr)
+    else:
+        print(f"fowtfd{' ' + command if command else ''}: error: {msg}", file=sys.stderr)
     if want_json:
         print(json.dumps({"error": msg, "error_type": error_type or type(exc).__name__}))
 

@@ -31,12 +31,12 @@ def add_parser(sub) -> None:
 
 def _text(s: dict) -> str:
     rows = [f"{'case':>4s}  {'line':>4s}  {'fault':9s}  {'theta [m]':>9s}  "
-            f"{'detected [s]':>12s}  {'paper [s]':>9s}"]
+            f"{'detection [s]':>13s}  {'paper [s]':>9s}"]
     for c in s["load_cases"]:
-        det = "no" if c["detection_time_s"] is None else f"{c['detection_time_s']:.1f}"
+        det = "not detected" if c["detection_time_s"] is None else f"{c['detection_time_s']:.1f}"
         paper = "-" if c["paper_detection_time_s"] is None else f"{c['paper_detection_time_s']:g}"
         rows.append(f"{c['case']!s:>4s}  {c['line']!s:>4s}  {c['fault']!s:9s}  "
-                    f"{c['theta_m'] or '-'!s:>9s}  {det:>12s}  {paper:>9s}")
+                    f"{c['theta_m'] or '-'!s:>9s}  {det:>13s}  {paper:>9s}")
     c_obs = s.get("c_observer")
     return "\n".join([
         f"paper study at {s['wind_speed_m_s']:g} m/s, wave seed {s['seed']}: threshold "
