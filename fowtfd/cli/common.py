@@ -19,9 +19,10 @@ from pathlib import Path
 
 from ..errors import FowtfdError, InputError
 
-__all__ = ["FowtfdParser", "UsageError", "add_common", "add_option", "check_output", "log",
-           "moordyn_options", "parse_names", "parse_values", "pose", "progress_kwargs",
-           "values", "wind_options", "MOORDYN_OPTIONS", "WIND_OPTIONS", "VALUES_ALLOWED"]
+__all__ = ["FowtfdParser", "UsageError", "add_common", "add_option", "check_input",
+           "check_output", "log", "moordyn_options", "parse_names", "parse_values", "pose",
+           "progress_kwargs", "stderr_log", "values", "wind_options", "MOORDYN_OPTIONS",
+           "WIND_OPTIONS", "VALUES_ALLOWED"]
 
 #: the logger of the command line (stderr; -q: warnings only, -v: debug)
 log = logging.getLogger("fowtfd.cli")
@@ -111,9 +112,9 @@ def pose(text: str) -> list[float]:
 
 # ----------------------------------------------------------------------------- options
 def add_option(p, flags, kwargs, hidden: bool = False) -> None:
-    """``p.add_argument(*flags, **kwargs)``; ``hidden``: accepted but not in the help and not
-    used (its value goes to ``ignored_<dest>``, absent unless given: see
-    :func:`fowtfd.cli.study.options.warn_ignored`)."""
+    """``p.add_argument(*flags, **kwargs)``; ``hidden``: not in the help, its value to
+    ``ignored_<dest>`` and absent unless given (the options of other studies:
+    :func:`fowtfd.cli.study.options.other_options`)."""
     if hidden:
         dest = kwargs.get("dest") or flags[0].lstrip("-").replace("-", "_")
         kwargs = {k: v for k, v in kwargs.items() if k not in ("metavar", "required")}
@@ -164,16 +165,18 @@ WIND_OPTIONS = [
 ]
 
 
-def moordyn_options(p, hidden: bool = False) -> None:
-    """The MoorDyn discretization options (``simulate``, ``study paper``)."""
+def moordyn_options(p) -> None:
+    """The MoorDyn discretization options (``simulate``; ``study paper`` through
+    :data:`fowtfd.cli.study.options.STUDY_OPTIONS`)."""
     for flags, kwargs in MOORDYN_OPTIONS:
-        add_option(p, flags, kwargs, hidden)
+        add_option(p, flags, kwargs)
 
 
-def wind_options(p, hidden: bool = False) -> None:
-    """Turbulent inflow (``simulate``, ``study paper``); constant wind by default."""
+def wind_options(p) -> None:
+    """Turbulent inflow (``simulate``; ``study paper`` as :func:`moordyn_options`); constant wind
+    by default."""
     for flags, kwargs in WIND_OPTIONS:
-        add_option(p, flags, kwargs, hidden)
+        add_option(p, flags, kwargs)
 
 
 def progress_kwargs(args) -> dict:
