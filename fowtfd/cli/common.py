@@ -124,7 +124,8 @@ def add_option(p, flags, kwargs, hidden: bool = False) -> None:
 
 def add_common(p: argparse.ArgumentParser) -> None:
     """``--json``, ``--config FILE``, ``-q/--quiet``, ``-v/--verbose`` (every command)."""
-    p.add_argument("--json", action="store_true", help="print one JSON object on stdout, logs on stderr")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object on stdout, logs on stderr")
     p.add_argument("--config", metavar="FILE", help="TOML configuration overriding the built-in "
                    "default (the paper's DTU 10MW on the TripleSpar); see fowtfd/data/default.toml")
     g = p.add_mutually_exclusive_group()

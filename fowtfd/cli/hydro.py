@@ -10,7 +10,8 @@ from .common import add_common, check_output, stderr_log
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("hydro", help="hydrodynamic database: compute (Capytaine), info, convergence",
+    p = sub.add_parser("hydro",
+                       help="hydrodynamic database: compute (Capytaine), info, convergence",
                        description="The TripleSpar's hydrodynamic database (radiation, excitation, "
                        "hydrostatics). 'compute' runs Capytaine (pip install 'fowtfd[hydro]'); "
                        "'info' summarises a database file; 'convergence' reruns the mesh study "

@@ -37,8 +37,8 @@ def add_parser(sub) -> None:
 
 
 def _text(args, lin, out) -> str:
-    rows = [f"{m['name']:>12s} {m['frequency_hz']:10.5f} Hz  damping {100 * m['damping_ratio']:7.3f} %"
-            for m in out["modes"]]
+    rows = [f"{m['name']:>12s} {m['frequency_hz']:10.5f} Hz  "
+            f"damping {100 * m['damping_ratio']:7.3f} %" for m in out["modes"]]
     text = (f"linear model at {args.wind} m/s: {lin.n_states} states, inputs "
             f"{', '.join(lin.input_names)}; outputs {', '.join(lin.output_names)}\n"
             f"operating point: {json.dumps(out['operating_point'])}\n"

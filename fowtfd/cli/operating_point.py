@@ -7,7 +7,8 @@ from .common import add_common, parse_values
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("operating-point", help="steady rotor + controller state at mean wind speeds",
+    p = sub.add_parser("operating-point",
+                       help="steady rotor + controller state at mean wind speeds",
                        description="Steady operating point of the rigid rotor with its baseline "
                        "controller: rotor speed, pitch, generator torque (high-speed shaft), "
                        "aerodynamic torque, power and thrust. --wind U prints one object; a range "

@@ -2,8 +2,8 @@
 
 ``fowtfd study turbulence --help`` lists the turbulence study's options alone.  The options of
 the other studies are still accepted (the one parser of before took them all), unused and named
-in a warning (:mod:`.options`, :func:`split_other_options`).  The study's name may still follow options
-(``fowtfd study --wind 12 paper``: :func:`name_first`).
+in a warning (:mod:`.options`, :func:`split_other_options`).  The study's name may still follow
+options (``fowtfd study --wind 12 paper``: :func:`name_first`).
 """
 
 from __future__ import annotations

@@ -21,7 +21,8 @@ USED = {
     "out": dict(default="results/turbulence", help="output directory (results/turbulence)"),
     "winds_turb": dict(dest="winds", default=WINDS),
     "turbulence_class": {}, "seed": {}, "duration": {}, "hours": {},
-    "calibration_runs_turb": dict(dest="calibration_runs", metavar="N"), "target_years": {}, "preview": {},
+    "calibration_runs_turb": dict(dest="calibration_runs", metavar="N"),
+    "target_years": {}, "preview": {},
     "jobs": {}, "observer_model": {}, "scheduler": {},
     "float32": dict(help="also run every run through the float32 C library of the new "
                     "detector, its CUSUM included, and compare it with the float64 one"),
