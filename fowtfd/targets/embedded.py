@@ -16,7 +16,7 @@ two builds add the same terms in the same order) and ``-fno-math-errno`` (``sqrt
 ``vsqrt.f32``).  ``replay_check`` compares the outputs with the host's float32 build of the same
 library on the same float32 inputs.
 
-Run: ``python -m fowtfd.targets.embedded --out build/embedded --json`` (a paper-study fault run:
+Run: ``fowtfd embedded --out build/embedded --json`` (a paper-study fault run:
 16 m/s, the paper's sea, line 1 parting at the fairlead at 1500 s, the detector calibrated as
 ``fowtfd codegen`` does); needs ``gcc-arm-none-eabi``, ``libnewlib-arm-none-eabi`` and
 ``qemu-system-arm`` (Debian packages).
@@ -31,13 +31,10 @@ report says it does not fit.
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
-import json
 import re
 import shutil
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -486,59 +483,8 @@ def scheduled_run(duration_s: float = 1600.0, fault_time_s: float = 1200.0, seed
     return sobs, cus, U, Y
 
 
-def _detection(out, dt, fault_time_s, settle_s=200.0) -> dict:
+def detection_report(out, dt, fault_time_s, settle_s=200.0) -> dict:
     k = int(round(fault_time_s / dt))
     hits = np.flatnonzero(out["alarm"][k:])
     return {"detection_after_fault_s": float(hits[0] * dt) if len(hits) else None,
             "alarms_before_fault": int(out["alarm"][int(settle_s / dt):k].sum())}
-
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m fowtfd.targets.embedded",
-                                 description="Cross-compile the float32 observer for a Cortex-M4F, "
-                                 "replay a fault run on QEMU's mps2-an386 and compare with the "
-                                 "host's float32 build: the paper's observer on a paper-study "
-                                 "run, the turbulence study's scheduled observer on a turbulent "
-                                 "run, or both.")
-    ap.add_argument("--out", default="build/embedded", help="build directory (both: its "
-                    "paper/ and scheduled/ subdirectories)")
-    ap.add_argument("--observer", choices=["paper", "scheduled", "both"], default="paper",
-                    help="which library (paper)")
-    ap.add_argument("--duration", type=float, default=1600.0, help="run length [s] (1600)")
-    ap.add_argument("--fault-time", type=float, default=None, help="fault time [s] (paper: "
-                    "1500, scheduled: 1200)")
-    ap.add_argument("--seed", type=int, default=1, help="the study's seed (1)")
-    ap.add_argument("--states", type=int, default=0, help="the scheduled observer's states: "
-                    "0 the full model (108), n its common-basis reduction (32 fits 256 kB)")
-    ap.add_argument("--json", action="store_true", help="print one JSON object")
-    a = ap.parse_args(argv)
-    why = toolchain_missing()
-    if why:
-        print(json.dumps({"error": why}) if a.json else why, file=sys.stdout if a.json else
-              sys.stderr)
-        return 1
-    results = {}
-    if a.observer in ("paper", "both"):
-        t_f = 1500.0 if a.fault_time is None else a.fault_time
-        d = Path(a.out) / ("paper" if a.observer == "both" else "")
-        obs, U, Y = paper_run(a.duration, t_f, a.seed)
-        res = replay_check(obs, U, Y, d)
-        res.update(_detection(np.fromfile(d / "outputs.bin", dtype=RECORD), obs.dt, t_f))
-        results["paper"] = res
-    if a.observer in ("scheduled", "both"):
-        t_f = 1200.0 if a.fault_time is None else a.fault_time
-        d = Path(a.out) / ("scheduled" if a.observer == "both" else "")
-        sobs, cus, U, Y = scheduled_run(a.duration, t_f, a.seed, states=a.states)
-        res = replay_check(sobs, U, Y, d, cusum=cus, wind0=16.0)
-        res.update(_detection(np.fromfile(d / "outputs.bin", dtype=RECORD_SCHED), sobs.dt, t_f),
-                   grid_points=len(sobs.winds), states=sobs.n,
-                   cusum_threshold_nats=cus.threshold)
-        results["scheduled"] = res
-    res = results if a.observer == "both" else results[a.observer]
-    print(json.dumps(res) if a.json else json.dumps(res, indent=2))
-    ok = all(r["within_target"] and r["alarms_identical"] for r in results.values())
-    return 0 if ok else 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())
