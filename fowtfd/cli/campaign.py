@@ -65,7 +65,7 @@ def add_parser(sub) -> None:
 
 def _run(args) -> dict:
     from ..studies.campaign import load_design, run_campaign   # lazy: start-up time
-    from ..studies.campaign.store import CampaignDir
+    from ..studies.campaign.store import CampaignDir  # lazy: start-up time
 
     design = load_design(args.design, default_config=args.config)
     if args.dry_run:

@@ -37,10 +37,10 @@ def _observer(cfg, args):
     """The observer, with its detector calibrated on two healthy plant runs unless
     ``--no-detector``; the calibration's seconds."""
     from .. import fd                                           # lazy: start-up time
-    from ..linearize import linearize
-    from ..linearize.reduce import observer_model
-    from ..observer import design_observer
-    from ..runs.signals import calibration_residuals
+    from ..linearize import linearize  # lazy: start-up time
+    from ..linearize.reduce import observer_model  # lazy: start-up time
+    from ..observer import design_observer  # lazy: start-up time
+    from ..runs.signals import calibration_residuals  # lazy: start-up time
 
     log.info(f"[codegen] linearizing at {args.wind:g} m/s and designing the observer")
     obs = design_observer(observer_model(linearize(cfg, args.wind), cfg))

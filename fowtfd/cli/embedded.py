@@ -39,7 +39,7 @@ def add_parser(sub) -> None:
 def _paper(args, d: Path) -> dict:
     import numpy as np                                          # lazy: start-up time
 
-    from ..targets.embedded import RECORD, detection_report, paper_run, replay_check
+    from ..targets.embedded import RECORD, detection_report, paper_run, replay_check  # lazy: start-up time
     t_f = 1500.0 if args.fault_time is None else args.fault_time
     log.info(f"[embedded] the paper observer: a {args.duration:g} s fault run, then QEMU")
     obs, U, Y = paper_run(args.duration, t_f, args.seed)
@@ -51,7 +51,7 @@ def _paper(args, d: Path) -> dict:
 def _scheduled(args, d: Path) -> dict:
     import numpy as np                                          # lazy: start-up time
 
-    from ..targets.embedded import RECORD_SCHED, detection_report, replay_check, scheduled_run
+    from ..targets.embedded import RECORD_SCHED, detection_report, replay_check, scheduled_run  # lazy: start-up time
     t_f = 1200.0 if args.fault_time is None else args.fault_time
     log.info(f"[embedded] the scheduled observer: a {args.duration:g} s turbulent fault run, "
              "then QEMU")

@@ -44,7 +44,7 @@ def add_parser(sub) -> None:
 
 def _info(args) -> dict:
     from ..models.hydro import HydroDatabase                     # lazy: start-up time
-    from ..models.hydro.database import default_database_path
+    from ..models.hydro.database import default_database_path  # lazy: start-up time
 
     path = args.file or str(default_database_path())
     out = HydroDatabase.from_hdf5(path).summary()

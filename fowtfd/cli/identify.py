@@ -34,7 +34,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> dict:
     from ..identify import identify                             # lazy: start-up time
-    from ..models.hydro.database import database_for, load_database
+    from ..models.hydro.database import database_for, load_database  # lazy: start-up time
 
     check_input(args.hydro, "--hydro")
     check_output(args.out)

@@ -55,7 +55,7 @@ def _grid(spec: str, what: str):
 def run(args) -> dict:
     import numpy as np                                          # lazy: start-up time
 
-    from ..importers.openfast import import_openfast
+    from ..importers.openfast import import_openfast  # lazy: start-up time
 
     tsr = _grid(args.tsr, "--tsr")
     pitch = np.radians(_grid(args.pitch_deg, "--pitch-deg"))

@@ -45,8 +45,8 @@ def add_parser(sub) -> None:
 def _calibrated(cfg, fm, args) -> tuple:
     """The residual's measured covariance and colour from a healthy plant run (--calibrate)."""
     from ..fd.isolation import calibrate                        # lazy: start-up time
-    from ..models.simulate import Plant
-    from ..runs.signals import SEA, measured
+    from ..models.simulate import Plant  # lazy: start-up time
+    from ..runs.signals import SEA, measured  # lazy: start-up time
 
     log.info(f"[isolability] calibrating on a healthy 1000 s plant run (seed {args.seed + 1000})")
     run = Plant(cfg).run(wind=args.wind, duration_s=1000.0, seed=args.seed + 1000, **SEA)
@@ -76,7 +76,7 @@ def _text(args, fm, table, files) -> str:
 def run(args) -> dict:
     from ..fd.isolability import fault_model, isolability_table  # lazy: start-up time
     from ..plots.isolability import plot_isolability  # lazy: start-up time
-    from ..io import atomic_path
+    from ..io import atomic_path  # lazy: start-up time
 
     cfg = load_config(args.config)
     drags = tuple(parse_values(args.drags, "--drags"))

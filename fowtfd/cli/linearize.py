@@ -58,7 +58,7 @@ def _text(args, lin, out) -> str:
 
 def run(args) -> dict:
     from ..linearize import linearize                           # lazy: start-up time
-    from ..models.hydro.database import database_for, load_database
+    from ..models.hydro.database import database_for, load_database  # lazy: start-up time
 
     t0 = time.perf_counter()
     cfg = load_config(args.config)

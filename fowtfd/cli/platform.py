@@ -18,7 +18,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> dict:
     from ..models.hydro.database import load_database           # lazy: start-up time
-    from ..models.platform import platform_report
+    from ..models.platform import platform_report  # lazy: start-up time
 
     cfg = load_config(args.config)
     check_input(args.hydro, "--hydro")

@@ -25,8 +25,8 @@ def add_parser(sub) -> None:
 def run(args) -> dict:
     import numpy as np                                          # lazy: start-up time
 
-    from ..models.rotor import BEMSettings, compute_tables, dtu10mw_blade, save_tables
-    from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR, default_tables_path
+    from ..models.rotor import BEMSettings, compute_tables, dtu10mw_blade, save_tables  # lazy: start-up time
+    from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR, default_tables_path  # lazy: start-up time
 
     cfg = load_config(args.config)
     tsr = np.array(args.tsr) if args.tsr else DEFAULT_TSR

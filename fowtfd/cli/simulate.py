@@ -59,9 +59,9 @@ def turbulent(args) -> bool:
 def check(cfg, args) -> tuple:
     """The checks of :meth:`Plant.run` on this command line, before a plant exists; the faults."""
     from ..models.mooring import parse_fault                    # lazy: start-up time
-    from ..models.rotor.operating import check_wind
-    from ..models.simulate import check_run
-    from ..models.waves import check_sea
+    from ..models.rotor.operating import check_wind  # lazy: start-up time
+    from ..models.simulate import check_run  # lazy: start-up time
+    from ..models.waves import check_sea  # lazy: start-up time
 
     faults = tuple(parse_fault(f) for f in args.fault)
     check_run(args.duration, cfg.plant.output_step_s, faults, cfg.mooring.n_lines)
@@ -88,7 +88,7 @@ def _plant(cfg, args):
     from ..models.simulate import Plant                         # lazy: start-up time
     log.info("[simulate] building the compiled plant (cached after the first time)")
     if args.mooring == "moordyn":
-        from ..models.simulate_moordyn import MoorDynPlant
+        from ..models.simulate_moordyn import MoorDynPlant  # lazy: start-up time
         plant = MoorDynPlant(cfg, segments=args.segments, dt_internal=args.moordyn_dt,
                              grounded_m=args.grounded, anchor_fault=args.anchor_fault,
                              save_lines_every_s=1.0 if args.save_lines else 0.0)

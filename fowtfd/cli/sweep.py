@@ -30,9 +30,9 @@ def add_parser(sub) -> None:
 
 def run(args) -> dict:
     from ..identify import load_identification                 # lazy: start-up time
-    from ..linearize import sweep
-    from ..plots.sweep import plot_bode, plot_campbell
-    from ..models.hydro.database import database_for, load_database
+    from ..linearize import sweep  # lazy: start-up time
+    from ..plots.sweep import plot_bode, plot_campbell  # lazy: start-up time
+    from ..models.hydro.database import database_for, load_database  # lazy: start-up time
 
     cfg = load_config(args.config)
     check_input(args.hydro, "--hydro")

@@ -19,6 +19,7 @@ from .floater import PlantConfig, PlatformConfig
 from .loader import SECTIONS, Config, default_config_path, load_config
 from .loader import _PATH_FIELDS, _SECTIONS, _build, _read_toml  # noqa: F401  (the old module's)
 from .observation import LinearizeConfig, ObserverConfig, SensorsConfig
+from .render import render_markdown, render_toml
 from .sea import JONSWAP_GAMMA, PAPER_SEA, SeaState
 from .schema import check_number as _check  # noqa: F401  (the old module's range check)
 from .turbine import DrivetrainConfig, RotorConfig
@@ -28,10 +29,3 @@ __all__ = ["Environment", "MooringConfig", "RotorConfig", "DrivetrainConfig", "C
            "LinearizeConfig", "Config", "load_config", "default_config_path", "SECTIONS",
            "SeaState", "PAPER_SEA", "JONSWAP_GAMMA", "render_toml", "render_markdown"]
 
-
-def __getattr__(name):
-    """``render_toml`` and ``render_markdown`` (:mod:`.render`), imported when first used."""
-    if name in ("render_toml", "render_markdown"):
-        from . import render
-        return getattr(render, name)
-    raise AttributeError(f"module 'fowtfd.config' has no attribute {name!r}")

@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from ..errors import FowtfdError
+from .render import stale, write
 
 
 def main(argv=None) -> int:
@@ -27,7 +28,6 @@ def main(argv=None) -> int:
                     help="the reference page's path (default: docs/configuration.md of this tree)")
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     args = ap.parse_args(argv)
-    from .render import stale, write
     try:
         if args.write:
             out = {"written": write(args.default_toml, args.docs)}

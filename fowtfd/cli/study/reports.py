@@ -33,9 +33,9 @@ def add_all(sub) -> None:
 def _report(name: str):
     # lazy: start-up time
     if name == "mooring":
-        from ...studies.mooring_report import run_mooring_report as f
+        from ...studies.mooring_report import run_mooring_report as f  # lazy: start-up time
     else:
-        from ...studies.rotor_report import run_rotor_report as f
+        from ...studies.rotor_report import run_rotor_report as f  # lazy: start-up time
     return f
 
 
