@@ -10,8 +10,14 @@ metadata says how the command line sets it (one declaration for both):
     its SI unit (``""``: a number without unit, a choice or a switch);
 ``doc``
     one line of description;
+``aliases`` (only where there are some)
+    older spellings of the flag, still accepted (``--turbulence-winds`` of ``--wind``);
 ``invert`` (only where true)
     the flag is a ``--no-...`` switch: the setting is ``not`` the flag.
+
+The ``fowtfd study`` sub-parsers take each option's default and unit from here (there is no
+second literal of them in the CLI), and build the settings object from the parsed flags
+(:func:`fowtfd.cli.study.options.settings_from`).
 
 :func:`setting_flags` gives ``{field: metadata}`` of a settings class (for the CLI), and
 :meth:`StudySettings.resolve` the settings of a call ``run_*(..., settings=None, **kwargs)``
@@ -46,15 +52,17 @@ _IEC = ("A+", "A", "B", "C")
 
 
 def _setting(default, doc: str, *, flag: str | None = None, unit: str = "",
-             invert: bool = False):
+             invert: bool = False, aliases: tuple = ()):
     meta = {"flag": flag, "unit": unit, "doc": doc}
+    if aliases:
+        meta["aliases"] = tuple(aliases)
     if invert:
         meta["invert"] = True
     return dataclasses.field(default=default, metadata=meta)
 
 
 def setting_flags(cls) -> dict:
-    """``{field name: {"flag", "unit", "doc"[, "invert"]}}`` of a settings class, in order."""
+    """``{field name: {"flag", "unit", "doc"[, "aliases"][, "invert"]}}`` of a settings class, in order."""
     return {f.name: dict(f.metadata) for f in dataclasses.fields(cls)}
 
 
@@ -187,13 +195,14 @@ class TurbulenceSettings(StudySettings):
     STUDY: ClassVar[str] = "turbulence"
 
     winds: tuple = _setting(WINDS, "mean winds of the runs (inside the schedule)",
-                            flag="--turbulence-winds", unit="m/s")
+                            flag="--wind", aliases=("--turbulence-winds",), unit="m/s")
     turbulence_class: str = _setting("B", "IEC turbulence class", flag="--class")
     seed: int = _setting(1, "base of the wave and turbulence seeds", flag="--seed")
     duration_s: float = _setting(1600.0, "length of every run", flag="--duration", unit="s")
     settle_s: float = _setting(200.0, "start skipped by the statistics", unit="s")
-    calibration_runs: int = _setting(4, "healthy calibration runs per wind",
-                                     flag="--turbulence-calibration-runs")
+    calibration_runs: int = _setting(4, "healthy CUSUM calibration runs per wind",
+                                     flag="--calibration-runs",
+                                     aliases=("--turbulence-calibration-runs",))
     healthy_runs: int = _setting(4, "healthy test runs per wind (the CLI derives it from "
                                  "--hours)")
     fault_seeds: int = _setting(2, "fault runs per fault and wind", flag="--seeds")
@@ -240,7 +249,8 @@ class TurbulenceBaselineSettings(StudySettings):
 
     STUDY: ClassVar[str] = "turbulence_baseline"
 
-    winds: tuple = _setting((12.0, 16.0, 20.0), "mean winds", flag="--winds", unit="m/s")
+    winds: tuple = _setting((12.0, 16.0, 20.0), "mean winds", flag="--wind",
+                            aliases=("--winds",), unit="m/s")
     classes: tuple = _setting(CLASSES, "IEC turbulence classes", flag="--classes")
     seed: int = _setting(1, "wave and turbulence seed", flag="--seed")
     duration_s: float = _setting(1600.0, "length of every run", flag="--duration", unit="s")
@@ -264,7 +274,8 @@ class IsolationSettings(StudySettings):
 
     STUDY: ClassVar[str] = "isolation"
 
-    winds: tuple = _setting((12.0, 16.0, 20.0), "mean winds", flag="--winds", unit="m/s")
+    winds: tuple = _setting((12.0, 16.0, 20.0), "mean winds", flag="--wind",
+                            aliases=("--winds",), unit="m/s")
     inflows: tuple = _setting(("constant", "B"), "constant and/or IEC turbulence classes",
                               flag="--inflows")
     lines: tuple = _setting((1, 2, 3), "faulted lines", flag="--isolation-lines")

@@ -11,19 +11,23 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 from . import hydro_convergence, isolation, paper, reports, turbulence, turbulence_baseline
-from .options import STUDY_OPTIONS, flag_takes_value, other_options, warn_ignored
+from .options import STUDY_OPTIONS, flag_takes_value, other_options, used_flags, warn_ignored
 
 __all__ = ["STUDIES", "add_parser", "name_first", "run", "split_other_options",
            "take_other_options"]
 
 
 def _study(module, add=None, run=None) -> SimpleNamespace:
+    settings = getattr(module, "SETTINGS", None)
     return SimpleNamespace(add=add or module.add_parser, run=run or module.run,
-                           used=module.USED, hints=getattr(module, "HINTS", {}))
+                           used=module.USED, settings=settings,
+                           flags=used_flags(module.USED, settings),
+                           hints=getattr(module, "HINTS", {}))
 
 
 #: study name -> how its parser is added, how it runs, the options it uses (the keys of
-#: :data:`.options.STUDY_OPTIONS`) and the hints of those it does not
+#: :data:`.options.STUDY_OPTIONS`), its settings class (their defaults), its option strings
+#: (aliases included) and the hints of those it does not
 STUDIES = {
     "paper": _study(paper), "turbulence": _study(turbulence),
     "turbulence-baseline": _study(turbulence_baseline), "isolation": _study(isolation),
@@ -74,8 +78,7 @@ def split_other_options(argv: list[str]) -> tuple[list[str], list[str]]:
     of the turbulence study's ``--turbulence-winds``)."""
     if len(argv) < 2 or argv[0] != "study" or argv[1] not in STUDIES:
         return argv, []
-    used = {s for key in STUDIES[argv[1]].used for s in STUDY_OPTIONS[key][0]}
-    other = {s for flags, _ in STUDY_OPTIONS.values() for s in flags} - used
+    other = {s for flags, _ in STUDY_OPTIONS.values() for s in flags} - STUDIES[argv[1]].flags
     keep, others, i = argv[:2], [], 2
     while i < len(argv):
         a = argv[i]
@@ -94,7 +97,7 @@ def take_other_options(args, others: list[str]) -> list[str]:
     left is returned."""
     if getattr(args, "command", None) != "study" or not others:
         return others
-    ns, rest = other_options(args.name, STUDIES[args.name].used).parse_known_args(others)
+    ns, rest = other_options(args.name, STUDIES[args.name].flags).parse_known_args(others)
     for k, v in vars(ns).items():
         setattr(args, k, v)
     return rest

@@ -3,41 +3,37 @@
 from __future__ import annotations
 
 from ...config import load_config
-from ..common import check_output, parse_names, parse_values, progress_kwargs
-from .options import add_study_options
+from ...studies.settings import IsolationSettings
+from ..common import check_output, values
+from .options import add_study_options, settings_from
 
 _HELP = ("After the alarm, which line, which fault, how large (results/isolation; "
          "docs/isolation.md).")
 
+#: the settings class: the defaults and units of the options below
+SETTINGS = IsolationSettings
+
 USED = {
     "out": dict(default="results/isolation", help="output directory (results/isolation)"),
-    "winds": {}, "inflows": {}, "drags": {}, "isolation_lines": {},
-    "seeds": dict(default=3, help="fault runs per case (3)"), "seed": {}, "sensors": {},
+    "wind": dict(dest="winds", type=values, metavar="SPEC"), "inflows": {}, "drags": {},
+    "isolation_lines": {}, "seeds": {}, "seed": {}, "sensors": {},
     "window": {}, "size_window": {}, "far": {}, "jobs": {}, "scheduler": {}, "quick": {},
 }
-HINTS = {"wind": "--winds", "lines": "--isolation-lines", "winds_turb": "--winds"}
+HINTS = {"lines": "--isolation-lines", "winds_turb": "--wind"}
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser("isolation", help="fault isolation after the alarm (line, kind, size)",
                        description=_HELP)
-    add_study_options(p, USED)
+    add_study_options(p, USED, SETTINGS)
 
 
 def run(args) -> dict:
     from ...studies.isolation import run_isolation_study        # lazy: start-up time
 
     cfg = load_config(args.config)
-    winds, inflows = args.winds, parse_names(args.inflows)
-    drags = tuple(parse_values(args.drags, "--drags"))
-    lines = tuple(parse_values(args.isolation_lines, "--isolation-lines", int))
-    seeds = args.seeds
-    if args.quick:
-        winds, inflows, drags, seeds = [16.0], ("constant",), (100.0,), 1
+    quick = dict(winds=(16.0,), inflows=("constant",), drags=(100.0,), seeds=1) \
+        if args.quick else {}
     check_output(args.out, directory=True)
-    return run_isolation_study(cfg, args.out, winds=tuple(winds),
-                               inflows=inflows, drags=drags, lines=lines,
-                               seeds=seeds, seed=args.seed,
-                               sensors=parse_names(args.sensors), window_s=args.window,
-                               size_window_s=args.size_window, far=args.far, jobs=args.jobs,
-                               scheduler=args.scheduler, **progress_kwargs(args))
+    return run_isolation_study(cfg, args.out, settings=settings_from(
+        args, USED, SETTINGS, **quick))

@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 from ...config import load_config
-from ..common import check_output, parse_values, progress_kwargs
-from .options import add_study_options
+from ...studies.settings import PaperSettings
+from ..common import check_output
+from .options import add_study_options, settings_from
 
 _HELP = ("The paper's case study end to end (identification, linearization, observer, healthy "
          "calibration runs, the healthy test run and the fault runs of the paper's Table 2, "
          "detection) into OUT (default results/paper): results.h5, fig3_linear_vs_plant.png, "
          "fig4_detection.png, summary.md, summary.json. Prints the detection table (the whole "
          "summary with --json).")
+
+#: the settings class: the defaults and units of the options below
+SETTINGS = PaperSettings
 
 USED = {
     "out": dict(default="results/paper", help="output directory (results/paper)"),
@@ -20,13 +24,14 @@ USED = {
     "turbulence": {}, "turbulence_seed": {}, "ti": {}, "wind_file": {}, "observer_wind": {},
     "jobs": {}, "scheduler": {}, "no_c_check": {}, "float32": {},
 }
-HINTS = {"calibration_runs_turb": "--calibration-runs", "winds": "--wind"}
+HINTS = {"calibration_runs_turb": "--calibration-runs", "winds": "--wind",
+         "winds_turb": "--wind"}
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser("paper", help="the paper's case study (detection of four mooring faults)",
                        description=_HELP)
-    add_study_options(p, USED)
+    add_study_options(p, USED, SETTINGS)
 
 
 def _text(s: dict) -> str:
@@ -52,21 +57,9 @@ def _text(s: dict) -> str:
 def run(args) -> dict:
     from ...studies.paper import run_paper_study                # lazy: start-up time
 
-    lines = tuple(parse_values(args.lines, "--lines", int))
     cfg = load_config(args.config)
     check_output(args.out, directory=True)
-    s = run_paper_study(cfg, args.out, wind=args.wind, seed=args.seed,
-                        lines=lines, far=args.far, theta=args.theta,
-                        healthy_runs=args.healthy_runs, calibration_runs=args.calibration_runs,
-                        method=args.method, persistence=args.persistence,
-                        sensor_noise=not args.no_sensor_noise, check_c=not args.no_c_check,
-                        mooring=args.mooring, segments=args.segments,
-                        moordyn_dt=args.moordyn_dt, grounded_m=args.grounded,
-                        anchor_fault=args.anchor_fault, jobs=args.jobs,
-                        turbulence=args.turbulence, turbulence_seed=args.turbulence_seed,
-                        ti=args.ti, wind_file=args.wind_file,
-                        observer_wind=args.observer_wind, scheduler=args.scheduler,
-                        float32=args.float32, **progress_kwargs(args))
+    s = run_paper_study(cfg, args.out, settings=settings_from(args, USED, SETTINGS))
     if not args.json:
         s["_text"] = _text(s)
     return s
