@@ -24,6 +24,8 @@ from types import SimpleNamespace
 import numpy as np
 
 import fowtfd
+from fowtfd.studies import settings as study_settings
+from fowtfd.studies.settings import StudySettings
 
 #: the fowtfd package's directory (``{PKG}`` in a case's command line)
 PKG = str(Path(fowtfd.__file__).parent)
@@ -132,7 +134,7 @@ def plain(v, cwd: str):
     if dataclasses.is_dataclass(v) and not isinstance(v, type):
         text = json.dumps(plain({f.name: getattr(v, f.name) for f in dataclasses.fields(v)},
                                 cwd), sort_keys=True)
-        if len(text) > 2000:
+        if len(text) > 2000 and not isinstance(v, StudySettings):     # settings: in full
             return {type(v).__name__: hashlib.sha256(text.encode()).hexdigest()[:16]}
         return {type(v).__name__: json.loads(text)}
     if callable(v):
@@ -227,3 +229,36 @@ def make_files(cwd: str | os.PathLike) -> None:
 def expand(argv: list[str]) -> list[str]:
     """A case's command line with ``{PKG}`` replaced by the package's directory."""
     return [a.replace("{PKG}", PKG) for a in argv]
+
+
+#: the study functions -> their settings class
+STUDY_SETTINGS = {
+    "fowtfd.studies.paper:run_paper_study": "PaperSettings",
+    "fowtfd.studies.turbulence:run_turbulence_study": "TurbulenceSettings",
+    "fowtfd.studies.turbulence_baseline:run_turbulence_baseline": "TurbulenceBaselineSettings",
+    "fowtfd.studies.isolation:run_isolation_study": "IsolationSettings",
+}
+
+
+def settings_form(call: dict) -> dict:
+    """A recorded study call with its settings in full: ``run_*(cfg, out, **kwargs)`` (the CLI
+    before) and ``run_*(cfg, out, settings=XSettings(...))`` (now) both as the plain fields of
+    the settings the study resolves (``XSettings.resolve``: the defaults, then the keywords),
+    a field declared ``tuple`` as a tuple (the CLI before passed some lists, which the study
+    only iterates; the CLI now makes them tuples).  Any other call is returned as it is."""
+    name = STUDY_SETTINGS.get(call["target"])
+    if name is None:
+        return call
+    cls = getattr(study_settings, name)
+    kwargs = dict(call["kwargs"])
+    if "settings" in kwargs:
+        given = kwargs.pop("settings")
+        assert set(given) == {name} and isinstance(given[name], dict), given
+        fields = dict(given[name])
+    else:
+        fields = {f.name: plain(f.default, "\0") for f in dataclasses.fields(cls)}
+    fields.update(kwargs)
+    for f in dataclasses.fields(cls):
+        if f.type == "tuple" and isinstance(fields.get(f.name), list):
+            fields[f.name] = {"tuple": fields[f.name]}
+    return {"target": call["target"], "args": call["args"], "settings": {name: fields}}

@@ -3,7 +3,10 @@
 1. Every command and option of the CLI before ``fowtfd/cli/`` (``tests/data/cli_inventory.json``,
    written by ``tests/data/make_cli_inventory.py`` from commit c6cf154's parser) is still
    accepted, each of its command lines parses to the same values, and ends in the same library
-   call with the same arguments (the library replaced by recorders: nothing is computed).
+   call with the same arguments (the library replaced by recorders: nothing is computed), but
+   for the explicit list :data:`EXPECTED_DIFFERENCES` (one spelling per concept: issue 29).
+   A study is called with its settings object now; the calls are compared as the settings the
+   study resolves (:func:`cli_contract_support.settings_form`).
 2. Under ``--json`` every error is one JSON object on stdout with exit code 2, argparse's too;
    inputs and the output path are checked before any work; Ctrl-C ends with 130.
 """
@@ -32,7 +35,29 @@ from fowtfd.cli.study.options import other_options
 INVENTORY = json.loads((Path(__file__).parent / "data" / "cli_inventory.json").read_text())
 CASES = INVENTORY["cases"]
 #: study -> {destination of before: destination now}
-RENAMED = {"turbulence": {"winds_turb": "winds", "calibration_runs_turb": "calibration_runs"}}
+RENAMED = {"turbulence": {"winds_turb": "winds", "calibration_runs_turb": "calibration_runs",
+                          "wind": "winds"},
+           "turbulence-baseline": {"wind": "winds"}, "isolation": {"wind": "winds"}}
+
+#: The command lines of before that do something else now, on purpose (issue 29: one spelling
+#: per concept, docs/cli.md "What changed"); every other command line must parse and call as
+#: before.  argv -> ({destination: its new parsed value}, {setting: its new plain value}).
+EXPECTED_DIFFERENCES = {
+    # --wind is every study's wind: turbulence's (--turbulence-winds is its alias), ignored
+    # before; the 4 healthy hours (--hours) are now spread over one wind: 11 runs, not 3
+    ("study", "turbulence", "--wind", "12"): ({"winds": [12.0]}, {"winds": {"tuple": [12.0]},
+                                                                  "healthy_runs": 11}),
+    # --wind of turbulence-baseline and isolation (--winds their alias), ignored before
+    ("study", "turbulence-baseline", "--wind", "12"): ({"winds": [12.0]},
+                                                       {"winds": {"tuple": [12.0]}}),
+    ("study", "isolation", "--wind", "12"): ({"winds": [12.0]}, {"winds": {"tuple": [12.0]}}),
+    # --calibration-runs is every study's calibration run count: turbulence's
+    # (--turbulence-calibration-runs its alias); parsed before, but not used
+    ("study", "turbulence", "--calibration-runs", "3"): ({}, {"calibration_runs": 3}),
+    # --far: the turbulence study's setting of its paper detector (TurbulenceSettings.far) had no
+    # option; the --far of the one parser of before was parsed but not used
+    ("study", "turbulence", "--far", "0.05"): ({}, {"far": 0.05}),
+}
 
 
 @pytest.fixture
@@ -60,6 +85,11 @@ def _old_namespace(case) -> dict:
 
 def _sorted(calls: list) -> list:
     return sorted(calls, key=lambda c: json.dumps(c, sort_keys=True))
+
+
+def _settings(got: dict) -> dict:
+    """The settings fields of the first (study) call recorded."""
+    return next(iter(ccs.settings_form(got["calls"][0])["settings"].values()))
 
 
 def _run(argv) -> tuple[int, str, str]:
@@ -91,7 +121,7 @@ def test_every_command_and_option_of_before_is_accepted():
         words = entry["command"]
         if words == ["study"]:                  # the study's own options, or another study's
             targets = [(_parser_of(parser, [*words, name]),
-                        other_options(name, STUDIES[name].used))
+                        other_options(name, STUDIES[name].flags))
                        for name in entry["options"][0]["choices"]]
         else:
             targets = [(_parser_of(parser, words), None)]
@@ -117,7 +147,11 @@ def test_every_command_line_of_before_parses_to_the_same_values(command, workdir
                 continue
             name = RENAMED.get(new["name"], {}).get(dest, dest)
             got = new.get(f"ignored_{dest}", new.get(name, "<absent>"))   # hidden, or its own
-            if got != old[dest]:
+            changed = EXPECTED_DIFFERENCES.get(tuple(case["argv"]), ({}, {}))[0]
+            if name in changed:                     # on purpose: the new value, and a change
+                if got != changed[name] or got == old[dest]:
+                    wrong.append((case["argv"], dest, changed[name], got))
+            elif got != old[dest]:
                 wrong.append((case["argv"], dest, old[dest], got))
             continue
         for k, v in old.items():
@@ -131,8 +165,16 @@ def test_every_command_line_of_before_makes_the_same_library_call(command, workd
     wrong = []
     for case in (c for c in CASES if " ".join(c["command"]) == command):
         got = ccs.record(main, ccs.expand(case["argv"]) + ["--json"], str(workdir))
-        if _sorted(got["calls"]) != _sorted(case["calls"]):     # simulate: the wind field first
-            wrong.append((case["argv"], case["calls"], got["calls"]))
+        got["calls"] = [ccs.settings_form(c) for c in got["calls"]]
+        expected = [ccs.settings_form(c) for c in case["calls"]]
+        changed = EXPECTED_DIFFERENCES.get(tuple(case["argv"]), ({}, {}))[1]
+        if changed:                                 # on purpose: the old call with the change
+            (call,) = expected
+            settings = next(iter(call["settings"].values()))
+            assert any(settings[k] != v for k, v in changed.items()), case["argv"]
+            settings.update(changed)
+        if _sorted(got["calls"]) != _sorted(expected):      # simulate: the wind field first
+            wrong.append((case["argv"], expected, got["calls"]))
         elif not (got["outcome"] == case["outcome"] or case["outcome"].startswith("exception")
                   and got["outcome"] == "exit 2"):   # an unexpected exception is JSON now
             wrong.append((case["argv"], case["outcome"], got["outcome"]))
@@ -218,12 +260,13 @@ def test_an_option_of_another_study_is_accepted_and_named(workdir, capsys):
     got = ccs.record(main, ["study", "turbulence", "--segments", "40", "--winds", "12",
                             "--json"], str(workdir))
     assert got["outcome"] == "stop"
-    assert got["calls"][0]["kwargs"]["winds"] == [12.0, 16.0, 20.0, 24.0]   # as before
+    winds = _settings(got)["winds"]                 # a tuple now (the settings object's)
+    assert winds == {"tuple": [12.0, 16.0, 20.0, 24.0]}                     # as before
 
 
 def test_quiet_sets_the_log_level_and_the_librarys_progress(workdir, capsys):
     got = ccs.record(main, ["study", "isolation", "-q", "--json"], str(workdir))
-    assert got["calls"][0]["kwargs"]["progress"] is False
+    assert _settings(got)["progress"] is False
     rc, out, err = _run(["operating-point", "--wind", "12", "-q", "--json"])
     assert rc == 0 and json.loads(out)["wind_speed_m_s"] == 12.0 and err == ""
     assert build_parser().parse_args(["config", "-v"]).verbose
