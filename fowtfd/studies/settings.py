@@ -62,7 +62,8 @@ def _setting(default, doc: str, *, flag: str | None = None, unit: str = "",
 
 
 def setting_flags(cls) -> dict:
-    """``{field name: {"flag", "unit", "doc"[, "aliases"][, "invert"]}}`` of a settings class, in order."""
+    """``{field name: {"flag", "unit", "doc"[, "aliases"][, "invert"]}}`` of a settings class,
+    in order."""
     return {f.name: dict(f.metadata) for f in dataclasses.fields(cls)}
 
 

@@ -1,10 +1,16 @@
-"""The options of the studies, each defined once.
+"""The options of the studies, each defined once; their defaults in the studies' settings.
 
 Until each study had a sub-parser of its own, ``fowtfd study NAME`` had one parser for every study
 and took every option of :data:`STUDY_OPTIONS` whichever the study.  Each study's sub-parser now
 shows only the options it uses (:func:`add_study_options`); the others are still accepted, so
 that every command line of before runs as it did, but hidden from the help, unused, and named in a
 warning on stderr (:func:`warn_ignored`).
+
+An option that sets a field of the study's settings dataclass (:mod:`fowtfd.studies.settings`,
+the field's ``flag``) takes its option strings (the flag and its ``aliases``: one spelling per
+concept, the old spellings kept), its default and its unit from the field (:func:`bindings`);
+:func:`settings_from` builds the settings object from the parsed command line, the one mapping
+of flags to settings.
 """
 
 from __future__ import annotations

@@ -18,7 +18,8 @@ SETTINGS = TurbulenceBaselineSettings
 USED = {
     "out": dict(default="results/turbulence_baseline",
                 help="output directory (results/turbulence_baseline)"),
-    "wind": dict(dest="winds", type=values, metavar="SPEC"), "classes": {}, "seed": {}, "duration": {}, "far": {},
+    "wind": dict(dest="winds", type=values, metavar="SPEC"), "classes": {}, "seed": {},
+    "duration": {}, "far": {},
 }
 HINTS = {"winds_turb": "--wind", "turbulence_class": "--classes"}
 
