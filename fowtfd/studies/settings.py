@@ -25,7 +25,7 @@ second literal of them in the CLI), and build the settings object from the parse
 settings).  Every check is made in ``__post_init__``, before anything is designed or run; the
 checks that need the configuration (the line numbers against its mooring, a wind file or
 turbulence class through the wind model) stay with the study.  An error names the setting
-(``paper.jobs``) and, where there is one, its option (``--jobs``).
+(``paper.jobs``) and, where there is one, its option (``--jobs``) and the option's aliases.
 
 This module imports nothing heavy at its top (the CLI may read the declarations while building
 its parser); the choices defined in lower layers are imported when a settings object is made.
@@ -91,8 +91,10 @@ class StudySettings:
         return dataclasses.replace(settings, **kwargs) if kwargs else settings
 
     def _name(self, name: str) -> str:
-        flag = next(f.metadata["flag"] for f in dataclasses.fields(self) if f.name == name)
-        return f"{self.STUDY}.{name}" + (f" ({flag})" if flag else "")
+        meta = next(f.metadata for f in dataclasses.fields(self) if f.name == name)
+        flag, aliases = meta["flag"], meta.get("aliases", ())
+        alias = f", alias {', '.join(aliases)}" if aliases else ""
+        return f"{self.STUDY}.{name}" + (f" ({flag}{alias})" if flag else "")
 
     def _fail(self, name: str, allowed: str, value=dataclasses.MISSING):
         raise InputError(self._name(name), getattr(self, name) if value is dataclasses.MISSING
