@@ -15,8 +15,6 @@ import os
 from pathlib import Path
 from typing import Iterator
 
-import casadi
-
 from .errors import InputError
 from .version import __version__
 
@@ -93,6 +91,8 @@ def _now() -> datetime.datetime:
 
 def provenance(config=None) -> dict:
     """HDF5 attributes naming what produced a file: versions, time, and the configuration."""
+    import casadi  # lazy: start-up time (casadi takes ~0.3 s; `fowtfd --help` and `config` need none)
+
     attrs = {"fowtfd_version": __version__, "casadi_version": casadi.__version__,
              "created_utc": _now().isoformat()}
     if config is not None:
