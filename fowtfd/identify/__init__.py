@@ -35,7 +35,7 @@ import numpy as np
 
 from ..codegen import cache_dir
 from ..errors import ConfigError
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from .compact import fit_excitation_compact, fit_radiation_compact
 from .excitation import ExcitationModel, fit_excitation
 from .radiation import RadiationModel, fit_radiation
@@ -85,21 +85,41 @@ class Identification:
             f.attrs.update({**provenance(), "summary": json.dumps(self.summary()),
                             "hydro_fingerprint": self.hydro_fingerprint})
             g = f.create_group("radiation")
-            for k in ("A", "B", "C"):
-                g.create_dataset(k, data=getattr(self.radiation, k))
-            g.create_dataset("added_mass_inf_correction", data=self.radiation.added_mass_inf_correction)
+            for k, (unit, what) in _RADIATION_DATASETS.items():
+                dataset(g, k, getattr(self.radiation, k), units=unit, description=what)
+            dataset(g, "added_mass_inf_correction", self.radiation.added_mass_inf_correction,
+                    units="kg, kg m, kg m^2",
+                    description="correction added to the database's infinite-frequency added "
+                                "mass A_inf when this memory model is used (6 x 6)")
             g.attrs["inputs"] = "platform velocities surge..yaw [m/s, rad/s]"
             g.attrs["note"] = ("use A_inf + added_mass_inf_correction with this memory model "
                                "(joint A_inf fit where the plain fit missed the target)")
             g.attrs["outputs"] = "memory forces mu [N, N m]; F_rad = -(A_inf + correction) xi'' - mu"
             g = f.create_group("excitation")
-            for k in ("A", "B", "C", "D"):
-                g.create_dataset(k, data=getattr(self.excitation, k))
+            for k, (unit, what) in _EXCITATION_DATASETS.items():
+                dataset(g, k, getattr(self.excitation, k), units=unit, description=what)
             g.attrs["delay_s"] = self.excitation.delay_s
             g.attrs["inputs"] = "wave elevation at the reference point delay_s ahead [m]"
             g.attrs["outputs"] = "wave forces surge..yaw [N, N m] (per metre of elevation)"
         return path
 
+
+# The state-space matrices' units and descriptions (the states have no physical unit of their
+# own: "state unit").
+_RADIATION_DATASETS = {
+    "A": ("1/s", "radiation memory model: state matrix (n x n), x' = A x + B v"),
+    "B": ("state unit/s per m/s, per rad/s (columns surge..yaw)",
+          "radiation memory model: input matrix (n x 6), inputs the platform velocities"),
+    "C": ("N, N, N, N m, N m, N m per state unit (rows surge..yaw)",
+          "radiation memory model: output matrix (6 x n), outputs the memory forces mu = C x")}
+_EXCITATION_DATASETS = {
+    "A": ("1/s", "wave excitation model: state matrix (n x n), x' = A x + B eta(t + delay_s)"),
+    "B": ("state unit/s per m",
+          "wave excitation model: input matrix (n x 1), input the wave elevation"),
+    "C": ("N, N, N, N m, N m, N m per state unit (rows surge..yaw)",
+          "wave excitation model: output matrix (6 x n), outputs the wave forces"),
+    "D": ("N/m, N/m, N/m, N m/m, N m/m, N m/m (rows surge..yaw)",
+          "wave excitation model: feedthrough (6 x 1) from the wave elevation to the forces")}
 
 METHODS = {"default": (0.99, 0.995), "compact": (0.985, 0.95)}   # their default R^2 targets
 

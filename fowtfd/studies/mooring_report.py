@@ -27,7 +27,7 @@ import h5py
 import numpy as np
 
 from ..config import Config
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from ..models.mooring import Fault, FaultKind, MooringSystem
 from ..plots.mooring import mooring_report_figure
 
@@ -55,6 +55,27 @@ def _sweep(ms: MooringSystem, surge: np.ndarray, faults: tuple[Fault, ...]) -> d
     return out
 
 
+_NEUTRAL = {
+    "force_6dof": {"units": "N, N, N, N m, N m, N m",
+                   "description": "mooring force and moment on the platform at the neutral pose "
+                                  "(surge..yaw)"},
+    "stiffness_6x6": {"units": "SI (N/m, N/rad, N m/m, N m/rad)",
+                      "description": "mooring stiffness matrix at the neutral pose (surge..yaw)"},
+    "fairlead_tension_N": {"units": "N",
+                           "description": "fairlead tension of each line at the neutral pose"}}
+_SWEEP = {
+    "force_6dof": {"units": "N, N, N, N m, N m, N m",
+                   "description": "mooring force and moment on the platform per surge offset "
+                                  "(surge..yaw)"},
+    "fairlead_tension_N": {"units": "N",
+                           "description": "fairlead tension of each line per surge offset"},
+    "length_on_seabed_m": {"units": "m",
+                           "description": "length of each line resting on the seabed per surge "
+                                          "offset"},
+    "surge_stiffness_N_m": {"units": "N/m",
+                            "description": "surge-surge mooring stiffness per surge offset"}}
+
+
 def run_mooring_report(config: Config, out_dir: str | Path, *, surge_range_m: float = 40.0,
                        n_points: int = 81, plot: bool = True, log=None) -> dict:
     """Compute the report into ``out_dir``; return a JSON-able summary."""
@@ -76,20 +97,19 @@ def run_mooring_report(config: Config, out_dir: str | Path, *, surge_range_m: fl
                         "frame": "OpenFAST: x downwind, z up, origin at SWL on the centre line",
                         "dofs": "surge, sway, heave [m], roll, pitch, yaw [rad]"})
         g = f.create_group("neutral")
-        for key, val, unit in (("force_6dof", neutral.force_6dof, "N, N, N, N m, N m, N m"),
-                               ("stiffness_6x6", neutral.stiffness_6x6, "SI (N/m, N/rad, N m/m, N m/rad)"),
-                               ("fairlead_tension_N", [ln.fairlead_tension_N for ln in neutral.lines], "N")):
-            g.create_dataset(key, data=np.asarray(val)).attrs["units"] = unit
+        for key, val in (("force_6dof", neutral.force_6dof),
+                         ("stiffness_6x6", neutral.stiffness_6x6),
+                         ("fairlead_tension_N", [ln.fairlead_tension_N for ln in neutral.lines])):
+            dataset(g, key, np.asarray(val), **_NEUTRAL[key])
         s = f.create_group("sweep")
-        s.create_dataset("surge_m", data=surge).attrs["units"] = "m"
-        units = {"force_6dof": "N, N, N, N m, N m, N m", "fairlead_tension_N": "N",
-                 "length_on_seabed_m": "m", "surge_stiffness_N_m": "N/m"}
+        dataset(s, "surge_m", surge, units="m",
+                description="platform surge offsets of the sweep (other DOFs zero)")
         for name, data in sweeps.items():
             c = s.create_group(name)
             if name in PAPER_FAULTS:
                 c.attrs["fault"] = json.dumps(PAPER_FAULTS[name].to_dict())
             for key, val in data.items():
-                c.create_dataset(key, data=val).attrs["units"] = units[key]
+                dataset(c, key, val, **_SWEEP[key])
     png = out_dir / "mooring_report.png"
     if plot:
         mooring_report_figure(png, surge, sweeps)

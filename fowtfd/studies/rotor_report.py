@@ -19,16 +19,23 @@ import h5py
 import numpy as np
 
 from ..config import Config
-from ..io import atomic_path, provenance
+from ..io import atomic_path, dataset, provenance
 from ..models.rotor import operating_points, rotor_model
 from ..plots.rotor import rotor_report_figure
 
 __all__ = ["run_rotor_report"]
 
-_UNITS = {"wind_speed_m_s": "m/s", "rotor_speed_rad_s": "rad/s", "blade_pitch_rad": "rad",
-          "generator_torque_Nm": "N m (high-speed shaft)", "aero_torque_Nm": "N m",
-          "thrust_N": "N", "aero_power_W": "W", "electrical_power_W": "W", "region": "-",
-          "tsr": "-"}
+# Units and descriptions of the operating points' fields (one value per wind speed).
+_UNITS = {"wind_speed_m_s": ("m/s", "hub-height wind speed of each operating point"),
+          "rotor_speed_rad_s": ("rad/s", "steady rotor speed"),
+          "blade_pitch_rad": ("rad", "steady collective blade pitch"),
+          "generator_torque_Nm": ("N m (high-speed shaft)", "steady generator torque"),
+          "aero_torque_Nm": ("N m", "steady aerodynamic rotor torque"),
+          "thrust_N": ("N", "steady rotor thrust"),
+          "aero_power_W": ("W", "steady aerodynamic power"),
+          "electrical_power_W": ("W", "steady electrical power"),
+          "region": ("1", "control region: 1 minimum speed, 2 below rated, 3 pitch-regulated"),
+          "tsr": ("1", "steady tip-speed ratio")}
 
 
 def run_rotor_report(config: Config, out_dir: str | Path, *, step_m_s: float = 0.25,
@@ -46,18 +53,24 @@ def run_rotor_report(config: Config, out_dir: str | Path, *, step_m_s: float = 0
         f.attrs.update(provenance(config))
         g = f.create_group("operating_points")
         for field in dataclasses.fields(ops[0]):
-            g.create_dataset(field.name, data=[getattr(o, field.name) for o in ops]) \
-                .attrs["units"] = _UNITS[field.name]
+            dataset(g, field.name, [getattr(o, field.name) for o in ops],
+                    units=_UNITS[field.name][0], description=_UNITS[field.name][1])
         d = model.design
         g = f.create_group("controller")
         g.attrs["optimal_gain_Nm_s2"] = d.optimal_gain_Nm_s2
         g.attrs["rated_torque_Nm"] = d.rated_torque_Nm
-        for key, unit in (("schedule_pitch_rad", "rad"), ("kp_s", "rad/(rad/s)"), ("ki", "rad/rad")):
-            g.create_dataset(key, data=np.asarray(getattr(d, key))).attrs["units"] = unit
+        for key, unit, what in (
+                ("schedule_pitch_rad", "rad", "blade pitch of the gain schedule's points"),
+                ("kp_s", "rad/(rad/s)", "proportional pitch gain at each schedule point"),
+                ("ki", "rad/rad", "integral pitch gain at each schedule point")):
+            dataset(g, key, np.asarray(getattr(d, key)), units=unit, description=what)
         g = f.create_group("tables")
         t = model.aero.tables
-        for key, unit in (("tsr", "-"), ("pitch_rad", "rad"), ("cp", "-"), ("ct", "-")):
-            g.create_dataset(key, data=getattr(t, key)).attrs["units"] = unit
+        for key, unit, what in (("tsr", "1", "tip-speed ratios of the table grid (rows)"),
+                                ("pitch_rad", "rad", "blade pitch angles of the table grid"),
+                                ("cp", "1", "power coefficient over (tsr, pitch)"),
+                                ("ct", "1", "thrust coefficient over (tsr, pitch)")):
+            dataset(g, key, getattr(t, key), units=unit, description=what)
     png = out_dir / "rotor_report.png"
     if plot:
         rotor_report_figure(png, ops, model)

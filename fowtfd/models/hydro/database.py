@@ -33,7 +33,7 @@ import h5py
 import numpy as np
 
 from ...errors import ConfigError
-from ...io import atomic_path, provenance
+from ...io import atomic_path, dataset, provenance
 
 __all__ = ["HydroDatabase", "DOF_NAMES", "default_database_path", "load_database",
            "database_for"]
@@ -44,6 +44,13 @@ _UNITS = {"omega": "rad/s", "added_mass": "kg, kg m, kg m^2", "radiation_damping
           "kg/s, kg m/s, kg m^2/s", "added_mass_inf": "kg, kg m, kg m^2",
           "excitation": "N/m, N m/m (per unit wave amplitude)",
           "hydrostatic_stiffness": "N/m, N/rad, N m/m, N m/rad"}
+_DESCRIPTIONS = {
+    "omega": "wave frequencies, strictly increasing",
+    "added_mass": "frequency-dependent added mass (frequency x 6 x 6, surge..yaw)",
+    "radiation_damping": "frequency-dependent radiation damping (frequency x 6 x 6, surge..yaw)",
+    "added_mass_inf": "infinite-frequency added mass (6 x 6, surge..yaw)",
+    "excitation": "complex wave excitation force per unit wave amplitude (frequency x 6)",
+    "hydrostatic_stiffness": "hydrostatic restoring stiffness (6 x 6, surge..yaw)"}
 
 
 @dataclass(frozen=True)
@@ -105,7 +112,8 @@ class HydroDatabase:
         path = Path(path)
         with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
             for key, unit in _UNITS.items():
-                f.create_dataset(key, data=np.asarray(getattr(self, key))).attrs["units"] = unit
+                dataset(f, key, np.asarray(getattr(self, key)), units=unit,
+                        description=_DESCRIPTIONS[key])
             f.attrs.update({
                 "rho": self.rho, "g": self.g, "water_depth": self.water_depth,
                 "wave_heading_deg": self.wave_heading_deg,

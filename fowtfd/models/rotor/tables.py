@@ -30,7 +30,7 @@ import h5py
 import numpy as np
 
 from ...errors import ConfigError, ConvergenceError, InputError
-from ...io import atomic_path, provenance
+from ...io import atomic_path, dataset, provenance
 from .bem import BEMSettings, bem
 from .blade import Blade
 
@@ -86,12 +86,20 @@ def compute_tables(blade: Blade, tsr=DEFAULT_TSR, pitch_rad=DEFAULT_PITCH_RAD,
                        source=source)
 
 
+_TABLE_DATASETS = (
+    ("tsr", "1", "tip-speed ratios of the grid (rows)"),
+    ("pitch_rad", "rad", "blade pitch angles of the grid (columns)"),
+    ("cp", "1", "power coefficient over (tsr, pitch)"),
+    ("ct", "1", "thrust coefficient over (tsr, pitch)"),
+    ("cq", "1", "torque coefficient cp / tsr over (tsr, pitch)"))
+
+
 def save_tables(path: str | Path, tables: RotorTables) -> Path:
     """Write ``tables`` to HDF5 (temporary name, then rename)."""
     path = Path(path)
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
-        for key, unit in (("tsr", "-"), ("pitch_rad", "rad"), ("cp", "-"), ("ct", "-"), ("cq", "-")):
-            f.create_dataset(key, data=getattr(tables, key)).attrs["units"] = unit
+        for key, unit, what in _TABLE_DATASETS:
+            dataset(f, key, getattr(tables, key), units=unit, description=what)
         f.attrs.update({"rotor_radius_m": tables.rotor_radius_m,
                         "bem_settings": json.dumps(tables.bem_settings), "source": tables.source,
                         **provenance()})

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import h5py
 
-from ...io import atomic_path
+from ...io import atomic_path, dataset
 from ...linearize import linearize
 from ...models.inflow.wind import run_wind
 from ...models.mooring.faults import Fault, FaultKind
@@ -169,12 +169,35 @@ def _save_series(path: Path, run, U, Y, series: dict, task, extra_inputs=()) -> 
             g = h.create_group("campaign")
             g.attrs["task"] = json.dumps(task.values())
             g.attrs["task_id"] = task.task_id
-            g.create_dataset("inputs_u", data=U).attrs["columns"] = json.dumps(
-                ["blade_pitch", "wind", "generator_torque", "wave_preview",
-                 *extra_inputs])        # the slow drift's, for a plant with it
-            g.create_dataset("measured_y", data=Y)
+            columns = ["blade_pitch", "wind", "generator_torque", "wave_preview",
+                       *extra_inputs]   # the slow drift's, for a plant with it
+            dataset(g, "inputs_u", U, units=", ".join(_input_unit(c) for c in columns),
+                    description="the observer's inputs per sample, columns in attribute "
+                                "'columns'").attrs["columns"] = json.dumps(columns)
+            dataset(g, "measured_y", Y, units="SI, the observer's outputs in their order",
+                    description="the noisy measurements given to the observer per sample")
             for k, v in series.items():
-                g.create_dataset(f"detector/{k}", data=v)
+                dataset(g, f"detector/{k}", v, **_series_attrs(k))
+
+
+def _input_unit(column: str) -> str:
+    """The SI unit of the observer's input ``column`` (a slow-drift load: N or N m by DOF)."""
+    fixed = {"blade_pitch": "rad", "wind": "m/s", "generator_torque": "N m", "wave_preview": "m"}
+    if column in fixed:
+        return fixed[column]
+    return "N" if column.endswith(("surge", "sway", "heave")) else "N m"
+
+
+def _series_attrs(key: str) -> dict:
+    """``units`` and ``description`` of a detector's time series ``key``."""
+    known = {"d": ("1", "Mahalanobis distance of the residual per sample"),
+             "d2": ("1", "squared Mahalanobis distance of the residual per sample"),
+             "g": ("1", "CUSUM statistic per sample [nats]"),
+             "alarm": ("1", "1 where the detector alarms, else 0"),
+             "z": ("SI, the observer's outputs in their order",
+                   "residual (measurement minus prediction) per sample")}
+    unit, what = known.get(key, ("SI", f"a custom detector's series {key!r} per sample"))
+    return {"units": unit, "description": what}
 
 
 def _base_row(task, campaign: str, settings) -> dict:
