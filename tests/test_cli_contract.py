@@ -234,6 +234,22 @@ def test_simulate_checks_its_command_line_before_building_the_plant(extra, what,
     assert not (workdir / "sim.h5").exists()
 
 
+@pytest.mark.parametrize("command", [["simulate"], ["study", "paper"]])
+@pytest.mark.parametrize("extra, what", [
+    (["--segments", "1"], "moordyn segments = 1"), (["--moordyn-dt", "0.5"], "dt_internal"),
+    (["--grounded", "-5"], "grounded_m"),   # --anchor-fault: argparse's choices
+])
+def test_moordyn_options_are_checked_before_any_work(command, extra, what, workdir):
+    # the library's own checks (fowtfd.models.mooring.moordyn.check_moordyn), same messages,
+    # made before the plant is built (or a study's run begins): no plant nor study log line
+    js = _one_error([*command, "--mooring", "moordyn", *extra, "--json"], "FowtfdError")
+    assert what in js["error"], js
+    rc, out, err = _run([*command, "--mooring", "moordyn", *extra, "--json"])
+    assert "building the compiled plant" not in err and "[study paper]" not in err, err
+    assert len(err.strip().splitlines()) <= 1, err          # at most the error itself
+    assert not (workdir / "sim.h5").exists() and not (workdir / "results").exists()
+
+
 def test_atomic_path_names_a_directory_it_cannot_create(tmp_path):
     from fowtfd.errors import InputError
     from fowtfd.io import atomic_path

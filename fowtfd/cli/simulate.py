@@ -3,7 +3,8 @@
 The command line is checked before the plant is built (seconds, minutes on a cold cache): the
 run's length and faults (:func:`fowtfd.models.simulate.check_run`), the sea
 (:func:`fowtfd.models.waves.check_sea`), a constant wind's operating range
-(:func:`fowtfd.models.rotor.operating.check_wind`), the output path; the wind field (turbulence
+(:func:`fowtfd.models.rotor.operating.check_wind`), MoorDyn's options with ``--mooring moordyn``
+(:func:`fowtfd.models.mooring.moordyn.check_moordyn`), the output path; the wind field (turbulence
 or a TurbSim file, with their own checks: a missing file is the first) is made before the plant
 too.
 """
@@ -65,6 +66,10 @@ def check(cfg, args) -> tuple:
 
     faults = tuple(parse_fault(f) for f in args.fault)
     check_run(args.duration, cfg.plant.output_step_s, faults, cfg.mooring.n_lines)
+    if args.mooring == "moordyn":
+        from ..models.mooring.moordyn import check_moordyn  # lazy: start-up time
+        check_moordyn(cfg, segments=args.segments, dt_internal=args.moordyn_dt,
+                      grounded_m=args.grounded, anchor_fault=args.anchor_fault)
     check_sea(args.hs, args.tp, args.gamma)
     if not turbulent(args):
         check_wind(cfg, [args.wind])

@@ -27,7 +27,7 @@ from ..codegen import DirectCall, compile_function
 from ..config import Config
 from ..errors import FowtfdError
 from .mooring.faults import FaultKind
-from .mooring.moordyn import ANCHOR_FAULT_MODES, MoorDynMooring, _require, _stdout_to_stderr
+from .mooring.moordyn import MoorDynMooring, _require, _stdout_to_stderr, check_moordyn
 from .simulate import Plant
 
 __all__ = ["MoorDynPlant"]
@@ -43,8 +43,9 @@ class MoorDynPlant(Plant):
         _require()
         self.segments, self.dt_internal, self.anchor_ramp_s = segments, dt_internal, anchor_ramp_s
         self.grounded_m, self.anchor_fault = grounded_m, anchor_fault
-        if anchor_fault not in ANCHOR_FAULT_MODES:
-            raise FowtfdError(f"anchor_fault = {anchor_fault!r}: one of {ANCHOR_FAULT_MODES}")
+        # every option before the compilation (the lines are made only when a run starts)
+        check_moordyn(config, segments=segments, dt_internal=dt_internal, grounded_m=grounded_m,
+                      anchor_fault=anchor_fault)
         self.save_every = int(round(save_lines_every_s / config.plant.output_step_s)) \
             if save_lines_every_s > 0 else 0
         super().__init__(config, **kwargs)

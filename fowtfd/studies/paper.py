@@ -40,6 +40,7 @@ from ..models.fowt import unit_of
 from ..models.hydro.database import database_for
 from ..models.inflow.wind import run_wind
 from ..models.mooring.faults import Fault, FaultKind
+from ..models.mooring.moordyn import check_moordyn
 from ..observer import design_observer
 from ..plots.paper import paper_figures
 from ..runs.engine import Engine, PlantSpec, default_workers
@@ -137,6 +138,9 @@ def run_paper_study(config: Config | None = None, out_dir: str | Path = "results
     st = PaperSettings.resolve(settings, kwargs)
     config = config if config is not None else load_config()
     cases = load_cases(list(st.lines), st.theta, config.mooring.n_lines)
+    if st.mooring == "moordyn":     # before any work (the plant checks them when it is built)
+        check_moordyn(config, segments=st.segments, dt_internal=st.moordyn_dt,
+                      grounded_m=st.grounded_m, anchor_fault=st.anchor_fault)
     inflow = _inflow(config, st)
     out = Path(out_dir)
     dt = config.plant.output_step_s

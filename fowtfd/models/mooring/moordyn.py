@@ -52,7 +52,7 @@ from ...config import Config
 from ...errors import FowtfdError
 from .system import line_set
 
-__all__ = ["MoorDynMooring", "moordyn_available", "CHAIN", "ANCHOR_FAULT_MODES"]
+__all__ = ["MoorDynMooring", "moordyn_available", "check_moordyn", "CHAIN", "ANCHOR_FAULT_MODES"]
 
 #: The default chain coefficients (``[mooring] moordyn_*`` in the configuration, default.toml).
 CHAIN = {"Cd": 1.333, "Ca": 1.0, "CdAx": 0.64, "CaAx": 0.5, "BA": -1.0}
@@ -121,6 +121,42 @@ def _angular_velocity(pose, rate) -> np.ndarray:
     return E @ np.asarray(rate[3:6])
 
 
+def check_moordyn(config: Config, *, segments: int = 80, dt_internal: float = 2e-3,
+                  grounded_m: float = 250.0, grounded_segments: int = 5,
+                  anchor_fault: str = "grounded") -> None:
+    """Check MoorDyn's options as :class:`MoorDynMooring` and the MoorDyn plant do, before
+    either exists (cheap: no MoorDyn, no compilation), so that a command line fails before
+    any work.
+
+    Parameters
+    ----------
+    config : Config
+        The configuration (its lines bound ``grounded_m``).
+    segments, dt_internal, grounded_m, grounded_segments
+        As :class:`MoorDynMooring` (``dt_internal`` in s, ``grounded_m`` in m).
+    anchor_fault : str
+        How an anchor fault lengthens the line, one of :data:`ANCHOR_FAULT_MODES` (uniform
+        lines, ``grounded_m = 0``, lengthen as ``"whole-line"`` whatever it is).
+
+    Raises
+    ------
+    FowtfdError
+        An option outside its range (the message names it and the range).
+    """
+    if not (isinstance(segments, int) and 2 <= segments <= 500):
+        raise FowtfdError(f"moordyn segments = {segments}: an integer in [2, 500]")
+    if not (0 < dt_internal <= 0.05):
+        raise FowtfdError(f"moordyn dt_internal = {dt_internal}: in (0, 0.05] s")
+    length = float(min(line_set(config).unstretched_length_m))
+    if not (0.0 <= grounded_m <= 0.6 * length):
+        raise FowtfdError(f"moordyn grounded_m = {grounded_m}: in [0, {0.6 * length:.0f}] m "
+                          "(0: uniform lines)")
+    if not (isinstance(grounded_segments, int) and grounded_segments >= 1):
+        raise FowtfdError(f"moordyn grounded_segments = {grounded_segments}: an integer >= 1")
+    if anchor_fault not in ANCHOR_FAULT_MODES:
+        raise FowtfdError(f"anchor_fault = {anchor_fault!r}: one of {ANCHOR_FAULT_MODES}")
+
+
 class MoorDynMooring:
     """One MoorDyn system of the configuration's lines, coupled at the fairleads."""
 
@@ -128,19 +164,11 @@ class MoorDynMooring:
                  grounded_m: float = 250.0, grounded_segments: int = 5,
                  workdir: str | Path | None = None, tmax_ic: float = 1000.0, dt_ic: float = 2.0):
         self.md = _require()
-        if not (isinstance(segments, int) and 2 <= segments <= 500):
-            raise FowtfdError(f"moordyn segments = {segments}: an integer in [2, 500]")
-        if not (0 < dt_internal <= 0.05):
-            raise FowtfdError(f"moordyn dt_internal = {dt_internal}: in (0, 0.05] s")
+        check_moordyn(config, segments=segments, dt_internal=dt_internal, grounded_m=grounded_m,
+                      grounded_segments=grounded_segments)
         self.config, self.segments, self.dt_internal = config, segments, dt_internal
         self.tmax_ic, self.dt_ic = tmax_ic, dt_ic
         self.lines = line_set(config)
-        length = float(min(self.lines.unstretched_length_m))
-        if not (0.0 <= grounded_m <= 0.6 * length):
-            raise FowtfdError(f"moordyn grounded_m = {grounded_m}: in [0, {0.6 * length:.0f}] m "
-                              "(0: uniform lines)")
-        if not (isinstance(grounded_segments, int) and grounded_segments >= 1):
-            raise FowtfdError(f"moordyn grounded_segments = {grounded_segments}: an integer >= 1")
         self.grounded_m = float(grounded_m)
         self.graded = self.grounded_m > 0.0
         # the suspended section keeps the segment length of a uniform `segments` line
