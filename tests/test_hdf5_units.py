@@ -76,3 +76,38 @@ def test_simulation_file_documents_every_dataset(tmp_path, config):
     from fowtfd.models.simulate import simulate
     res = simulate(config, wind=16.0, duration_s=20.0, hs=1.0, tp=8.0, seed=1)
     assert _undocumented(res.to_hdf5(tmp_path / "sim.h5")) == []
+
+
+def test_report_writers_document_every_dataset(tmp_path, config):
+    from fowtfd.studies.mooring_report import run_mooring_report
+    from fowtfd.studies.rotor_report import run_rotor_report
+    s = run_mooring_report(config, tmp_path, n_points=5, surge_range_m=10.0, plot=False,
+                           log=lambda m: None)
+    assert _undocumented(s["hdf5"]) == []
+    s = run_rotor_report(config, tmp_path, step_m_s=2.0, plot=False, log=lambda m: None)
+    assert _undocumented(s["hdf5"]) == []
+
+
+def test_model_file_writers_document_every_dataset(tmp_path, config):
+    from fowtfd.identify import identification_for
+    from fowtfd.models.hydro.database import load_database
+    from fowtfd.models.rotor.tables import compute_tables, save_tables
+    from fowtfd.models.rotor import dtu10mw_blade
+    db = load_database()
+    assert _undocumented(db.to_hdf5(tmp_path / "hydro.h5")) == []
+    tables = compute_tables(dtu10mw_blade(config.rotor), [6.0, 8.0], [0.0, 0.05])
+    assert _undocumented(save_tables(tmp_path / "tables.h5", tables)) == []
+    assert _undocumented(identification_for(db).to_hdf5(tmp_path / "ident.h5")) == []
+
+
+def test_campaign_series_file_documents_every_dataset(tmp_path, config):
+    from fowtfd.models.simulate import simulate
+    from fowtfd.studies.campaign.task import _save_series
+    res = simulate(config, wind=16.0, duration_s=5.0, hs=1.0, tp=8.0, seed=1)
+    n = len(res.time)
+    task = SimpleNamespace(values=lambda: {"wind_m_s": 16.0}, task_id="t0")
+    series = {"d": np.ones(n), "alarm": np.zeros(n, int), "z": np.ones((n, 2)),
+              "g": np.ones(n), "d2": np.ones(n)}
+    _save_series(tmp_path / "series.h5", res, np.ones((n, 5)), np.ones((n, 2)), series, task,
+                 ("slow_drift_surge",))
+    assert _undocumented(tmp_path / "series.h5") == []
