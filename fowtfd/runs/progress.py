@@ -9,7 +9,7 @@ from __future__ import annotations
 import sys
 import time
 
-__all__ = ["Progress", "format_duration"]
+__all__ = ["Progress", "format_duration", "step_logger"]
 
 
 def format_duration(s: float) -> str:
@@ -62,3 +62,12 @@ class Progress:
         else:
             self.stream.write(text + "\n")
         self.stream.flush()
+
+
+def step_logger(tag: str):
+    """``log(msg, progress)``: the line ``[tag] msg`` on stderr if ``progress`` (a study's steps;
+    ``sys.stderr`` looked up at each call, so a redirected stream gets the line)."""
+    def log(msg: str, progress: bool) -> None:
+        if progress:
+            print(f"[{tag}] {msg}", file=sys.stderr, flush=True)
+    return log

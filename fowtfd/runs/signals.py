@@ -9,7 +9,6 @@ preview) and measurements ``Y``, and of the calibration runs' seeds (``seed + 10
 
 from __future__ import annotations
 
-import sys
 
 import numpy as np
 
@@ -19,6 +18,7 @@ from ..models.hydro.qtf import slow_drift_inputs
 from ..models.rotor import operating_point
 from ..models.sensors import axial_induction, measure, noiseless
 from ..models.simulate import Plant
+from .progress import step_logger
 
 __all__ = ["SEA", "WIND_SOURCES", "measured", "drift_inputs", "observe",
            "calibration_residuals", "calibration_residual"]
@@ -102,6 +102,4 @@ def observe(run, obs, seed: int, run_id: int, sensor_noise: bool, wind_source: s
     return U, Y, obs.run(U, Y)
 
 
-def _log(msg: str, progress: bool) -> None:
-    if progress:
-        print(f"[study paper] {msg}", file=sys.stderr, flush=True)
+_log = step_logger("study paper")

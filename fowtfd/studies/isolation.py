@@ -38,7 +38,6 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import sys
 import time
 from pathlib import Path
 
@@ -58,6 +57,7 @@ from ..runs.plants import config_hash
 from ..runs.progress import Progress
 from ..runs.signals import SEA, measured
 from .settings import IsolationSettings
+from ..runs.progress import step_logger
 
 __all__ = ["run_isolation_study", "IsolationSettings"]
 
@@ -65,9 +65,7 @@ LABELS = ("1:fairlead", "1:anchor", "2:fairlead", "2:anchor", "3:fairlead", "3:a
 _FMS: dict = {}             # this process's fault models: (config hash, wind, sensors)
 
 
-def _log(msg: str, progress: bool) -> None:
-    if progress:
-        print(f"[study isolation] {msg}", file=sys.stderr, flush=True)
+_log = step_logger("study isolation")
 
 
 def _fault_model(ctx: dict, wind: float, sensors: str):

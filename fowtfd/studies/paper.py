@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import sys
 import time
 from pathlib import Path
 
@@ -47,6 +46,7 @@ from ..runs.engine import Engine, PlantSpec, default_workers
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured, observe
 from ..targets.observer_c import build
 from .settings import PaperSettings
+from ..runs.progress import step_logger
 
 __all__ = ["PAPER_CASES", "PaperSettings", "run_paper_study", "load_cases",
            "calibration_residuals", "measured", "WIND_SOURCES"]
@@ -108,9 +108,7 @@ def _plant_runs(engine, specs: dict, wind: float, duration_s: float, progress: b
     return ordered()
 
 
-def _log(msg: str, progress: bool) -> None:
-    if progress:
-        print(f"[study paper] {msg}", file=sys.stderr, flush=True)
+_log = step_logger("study paper")
 
 
 def run_paper_study(config: Config | None = None, out_dir: str | Path = "results/paper",

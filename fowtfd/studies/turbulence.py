@@ -34,7 +34,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import sys
 import time
 from pathlib import Path
 
@@ -62,6 +61,7 @@ from ..runs.turbulent import design_new_observer, preview_error_std, turbulent_r
 from ..targets.scheduled_c import float32_check, run_compiled
 from .paper import PAPER_CASES
 from .settings import WINDS, TurbulenceSettings
+from ..runs.progress import step_logger
 
 __all__ = ["run_turbulence_study", "TurbulenceSettings", "FAULTS", "WINDS",
            "design_new_observer", "turbulent_run", "preview_error_std"]
@@ -78,9 +78,7 @@ GIVEN_SOURCES = ("rews", "anemometer-ntf")
 _CTX = None            # the context of the run in this process (:func:`_on_engine`)
 
 
-def _log(msg, progress):
-    if progress:
-        print(f"[study turbulence] {msg}", file=sys.stderr, flush=True)
+_log = step_logger("study turbulence")
 
 
 def _one(spec):

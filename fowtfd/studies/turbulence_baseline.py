@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import time
 from pathlib import Path
 
@@ -39,13 +38,12 @@ from ..observer import design_observer
 from ..plots.turbulence_baseline import turbulence_baseline_figure
 from ..runs.signals import SEA, WIND_SOURCES, calibration_residuals, measured
 from .settings import CLASSES, TurbulenceBaselineSettings
+from ..runs.progress import step_logger
 
 __all__ = ["run_turbulence_baseline", "TurbulenceBaselineSettings", "CLASSES"]
 
 
-def _log(msg: str, progress: bool) -> None:
-    if progress:
-        print(f"[study turbulence-baseline] {msg}", file=sys.stderr, flush=True)
+_log = step_logger("study turbulence-baseline")
 
 
 def run_turbulence_baseline(config: Config | None = None, out_dir: str | Path = "results/tb",
