@@ -28,9 +28,14 @@ def test_configuration_docs_are_up_to_date():
     assert stale() == []
 
 
-#: fields added after the snapshot, each empty (off) by default: the explicit pitch-gain schedule
-#: of ``fowtfd tune`` (issue 30)
-ADDED_SINCE_V0 = {"controller": ("pitch_schedule_deg", "pitch_kp_s", "pitch_ki")}
+#: fields added after the snapshot, each off by default (its default given): the explicit
+#: pitch-gain schedule of ``fowtfd tune`` (issue 30); ROSCO's pitch actuator and AeroDyn's tower
+#: drag (issue 26)
+ADDED_SINCE_V0 = {"controller": {"pitch_schedule_deg": (), "pitch_kp_s": (), "pitch_ki": (),
+                                 "pitch_actuator": "none", "pitch_actuator_corner_rad_s": 1.5708,
+                                 "pitch_actuator_damping": 0.707},
+                  "platform": {"tower_drag_elevation_m": (), "tower_drag_diameter_m": (),
+                               "tower_drag_coefficient": ()}}
 
 
 def test_loaded_default_is_unchanged_field_by_field():
@@ -39,8 +44,8 @@ def test_loaded_default_is_unchanged_field_by_field():
     d = load_config().to_dict()
     before = json.loads((DATA / "default_config_v0.json").read_text())
     for sec, names in ADDED_SINCE_V0.items():      # new fields: off by default, nothing else
-        for name in names:
-            assert d[sec].pop(name) == ()
+        for name, off in names.items():
+            assert d[sec].pop(name) == off
     assert json.dumps(d) == json.dumps(before)
 
     def lists(x):

@@ -128,6 +128,9 @@ def _expected(out: Path) -> dict:
     cp_opt = tab.cp[int(np.flatnonzero(tab.tsr == tsr_opt)[0]),
                     int(np.flatnonzero(np.isclose(tab.pitch_rad, 0.0, atol=1e-15))[0])]
     rho = _deck(f"{R}.fst", "AirDens")
+    assert _deck(f"{R}_AeroDyn15.dat", "TwrAero") == "True"
+    twr = _table(f"{R}_AeroDyn15.dat", ("TwrElev", "TwrDiam", "TwrCd"),
+                 int(_deck(f"{R}_AeroDyn15.dat", "NumTwrNds")))[1]
     return {
         "environment.water_density_kg_m3": _deck(f"{R}.fst", "WtrDens"),
         "environment.gravity_m_s2": _deck(f"{R}.fst", "Gravity"),
@@ -222,6 +225,14 @@ def _expected(out: Path) -> dict:
         "controller.setpoint_smoother_torque_gain": dc("SS_VSGain"),
         "controller.setpoint_smoother_pitch_gain": dc("SS_PCGain"),
         "controller.setpoint_smoother_corner_rad_s": dc("F_SSCornerFreq"),
+        "controller.pitch_actuator": {0: "none", 1: "first_order", 2: "second_order"}[
+            dc("PA_Mode")],
+        "controller.pitch_actuator_corner_rad_s": dc("PA_CornerFreq"),
+        "controller.pitch_actuator_damping": dc("PA_Damping"),
+        # AeroDyn15 TwrAero = True: its tower table (11 nodes)
+        "platform.tower_drag_elevation_m": [float(r[0]) for r in twr],
+        "platform.tower_drag_diameter_m": [float(r[1]) for r in twr],
+        "platform.tower_drag_coefficient": [float(r[2]) for r in twr],
         "controller.optimal_torque_gain_Nm_s2": 0.5 * rho * math.pi * tab.rotor_radius_m**5
         * cp_opt / tsr_opt**3,
         "sensors.generator_torque_std_Nm": 0.005 * dc("VS_RtTq"),
@@ -254,9 +265,10 @@ def test_v4_deck_is_read_as_openfast_4(both):
     assert json.loads((out / "import.json").read_text())["warnings"] == s["warnings"]
     # what the 4.x deck runs that fowtfd's model has not: each warned with its file and line
     for text in (f"{R}_AeroDyn15.dat:43 DBEMT_Mod = 2 with Wake_Mod = 1",
-                 f"{R}_AeroDyn15.dat:49 UA_Mod = 3", f"{R}_HydroDyn.dat:30 DiffQTF = 12",
-                 f"{DC} PA_Mode = 2"):
+                 f"{R}_AeroDyn15.dat:49 UA_Mod = 3", f"{R}_HydroDyn.dat:30 DiffQTF = 12"):
         assert any(w.startswith(text) for w in s["warnings"]), text
+    # ROSCO's pitch actuator and AeroDyn's tower drag are modelled now: imported, not warned
+    assert not any("PA_Mode" in w or "TwrAero" in w for w in s["warnings"])
 
 
 def test_v4_toml_against_the_deck(both):
@@ -288,6 +300,8 @@ IMPORT_DIFFERENCES = {
     "controller.min_pitch_table_wind_m_s": "PS_WindSpeeds",      # 3 decimals -> 4
     "controller.min_pitch_table_deg": "PS_BldPitchMin",          # 3 decimals -> 4
     "sensors.generator_torque_std_Nm": "VS_RtTq",                # 19786767.46773 -> 1.97868e+07
+    "controller.pitch_actuator": "PA_Mode",                      # 0 (3.5 deck) -> 2
+    "controller.pitch_actuator_corner_rad_s": "PA_CornerFreq",   # 3.14 -> 1.5708 rad/s
 }
 
 # every deck difference that does not reach the import, and why; the keys found by diffing the
@@ -310,8 +324,6 @@ DECK_DIFFERENCES_LEFT_OUT = {
         "NacDragAC")},
     ("ServoDyn", "DLL_FileName"): "ROSCO's library path (not used)",
     ("DISCON", "LoggingLevel"): "ROSCO's debug output",
-    ("DISCON", "PA_Mode"): "pitch actuator 0 -> 2: no counterpart (warned)",
-    ("DISCON", "PA_CornerFreq"): "pitch actuator, 3.14 -> 1.5708 rad/s: no counterpart",
     ("DISCON", "IPC_KI"): "IPC_ControlMode = 0 in both",
     ("DISCON", "VS_Rgn2K"): "used by VS_ControlMode 1, 3, 4; both decks are 2 (TSR tracking)",
     ("DISCON", "SD_MaxPit"): "shutdown, SD_Mode = 0 in both",
@@ -341,6 +353,9 @@ def test_the_imports_differ_only_where_the_decks_do(both):
         if key in ("controller.min_pitch_table_wind_m_s", "controller.min_pitch_table_deg"):
             # a rounding: the same table to the 3.5 deck's 3 decimals
             np.testing.assert_allclose(new, old, atol=5.1e-4)
+            continue
+        if key == "controller.pitch_actuator":                 # ROSCO's PA_Mode 0 -> 2
+            assert (a[key], b[key], old, new) == ("none", "second_order", 0, 2)
             continue
         # the import moved by the deck's ratio
         assert b[key] / a[key] == pytest.approx(abs(new / old), rel=1e-12), key

@@ -26,11 +26,7 @@ DATA = ROOT / "data" / "openfast"
 DECK = ROOT / "data" / "iea15mw_v4" / "IEA-15-240-RWT-UMaineSemi" / "IEA-15-240-RWT-UMaineSemi.fst"
 
 #: targets fowtfd misses on h16_s1 (measured; docs/openfast_comparison.md): never loosened
-MISSED = {"std_rotor_speed": "measured -20.2 % (0.333 against 0.417 rpm): the 0.04-0.1 Hz "
-                             "pitch-control band has half OpenFAST's rotor-speed std (0.063 "
-                             "against 0.139 rpm), 3P and tower/blade modes above 0.3 Hz are "
-                             "absent in a rigid, REWS-driven rotor; a rigid OpenFAST turbine "
-                             "holds a third of the gap (0.388 rpm)"}
+MISSED: dict = {}   # std_rotor_speed: -20.2 % without ROSCO's pitch actuator, -16.4 % with it
 
 
 @pytest.fixture(scope="module")
@@ -101,10 +97,7 @@ def test_unknown_case_is_an_input_error(tmp_path):
 
 
 #: the steady-state targets fowtfd misses (st16; docs/openfast_comparison.md): never loosened
-STEADY_MISSED = {"pitch": "measured -12.7 % (1.877 against 2.150 deg, OpenFAST's last 200 s of "
-                          "a 600 s steady run; over its whole surge periods 2.148): not the "
-                          "flexibility (rigid OpenFAST 2.169 deg, test_attribution_of_the_"
-                          "missed_targets)"}
+STEADY_MISSED: dict = {}   # st16's pitch, -12.7 % without the tower's drag, is -7.3 % with it
 
 
 @pytest.mark.parametrize("dof", ["surge", "pitch"])
@@ -145,11 +138,11 @@ def test_attribution_of_the_missed_targets(study):
     """Issue 26: a missed target traced to its part by switching that part off in OpenFAST
     (benchmarks/openfast/reference_runs.py, split "attribution"; the share is
     (OpenFAST - OpenFAST with the part off) / (OpenFAST - fowtfd), recomputed here from the
-    files).  Measured: the steady pitch's -12.7 % is not the flexibility (a rigid OpenFAST
-    turbine pitches 2.169 deg against 2.150 flexible, share -0.07; the tower alone +0.13, the
-    blades alone -0.21); of the turbulent rotor-speed std's -20.2 % the rigid turbine holds
-    a third (0.388 rpm rigid against 0.417 flexible, fowtfd 0.333: share +0.35), so the rest is
-    elsewhere (aerodynamics, controller)."""
+    files).  Measured: the steady pitch's gap (-7.3 % with the tower's drag, -12.7 % without)
+    is not the flexibility (a rigid OpenFAST turbine pitches 2.169 deg against 2.150 flexible,
+    share -0.12; the tower alone +0.24, the blades alone -0.38); of the turbulent rotor-speed
+    std's -21.4 % the rigid turbine holds a third (0.388 rpm rigid against 0.417 flexible,
+    fowtfd 0.327: share +0.32), so the rest is elsewhere (aerodynamics, controller)."""
     a = study[0]["attribution"]
     assert set(a["steady"]) == {"rigid", "notower", "noblade"}
     fw = study[0]["steady"]["rows"]["pitch"]["fowtfd"]

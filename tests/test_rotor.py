@@ -219,3 +219,44 @@ def test_cli_operating_point(capsys):
     assert [o["wind_speed_m_s"] for o in d["operating_points"]] == list(range(4, 26))
     assert main(["operating-point", "--wind", "26", "--json"]) == 2
     assert "4.0, 25.0" in json.loads(capsys.readouterr().out)["error"]
+
+
+@pytest.mark.parametrize("order", ["first_order", "second_order"])
+def test_pitch_actuator_is_the_rosco_low_pass(config, order):
+    """ROSCO's PA_Mode 1/2 (Controllers.f90 PitComAct): the controller's command-to-blade path
+    linearized at 16 m/s is w/(s+w) or w^2/(s^2+2 zeta w s+w^2) (poles -w, or -zeta w +- i w
+    sqrt(1-zeta^2)), the pitch in use at rest on the steady pitch, and the rest of the
+    controller unchanged (the same command with the actuator off)."""
+    from fowtfd.models.rotor.controller import ACTUATOR_STATES, controller_steady_state, n_states
+    from fowtfd.models.rotor.operating import operating_point, rotor_model
+    c = dataclasses.replace(config.controller, pitch_actuator=order,
+                            pitch_actuator_corner_rad_s=1.5708, pitch_actuator_damping=0.707)
+    cfg = dataclasses.replace(config, controller=c)
+    d0, d = rotor_model(config).design, rotor_model(cfg).design
+    k = {"first_order": 1, "second_order": 2}[order]
+    assert n_states(d) == n_states(d0) + k
+    op = operating_point(cfg, 16.0)
+    x0 = controller_steady_state(d, op.rotor_speed_rad_s, op.blade_pitch_rad,
+                                 op.generator_torque_Nm * d.gearbox_ratio, 16.0)
+    xs = ca.SX.sym("x", n_states(d))
+    dx, pitch, _ = controller_ode(d, xs, op.rotor_speed_rad_s, 16.0)
+    f = ca.Function("f", [xs], [dx, pitch, ca.jacobian(dx, xs)])
+    r, p, J = (np.asarray(v) for v in f(x0))
+    np.testing.assert_allclose(r, 0.0, atol=1e-9)          # at rest, on the steady pitch
+    assert float(p.item()) == pytest.approx(op.blade_pitch_rad, abs=1e-12)
+    na = n_states(d) - k
+    Ja = J[na:, na:]
+    w, z = 1.5708, 0.707
+    want = [-w] if k == 1 else [complex(-z * w, w * math.sqrt(1 - z * z)),
+                                complex(-z * w, -w * math.sqrt(1 - z * z))]
+    got = sorted(np.linalg.eigvals(Ja), key=lambda v: v.imag)
+    np.testing.assert_allclose(got, sorted(want, key=lambda v: complex(v).imag), rtol=1e-12)
+    from fowtfd.models.rotor.controller import optional_states
+    assert optional_states(d)[-k:] == ACTUATOR_STATES[:k]
+    # the actuator's input is the controller's command: d(top derivative)/d(pitch integrator)
+    # is w^k times d(command)/d(x_i), which without the actuator is d(pitch)/d(x_i)
+    xs0 = ca.SX.sym("x0", na)
+    _, p_off, _ = controller_ode(d0, xs0, op.rotor_speed_rad_s, 16.0)
+    g_off = float(np.asarray(ca.Function("g", [xs0], [ca.jacobian(p_off, xs0)])(x0[:na]))[0, 2])
+    assert g_off == pytest.approx(1.0, rel=1e-12)
+    assert J[-1, 2] == pytest.approx(w ** k * g_off, rel=1e-12)

@@ -169,6 +169,9 @@ def sea_state(wind: float) -> tuple[float, float]:
     return round(float(np.interp(wind, u, hs)), 2), round(float(np.interp(wind, u, tp)), 2)
 
 
+STEADY_WINDS = (4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 25)  # m/s: issue 26 item 4, cut-in 3 to cut-out 25
+
+
 def _cases() -> list[Case]:
     """The queue in priority order (task brief): smoke, 16 m/s, 20 m/s, 12/24 m/s, more seeds."""
     c = [Case("smoke", "healthy", 16.0, 1699, 1699, 60.0, raw=True)]
@@ -200,6 +203,10 @@ def _cases() -> list[Case]:
     c += [Case("st16", "steady", 16.0, 0, 0, 600.0),
           Case("dec_surge", "decay", 0.0, 0, 0, 600.0, init=(("PtfmSurge", 10.0),)),
           Case("dec_pitch", "decay", 0.0, 0, 0, 600.0, init=(("PtfmPitch", 4.0),))]
+    # the rest of item 4: steady wind over the operating range in still water, heave and yaw decays
+    c += [Case(f"st{u}", "steady", float(u), 0, 0, 600.0) for u in STEADY_WINDS if u != 16]
+    c += [Case("dec_heave", "decay", 0.0, 0, 0, 300.0, init=(("PtfmHeave", 2.0),)),
+          Case("dec_yaw", "decay", 0.0, 0, 0, 600.0, init=(("PtfmYaw", 8.0),))]
     # attribution (issue 26: a missed comparison target traced to its part by switching that part
     # off in OpenFAST): the steady 16 m/s case and the turbulent h16_s1 with ElastoDyn's flexible
     # DOFs off (fowtfd's turbine is rigid), with the tower's or the blades' only, and with ROSCO's
@@ -210,6 +217,21 @@ def _cases() -> list[Case]:
                   edits=VARIANTS["rigid"]))
     c.append(Case("h16_s1_pa0", "healthy", 16.0, 1601, 1601, 900.0, split="attribution",
                   edits=(("DISCON", "PA_Mode", 0),)))
+    # the steady pitch gap: AeroDyn's tower drag (TwrAero), which fowtfd's plant has not had; the
+    # rotor-speed std gap: AeroDyn's dynamic inflow (DBEMT_Mod 0: quasi-steady induction, as
+    # fowtfd's Cp/Ct tables)
+    c.append(Case("st16_notwraero", "steady", 16.0, 0, 0, 600.0, split="attribution",
+                  edits=(("AD", "TwrAero", False),)))
+    # and the wind's shear (InflowWind PLexp 0): the rotor's tilt moment and the tower's drag
+    # profile, which a single rotor-effective wind does not carry
+    c.append(Case("st16_noshear", "steady", 16.0, 0, 0, 600.0, split="attribution",
+                  edits=(("IfW", "PLexp", 0.0),)))
+    c.append(Case("h16_s1_dbemt0", "healthy", 16.0, 1601, 1601, 900.0, split="attribution",
+                  edits=(("AD", "DBEMT_Mod", 0),)))
+    # calibration hours to the issue's 3 h (8 x 900 s gave 1.38 h after the 200 s skip and the
+    # 60 s warm-up): one 1800 s run per wind, a third seed
+    c += [Case(f"h{u}_s7", "healthy", float(u), u * 100 + 7, u * 100 + 7, 1800.0, split="cal")
+          for u in (12, 16, 20, 24)]
     return c
 
 
@@ -273,6 +295,15 @@ def add_failure(md: Path, line: int, t_fail: float) -> int:
     k = text.index("---------------------- SOLVER OPTIONS")
     md.write_text(text[:k] + sec + text[k:])
     return pt
+
+
+def initial_rotor_speed(wind: float) -> float:
+    """Rotor speed [rpm] to start a run at ``wind``: the optimal tip-speed ratio (DISCON.IN
+    VS_TSRopt 9.0, ElastoDyn TipRad 120.97 m) clamped to ROSCO's speed range (VS_MinOMSpd 0.5236
+    rad/s, PC_RefSpd 0.79168 rad/s): rated at and above 10.6 m/s, as every run before the steady
+    sweep started."""
+    omega = min(max(9.0 * wind / 120.97, 0.5236), 0.79168)
+    return round(RATED_RPM if omega >= 0.79168 else omega * 60 / (2 * math.pi), 3)
 
 
 def initial_pitch(deck_root: Path, wind: float) -> float:
@@ -345,7 +376,7 @@ def prepare(case: Case, deck: Path, work: Path, discon: Path, bts: Path | None) 
         p0 = initial_pitch(root, case.wind)
         for b in (1, 2, 3):
             set_key(f["ED"], f"BlPitch({b})", p0)
-        set_key(f["ED"], "RotSpeed", round(RATED_RPM, 3))
+        set_key(f["ED"], "RotSpeed", initial_rotor_speed(case.wind))
     # waves
     ss = f["SeaSt"]
     if case.wave_seed:

@@ -169,6 +169,22 @@ class ControllerConfig:
         doc="set-point smoother's corner frequency",
         source=f"{_IEA} F_SSCornerFreq; used only with setpoint_smoothing")
 
+    pitch_actuator: str = param(
+        "none", unit="", choices=("none", "first_order", "second_order"),
+        doc="the pitch actuator between the command and the blade (ROSCO's PA_Mode 0, 1, 2)",
+        heading="ROSCO's pitch actuator model (PA_Mode): a low-pass filter of the pitch command; "
+        "none: the blades follow the command, as the paper's controller.",
+        source=f"{_HTC} and the paper: none (the command is the pitch); an imported deck: "
+        "DISCON.IN PA_Mode")
+    pitch_actuator_corner_rad_s: float = param(
+        1.5708, unit="rad/s", lo=0.0, hi=1000.0, lo_open=True,
+        doc="the pitch actuator's corner (natural) frequency",
+        source=f"{_IEA} PA_CornerFreq; used only with pitch_actuator")
+    pitch_actuator_damping: float = param(
+        0.707, unit="-", lo=0.0, hi=10.0, lo_open=True,
+        doc="the second-order pitch actuator's damping ratio",
+        source=f"{_IEA} PA_Damping; used only with pitch_actuator = \"second_order\"")
+
     def _check_shapes(self):
         u, th = self.min_pitch_table_wind_m_s, self.min_pitch_table_deg
         if len(u) != len(th) or len(u) == 1 or any(b <= a for a, b in zip(u, u[1:])):

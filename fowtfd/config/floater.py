@@ -126,7 +126,37 @@ class PlatformConfig:
         (), unit="SI", doc="HydroDyn's additional quadratic damping AddBQuad (6x6)",
         bound=_MATRIX, source="HydroDyn AddBQuad (6x6); empty: none")
 
+    tower_drag_elevation_m: tuple[float, ...] = param(
+        (), unit="m", doc="heights above SWL of the tower's aerodynamic drag nodes; empty: no "
+        "tower drag", bound="empty or >= 2 increasing heights",
+        heading="The tower's aerodynamic drag (AeroDyn TwrAero, fowtfd.models.tower_aero); empty: "
+        "none, as the paper's model.",
+        source=f"none in the paper's model; {_DECK}: AeroDyn15 TwrElev (TwrAero = True)")
+    tower_drag_diameter_m: tuple[float, ...] = param(
+        (), unit="m", doc="the tower's diameter at each drag node",
+        bound="one > 0 per tower_drag_elevation_m",
+        source=f"none; {_DECK}: AeroDyn15 TwrDiam")
+    tower_drag_coefficient: tuple[float, ...] = param(
+        (), unit="-", doc="the tower's drag coefficient at each drag node",
+        bound="one in [0, 5] per tower_drag_elevation_m",
+        source=f"none; {_DECK}: AeroDyn15 TwrCd")
+
+    def _check_tower_drag(self):
+        z = self.tower_drag_elevation_m
+        if z and (len(z) < 2 or any(b <= a for a, b in zip(z, z[1:]))):
+            raise InputError("platform.tower_drag_elevation_m", z, "empty or >= 2 increasing "
+                             "heights [m]")
+        for name, lo, hi in (("tower_drag_diameter_m", 0.0, None),
+                             ("tower_drag_coefficient", 0.0, 5.0)):
+            v = getattr(self, name)
+            if len(v) != len(z):
+                raise InputError(f"platform.{name}", v, f"{len(z)} numbers, one per "
+                                 "tower_drag_elevation_m")
+            for x in v:
+                check_number(f"platform.{name}", x, lo, hi, lo_open=name.endswith("_m"))
+
     def _check_shapes(self):
+        self._check_tower_drag()
         for name in ("platform_cog_m", "platform_inertia_kg_m2"):
             if len(getattr(self, name)) != 3:
                 raise InputError(f"platform.{name}", getattr(self, name), "three numbers")

@@ -384,6 +384,7 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
         raise InputError(ad.where("NumAFfiles"), n_af, f"the number of AFNames ({len(names)})")
     polars = [_polar(resolve(ad, "AFNames", nm), warnings) for nm in names]
     files["AeroDyn15 polars"] = f"{n_af} files, {Path(resolve(ad, 'AFNames', names[0])).parent}"
+    _tower_drag(ad, t)
     adb = read_fast(ad.file("ADBlFile(1)"), "AeroDyn15 blade")
     files["AeroDyn15 blade"] = str(adb.path)
     sweep = np.asarray(adb["BldAeroNodes"], float)
@@ -400,6 +401,22 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
                   tower_base_m=tower_bs, gearbox_ratio=gb, blade_mass=(span, mden, edb.path.name),
                   tower_mass=(zt, mt, edt.path.name), blade=blade, air_density_kg_m3=rho_ad,
                   aero_source=f"BEM over {adb.path.name} and {n_af} polars of {ad.path.name}")
+
+
+def _tower_drag(ad: DeckFile, t: _Toml) -> None:
+    """AeroDyn's tower drag (``TwrAero = True``): its tower table's heights, diameters and drag
+    coefficients (``TowProp``: TwrElev, TwrDiam, TwrCd)."""
+    if str(ad.get("TwrAero", False)).strip().lower() not in ("true", "t", "1"):
+        return
+    tab = np.asarray(ad["TowProp"], float)
+    if tab.ndim != 2 or tab.shape[0] < 2 or tab.shape[1] < 3:
+        raise InputError(ad.where("NumTwrNds"), tab.shape, ">= 2 tower nodes of TwrElev, "
+                         "TwrDiam, TwrCd with TwrAero = True")
+    src = f"{ad.path.name} TowProp (TwrAero = True)"
+    for col, key, name in ((0, "TwrElev", "tower_drag_elevation_m"),
+                           (1, "TwrDiam", "tower_drag_diameter_m"),
+                           (2, "TwrCd", "tower_drag_coefficient")):
+        t.set("platform", name, [float(v) for v in tab[:, col]], f"{src}: {key}")
 
 
 def _aero_models(ad: DeckFile, warnings: list) -> None:

@@ -106,9 +106,9 @@ def controller(main: DeckFile, gb: float, pitch_grid: np.ndarray, t, files: dict
     _min_pitch_schedule(dc, pmin, t)
     _floating_feedback(dc, t, warnings)
     _setpoint_smoother(dc, t)
+    _pitch_actuator(dc, t)
     for key, ok, what in (("IPC_ControlMode", 0, "individual pitch control"),
                           ("Y_ControlMode", 0, "yaw control"),
-                          ("PA_Mode", 0, "pitch actuator model"),
                           ("Flp_Mode", 0, "flap control")):
         v = int(dc.number(key, 0))
         if v != ok:
@@ -196,6 +196,23 @@ def _setpoint_smoother(dc: DeckFile, t) -> None:
     t.set(c, "setpoint_smoother_pitch_gain", dc.number("SS_PCGain", lo=0.0), f"{dcn} SS_PCGain")
     t.set(c, "setpoint_smoother_corner_rad_s", dc.number("F_SSCornerFreq", lo=1e-9),
           f"{dcn} F_SSCornerFreq (first-order low-pass of the speed-reference shift)")
+
+
+def _pitch_actuator(dc: DeckFile, t) -> None:
+    """ROSCO's pitch actuator: ``PA_Mode`` (0 none, 1 first-, 2 second-order low-pass of the
+    command), ``PA_CornerFreq``, ``PA_Damping`` (Controllers.f90: PitComAct)."""
+    c, dcn = "controller", dc.path.name
+    mode = int(dc.number("PA_Mode", 0))
+    kinds = {0: "none", 1: "first_order", 2: "second_order"}
+    if mode not in kinds:
+        raise InputError(dc.where("PA_Mode"), mode, "0, 1 or 2 (ROSCO's pitch actuator off, "
+                         "first-order, second-order)")
+    t.set(c, "pitch_actuator", kinds[mode], f"{dcn} PA_Mode = {mode}")
+    for key, name in (("PA_CornerFreq", "pitch_actuator_corner_rad_s"),
+                      ("PA_Damping", "pitch_actuator_damping")):
+        if mode > 0 or key in dc:      # kept with the mode off too: the deck's numbers
+            t.set(c, name, dc.number(key, lo=1e-9), f"{dcn} {key}"
+                  + ("" if mode > 0 else " (unused: PA_Mode = 0)"))
 
 
 def _min_pitch_schedule(dc: DeckFile, pmin: float, t) -> None:

@@ -39,6 +39,8 @@ the platform as a force at, and moment about, the reference point in inertial ax
   ``-omega x h``, ``h = (J_R + tau J_G) Omega e_shaft``;
 * hydrodynamics linear in the DOF coordinates as HydroDyn's potential-flow loads:
   ``-A_inf xi''`` (left-hand side), ``F_wave - mu``;
+* the tower's aerodynamic drag, where the configuration has AeroDyn's tower table
+  (:mod:`.tower_aero`);
 * Morison quadratic drag on the columns, strip theory, on the horizontal velocity of each strip's
   centre (``Cd``: ``[plant] drag_coefficient``, 0 turns it off).  The wave particle velocity is not
   in the drag term (drag damps the platform; it does not excite it here): the paper's linear model
@@ -66,6 +68,7 @@ from .platform import MassBudget, additional_loads, buoyancy_load, gravity_load,
 from .rotor.aero import aero_loads, hub_relative_wind
 from .rotor.controller import controller_ode, optional_states
 from .rotor.operating import rotor_model
+from .tower_aero import tower_drag_enabled, tower_drag_load
 
 __all__ = ["DOFS", "STRUCTURAL_STATES", "CONTROLLER_STATES", "OPEN_LOOP_INPUTS", "FowtModel",
            "fowt_model", "rigid_body_function", "rigid_body_lagrange"]
@@ -308,6 +311,8 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
          + ca.vertcat(f_thrust, m_rotor) + d[0:6] - d[6:12])
     if drag_coefficient > 0:
         F += _drag_load(config, pose, rate, drag_coefficient)
+    if aerodynamics and tower_drag_enabled(config):
+        F += tower_drag_load(config, wind, pose, rate)
     extra = additional_loads(config, pose, rate)
     if extra is not None:
         F += extra

@@ -85,6 +85,13 @@ rated ``theta > theta_min`` and ``P = P_r``, so ``s > 0`` and the torque is at r
 rated ``theta = theta_min`` and ``s <= 0`` with the pitch at its minimum anyway: the smoother moves
 no steady operating point.
 
+Pitch actuator (ROSCO's ``PA_Mode``, optional; off: the blades follow the command).  ROSCO
+low-passes the limited command before it reaches the blades (Controllers.f90, ``PitComAct``):
+first order ``a' = w_a (theta - a)`` or second order ``a'' = w_a^2 (theta - a) - 2 zeta_a w_a a'``
+(``PA_CornerFreq``, ``PA_Damping``), then holds it within the hardware limits.  The blade pitch is
+``a``: the IEA 15 MW deck's 1.5708 rad/s, 0.707 lag the pitch by 20 deg at the 0.06 Hz of its
+floating pitch-control resonance.  One or two states after the others; at rest on the pitch.
+
 ``K_p`` is clipped at zero where the rotor's aerodynamic damping alone exceeds ``2 zeta w_n J``
 (high winds; the loop is then more damped than asked).  ``w_n`` and ``zeta`` are the tuning
 parameters; for a floating turbine ``w_n`` must lie below the platform-pitch frequency (Larsen &
@@ -100,7 +107,8 @@ import numpy as np
 
 __all__ = ["ControllerDesign", "torque_upper", "torque_law", "pitch_gains", "min_pitch",
            "controller_ode", "controller_steady_state", "N_STATES", "FLOATING_STATES",
-           "SMOOTHER_STATES", "optional_states", "n_states", "floating_gain", "setpoint_shift"]
+           "SMOOTHER_STATES", "ACTUATOR_STATES", "optional_states", "n_states", "floating_gain",
+           "setpoint_shift"]
 
 #: Number of controller states: filtered speed, its rate, pitch integrator, torque integrator,
 #: filtered wind speed (for the minimum-pitch schedule); the floating feedback adds three
@@ -110,6 +118,8 @@ N_STATES = 5
 FLOATING_STATES = ("floating_lowpass", "floating_lowpass_rate", "floating_highpass_state")
 #: The set-point smoother's state: the low-passed speed-reference shift [rad/s].
 SMOOTHER_STATES = ("setpoint_shift_filtered",)
+#: The pitch actuator's states: the blade pitch [rad] and (second order) its rate.
+ACTUATOR_STATES = ("actuator_pitch", "actuator_pitch_rate")
 #: ROSCO's normalisation of the pitch above its minimum in the smoother (30 deg, ``0.524`` rad).
 SMOOTHER_PITCH_NORM_RAD = 0.524
 
@@ -153,6 +163,9 @@ class ControllerDesign:
     smoother_torque_gain: float           # SS_VSGain
     smoother_pitch_gain: float            # SS_PCGain
     smoother_corner_rad_s: float          # F_SSCornerFreq
+    actuator_order: int = 0               # ROSCO's PA_Mode: 0 none, 1 or 2 (states: ACTUATOR_STATES)
+    actuator_rad_s: float = 1.5708        # PA_CornerFreq
+    actuator_damping: float = 0.707       # PA_Damping (second order)
 
     @property
     def floating_feedback(self) -> bool:
@@ -168,12 +181,13 @@ def optional_states(d: ControllerDesign) -> tuple[str, ...]:
         names = FLOATING_STATES + tuple(f"floating_notch_{k + 1}{r}"
                                         for k in range(len(d.floating_notch_rad_s))
                                         for r in ("", "_rate"))
-    return names + (SMOOTHER_STATES if d.setpoint_smoothing else ())
+    names += SMOOTHER_STATES if d.setpoint_smoothing else ()
+    return names + ACTUATOR_STATES[:d.actuator_order]
 
 
 def n_states(d: ControllerDesign) -> int:
     """Number of controller states of ``d`` (5, plus 3 and 2 per notch with the floating feedback,
-    plus 1 with the set-point smoother)."""
+    plus 1 with the set-point smoother, plus the pitch actuator's order)."""
     return N_STATES + len(optional_states(d))
 
 
@@ -253,7 +267,7 @@ def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitc
     e_min = om_f - d.omega_min_rad_s
     shift = None
     if d.setpoint_smoothing:
-        s_f = x_c[n_states(d) - 1]
+        s_f = x_c[n_states(d) - 1 - d.actuator_order]
         shift = ca.fmax(s_f, 0.0)           # lowers the torque controller's reference
         e = e + ca.fmin(s_f, 0.0)           # raises the pitch controller's
     q_lss, at_up, at_zero = torque_law(d, om_f, x_q, shift)
@@ -279,6 +293,9 @@ def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitc
     if d.setpoint_smoothing:
         target = setpoint_shift(d, pitch, th_min, q_lss, omega_measured)
         dx_opt.append(d.smoother_corner_rad_s * (target - s_f))
+    if d.actuator_order:
+        pitch, dx_act = _actuator(d, x_c[n_states(d) - d.actuator_order:], pitch)
+        dx_opt += dx_act
     # the integrator is kept at or above the schedule (which rises with the filtered wind), as an
     # integrator clamped to [theta_min, theta_max] would be: pulled up with a 1 s time constant
     pull_up = ca.fmax(th_min - x_i, 0.0) / 1.0
@@ -287,6 +304,19 @@ def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitc
                     ca.if_else(q_frozen, 0.0, d.torque_ki_Nm * e_min),
                     (wind - u_f) / d.wind_filter_s, *dx_opt)
     return dx, pitch, q_lss / d.gearbox_ratio
+
+
+def _actuator(d: ControllerDesign, xa, command):
+    """ROSCO's pitch actuator (``PA_Mode``; Controllers.f90 PitComAct): the blade pitch is the
+    command low-passed, first order ``a' = w (c - a)`` or second order
+    ``a'' = w^2 (c - a) - 2 zeta w a'``, then held within the hardware limits as ROSCO
+    saturates it.  Returns the pitch in use and the states' derivatives."""
+    w = d.actuator_rad_s
+    if d.actuator_order == 1:
+        dx = [w * (command - xa[0])]
+    else:
+        dx = [xa[1], w**2 * (command - xa[0]) - 2 * d.actuator_damping * w * xa[1]]
+    return ca.fmin(ca.fmax(xa[0], d.pitch_min_rad), d.pitch_max_rad), dx
 
 
 def controller_steady_state(d: ControllerDesign, omega_rad_s: float, pitch_rad: float,
@@ -303,7 +333,9 @@ def controller_steady_state(d: ControllerDesign, omega_rad_s: float, pitch_rad: 
         x_q += 0.01 * d.rated_torque_Nm
     x = [omega_rad_s, 0.0, pitch_rad, x_q, wind_m_s]
     x += [0.0] * (n_states(d) - N_STATES)
+    if d.actuator_order:          # the actuator at rest on the steady pitch
+        x[n_states(d) - d.actuator_order] = pitch_rad
     if d.setpoint_smoothing:      # the filter at rest on the shift of this operating point
-        x[-1] = float(setpoint_shift(d, pitch_rad, float(min_pitch(d, wind_m_s)), torque_lss_Nm,
+        x[n_states(d) - 1 - d.actuator_order] = float(setpoint_shift(d, pitch_rad, float(min_pitch(d, wind_m_s)), torque_lss_Nm,
                                      omega_rad_s))
     return np.array(x)

@@ -231,7 +231,10 @@ def rotor_model(config: Config) -> RotorModel:
         setpoint_smoothing=c.setpoint_smoothing,
         smoother_torque_gain=c.setpoint_smoother_torque_gain,
         smoother_pitch_gain=c.setpoint_smoother_pitch_gain,
-        smoother_corner_rad_s=c.setpoint_smoother_corner_rad_s)
+        smoother_corner_rad_s=c.setpoint_smoother_corner_rad_s,
+        actuator_order={"none": 0, "first_order": 1, "second_order": 2}[c.pitch_actuator],
+        actuator_rad_s=c.pitch_actuator_corner_rad_s,
+        actuator_damping=c.pitch_actuator_damping)
     d = _min_pitch_schedule(aero, d, c)
     steady = steady_function(aero, d)
     winds = np.linspace(c.cut_in_wind_m_s, c.cut_out_wind_m_s, 43)
