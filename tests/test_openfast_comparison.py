@@ -144,7 +144,7 @@ def test_attribution_of_the_missed_targets(study):
     std's -21.4 % the rigid turbine holds a third (0.388 rpm rigid against 0.417 flexible,
     fowtfd 0.327: share +0.32), so the rest is elsewhere (aerodynamics, controller)."""
     a = study[0]["attribution"]
-    assert set(a["steady"]) == {"rigid", "notower", "noblade"}
+    assert {"rigid", "notower", "noblade", "notwraero"} <= set(a["steady"])
     fw = study[0]["steady"]["rows"]["pitch"]["fowtfd"]
     of = _openfast_mean("st16", "PtfmPitch")
     for tag, v in a["steady"].items():
@@ -159,3 +159,22 @@ def test_attribution_of_the_missed_targets(study):
     assert rs["openfast"] == pytest.approx(row["stats"]["rotor_speed"]["openfast"]["std"],
                                            rel=0.01)
     assert 0.2 < rs["share"] < 0.5
+
+
+def test_modelled_parts_do_what_openfasts_do(study):
+    """The parts fowtfd models because an attribution run showed they matter, like for like: the
+    part's effect in fowtfd (its plant with the part off, the same wind and waves) against its
+    effect in OpenFAST (the run with the part off), within 25 %.  Measured: AeroDyn's tower drag
+    (st16_notwraero) on the steady pitch 0.117 against 0.126 deg (0.93) and surge (1.12); ROSCO's
+    pitch actuator (h16_s1_pa0) on the std of platform pitch (1.06) and rotor speed (0.77)."""
+    a = study[0]["attribution"]
+    assert a["steady"]["notwraero"]["modelled_by_fowtfd"]
+    assert a["turbulent"]["pa0"]["modelled_by_fowtfd"]
+    for kind, tag, key, q in (("steady", "notwraero", "rows", "pitch"),
+                              ("steady", "notwraero", "rows", "surge"),
+                              ("turbulent", "pa0", "std", "pitch"),
+                              ("turbulent", "pa0", "std", "rotor_speed")):
+        r = a[kind][tag][key][q]
+        assert r["fowtfd_part_off"] != r["fowtfd"]
+        assert 0.75 <= r["effect_ratio"] <= 1.25, (tag, q, r)
+    assert not a["steady"]["rigid"]["modelled_by_fowtfd"]        # fowtfd's turbine is rigid

@@ -44,7 +44,7 @@ import scipy.signal
 from ..config import Config, load_config
 from ..errors import InputError
 from ..importers.logs import read_log
-from .openfast_attribution import attribution, attribution_markdown
+from .openfast_attribution import MODELLED, attribution, attribution_markdown, variants_present
 from .openfast_decay import decay_comparison, steady_comparison
 from ..io import atomic_path, dataset, provenance
 from ..models.hydro.database import database_for
@@ -274,12 +274,31 @@ def run_openfast_comparison(config: Config | None = None, out_dir: str | Path = 
                                    "status": "measured" if decays else "not measured: no "
                                              f"OpenFAST free-decay runs in {st.data_dir}"},
                "steady": steady,
-               "attribution": attribution(steady, st.data_dir, rows, st.skip_s),
+               "attribution": attribution(steady, st.data_dir, rows, st.skip_s,
+                                          _fowtfd_parts_off(config, db, cases, st)),
                "settings": {"data_dir": st.data_dir, "skip_s": st.skip_s,
                             "duration_s": st.duration_s},
                "seconds": time.perf_counter() - t0}
     _write(out, summary, all_series)
     return summary
+
+
+def _fowtfd_parts_off(config: Config, db, cases: list, st: OpenFASTSettings) -> dict:
+    """fowtfd's plant with each part it models switched off where an attribution run switches
+    it off in OpenFAST (:data:`.openfast_attribution.MODELLED`): the st16 comparison, and the
+    h16_s1 case when the study compares it."""
+    have = variants_present(st.data_dir)
+    h16 = next((c for c in cases if c[0] == "h16_s1"), None)
+    out = {"steady": {}, "turbulent": {}}
+    for tag, edit in MODELLED.items():
+        cfg = edit(config)
+        if cfg is None:
+            continue
+        if tag in have["steady"]:
+            out["steady"][tag] = steady_comparison(Plant(cfg, db=db), st.data_dir)
+        if tag in have["turbulent"] and h16 is not None:
+            out["turbulent"][tag] = compare_case(Plant(cfg, db=db), *h16[1:], st)[0]
+    return out
 
 
 def _write(out: Path, s: dict, all_series: dict) -> None:
