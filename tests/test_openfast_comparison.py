@@ -47,10 +47,17 @@ def test_report_structure(study):
     (row,) = s["cases"]
     assert set(row["stats"]) == set(QUANTITIES)
     assert set(row["targets"]) == {f"{a}_{q}" for a, q in TARGETS}
-    # the turbulent case's targets, two decays' periods and four steady offsets
-    assert s["targets_checked"] == len(TARGETS) + 2 + 4
+    # the turbulent case's targets, the decays' periods, st16's four steady offsets and the
+    # steady sweep's bounded ones at its other winds (rotor speed above rated only)
+    sweep = [r for r in s["steady_sweep"]["rows"] if r["case"] != "st16"]
+    n_sweep = sum(r[q]["met"] is not None for r in sweep for q in ("surge", "pitch",
+                                                                    "rotor_speed", "blade_pitch"))
+    assert s["targets_checked"] == (len(TARGETS) + len(s["natural_periods"]["decays"]) + 4
+                                    + n_sweep)
+    for r in s["steady_sweep"]["rows"]:
+        assert (r["rotor_speed"]["bound"] is None) == (r["wind_m_s"] < 11.0), r["wind_m_s"]
     assert row["duration_s"] == 900.0 and row["skip_s"] == 200.0
-    assert set(s["natural_periods"]["openfast_s"]) == {"surge", "pitch"}   # dec_surge, dec_pitch
+    assert {"surge", "pitch"} <= set(s["natural_periods"]["openfast_s"])   # dec_surge, dec_pitch
     assert s["steady"]["case"] == "st16"
     with h5py.File(out / "results.h5", "r") as h:
         g = h["cases/h16_s1"]

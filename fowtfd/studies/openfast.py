@@ -45,10 +45,12 @@ from ..config import Config, load_config
 from ..errors import InputError
 from ..importers.logs import read_log
 from .openfast_attribution import MODELLED, attribution, attribution_markdown, variants_present
-from .openfast_decay import decay_comparison, steady_comparison
+from .openfast_decay import (SWEEP, decay_comparison, steady_comparison, steady_sweep,
+                             sweep_markdown)
 from ..io import atomic_path, dataset, provenance
 from ..models.hydro.database import database_for
 from ..models.platform import platform_report
+from ..models.rotor.operating import operating_points
 from ..models.simulate import Plant
 from ..models.waves import components_from_elevation
 from ..plots.openfast import openfast_spectra_figure
@@ -263,9 +265,12 @@ def run_openfast_comparison(config: Config | None = None, out_dir: str | Path = 
     periods = platform_report(config, db)["natural_periods_s"]
     decays = decay_comparison(st.data_dir, periods)
     steady = steady_comparison(plant, st.data_dir)
+    sweep = steady_sweep(plant, st.data_dir, _rated_wind(config))
     met = [t["met"] for r in rows for t in r["targets"].values()]
     met += [d["met"] for d in decays.values()]
     met += [r["met"] for r in (steady or {}).get("rows", {}).values() if r["met"] is not None]
+    met += [r[q]["met"] for r in (sweep or {}).get("rows", []) for q in SWEEP
+            if r[q]["met"] is not None and r["case"] != (steady or {}).get("case")]
     summary = {"cases": rows, "targets_met": int(sum(met)), "targets_checked": len(met),
                "natural_periods": {"fowtfd_s": periods,
                                    "openfast_s": {k: d["openfast_period_s"]
@@ -273,7 +278,7 @@ def run_openfast_comparison(config: Config | None = None, out_dir: str | Path = 
                                    "decays": decays,
                                    "status": "measured" if decays else "not measured: no "
                                              f"OpenFAST free-decay runs in {st.data_dir}"},
-               "steady": steady,
+               "steady": steady, "steady_sweep": sweep,
                "attribution": attribution(steady, st.data_dir, rows, st.skip_s,
                                           _fowtfd_parts_off(config, db, cases, st)),
                "settings": {"data_dir": st.data_dir, "skip_s": st.skip_s,
@@ -281,6 +286,14 @@ def run_openfast_comparison(config: Config | None = None, out_dir: str | Path = 
                "seconds": time.perf_counter() - t0}
     _write(out, summary, all_series)
     return summary
+
+
+def _rated_wind(config: Config) -> float:
+    """The lowest wind [m/s] of region 3 (pitch control) on a 0.05 m/s grid from 8 m/s (below,
+    the rotor at minimum speed can leave the table's tip-speed ratios)."""
+    ops = operating_points(config, np.round(np.arange(8.0, config.controller.cut_out_wind_m_s,
+                                                      0.05), 2))
+    return float(next(o.wind_speed_m_s for o in ops if o.region == 3))
 
 
 def _fowtfd_parts_off(config: Config, db, cases: list, st: OpenFASTSettings) -> dict:
@@ -380,6 +393,7 @@ def summary_markdown(s: dict) -> str:
             tgt = "-" if r["met"] is None else ("met" if r["met"] else "missed")
             lines.append(f"| {q} [{r['unit']}] | {r['fowtfd']:.4g} | {r['openfast']:.4g} "
                          f"({r['openfast_std']:.3g}) | {e} | {tgt} |")
+    lines += sweep_markdown(s.get("steady_sweep"))
     lines += attribution_markdown(s.get("attribution"))
     lines.append("")
     return "\n".join(lines)

@@ -20,7 +20,7 @@ import numpy as np
 from scipy.signal import find_peaks
 
 __all__ = ["DECAYS", "STEADY_CHANNELS", "decay_comparison", "decay_period", "openfast_steady",
-           "steady_comparison"]
+           "steady_comparison", "steady_sweep", "SWEEP"]
 
 #: decay case -> (OpenFAST channel, fowtfd DOF)
 DECAYS = {"dec_surge": ("PtfmSurge", "surge"), "dec_pitch": ("PtfmPitch", "pitch"),
@@ -102,3 +102,72 @@ def steady_comparison(plant, data_dir, case: str = "st16") -> dict | None:
                    "unit": units[q], "error": err, "kind": kind, "bound": bound,
                    "met": None if bound is None else bool(abs(err) <= bound)}
     return {"case": case, "wind_m_s": float(c["wind"]), "window_s": 200.0, "rows": rows}
+
+
+#: the steady sweep's quantities: fowtfd output -> (OpenFAST channel, factor fowtfd's SI -> the
+#: unit, factor OpenFAST's -> the unit, unit, target kind, bound; a rotor-speed bound above rated
+#: only).  Not the thrust: OpenFAST's RotThrust (LSShftFxa) is the shaft's axial force, which
+#: holds the rotor's weight along the tilted shaft besides the aerodynamic thrust.
+SWEEP = {"surge": ("PtfmSurge", 1.0, 1.0, "m", "relative", 0.10),
+         "pitch": ("PtfmPitch", 180 / math.pi, 1.0, "deg", "relative", 0.10),
+         "rotor_speed": ("RotSpeed", 30 / math.pi, 1.0, "rpm", "absolute", 0.1),
+         "blade_pitch": ("BldPitch1", 180 / math.pi, 1.0, "deg", "absolute", 1.0),
+         "fairlead_tension_1": ("FAIRTEN1", 1e-3, 1e-3, "kN", "relative", None),
+         "fairlead_tension_2": ("FAIRTEN2", 1e-3, 1e-3, "kN", "relative", None)}
+
+
+def steady_sweep(plant, data_dir, rated_wind_m_s: float) -> dict | None:
+    """Every steady OpenFAST case ``st<U>`` in ``data_dir`` (not the attribution variants)
+    against fowtfd's plant at the same constant wind in still water: the means of OpenFAST's last
+    200 s and of fowtfd's last 100 s of a 100 s run from its steady state, per wind; issue 26's
+    bounds (the rotor speed's above ``rated_wind_m_s`` only)."""
+    found = []
+    for p in Path(data_dir).glob("st*.h5"):
+        with h5py.File(p, "r") as f:
+            c = json.loads(f.attrs["case"]) if "case" in f.attrs else {}
+        if c.get("kind") == "steady" and c.get("split") != "attribution":
+            found.append((float(c["wind"]), p))
+    if not found:
+        return None
+    rows = []
+    for wind, p in sorted(found):
+        with h5py.File(p, "r") as f:
+            t = f["time"][:]
+            k = t >= t[-1] - 200.0
+            of = {q: f["channels"][v[0]][:].astype(float)[k] for q, v in SWEEP.items()}
+        run = plant.run(wind=wind, duration_s=100.0, hs=0.0)
+        row = {"wind_m_s": wind, "case": p.stem}
+        for q, (_, fac, fac_of, unit, kind, bound) in SWEEP.items():
+            mine = float(np.mean(run.outputs[q][-100:])) * fac
+            m = float(np.mean(of[q])) * fac_of
+            err = (mine - m) / m if kind == "relative" else mine - m
+            if q == "rotor_speed" and wind < rated_wind_m_s:
+                bound = None
+            row[q] = {"fowtfd": mine, "openfast": m,
+                      "openfast_std": float(np.std(of[q])) * fac_of, "unit": unit, "error": err,
+                      "kind": kind, "bound": bound,
+                      "met": None if bound is None else bool(abs(err) <= bound)}
+        rows.append(row)
+    met = [r[q]["met"] for r in rows for q in SWEEP if r[q]["met"] is not None]
+    return {"rows": rows, "window_s": 200.0, "targets_met": int(sum(met)),
+            "targets_checked": len(met)}
+
+
+def sweep_markdown(sw: dict | None) -> list[str]:
+    """The steady sweep's table (Markdown lines): per wind fowtfd / OpenFAST and the error."""
+    if not sw:
+        return []
+    qs = list(SWEEP)
+    lines = ["", f"Steady wind, still water (OpenFAST's last {sw['window_s']:g} s; fowtfd / "
+             f"OpenFAST, error; targets met {sw['targets_met']} of {sw['targets_checked']}):", "",
+             "| wind [m/s] | " + " | ".join(f"{q} [{SWEEP[q][3]}]" for q in qs) + " |",
+             "| --- |" + " --- |" * len(qs)]
+    for r in sw["rows"]:
+        cells = []
+        for q in qs:
+            v = r[q]
+            e = f"{100 * v['error']:+.1f} %" if v["kind"] == "relative" else f"{v['error']:+.2f}"
+            mark = "" if v["met"] is None else (" ok" if v["met"] else " **missed**")
+            cells.append(f"{v['fowtfd']:.4g} / {v['openfast']:.4g}, {e}{mark}")
+        lines.append(f"| {r['wind_m_s']:g} | " + " | ".join(cells) + " |")
+    return lines
