@@ -34,7 +34,8 @@ def test_configuration_docs_are_up_to_date():
 ADDED_SINCE_V0 = {"controller": {"pitch_schedule_deg": (), "pitch_kp_s": (), "pitch_ki": (),
                                  "pitch_actuator": "none", "pitch_actuator_corner_rad_s": 1.5708,
                                  "pitch_actuator_damping": 0.707},
-                  "platform": {"tower_drag_elevation_m": (), "tower_drag_diameter_m": (),
+                  "rotor": {"shear_tilt_moment": False},
+                  "platform": {"rotor_cog_with_cone": False, "tower_drag_elevation_m": (), "tower_drag_diameter_m": (),
                                "tower_drag_coefficient": ()}}
 
 

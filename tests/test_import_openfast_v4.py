@@ -139,6 +139,7 @@ def _expected(out: Path) -> dict:
         "rotor.hub_radius_m": ed("HubRad"),
         "rotor.cone_deg": -ed("PreCone(1)"),
         "rotor.tilt_deg": -ed("ShftTilt"),
+        "rotor.shear_tilt_moment": True,       # AeroDyn sees the shear: the table's cmy_shear
         "rotor.hub_height_m": ed("TowerHt") + ed("Twr2Shft")
         + ed("OverHang") * math.sin(math.radians(ed("ShftTilt"))),
         "rotor.hub_overhang_m": -ed("OverHang"),
@@ -149,6 +150,7 @@ def _expected(out: Path) -> dict:
         "drivetrain.hub_inertia_kg_m2": ed("HubIner"),
         "drivetrain.blade_mass_file": "blade_mass.csv",
         "platform.mass_model": "rigid",
+        "platform.rotor_cog_with_cone": True,      # ElastoDyn's straight blades on PreCone
         "platform.platform_mass_kg": ed("PtfmMass"),
         "platform.platform_cog_m": [ed("PtfmCMxt"), ed("PtfmCMyt"), ed("PtfmCMzt")],
         "platform.platform_inertia_kg_m2": [ed("PtfmRIner"), ed("PtfmPIner"), ed("PtfmYIner")],

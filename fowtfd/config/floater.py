@@ -126,6 +126,11 @@ class PlatformConfig:
         (), unit="SI", doc="HydroDyn's additional quadratic damping AddBQuad (6x6)",
         bound=_MATRIX, source="HydroDyn AddBQuad (6x6); empty: none")
 
+    rotor_cog_with_cone: bool = param(
+        False, unit="", doc="the rotor's centre of mass upwind of the rotor centre by the coned "
+        "blades' (false: at the rotor centre)",
+        source="the paper's budget: the rotor at its centre; an imported deck: true (ElastoDyn's "
+        "blades are straight on the precone: their mass lies upwind of the apex)")
     tower_drag_elevation_m: tuple[float, ...] = param(
         (), unit="m", doc="heights above SWL of the tower's aerodynamic drag nodes; empty: no "
         "tower drag", bound="empty or >= 2 increasing heights",

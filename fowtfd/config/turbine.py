@@ -37,6 +37,12 @@ class RotorConfig:
         "", unit="", doc="the rotor's Cp/Ct/Cq table (fowtfd rotor tables); \"\" = the shipped one",
         source='"" = the shipped DTU 10MW Cp/Ct/Cq table (fowtfd rotor tables)')
 
+    shear_tilt_moment: bool = param(
+        False, unit="", doc="the rotor's aerodynamic tilt moment in the sheared wind "
+        "([inflow] shear_exponent), from the table's cmy_shear (fowtfd.models.rotor.shear)",
+        source="the paper's rotor: none (one wind over the disc); an imported deck: true, its "
+        "table computed by BEM (issue 26: the steady pitch against OpenFAST)")
+
     def hub_position_body_m(self) -> tuple[float, float, float]:
         """Rotor centre in the platform frame: upwind of the tower by the overhang along the
         tilted shaft, at hub height."""

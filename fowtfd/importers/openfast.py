@@ -39,6 +39,8 @@ tower and blades, second-order wave forces, ROSCO features without a counterpart
 
 from __future__ import annotations
 
+import dataclasses
+
 import json
 import math
 import os
@@ -53,6 +55,7 @@ from ..config import load_config
 from ..errors import InputError
 from ..identify import identification_for
 from ..models.rotor import BEMSettings, compute_tables, save_tables
+from ..models.rotor.shear import shear_moment_table
 from ..models.rotor.blade import Blade
 from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR, aero_interpolants
 from .deck import DeckFile, read_fast, resolve
@@ -458,6 +461,8 @@ def _platform(rotor: _Rotor, t: _Toml, warnings: list) -> None:
         warnings.append(f"{ed.where('HubCM')}: the hub mass is placed at the rotor apex")
     t.set(p, "mass_model", "rigid", "fowtfd import openfast: ElastoDyn's rigid platform (the "
           "TripleSpar geometry fields keep their defaults and are unused)")
+    t.set(p, "rotor_cog_with_cone", True, f"{edn} PreCone: ElastoDyn's straight blades on the "
+          "precone, their centre of mass upwind of the apex")
     t.set(p, "platform_mass_kg", ed.number("PtfmMass", lo=0.0), f"{edn} PtfmMass")
     t.set(p, "platform_cog_m", [ed.number("PtfmCMxt"), ed.number("PtfmCMyt"),
                                 ed.number("PtfmCMzt")], f"{edn} PtfmCMxt, PtfmCMyt, PtfmCMzt")
@@ -497,9 +502,19 @@ def _rotor_table(rotor: _Rotor, tsr: np.ndarray, pitch_grid: np.ndarray, dc: Dec
     """fowtfd's BEM table of the AeroDyn blade; with ROSCO's TSR tracking, the ``k omega^2``
     gain of the same steady state on that table."""
     say(f"[import] BEM rotor table over {len(rotor.blade.span_m)} AeroDyn nodes")
-    tables = compute_tables(rotor.blade, tsr, pitch_grid,
-                            BEMSettings(air_density_kg_m3=rotor.air_density_kg_m3), log=say,
+    bem_settings = BEMSettings(air_density_kg_m3=rotor.air_density_kg_m3)
+    tables = compute_tables(rotor.blade, tsr, pitch_grid, bem_settings, log=say,
                             source=rotor.aero_source)
+    # the tilt moment in shear (AeroDyn sees the sheared wind at every node), on every fourth
+    # point of the grid (1 and 2 deg steps: the moment is smooth; 15 s instead of 60 s)
+    st, sp = tsr[::4], pitch_grid[::4]
+    cmy = shear_moment_table(rotor.blade, st, sp, hub_height_m=rotor.hub_height_m,
+                             settings=bem_settings, log=say)
+    tables = dataclasses.replace(tables, shear_tsr=st, shear_pitch_rad=sp, cmy_shear=cmy,
+                                 shear_hub_height_m=rotor.hub_height_m)
+    t.set("rotor", "shear_tilt_moment", True, "AeroDyn15 loads every blade node in the sheared "
+          "wind: the rotor's tilt moment, cmy_shear of rotor_tables.h5 (BEM, "
+          "fowtfd.models.rotor.shear)")
     if tsr_opt is not None:
         fine = math.radians(dc.number("PC_FinePit", 0.0))
         cp_opt = float(aero_interpolants(tables)["cp"]([tsr_opt, fine]))

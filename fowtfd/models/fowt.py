@@ -34,7 +34,8 @@ the platform as a force at, and moment about, the reference point in inertial ax
 * gravity of the whole mass at its rotated CoG (:func:`.platform.gravity_load`);
 * buoyancy linear about the neutral waterline, as HydroDyn applies it (:func:`.platform.buoyancy_load`);
 * mooring: the implicit catenary of every line at the fairleads' actual positions, with faults;
-* aerodynamics: thrust along the tilted shaft at the hub, with the hub-relative wind; the
+* aerodynamics: thrust along the tilted shaft at the hub, with the hub-relative wind (and, with
+  ``[rotor] shear_tilt_moment``, the rotor's tilt moment in the sheared wind, :mod:`.rotor.shear`); the
   drivetrain's reaction ``tau Q_G`` about the shaft; the rotor's gyroscopic moment
   ``-omega x h``, ``h = (J_R + tau J_G) Omega e_shaft``;
 * hydrodynamics linear in the DOF coordinates as HydroDyn's potential-flow loads:
@@ -65,7 +66,7 @@ from .mooring import MooringSystem
 from .mooring.catenary import catenary_function
 from .mooring.system import _line_geometry, line_set, mooring_loads
 from .platform import MassBudget, additional_loads, buoyancy_load, gravity_load, mass_budget
-from .rotor.aero import aero_loads, hub_relative_wind
+from .rotor.aero import aero_loads, hub_relative_wind, shear_tilt_moment
 from .rotor.controller import controller_ode, optional_states
 from .rotor.operating import rotor_model
 from .tower_aero import tower_drag_enabled, tower_drag_load
@@ -307,6 +308,10 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     h = (dtr.rotor_inertia_kg_m2 + tau * dtr.generator_inertia_hss_kg_m2) * omega * e_shaft
     m_rotor = (ca.cross(hub, f_thrust) + tau * q_gen * e_shaft
                - ca.cross(angular_velocity(pose, rate), h))
+    if aerodynamics and config.rotor.shear_tilt_moment:
+        e_tilt = ca.mtimes(R, ca.DM([0.0, 1.0, 0.0]))        # the rotor's tilt axis
+        m_rotor += shear_tilt_moment(rm.aero, u_rel, omega, pitch,
+                                     config.inflow.shear_exponent) * e_tilt
     F = (gravity_load(budget, g, pose) + buoyancy_load(db, pose) + f_moor
          + ca.vertcat(f_thrust, m_rotor) + d[0:6] - d[6:12])
     if drag_coefficient > 0:

@@ -5,7 +5,8 @@ and no public TripleSpar mass data was found), item by item, each a point mass w
 inertia about its centre of gravity, in the platform frame (SWL origin, x downwind, z up):
 
 * rotor: three blades (mass integrated from ``DTU_10MW_RWT_Blade_st.dat``) and the hub, at the
-  rotor centre; about the shaft the blades' inertia ``J_blades`` (drivetrain module), about the two
+  rotor centre (with ``rotor_cog_with_cone``, as an imported deck has it: upwind of it by the
+  coned blades' centre of mass, ElastoDyn's straight blades on the precone); about the shaft the blades' inertia ``J_blades`` (drivetrain module), about the two
   transverse axes ``J_blades / 2`` (a rotor of three or more blades is an axisymmetric inertia);
 * nacelle: mass, CoG and inertias of the DTU 10MW HAWC2 model's tower-top concentrated mass;
 * tower: the DTU 10MW land tower from ``tower_base_height_m`` (25 m) up to its top (115.63 m),
@@ -140,7 +141,12 @@ def mass_budget(config: Config, mooring_vertical_force_N: float | None = None) -
     dt = drivetrain(config)
     hub = np.array(rot.hub_position_body_m())
     j_blades = rot.n_blades * dt.blade_inertia_kg_m2
-    rotor = MassItem("rotor (blades + hub)", rot.n_blades * dt.blade_mass_kg + p.hub_mass_kg, hub,
+    m_rotor = rot.n_blades * dt.blade_mass_kg + p.hub_mass_kg
+    if p.rotor_cog_with_cone:       # the coned blades' mass upwind of the rotor centre
+        tilt = math.radians(rot.tilt_deg)
+        hub = hub + (rot.n_blades * dt.blade_mass_kg * dt.blade_cog_upwind_m / m_rotor
+                     * np.array([-math.cos(tilt), 0.0, math.sin(tilt)]))
+    rotor = MassItem("rotor (blades + hub)", m_rotor, hub,
                      np.diag([dt.rotor_inertia_kg_m2, j_blades / 2, j_blades / 2]))
     nacelle = MassItem("nacelle", p.nacelle_mass_kg,
                        np.array([p.nacelle_cog_downwind_m, 0.0,

@@ -6,7 +6,9 @@ A decay's period is the mean spacing of its first four peaks and its damping rat
 logarithmic decrement of their amplitudes about the record's final mean,
 ``zeta = ln(a_i / a_(i+1)) / (2 pi)`` (light damping; Chopra, *Dynamics of Structures*, 2012,
 sec. 2.2.4).  The steady case's means are taken over its last 200 s (OpenFAST's surge mode still
-rings there: its std is reported beside the mean).
+rings there: its std is reported beside the mean); fowtfd's plant runs at the rotor-effective wind
+of the case's power-law profile (:func:`fowtfd.models.inflow.wind.steady_rews`), as a turbulent
+case runs at its box's.
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 from scipy.signal import find_peaks
+
+from ..models.inflow.wind import steady_rews
 
 __all__ = ["DECAYS", "STEADY_CHANNELS", "decay_comparison", "decay_period", "openfast_steady",
            "steady_comparison", "steady_sweep", "SWEEP"]
@@ -80,7 +84,8 @@ def steady_comparison(plant, data_dir, case: str = "st16") -> dict | None:
     if not p.is_file():
         return None
     c, of = openfast_steady(p)
-    run = plant.run(wind=float(c["wind"]), duration_s=100.0, hs=0.0)
+    rews = steady_rews(plant.config, float(c["wind"]))
+    run = plant.run(wind=rews, duration_s=100.0, hs=0.0)
     o = {q: float(np.mean(run.outputs[q][-100:])) for q in
          ("surge", "pitch", "rotor_speed", "blade_pitch", "fairlead_tension_1")}
     mine = {"surge": o["surge"], "pitch": math.degrees(o["pitch"]),
@@ -101,7 +106,8 @@ def steady_comparison(plant, data_dir, case: str = "st16") -> dict | None:
         rows[q] = {"fowtfd": mine[q], "openfast": m, "openfast_std": float(np.std(theirs[q])),
                    "unit": units[q], "error": err, "kind": kind, "bound": bound,
                    "met": None if bound is None else bool(abs(err) <= bound)}
-    return {"case": case, "wind_m_s": float(c["wind"]), "window_s": 200.0, "rows": rows}
+    return {"case": case, "wind_m_s": float(c["wind"]), "rews_m_s": rews, "window_s": 200.0,
+            "rows": rows}
 
 
 #: the steady sweep's quantities: fowtfd output -> (OpenFAST channel, factor fowtfd's SI -> the
@@ -135,8 +141,9 @@ def steady_sweep(plant, data_dir, rated_wind_m_s: float) -> dict | None:
             t = f["time"][:]
             k = t >= t[-1] - 200.0
             of = {q: f["channels"][v[0]][:].astype(float)[k] for q, v in SWEEP.items()}
-        run = plant.run(wind=wind, duration_s=100.0, hs=0.0)
-        row = {"wind_m_s": wind, "case": p.stem}
+        rews = steady_rews(plant.config, wind)
+        run = plant.run(wind=rews, duration_s=100.0, hs=0.0)
+        row = {"wind_m_s": wind, "rews_m_s": rews, "case": p.stem}
         for q, (_, fac, fac_of, unit, kind, bound) in SWEEP.items():
             mine = float(np.mean(run.outputs[q][-100:])) * fac
             m = float(np.mean(of[q])) * fac_of

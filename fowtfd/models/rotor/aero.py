@@ -20,9 +20,11 @@ import numpy as np
 
 from ...config import Config
 from ..kinematics import point_velocity
+from ...errors import ConfigError
+from .shear import shear_moment_interpolant
 from .tables import RotorTables, aero_interpolants, load_tables
 
-__all__ = ["RotorAero", "rotor_aero", "aero_loads", "hub_relative_wind"]
+__all__ = ["RotorAero", "rotor_aero", "aero_loads", "hub_relative_wind", "shear_tilt_moment"]
 
 
 @dataclass(frozen=True)
@@ -58,6 +60,29 @@ def aero_loads(aero: RotorAero, wind_rel, rotor_speed, pitch) -> dict:
     torque = qa * R * aero.cq(arg)
     return {"torque": torque, "thrust": qa * aero.ct(arg), "power": torque * rotor_speed,
             "tsr": tsr}
+
+
+def shear_tilt_moment(aero: RotorAero, wind_rel, rotor_speed, pitch, shear_exponent: float):
+    """The rotor's tilt moment [N m] in the power-law shear (:mod:`.shear`), positive pitching
+    the rotor's top downwind: ``rho/2 pi R^3 U^2 C_my(tsr, pitch) alpha``."""
+    t = aero.tables
+    if t.cmy_shear is None:
+        raise ConfigError("rotor.shear_tilt_moment = true needs a rotor table with the shear "
+                          f"moment (cmy_shear): {t.source or 'the shipped table'} has none "
+                          "(fowtfd import openfast computes it)")
+    R, rho = aero.radius_m, aero.air_density_kg_m3
+    fn = _shear_fn(id(t), t)
+    tsr = rotor_speed * R / wind_rel
+    return 0.5 * rho * np.pi * R**3 * wind_rel**2 * fn(ca.vertcat(tsr, pitch)) * shear_exponent
+
+
+_SHEAR_FNS: dict = {}
+
+
+def _shear_fn(key, t):
+    if key not in _SHEAR_FNS:
+        _SHEAR_FNS[key] = shear_moment_interpolant(t.shear_tsr, t.shear_pitch_rad, t.cmy_shear)
+    return _SHEAR_FNS[key]
 
 
 def hub_relative_wind(config: Config, wind, pose, pose_rate):

@@ -57,6 +57,10 @@ class RotorLoads:
     axial_induction: np.ndarray
     tangential_induction: np.ndarray
     alpha_rad: np.ndarray
+    #: per station: the blade's load per length along the shaft [N/m] (normal load times the
+    #: local cone's cosine) and the station's distance to the shaft [m]
+    axial_load_N_m: np.ndarray | None = None
+    radius_m: np.ndarray | None = None
 
 
 def _inductions(phi, sigma, cn, ct, F, high_induction):
@@ -154,4 +158,5 @@ def bem(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: floa
     return RotorLoads(thrust_N=float(thrust), torque_Nm=float(torque), power_W=float(power),
                       cp=float(power / (qdyn * area * wind_m_s)), ct=float(thrust / (qdyn * area)),
                       cq=float(torque / (qdyn * area * R)), axial_induction=A,
-                      tangential_induction=AP, alpha_rad=AL)
+                      tangential_induction=AP, alpha_rad=AL, axial_load_N_m=Np * np.cos(cone),
+                      radius_m=r)

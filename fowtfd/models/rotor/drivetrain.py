@@ -31,6 +31,9 @@ class Drivetrain:
     rotor_inertia_kg_m2: float        # J_R: blades and hub
     generator_inertia_hss_kg_m2: float
     gearbox_ratio: float
+    #: one blade's centre of mass upwind of the rotor centre along the shaft [m]: the coned
+    #: straight blade's (ElastoDyn's), ``int m (R_hub + s) sin(gamma) ds / m_blade``
+    blade_cog_upwind_m: float = 0.0
 
     @property
     def total_inertia_kg_m2(self) -> float:
@@ -62,7 +65,10 @@ def drivetrain(config: Config) -> Drivetrain:
     arm = (rot.hub_radius_m + s) * np.cos(np.radians(rot.cone_deg))
     j_blade = float(np.trapezoid(m * arm**2, s))
     dt = config.drivetrain
-    return Drivetrain(blade_mass_kg=float(np.trapezoid(m, s)), blade_inertia_kg_m2=j_blade,
+    m_blade = float(np.trapezoid(m, s))
+    up = float(np.trapezoid(m * (rot.hub_radius_m + s), s)) * np.sin(np.radians(rot.cone_deg))
+    return Drivetrain(blade_mass_kg=m_blade, blade_inertia_kg_m2=j_blade,
+                      blade_cog_upwind_m=up / m_blade,
                       rotor_inertia_kg_m2=rot.n_blades * j_blade + dt.hub_inertia_kg_m2,
                       generator_inertia_hss_kg_m2=dt.generator_inertia_hss_kg_m2,
                       gearbox_ratio=dt.gearbox_ratio)

@@ -13,7 +13,9 @@ the shaft: tip radius times cos(cone), less the tip prebend times sin(cone)) and
 speed relative to the hub.
 
 HDF5 layout: ``/tsr`` (n), ``/pitch_rad`` (m), ``/cp``, ``/ct``, ``/cq`` (n, m); attributes
-``rotor_radius_m``, ``bem_settings`` (JSON), ``source``, ``fowtfd_version``, ``created_utc``.
+``rotor_radius_m``, ``bem_settings`` (JSON), ``source``, ``fowtfd_version``, ``created_utc``;
+optionally the tilt moment in shear (:mod:`.shear`): ``/shear_tsr``, ``/shear_pitch_rad``,
+``/cmy_shear`` and the attribute ``shear_hub_height_m``.
 """
 
 from __future__ import annotations
@@ -52,6 +54,11 @@ class RotorTables:
     rotor_radius_m: float
     bem_settings: dict
     source: str = ""
+    #: the tilt moment in shear (:mod:`.shear`), on its own coarser grid; None: not computed
+    shear_tsr: np.ndarray | None = None
+    shear_pitch_rad: np.ndarray | None = None
+    cmy_shear: np.ndarray | None = None
+    shear_hub_height_m: float | None = None
 
     def check_range(self, tsr: float, pitch_rad: float) -> None:
         """Raise :class:`InputError` if (tsr, pitch) lies off the table (no silent extrapolation)."""
@@ -94,12 +101,23 @@ _TABLE_DATASETS = (
     ("cq", "1", "torque coefficient cp / tsr over (tsr, pitch)"))
 
 
+_SHEAR_DATASETS = (
+    ("shear_tsr", "1", "tip-speed ratios of the shear moment's grid"),
+    ("shear_pitch_rad", "rad", "blade pitch angles of the shear moment's grid"),
+    ("cmy_shear", "1", "tilt moment in a power-law shear, M / (rho/2 pi R^3 U^2), per unit shear "
+     "exponent (fowtfd.models.rotor.shear)"))
+
+
 def save_tables(path: str | Path, tables: RotorTables) -> Path:
     """Write ``tables`` to HDF5 (temporary name, then rename)."""
     path = Path(path)
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         for key, unit, what in _TABLE_DATASETS:
             dataset(f, key, getattr(tables, key), units=unit, description=what)
+        if tables.cmy_shear is not None:
+            for key, unit, what in _SHEAR_DATASETS:
+                dataset(f, key, getattr(tables, key), units=unit, description=what)
+            f.attrs["shear_hub_height_m"] = tables.shear_hub_height_m
         f.attrs.update({"rotor_radius_m": tables.rotor_radius_m,
                         "bem_settings": json.dumps(tables.bem_settings), "source": tables.source,
                         **provenance()})
@@ -119,7 +137,10 @@ def load_tables(path: str | Path | None = None) -> RotorTables:
                             ct=f["ct"][()], cq=f["cq"][()],
                             rotor_radius_m=float(f.attrs["rotor_radius_m"]),
                             bem_settings=json.loads(f.attrs["bem_settings"]),
-                            source=str(f.attrs.get("source", "")))
+                            source=str(f.attrs.get("source", "")),
+                            **({k: f[k][()] for k, _, _ in _SHEAR_DATASETS}
+                               | {"shear_hub_height_m": float(f.attrs["shear_hub_height_m"])}
+                               if "cmy_shear" in f else {}))
     except FileNotFoundError:
         raise ConfigError(f"rotor table not found: {path} (create it: fowtfd rotor tables)") from None
     except (OSError, KeyError) as exc:
