@@ -497,6 +497,17 @@ def _plant_and_sensors(hd: DeckFile, dc: DeckFile, t: _Toml) -> None:
           f"0.5 % of the rated generator torque {dc.path.name} VS_RtTq")
 
 
+def _every_fourth(grid: np.ndarray) -> np.ndarray:
+    """Every fourth point of ``grid`` (fewer skipped where that leaves < 4, the cubic B-spline's
+    minimum), its last point kept."""
+    g = np.asarray(grid, float)
+    k = max(1, min(4, (len(g) - 1) // 3))
+    idx = list(range(0, len(g), k))
+    if idx[-1] != len(g) - 1:
+        idx.append(len(g) - 1)
+    return g[idx]
+
+
 def _rotor_table(rotor: _Rotor, tsr: np.ndarray, pitch_grid: np.ndarray, dc: DeckFile,
                  tsr_opt, t: _Toml, say):
     """fowtfd's BEM table of the AeroDyn blade; with ROSCO's TSR tracking, the ``k omega^2``
@@ -506,8 +517,9 @@ def _rotor_table(rotor: _Rotor, tsr: np.ndarray, pitch_grid: np.ndarray, dc: Dec
     tables = compute_tables(rotor.blade, tsr, pitch_grid, bem_settings, log=say,
                             source=rotor.aero_source)
     # the tilt moment in shear (AeroDyn sees the sheared wind at every node), on every fourth
-    # point of the grid (1 and 2 deg steps: the moment is smooth; 15 s instead of 60 s)
-    st, sp = tsr[::4], pitch_grid[::4]
+    # point of the grid (tsr 1, pitch 2 deg steps on the default: the moment is smooth; 15 s
+    # instead of 60 s)
+    st, sp = _every_fourth(tsr), _every_fourth(pitch_grid)
     cmy = shear_moment_table(rotor.blade, st, sp, hub_height_m=rotor.hub_height_m,
                              settings=bem_settings, log=say)
     tables = dataclasses.replace(tables, shear_tsr=st, shear_pitch_rad=sp, cmy_shear=cmy,
