@@ -339,6 +339,19 @@ def test_mean_offset_at_16_m_s_against_moorpy(cfg):
     e = np.array([math.cos(tilt), 0.0, -math.sin(tilt)])
     F = T * e
     M = np.cross(np.array(cfg.rotor.hub_position_body_m()), F) + ss.u_open[2] * e
+    # the deck's other aerodynamic loads fowtfd applies, at the neutral pose as the thrust above:
+    # AeroDyn's tower drag and the rotor's tilt moment in shear
+    import casadi as ca
+    from fowtfd.models.rotor.aero import shear_tilt_moment
+    from fowtfd.models.rotor.operating import rotor_model
+    from fowtfd.models.tower_aero import tower_drag_enabled, tower_drag_load
+    wind, omega, blade = ss.u_open[1], ss.x[0], ss.u_open[0]
+    if tower_drag_enabled(cfg):
+        twr = np.asarray(ca.DM(tower_drag_load(cfg, wind, ca.DM.zeros(6), ca.DM.zeros(6)))).ravel()
+        F, M = F + twr[:3], M + twr[3:]
+    if cfg.rotor.shear_tilt_moment:
+        M[1] += float(shear_tilt_moment(rotor_model(cfg).aero, wind, omega, blade,
+                                        cfg.inflow.shear_exponent))
     ms = mp.System(file=str(SEMI / "IEA-15-240-RWT-UMaineSemi_MoorDyn.dat"),
                    depth=env.water_depth_m, rho=rho, g=g)
     body = ms.addBody(0, np.zeros(6), m=model.budget.total_mass_kg, v=db.displaced_volume_m3,
