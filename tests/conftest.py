@@ -71,3 +71,18 @@ def central_jacobian(fun, x, steps):
         e[j] = h
         cols.append((fun(x + e) - fun(x - e)) / (2 * h))
     return np.column_stack(cols)
+
+
+@pytest.fixture(scope="session")
+def iea15_v4_config(tmp_path_factory):
+    """The IEA 15 MW / VolturnUS-S deck (OpenFAST 4.x, tests/data/iea15mw_v4) imported once per
+    session with its identification: ``(Config, ident.h5 path)`` (about 45 s)."""
+    from pathlib import Path
+
+    from fowtfd.importers.openfast import import_openfast
+
+    deck = (Path(__file__).resolve().parent / "data" / "iea15mw_v4" / "IEA-15-240-RWT-UMaineSemi"
+            / "IEA-15-240-RWT-UMaineSemi.fst")
+    out = tmp_path_factory.mktemp("iea15v4_identified")
+    import_openfast(deck, out, identify=True)
+    return load_config(out / "fowtfd.toml"), out / "ident.h5"

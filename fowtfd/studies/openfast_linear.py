@@ -72,6 +72,8 @@ ROTOR_RADIUS = 120.97
 #: issue 27's targets against OpenFAST's linearization
 TARGETS = {"frequency": 0.03, "damping": 0.02, "bode_db": 2.0}
 BAND_HZ = (0.01, 0.5)
+#: dB: a frequency's response counts as significant within this of the path's largest in the band
+SIGNIFICANT_DB = 40.0
 #: (fowtfd input, fowtfd output, reference input key, OpenFAST output prefix, output to SI)
 PATHS = {"pitch->rotor_speed": ("blade_pitch", "rotor_speed", "blade_pitch", "ED RotSpeed",
                                 math.pi / 30),
@@ -357,7 +359,10 @@ def bode_differences(ref: OpenFASTLinear, lin, n: int = 60) -> dict:
         out[p] = {"fowtfd_db": a.tolist(), "openfast_db": b.tolist(),
                   "max_abs_difference_db": float(np.max(np.abs(a - b))),
                   "frequency_of_max_hz": float(f[np.argmax(np.abs(a - b))]),
-                  "median_abs_difference_db": float(np.median(np.abs(a - b)))}
+                  "median_abs_difference_db": float(np.median(np.abs(a - b))),
+                  # where OpenFAST's response is within 40 dB of its largest in the band
+                  "max_abs_difference_db_significant": float(np.max(np.abs(a - b)[
+                      b >= b.max() - SIGNIFICANT_DB]))}
     return out
 
 

@@ -1,0 +1,122 @@
+"""fowtfd's linear model of the imported VolturnUS-S deck against OpenFAST's linearizations.
+
+Reads every committed reference (``tests/data/openfast/lin/lin_*.h5``, made by
+``linearize_runs.py``), linearizes fowtfd's model of the imported deck at the same winds
+(:func:`fowtfd.studies.openfast_linear.compare_linearizations`) and writes ``results.json``,
+``tables.md`` (the mode and Bode tables of docs/openfast_linearization.md) and a Campbell-style
+figure of the matched modes over wind speed.
+
+    fowtfd import openfast tests/data/iea15mw_v4/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi.fst --out CFG --identify
+    python benchmarks/openfast/linear_comparison.py --config CFG/fowtfd.toml --out results/openfast_linear \
+        [--figure docs/figures/openfast_linear_campbell.png]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy: one BLAS thread (2 cores shared)
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def bode_rows(results) -> list[str]:
+    rows = ["| U [m/s] | OpenFAST DOFs | path | max abs difference [dB] | at [Hz] | median [dB] | "
+            "max where OpenFAST's is within 40 dB of its peak [dB] |", "|" + " --- |" * 7]
+    for r in results:
+        for p, b in r["bode"].items():
+            if p == "frequency_hz":
+                continue
+            rows.append(f"| {r['wind_speed_m_s']:g} | {'rigid' if r['rigid'] else 'deck'} | {p} | "
+                        f"{b['max_abs_difference_db']:.1f} | {b['frequency_of_max_hz']:.3f} | "
+                        f"{b['median_abs_difference_db']:.2f} | "
+                        f"{b['max_abs_difference_db_significant']:.1f} |")
+    return rows
+
+
+def flexible_rows(results) -> list[str]:
+    rows = ["| U [m/s] | mode | OpenFAST f [Hz] | OpenFAST zeta |", "|" + " --- |" * 4]
+    for r in results:
+        for m in r["openfast_flexible_modes"]:
+            rows.append(f"| {r['wind_speed_m_s']:g} | {m['name']} | {m['frequency_hz']:.4f} | "
+                        f"{m['damping_ratio']:.4f} |")
+    return rows
+
+
+def campbell(results, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    colours = {}
+    for r in results:
+        u = r["wind_speed_m_s"]
+        dx = 0.15 if r["rigid"] else -0.15
+        for m in r["modes"]:
+            c = colours.setdefault(m["mode"], f"C{len(colours)}")
+            ax.plot(u + dx, m["openfast_frequency_hz"], "o" if r["rigid"] else "s", color=c,
+                    mfc="none" if not r["rigid"] else c, ms=6)
+            if r["rigid"]:
+                ax.plot(u + 0.45, m["fowtfd_frequency_hz"], "x", color=c, ms=7)
+        if not r["rigid"]:
+            for m in r["openfast_flexible_modes"]:
+                ax.plot(u + dx, m["frequency_hz"], "^", color="0.4", ms=5)
+                if u == max(q["wind_speed_m_s"] for q in results):
+                    ax.annotate(m["name"], (u + dx, m["frequency_hz"]), fontsize=6,
+                                xytext=(6, 0), textcoords="offset points", va="center")
+    for name, c in colours.items():
+        ax.plot([], [], "-", color=c, label=name)
+    ax.plot([], [], "o", color="k", label="OpenFAST, rigid DOFs")
+    ax.plot([], [], "s", color="k", mfc="none", label="OpenFAST, deck DOFs")
+    ax.plot([], [], "^", color="0.4", label="OpenFAST tower/blade (deck)")
+    ax.plot([], [], "x", color="k", label="fowtfd")
+    ax.set_yscale("log")
+    ax.set_xlabel("mean wind speed [m/s]")
+    ax.set_ylabel("natural frequency [Hz]")
+    ax.set_title("VolturnUS-S: modes matched by shape (MAC), OpenFAST 4.1.2 linearization vs fowtfd")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None) -> int:
+    sys.path.insert(0, str(REPO))
+    from fowtfd.config import load_config
+    from fowtfd.studies.openfast_linear import compare_linearizations, mode_rows
+
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--config", required=True, help="fowtfd.toml of the imported deck")
+    ap.add_argument("--ident", default=None, help="ident.h5 (default: beside the config)")
+    ap.add_argument("--data", default=str(REPO / "tests" / "data" / "openfast" / "lin"))
+    ap.add_argument("--out", default="results/openfast_linear")
+    ap.add_argument("--figure", default=None, help="also write the Campbell figure here")
+    opts = ap.parse_args(argv)
+    cfg = Path(opts.config)
+    ident = opts.ident or str(cfg.parent / "ident.h5")
+    res = compare_linearizations(load_config(cfg), opts.data, ident=ident)
+    out = Path(opts.out)
+    out.mkdir(parents=True, exist_ok=True)
+    strip = [{k: v for k, v in r.items() if k != "bode"} | {"bode": {
+        p: {k: v for k, v in b.items() if not k.endswith("_db") or k.startswith(("max", "median"))
+        or k.endswith("significant")}
+        for p, b in r["bode"].items() if p != "frequency_hz"}} for r in res]
+    (out / "results.json").write_text(json.dumps(strip, indent=1, default=str) + "\n")
+    text = ["## Modes", *mode_rows(res), "", "## Bode", *bode_rows(res), "",
+            "## OpenFAST's tower and blade modes (deck DOFs)", *flexible_rows(res), ""]
+    (out / "tables.md").write_text("\n".join(text))
+    print("\n".join(text))
+    if opts.figure:
+        campbell(res, Path(opts.figure))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
