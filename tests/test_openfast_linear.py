@@ -122,6 +122,15 @@ def test_references_are_compact_and_say_where_they_come_from():
             assert len(h["azimuths/azimuth_rad"]) >= 4
 
 
+def test_mbc_makes_openfasts_rotating_blade_states_time_invariant():
+    """On OpenFAST's own .lin files: after the MBC the ElastoDyn block barely changes over the
+    azimuths (its spread relative to its mean, written by the reduction; the blade order reversed,
+    1-3-2, gives 1.7 on lin20's files), so the transform's convention is OpenFAST's."""
+    for p in [q for q in FILES if q not in RIGID]:
+        with h5py.File(p, "r") as h:
+            assert h.attrs["mbc_azimuth_spread"] < 0.02, p.name
+
+
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_stored_modes_are_eigenvalues_of_the_stored_A(path):
     """Each stored mode's eigenvalue is one of A's: inverse iteration shifted 1e-6 off it converges

@@ -25,8 +25,8 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def bode_rows(results) -> list[str]:
-    rows = ["| U [m/s] | OpenFAST DOFs | path | max abs difference [dB] | at [Hz] | median [dB] | "
-            "max where OpenFAST's is within 40 dB of its peak [dB] |", "|" + " --- |" * 7]
+    rows = [("| U [m/s] | OpenFAST DOFs | path | max abs difference [dB] | at [Hz] | median [dB] | "
+            "max where OpenFAST's is within 40 dB of its peak [dB] |"), "|" + " --- |" * 7]
     for r in results:
         for p, b in r["bode"].items():
             if p == "frequency_hz":
@@ -35,6 +35,19 @@ def bode_rows(results) -> list[str]:
                         f"{b['max_abs_difference_db']:.1f} | {b['frequency_of_max_hz']:.3f} | "
                         f"{b['median_abs_difference_db']:.2f} | "
                         f"{b['max_abs_difference_db_significant']:.1f} |")
+    return rows
+
+
+def reference_rows(data: Path) -> list[str]:
+    man = json.loads((data / "manifest.json").read_text())
+    rows = ["| file | U [m/s] | DOFs | states | azimuths | TMax [s] | OpenFAST wall [s] | "
+            "rotor speed [rpm] | size [kB] |", "|" + " --- |" * 9]
+    for c in sorted(man["cases"].values(), key=lambda c: (c["rigid"], c["wind_speed_m_s"])):
+        rows.append(f"| {c['file']} | {c['wind_speed_m_s']:g} | {'rigid' if c['rigid'] else 'deck'} "
+                    f"| {c['n_states']} | {c['n_lin']} | {c['tmax_s']:g} | "
+                    f"{c['wall_time_openfast_s']:.0f} | {c['rotor_speed_rpm']:.3f} | "
+                    f"{c['size_bytes'] / 1e3:.0f} |")
+    rows.append(f"\nTotal {man['total_size_bytes'] / 1e6:.2f} MB.")
     return rows
 
 
@@ -109,7 +122,8 @@ def main(argv=None) -> int:
         or k.endswith("significant")}
         for p, b in r["bode"].items() if p != "frequency_hz"}} for r in res]
     (out / "results.json").write_text(json.dumps(strip, indent=1, default=str) + "\n")
-    text = ["## Modes", *mode_rows(res), "", "## Bode", *bode_rows(res), "",
+    text = ["## References", *reference_rows(Path(opts.data)), "",
+            "## Modes", *mode_rows(res), "", "## Bode", *bode_rows(res), "",
             "## OpenFAST's tower and blade modes (deck DOFs)", *flexible_rows(res), ""]
     (out / "tables.md").write_text("\n".join(text))
     print("\n".join(text))

@@ -82,16 +82,27 @@ LIN_CHANNELS = {
 }
 
 # equilibrium guesses for the initial platform offsets (surge m, heave m, pitch deg), so the run
-# starts near its equilibrium: at 16 m/s OpenFAST's own steady run st16 (tests/data/openfast/st16.h5,
-# mean over 400-600 s: 13.56, -0.415, 2.150); at the other winds fowtfd's steady operating point of
-# the imported deck (8: 15.25 m, -0.431 m, 2.551 deg; 12: 17.25, -0.456, 3.265; 20: 11.14, -0.394,
-# 1.268; fowtfd.linearize, drag off) times the st16 ratios OpenFAST/fowtfd (surge 13.56/13.17,
-# pitch 2.150/1.877).  Only where the run starts: the linearization is at the state reached.
+# starts near its equilibrium (the first runs, lin16 and lin20 with trim=False): at 16 m/s
+# OpenFAST's own steady run st16 (tests/data/openfast/st16.h5, mean over 400-600 s: 13.56, -0.415,
+# 2.150); at the other winds fowtfd's steady operating point of the imported deck (8: 15.25 m,
+# -0.431 m, 2.551 deg; 12: 17.25, -0.456, 3.265; 20: 11.14, -0.394, 1.268; fowtfd.linearize, drag
+# off) times the st16 ratios OpenFAST/fowtfd (surge 13.56/13.17, pitch 2.150/1.877).  Only where
+# the run starts: the linearization is at the state reached.
 _SURGE, _PITCH = 13.56 / 13.17, 2.150 / 1.877
 IC = {16.0: (13.56, -0.415, 2.15),
       8.0: (round(15.25 * _SURGE, 2), -0.431, round(2.551 * _PITCH, 3)),
       12.0: (round(17.25 * _SURGE, 2), -0.456, round(3.265 * _PITCH, 3)),
       20.0: (round(11.14 * _SURGE, 2), -0.394, round(1.268 * _PITCH, 3))}
+
+# the trim of the later runs (trim=True): OpenFAST's own closed-loop steady runs with ROSCO,
+# st8/st12/st16/st20 of reference_runs.py (600 s, steady wind with PLexp 0.14, still water; means
+# over 400-600 s, tests/data/openfast/st<U>.h5 as committed on main at 17e6ef2): blade pitch [deg],
+# rotor speed [rpm], surge [m], heave [m], platform pitch [deg].  The open-loop linearization holds
+# that pitch and ROSCO's rated torque, and starts from those offsets.
+TRIM = {8.0: (0.021, 5.649, 15.257, -0.435, 2.584),
+        12.0: (6.048, 7.559, 17.556, -0.467, 3.575),
+        16.0: (12.841, 7.559, 13.562, -0.415, 2.150),
+        20.0: (17.560, 7.562, 12.183, -0.397, 1.633)}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -103,10 +114,18 @@ class LinCase:
     tmax: float = 200.0  # s: settling time before the linearizations
     nlin: int = 4  # azimuths over the last third of a revolution (each one about 70 s of wall time)
     span: float = 1 / 3  # revolutions the linearizations span, ending at TMax
+    trim: bool = True  # TRIM's pitch, rotor speed and offsets (else the Cp table's pitch and IC)
 
     def rotor_rpm(self) -> float:
-        """The rotor speed the run starts at: rated above rated wind, TSR_OPT below."""
+        """The rotor speed the run starts at: TRIM's, else rated above rated wind and TSR_OPT
+        below."""
+        if self.trim:
+            return TRIM[self.wind][1]
         return min(rr.RATED_RPM, TSR_OPT * self.wind / ROTOR_RADIUS * 30 / math.pi)
+
+    def initial(self) -> tuple:
+        """(surge m, heave m, pitch deg) the run starts from."""
+        return TRIM[self.wind][2:] if self.trim else IC.get(self.wind, (0.0, 0.0, 0.0))
 
     def lin_times(self) -> list[float]:
         """``nlin`` equally spaced times over the last ``span`` revolutions.  For a three-bladed
@@ -118,9 +137,11 @@ class LinCase:
 
 # lin16, the first run, was planned with 12 azimuths over the last revolution of 150 s and stopped
 # after its first 4 (30 deg apart, a third of a revolution: the scheme of the other cases) for time
-CASES = {c.name: c for c in [LinCase("lin16", 16.0, tmax=150.0, nlin=12, span=1.0)] + [
+# lin20 (deck DOFs) was the first with the 4-azimuth scheme, still with the Cp table's pitch
+CASES = {c.name: c for c in [LinCase("lin16", 16.0, tmax=150.0, nlin=12, span=1.0, trim=False),
+                             LinCase("lin20", 20.0, trim=False)] + [
     LinCase(f"lin{u:g}{'_rigid' if r else ''}", float(u), rigid=r)
-    for r in (False, True) for u in (20, 12, 8, 16) if (u, r) != (16, False)]}
+    for r in (False, True) for u in (12, 8, 16, 20) if (u, r) not in ((16, False), (20, False))]}
 
 
 def _dt_multiple(t: float, dt: float = 0.025) -> float:
@@ -149,6 +170,7 @@ def lin_edits(case: LinCase, fst: Path, ic) -> list[tuple[str, str, object]]:
         ("SrvD", "VS_RtTq", ROSCO_RTTQ), ("SrvD", "VS_Rgn2K", round(ROSCO_RGN2K, 2)),
         ("SrvD", "VS_SlPc", 2.0),
         ("ED", "RotSpeed", round(rpm, 4)),
+        *([("ED", f"BlPitch({b})", TRIM[case.wind][0]) for b in (1, 2, 3)] if case.trim else []),
         ("ED", "PtfmSurge", ic[0]), ("ED", "PtfmHeave", ic[1]), ("ED", "PtfmPitch", ic[2]),
     ]
     if case.rigid:
@@ -280,12 +302,17 @@ def reduce_lins(lins, keep_inputs=KEEP_INPUTS) -> dict:
                 "y_op": np.asarray(f["y"]), "u_op": np.asarray(f["u"])[cols]}
         acc = mats if acc is None else {k: acc[k] + v for k, v in mats.items()}
         ed = [i for i, d in enumerate(f["x_info"]["Description"]) if str(d).startswith("ED ")]
+        per.setdefault("a_ed", []).append(An[np.ix_(ed, ed)])
         per["azimuth_rad"].append(float(f["Azimuth"]))
         per["rotor_speed_rad_s"].append(float(f["RotSpeed"]))
         per["time_s"].append(float(f["t"]))
         per["x_op_ed"].append(np.asarray(f["x"])[ed])
     n = len(lins)
     out = {k: v / n for k, v in acc.items()}
+    a_ed = np.array(per.pop("a_ed"))
+    # how time-invariant the MBC model is: the ElastoDyn block's spread over the azimuths relative
+    # to its mean (0 for an isotropic rotor in uniform wind; the blade order 1, 3, 2 gives ~1.7)
+    out["mbc_azimuth_spread"] = float(np.abs(a_ed.std(axis=0)).sum() / np.abs(a_ed.mean(axis=0)).sum())
     xd = [str(d) for d in f["x_info"]["Description"]]
     out.update({k: np.array(v) for k, v in per.items()})
     out["state_names"] = _mbc_names(xd, sx)
@@ -347,6 +374,7 @@ def write_reference(red: dict, dest: Path, attrs: dict) -> int:
                 description="per linearization: the ElastoDyn states' operating point", **gz)
         for k, val in attrs.items():
             h.attrs[k] = val
+        h.attrs["mbc_azimuth_spread"] = red["mbc_azimuth_spread"]
         h.attrs["wave_input_note"] = (
             "input_keys 'wave_elevation' is OpenFAST's column 'HD Extended input: propagation "
             "direction': OpenFAST 4.1.2 writes the state-space wave excitation's B there "
@@ -411,7 +439,8 @@ def reference_attrs(case: LinCase, res: dict, ic, opts) -> dict:
         "deck_edits": json.dumps([[m, k, v if isinstance(v, (int, float, bool)) else str(v)]
                                   for m, k, v in res["edits"]]),
         "initial_platform": json.dumps({"surge_m": ic[0], "heave_m": ic[1], "pitch_deg": ic[2]}),
-        "initial_blade_pitch_deg": rr.initial_pitch(Path(opts.deck).parent, case.wind),
+        "initial_blade_pitch_deg": TRIM[case.wind][0] if case.trim else
+        rr.initial_pitch(Path(opts.deck).parent, case.wind),
         "lin_times_s": json.dumps(case.lin_times()),
         "mbc": "multi-blade coordinates (Bir 2008, NREL/CP-500-42553): fowtfd.linearize.mbc, "
                "then the mean over the azimuths",
@@ -438,7 +467,7 @@ def update_manifest(out: Path, name: str, entry: dict) -> Path:
 
 def do_case(case: LinCase, opts) -> dict:
     """Run (unless ``--reduce-only``), reduce, write ``lin_<name>.h5``; returns the manifest entry."""
-    ic = IC.get(case.wind, (0.0, 0.0, 0.0))
+    ic = case.initial()
     work = Path(opts.work) / case.name
     if opts.reduce_only:
         fst = work / Path(opts.deck).name / rr.FST

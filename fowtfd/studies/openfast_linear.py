@@ -215,7 +215,8 @@ def _modes(A, groups: dict, shared_idx: dict, shape_idx: dict, fmax: float) -> l
             continue
         part = {g: float(P[ix, k].sum()) for g, ix in groups.items()}
         name = max(part, key=part.get)
-        v = V[:, k] / V[np.argmax(np.abs(V[:, k])), k]
+        ix = list(shape_idx.values())
+        v = V[:, k] / V[ix[int(np.argmax(np.abs(V[ix, k])))], k]  # largest shape component 1
         out.append({"name": name, "eigenvalue": [float(l.real), float(l.imag)],
                     "frequency_hz": f, "damping_ratio": float(-l.real / abs(l)) if abs(l) else 1.0,
                     "participation": part, "shared": _shared(v, shared_idx),
@@ -241,7 +242,7 @@ def openfast_modes(ref: OpenFASTLinear, fmax: float = 1.0, recompute: bool = Fal
     list of dict
         ``name`` (ElastoDyn DOF, ``hydrodynamics`` or ``mooring``), ``frequency_hz``,
         ``damping_ratio``, ``eigenvalue``, ``participation`` per group, ``shape`` (complex
-        displacement per ElastoDyn DOF, largest state component 1) and ``shared`` (for the MAC).
+        displacement per ElastoDyn DOF and the rotor speed, the largest of them 1) and ``shared`` (for the MAC).
     """
     if ref.modes is not None and not recompute:
         return ref.modes
