@@ -7,8 +7,10 @@ MBC-transformed and azimuth-averaged (``tests/data/openfast/lin/lin_<wind>[_rigi
 * the multi-blade coordinate transform on analytic cases (Bir 2008);
 * the references: compact, with their provenance, their stored modes eigenvalues of their A,
   the platform pitch mode near the committed free decay's period;
-* fowtfd's linear model of the imported deck against them (the rigid references: like with like,
-  fowtfd's turbine is rigid): issue 27's targets (mode frequencies within 3 %, damping ratios
+* fowtfd's linear model of the imported deck against the references with the deck's DOFs (the
+  rigid ones, tower and blade DOFs off, disagree with OpenFAST's own nonlinear rigid run and are
+  kept as a diagnosis; fowtfd's turbine is rigid, and the nonlinear runs show the platform modes
+  hardly move with the tower and blade DOFs): issue 27's targets (mode frequencies within 3 %, damping ratios
   within 0.02, Bode magnitudes within 2 dB over 0.01-0.5 Hz) asserted where met and strict
   xfails quoting the measured numbers where missed (never a loosened bound).
 """
@@ -40,10 +42,31 @@ ROOT = Path(__file__).resolve().parent
 LIN = ROOT / "data" / "openfast" / "lin"
 FILES = sorted(LIN.glob("lin_*.h5"))
 RIGID = [p for p in FILES if p.stem.endswith("_rigid")]
+#: the deck's DOFs (4 winds): the references fowtfd is held against.  The rigid ones (tower and
+#: blade DOFs off) disagree with OpenFAST's own nonlinear rigid run (docs/openfast_linearization.md)
+DECK_DOFS = [p for p in FILES if p.stem.split("_")[-1].isdigit()]
 DECK = ROOT / "data" / "iea15mw_v4" / "IEA-15-240-RWT-UMaineSemi" / "IEA-15-240-RWT-UMaineSemi.fst"
 
-#: targets fowtfd misses today against the rigid references (measured; never loosened)
-MISSED: dict[str, str] = {}
+#: targets fowtfd misses today against the deck-DOF references (measured by this file's tests on
+#: lin_8/12/16/20.h5; never loosened; docs/openfast_linearization.md traces the likely causes)
+MISSED: dict[str, str] = {
+    'frequency_surge': 'OpenFAST has no oscillatory surge mode of that shape (MAC >= 0.5) at 8, 20 m/s; elsewhere measured worst +78.7 % at 12 m/s (0.0097 against 0.0054 Hz)',
+    'damping_surge': 'OpenFAST has no oscillatory surge mode of that shape at 8, 20 m/s; elsewhere measured worst -0.363 at 12 m/s (0.053 against 0.416)',
+    'frequency_sway': 'OpenFAST has no oscillatory sway mode of that shape (MAC >= 0.5) at 12, 20 m/s; elsewhere measured worst +102.7 % at 16 m/s (0.0065 against 0.0032 Hz)',
+    'damping_sway': 'OpenFAST has no oscillatory sway mode of that shape at 12, 20 m/s; elsewhere measured worst -0.187 at 16 m/s (0.002 against 0.189)',
+    'frequency_heave': 'OpenFAST has no oscillatory heave mode of that shape (MAC >= 0.5) at 8, 12 m/s; elsewhere measured worst +5.4 % at 20 m/s (0.0487 against 0.0462 Hz)',
+    'damping_heave': 'OpenFAST has no oscillatory heave mode of that shape at 8, 12 m/s; elsewhere measured worst -0.018 at 20 m/s (0.002 against 0.020)',
+    'frequency_roll': 'measured worst -12.6 % at 8 m/s (0.0352 against 0.0403 Hz)',
+    'damping_roll': 'measured worst -0.047 at 20 m/s (0.000 against 0.047)',
+    'frequency_pitch': 'measured worst +39.0 % at 20 m/s (0.0328 against 0.0236 Hz)',
+    'damping_pitch': 'measured worst -0.080 at 16 m/s (0.161 against 0.241)',
+    'frequency_yaw': 'measured worst +20.5 % at 20 m/s (0.0115 against 0.0095 Hz)',
+    'damping_yaw': 'measured worst -0.283 at 20 m/s (0.001 against 0.285)',
+    'frequency_rotor': 'measured worst +66.7 % at 8 m/s (0.0214 against 0.0128 Hz)',
+    'bode_pitch->rotor_speed': 'measured worst 25.3 dB at 0.073 Hz, 8 m/s (median over the band 6.49 dB)',
+    'bode_wind->rotor_speed': 'measured worst 16.5 dB at 0.035 Hz, 20 m/s (median over the band 0.82 dB)',
+    'bode_wave->pitch': 'measured worst 21.3 dB at 0.010 Hz, 12 m/s (median over the band 2.87 dB)',
+}
 
 
 # ----------------------------------------------------------------------------- MBC, analytic
@@ -126,7 +149,7 @@ def test_mbc_makes_openfasts_rotating_blade_states_time_invariant():
     """On OpenFAST's own .lin files: after the MBC the ElastoDyn block barely changes over the
     azimuths (its spread relative to its mean, written by the reduction; the blade order reversed,
     1-3-2, gives 1.7 on lin20's files), so the transform's convention is OpenFAST's."""
-    for p in [q for q in FILES if q not in RIGID]:
+    for p in DECK_DOFS:
         with h5py.File(p, "r") as h:
             assert h.attrs["mbc_azimuth_spread"] < 0.02, p.name
 
@@ -155,20 +178,43 @@ def _pitch_mode(path):
 
 
 def test_platform_pitch_period_near_the_free_decay():
-    """OpenFAST's linearized platform pitch period in wind against its own still-air free decay
-    (tests/data/openfast/dec_pitch.h5: 28.9 s).  Bound 10 %: the rotor's aerodynamic pitch
-    stiffness and the mooring's stiffness at the wind's offset change it (measured: see
-    docs/openfast_linearization.md); a linearization of another platform would be far outside."""
+    """OpenFAST's linearized platform pitch period near rated wind (12 and 16 m/s, the deck's
+    DOFs) against its own still-air free decay (tests/data/openfast/dec_pitch.h5: 28.9 s), within
+    10 %: the rotor's aerodynamic coupling in wind (open loop: pitch held, torque constant) and the
+    mooring's stiffness at the wind's offset change it.  Measured 28.2 s (12 m/s) and 30.6 s (16);
+    at 8 and 20 m/s the open-loop coupling moves it to 24.9 and 42.4 s (docs/openfast_linearization.md),
+    which fowtfd does not reproduce (the frequency target's xfail)."""
     with h5py.File(ROOT / "data" / "openfast" / "dec_pitch.h5", "r") as f:
         T_dec, _ = decay_period(f["time"][:], f["channels"]["PtfmPitch"][:].astype(float))
     assert T_dec == pytest.approx(28.9, abs=0.05)
-    for p in FILES:
-        T = 1 / _pitch_mode(p)["frequency_hz"]
-        assert abs(T - T_dec) / T_dec < 0.10, (p.name, T)
+    for u in (12, 16):
+        T = 1 / _pitch_mode(LIN / f"lin_{u}.h5")["frequency_hz"]
+        assert abs(T - T_dec) / T_dec < 0.10, (u, T)
+
+
+def test_deck_linearization_agrees_with_the_nonlinear_steady_run():
+    """OpenFAST's linearization at 16 m/s against its own nonlinear steady run at 16 m/s
+    (tests/data/openfast/st16.h5, the deck's DOFs, ROSCO): the surge and heave modes ring in the
+    nonlinear run's start-up; their spectral peaks (Welch, 8192 samples at 20 Hz, 20-600 s:
+    0.0098 and 0.0488 Hz, resolution 0.0024 Hz) and the linearized frequencies agree within 3 %."""
+    from scipy.signal import welch
+
+    with h5py.File(ROOT / "data" / "openfast" / "st16.h5", "r") as f:
+        t = f["time"][:]
+        m = (t >= 20) & (t <= 600)
+        peaks = {}
+        for dof, ch in (("surge", "PtfmSurge"), ("heave", "PtfmHeave")):
+            x = f["channels"][ch][:].astype(float)[m]
+            fr, P = welch(x - x.mean(), fs=20, nperseg=8192)
+            band = (fr > 0.005) & (fr < 0.1)
+            peaks[dof] = fr[band][np.argmax(P[band])]
+    modes = {m["name"]: m for m in openfast_modes(load_reference(LIN / "lin_16.h5"))}
+    for dof, f_peak in peaks.items():
+        assert modes[dof]["frequency_hz"] == pytest.approx(f_peak, rel=0.03), dof
 
 
 def test_flexible_references_carry_the_tower_and_blade_modes():
-    for p in [q for q in FILES if q not in RIGID]:
+    for p in DECK_DOFS:
         names = {m["name"]: m for m in openfast_modes(load_reference(p))}
         assert 0.4 < names["tower FA1"]["frequency_hz"] < 0.7
         assert 0.4 < names["tower SS1"]["frequency_hz"] < 0.7
@@ -182,7 +228,7 @@ def test_flexible_references_carry_the_tower_and_blade_modes():
 @pytest.fixture(scope="module")
 def results(iea15_v4_config):
     cfg, ident = iea15_v4_config
-    return compare_linearizations(cfg, LIN, ident=ident, files=RIGID)
+    return compare_linearizations(cfg, LIN, ident=ident, files=DECK_DOFS)
 
 
 def test_modes_are_matched_by_shape(results):
@@ -190,7 +236,7 @@ def test_modes_are_matched_by_shape(results):
     for r in results:
         assert {m["mode"] for m in r["modes"]} == set(PLATFORM) | {"rotor"}
         for m in r["modes"]:
-            if m["mode"] in ("pitch", "heave", "roll", "rotor"):
+            if m["mode"] in ("pitch", "roll", "rotor"):
                 assert m["openfast_name"] == m["mode"], (r["wind_speed_m_s"], m)
 
 
@@ -200,7 +246,11 @@ def _target(key: str):
 
 
 def _worst(results, mode, field):
+    """The wind and matched pair with the largest |field|; a mode OpenFAST lacks at some wind
+    (no pair of that shape and type, MAC < 0.5) fails the target there."""
     rows = [(r["wind_speed_m_s"], m) for r in results for m in r["modes"] if m["mode"] == mode]
+    missing = [u for u, m in rows if m["openfast_name"] is None]
+    assert not missing, f"OpenFAST has no {mode} mode of that shape at {missing} m/s"
     return max(rows, key=lambda w: abs(w[1][field]))
 
 

@@ -31,7 +31,7 @@ def bode_rows(results) -> list[str]:
         for p, b in r["bode"].items():
             if p == "frequency_hz":
                 continue
-            rows.append(f"| {r['wind_speed_m_s']:g} | {'rigid' if r['rigid'] else 'deck'} | {p} | "
+            rows.append(f"| {r['wind_speed_m_s']:g} | {r['variant']} | {p} | "
                         f"{b['max_abs_difference_db']:.1f} | {b['frequency_of_max_hz']:.3f} | "
                         f"{b['median_abs_difference_db']:.2f} | "
                         f"{b['max_abs_difference_db_significant']:.1f} |")
@@ -40,10 +40,10 @@ def bode_rows(results) -> list[str]:
 
 def reference_rows(data: Path) -> list[str]:
     man = json.loads((data / "manifest.json").read_text())
-    rows = ["| file | U [m/s] | DOFs | states | azimuths | TMax [s] | OpenFAST wall [s] | "
-            "rotor speed [rpm] | size [kB] |", "|" + " --- |" * 9]
-    for c in sorted(man["cases"].values(), key=lambda c: (c["rigid"], c["wind_speed_m_s"])):
-        rows.append(f"| {c['file']} | {c['wind_speed_m_s']:g} | {'rigid' if c['rigid'] else 'deck'} "
+    rows = [("| file | U [m/s] | DOFs | states | azimuths | TMax [s] | OpenFAST wall [s] | "
+            "rotor speed [rpm] | size [kB] |"), "|" + " --- |" * 9]
+    for c in sorted(man["cases"].values(), key=lambda c: (c.get("variant", ""), c["wind_speed_m_s"])):
+        rows.append(f"| {c['file']} | {c['wind_speed_m_s']:g} | {c.get('variant', 'rigid' if c['rigid'] else 'deck')} "
                     f"| {c['n_states']} | {c['n_lin']} | {c['tmax_s']:g} | "
                     f"{c['wall_time_openfast_s']:.0f} | {c['rotor_speed_rpm']:.3f} | "
                     f"{c['size_bytes'] / 1e3:.0f} |")

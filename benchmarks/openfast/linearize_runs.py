@@ -115,6 +115,7 @@ class LinCase:
     nlin: int = 4  # azimuths over the last third of a revolution (each one about 70 s of wall time)
     span: float = 1 / 3  # revolutions the linearizations span, ending at TMax
     trim: bool = True  # TRIM's pitch, rotor speed and offsets (else the Cp table's pitch and IC)
+    variant: str = ""  # "notower" / "noblade": reference_runs.VARIANTS' DOFs off (diagnosis)
 
     def rotor_rpm(self) -> float:
         """The rotor speed the run starts at: TRIM's, else rated above rated wind and TSR_OPT
@@ -141,7 +142,10 @@ class LinCase:
 CASES = {c.name: c for c in [LinCase("lin16", 16.0, tmax=150.0, nlin=12, span=1.0, trim=False),
                              LinCase("lin20", 20.0, trim=False)] + [
     LinCase(f"lin{u:g}{'_rigid' if r else ''}", float(u), rigid=r)
-    for r in (False, True) for u in (12, 8, 16, 20) if (u, r) not in ((16, False), (20, False))]}
+    for r in (False, True) for u in (12, 8, 16, 20) if (u, r) not in ((16, False), (20, False))] + [
+    # diagnosis: the rigid linearization's platform modes disagree with the deck's and with the
+    # nonlinear runs (docs/openfast_linearization.md): the tower's DOFs off, or the blades' only
+    LinCase(f"lin16_{v}", 16.0, variant=v) for v in ("notower", "noblade")]}
 
 
 def _dt_multiple(t: float, dt: float = 0.025) -> float:
@@ -173,9 +177,8 @@ def lin_edits(case: LinCase, fst: Path, ic) -> list[tuple[str, str, object]]:
         *([("ED", f"BlPitch({b})", TRIM[case.wind][0]) for b in (1, 2, 3)] if case.trim else []),
         ("ED", "PtfmSurge", ic[0]), ("ED", "PtfmHeave", ic[1]), ("ED", "PtfmPitch", ic[2]),
     ]
-    if case.rigid:
-        edits += [("ED", k, False) for k in ("TwFADOF1", "TwFADOF2", "TwSSDOF1", "TwSSDOF2",
-                                              "FlapDOF1", "FlapDOF2", "EdgeDOF")]
+    if case.rigid or case.variant:  # reference_runs.VARIANTS: the tower's and/or blades' DOFs
+        edits += list(rr.VARIANTS["rigid" if case.rigid else case.variant])
     for m, key, val in edits:
         if m == "fst" and key == "LinTimes":
             _set_lintimes(fst, val)
@@ -430,7 +433,8 @@ def reference_attrs(case: LinCase, res: dict, ic, opts) -> dict:
     """Provenance and settings of one reference file (HDF5 root attributes)."""
     return {
         "case": json.dumps(dataclasses.asdict(case)), "wind_speed_m_s": case.wind,
-        "rigid": case.rigid, "openfast_version": rr.OPENFAST_VERSION,
+        "rigid": case.rigid, "variant": case.variant or ("rigid" if case.rigid else "deck"),
+        "openfast_version": rr.OPENFAST_VERSION,
         "openfast_commit": rr.OPENFAST_COMMIT,
         "deck_source": f"NREL/ROSCO {rr.ROSCO_COMMIT}: Examples/Test_Cases/IEA-15-240-RWT/"
                        "IEA-15-240-RWT-UMaineSemi (+ ../IEA-15-240-RWT), keys edited by "
@@ -485,6 +489,7 @@ def do_case(case: LinCase, opts) -> dict:
     dest = Path(opts.out) / f"{case.name.replace('lin', 'lin_', 1)}.h5"
     size = write_reference(red, dest, reference_attrs(case, res, ic, opts))
     return {"file": dest.name, "wind_speed_m_s": case.wind, "rigid": case.rigid,
+            "variant": case.variant or ("rigid" if case.rigid else "deck"),
             "n_states": int(red["A"].shape[0]), "n_lin": len(res["lins"]),
             "tmax_s": case.tmax, "wall_time_openfast_s": round(res["wall"], 1),
             "size_bytes": size, "rotor_speed_rpm": round(float(np.mean(

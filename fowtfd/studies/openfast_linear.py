@@ -13,10 +13,10 @@ This module
   shape on the ElastoDyn DOFs;
 * matches fowtfd's rigid-body and rotor modes to OpenFAST's by mode shape (:func:`match_modes`):
   the modal assurance criterion :math:`|\phi_a^H \phi_b|^2 / (\phi_a^H\phi_a\,\phi_b^H\phi_b)`
-  (Allemang and Brown 1982) on the quantities both models share: the six platform displacements
-  (rotations times :data:`ROTATION_LENGTH`) and the rotor speed (times :data:`ROTOR_RADIUS`), the
-  pairing that maximizes the summed MAC (:func:`scipy.optimize.linear_sum_assignment`), not a sort by
-  frequency;
+  (Allemang and Brown 1982) on the platform DOFs both models share (the six displacements,
+  rotations times :data:`ROTATION_LENGTH`), the pairing that maximizes the summed MAC
+  (:func:`scipy.optimize.linear_sum_assignment`), not a sort by frequency; the rotor-speed mode
+  (real) with OpenFAST's real mode of the largest rotor-speed participation;
 * compares the Bode magnitudes of blade pitch -> rotor speed, wind -> rotor speed and wave
   elevation -> platform pitch over 0.01-0.5 Hz (:func:`bode_differences`).
 
@@ -67,8 +67,6 @@ ED_DOFS = {"DOF_Sg": "surge", "DOF_Sw": "sway", "DOF_Hv": "heave", "DOF_R": "rol
 #: m: rotations enter the MAC as hub-height displacements (ElastoDyn TowerHt 144.386 + Twr2Shft
 #: 4.3495 + overhang rise, 150 m: benchmarks/openfast/reference_runs.py HUB_HEIGHT)
 ROTATION_LENGTH = 150.0
-#: m: the rotor speed enters the MAC as blade-tip speed (ElastoDyn TipRad 120.97 m)
-ROTOR_RADIUS = 120.97
 #: issue 27's targets against OpenFAST's linearization
 TARGETS = {"frequency": 0.03, "damping": 0.02, "bode_db": 2.0}
 BAND_HZ = (0.01, 0.5)
@@ -109,6 +107,11 @@ class OpenFASTLinear:
     @property
     def rigid(self) -> bool:
         return bool(self.attrs["rigid"])
+
+    @property
+    def variant(self) -> str:
+        """ElastoDyn's DOF set: ``deck``, ``rigid`` (tower and blades off), ``notower``, ``noblade``."""
+        return str(self.attrs.get("variant", "rigid" if self.rigid else "deck"))
 
 
 def load_reference(path: str | Path) -> OpenFASTLinear:
@@ -199,10 +202,10 @@ def _participation(V: np.ndarray) -> np.ndarray:
 
 
 def _shared(vec: np.ndarray, idx: dict) -> np.ndarray:
-    """The shared quantities (platform displacements, rotations scaled, rotor speed scaled) of
-    eigenvector ``vec``; ``idx``: name -> index of the displacement (platform) / speed (rotor)."""
-    w = [1.0, 1.0, 1.0, ROTATION_LENGTH, ROTATION_LENGTH, ROTATION_LENGTH, ROTOR_RADIUS]
-    return np.array([vec[idx[k]] * s for k, s in zip(PLATFORM + ("rotor",), w)])
+    """The shared quantities of eigenvector ``vec`` for the MAC: the six platform displacements,
+    rotations scaled by :data:`ROTATION_LENGTH`; ``idx``: DOF name -> state index."""
+    w = [1.0, 1.0, 1.0, ROTATION_LENGTH, ROTATION_LENGTH, ROTATION_LENGTH]
+    return np.array([vec[idx[k]] * s for k, s in zip(PLATFORM, w)])
 
 
 def _modes(A, groups: dict, shared_idx: dict, shape_idx: dict, fmax: float) -> list[dict]:
@@ -240,14 +243,17 @@ def openfast_modes(ref: OpenFASTLinear, fmax: float = 1.0, recompute: bool = Fal
     Returns
     -------
     list of dict
-        ``name`` (ElastoDyn DOF, ``hydrodynamics`` or ``mooring``), ``frequency_hz``,
+        ``name`` (ElastoDyn DOF, ``rotor`` for the generator speed, ``azimuth`` for its
+        position, ``hydrodynamics`` or ``mooring``), ``frequency_hz``,
         ``damping_ratio``, ``eigenvalue``, ``participation`` per group, ``shape`` (complex
         displacement per ElastoDyn DOF and the rotor speed, the largest of them 1) and ``shared`` (for the MAC).
     """
     if ref.modes is not None and not recompute:
         return ref.modes
     ed = _ed_index(ref.state_names)
-    groups = {d: list(ix) for d, ix in ed.items()}
+    groups = {d: list(ix) for d, ix in ed.items() if d != "rotor"}
+    # the rotor: its speed apart from its azimuth (a near-zero integrator mode)
+    groups |= {"rotor": [ed["rotor"][1]], "azimuth": [ed["rotor"][0]]}
     groups["hydrodynamics"] = [i for i, s in enumerate(ref.state_names) if s.startswith("HD ")]
     groups["mooring"] = [i for i, s in enumerate(ref.state_names) if s.startswith("MD ")]
     shared = {d: ed[d][0] for d in PLATFORM} | {"rotor": ed["rotor"][1]}
@@ -273,7 +279,8 @@ def _mac(a: np.ndarray, b: np.ndarray) -> float:
     return float(abs(np.vdot(a, b)) ** 2 / den) if den > 0 else 0.0
 
 
-def match_modes(of_modes, fw_modes, min_share: float = 0.2, fmax: float = 0.3) -> list[dict]:
+def match_modes(of_modes, fw_modes, min_share: float = 0.2, fmax: float = 0.3,
+                min_mac: float = 0.5) -> list[dict]:
     """Pair each of fowtfd's rigid-body and rotor modes with one of OpenFAST's by mode shape.
 
     Parameters
@@ -285,6 +292,10 @@ def match_modes(of_modes, fw_modes, min_share: float = 0.2, fmax: float = 0.3) -
         the participation.
     fmax : float
         Candidates up to this natural frequency [Hz].
+    min_mac : float
+        A pair with a lower MAC is reported unmatched (``openfast_name`` None): OpenFAST has no
+        mode of that shape and type.  Oscillatory (complex) modes pair only with oscillatory ones,
+        real with real.
 
     Returns
     -------
@@ -295,19 +306,29 @@ def match_modes(of_modes, fw_modes, min_share: float = 0.2, fmax: float = 0.3) -
     """
     keys = PLATFORM + ("rotor",)
     fw = []
-    for d in keys:
+    for d in PLATFORM:
         own = [m for m in fw_modes if m["name"] == d]
         if own:
             fw.append(max(own, key=lambda m: m["participation"][d]))
     cand = [m for m in of_modes if 1e-6 < m["frequency_hz"] <= fmax
-            and sum(m["participation"].get(d, 0.0) for d in keys) >= min_share]
+            and sum(m["participation"].get(d, 0.0) for d in PLATFORM) >= min_share]
+    rotor = _match_rotor(of_modes, fw_modes)
     if not fw or not cand:
-        return []
-    M = np.array([[_mac(a["shared"], b["shared"]) for b in cand] for a in fw])
+        return rotor
+    osc = lambda m: abs(m["eigenvalue"][1]) > 1e-9        # an oscillatory (complex) mode
+    M = np.array([[_mac(a["shared"], b["shared"]) if osc(a) == osc(b) else 0.0 for b in cand]
+                  for a in fw])
     rows, cols = linear_sum_assignment(-M)
-    out = []
+    out = [{"mode": a["name"], "openfast_name": None, "mac": 0.0,
+            "fowtfd_frequency_hz": a["frequency_hz"], "fowtfd_damping_ratio": a["damping_ratio"]}
+           for i, a in enumerate(fw) if i not in rows]
     for i, j in zip(rows, cols):
         a, b = fw[i], cand[j]
+        if M[i, j] < min_mac:
+            out.append({"mode": a["name"], "openfast_name": None, "mac": float(M[i, j]),
+                        "fowtfd_frequency_hz": a["frequency_hz"],
+                        "fowtfd_damping_ratio": a["damping_ratio"]})
+            continue
         out.append({"mode": a["name"], "openfast_name": b["name"], "mac": float(M[i, j]),
                     "openfast_frequency_hz": b["frequency_hz"],
                     "fowtfd_frequency_hz": a["frequency_hz"],
@@ -315,7 +336,28 @@ def match_modes(of_modes, fw_modes, min_share: float = 0.2, fmax: float = 0.3) -
                     "openfast_damping_ratio": b["damping_ratio"],
                     "fowtfd_damping_ratio": a["damping_ratio"],
                     "damping_difference": a["damping_ratio"] - b["damping_ratio"]})
-    return sorted(out, key=lambda r: keys.index(r["mode"]))
+    return sorted(out + rotor, key=lambda r: keys.index(r["mode"]))
+
+
+def _pair(a: dict, b: dict, mac: float) -> dict:
+    return {"mode": a["name"], "openfast_name": b["name"], "mac": mac,
+            "openfast_frequency_hz": b["frequency_hz"], "fowtfd_frequency_hz": a["frequency_hz"],
+            "frequency_error": (a["frequency_hz"] - b["frequency_hz"]) / b["frequency_hz"],
+            "openfast_damping_ratio": b["damping_ratio"], "fowtfd_damping_ratio": a["damping_ratio"],
+            "damping_difference": a["damping_ratio"] - b["damping_ratio"]}
+
+
+def _match_rotor(of_modes, fw_modes) -> list[dict]:
+    """fowtfd's rotor-speed mode (real) against OpenFAST's real mode with the largest
+    participation of the generator DOF (its rotor speed), not counting the azimuth integrator
+    (natural frequency below 1e-3 Hz); ``mac`` holds that participation."""
+    fw = [m for m in fw_modes if m["name"] == "rotor"]
+    of = [m for m in of_modes if abs(m["eigenvalue"][1]) <= 1e-9 and m["frequency_hz"] > 1e-3]
+    if not fw or not of:
+        return []
+    a = max(fw, key=lambda m: m["participation"]["rotor"])
+    b = max(of, key=lambda m: m["participation"].get("rotor", 0.0))
+    return [_pair(a, b, float(b["participation"].get("rotor", 0.0)))]
 
 
 def frequency_response(A, B, C, D, freqs_hz) -> np.ndarray:
@@ -401,7 +443,7 @@ def compare_wind(ref: OpenFASTLinear, lin, of_modes=None) -> dict:
     of_modes = openfast_modes(ref) if of_modes is None else of_modes
     flex = [{k: m[k] for k in ("name", "frequency_hz", "damping_ratio")} for m in of_modes
             if m["name"].startswith(("tower", "flap", "edge"))]
-    return {"wind_speed_m_s": ref.wind_speed, "rigid": ref.rigid,
+    return {"wind_speed_m_s": ref.wind_speed, "rigid": ref.rigid, "variant": ref.variant,
             "openfast_rotor_speed_rpm": ref.rotor_speed_rad_s * 30 / math.pi,
             "fowtfd_rotor_speed_rpm": lin.operating_point["rotor_speed_rpm"],
             "modes": match_modes(of_modes, fowtfd_modes(lin)), "openfast_flexible_modes": flex,
@@ -420,7 +462,7 @@ def compare_linearizations(config, data_dir, ident=None, files=None) -> list[dic
         row = compare_wind(ref, cache[ref.wind_speed])
         row["file"] = p.name
         out.append(row)
-    return sorted(out, key=lambda r: (r["rigid"], r["wind_speed_m_s"]))
+    return sorted(out, key=lambda r: (r["variant"], r["wind_speed_m_s"]))
 
 
 def mode_rows(results) -> list[str]:
@@ -429,7 +471,12 @@ def mode_rows(results) -> list[str]:
             "OpenFAST zeta | fowtfd zeta | difference | MAC |"), "|" + " --- |" * 10]
     for r in results:
         for m in r["modes"]:
-            rows.append(f"| {r['wind_speed_m_s']:g} | {'rigid' if r['rigid'] else 'deck'} | "
+            if m["openfast_name"] is None:
+                rows.append(f"| {r['wind_speed_m_s']:g} | {r['variant']} | {m['mode']} | none "
+                            f"(best MAC {m['mac']:.2f}) | {m['fowtfd_frequency_hz']:.4f} | - | - | "
+                            f"{m['fowtfd_damping_ratio']:.3f} | - | - |")
+                continue
+            rows.append(f"| {r['wind_speed_m_s']:g} | {r['variant']} | "
                         f"{m['mode']} | {m['openfast_frequency_hz']:.4f} | "
                         f"{m['fowtfd_frequency_hz']:.4f} | {100 * m['frequency_error']:+.1f} % | "
                         f"{m['openfast_damping_ratio']:.3f} | {m['fowtfd_damping_ratio']:.3f} | "
