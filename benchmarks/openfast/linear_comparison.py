@@ -52,48 +52,53 @@ def reference_rows(data: Path) -> list[str]:
 
 
 def flexible_rows(results) -> list[str]:
-    rows = ["| U [m/s] | mode | OpenFAST f [Hz] | OpenFAST zeta |", "|" + " --- |" * 4]
+    rows = ["| U [m/s] | OpenFAST DOFs | mode | OpenFAST f [Hz] | OpenFAST zeta |",
+            "|" + " --- |" * 5]
     for r in results:
         for m in r["openfast_flexible_modes"]:
-            rows.append(f"| {r['wind_speed_m_s']:g} | {m['name']} | {m['frequency_hz']:.4f} | "
+            rows.append(f"| {r['wind_speed_m_s']:g} | {r['variant']} | {m['name']} | "
+                        f"{m['frequency_hz']:.4f} | "
                         f"{m['damping_ratio']:.4f} |")
     return rows
 
 
 def campbell(results, path: Path) -> None:
+    """Natural frequency over wind: OpenFAST's modes matched by shape (deck DOFs: filled; the
+    rigid/notower diagnosis: hollow), fowtfd's (x), OpenFAST's tower and blade modes (grey)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(8, 5.5))
     colours = {}
+    shift = {"deck": 0.0, "rigid": 0.3, "notower": 0.45, "noblade": 0.6}
+    top = max(q["wind_speed_m_s"] for q in results)
     for r in results:
-        u = r["wind_speed_m_s"]
-        dx = 0.15 if r["rigid"] else -0.15
+        u, deck = r["wind_speed_m_s"], r["variant"] == "deck"
         for m in r["modes"]:
             c = colours.setdefault(m["mode"], f"C{len(colours)}")
-            ax.plot(u + dx, m["openfast_frequency_hz"], "o" if r["rigid"] else "s", color=c,
-                    mfc="none" if not r["rigid"] else c, ms=6)
-            if r["rigid"]:
-                ax.plot(u + 0.45, m["fowtfd_frequency_hz"], "x", color=c, ms=7)
-        if not r["rigid"]:
-            for m in r["openfast_flexible_modes"]:
-                ax.plot(u + dx, m["frequency_hz"], "^", color="0.4", ms=5)
-                if u == max(q["wind_speed_m_s"] for q in results):
-                    ax.annotate(m["name"], (u + dx, m["frequency_hz"]), fontsize=6,
-                                xytext=(6, 0), textcoords="offset points", va="center")
+            if deck:
+                ax.plot(u - 0.3, m["fowtfd_frequency_hz"], "x", color=c, ms=7)
+            if m["openfast_name"] is not None:
+                ax.plot(u + shift.get(r["variant"], 0.6), m["openfast_frequency_hz"], "o",
+                        color=c, mfc=c if deck else "none", ms=6)
+        for m in r["openfast_flexible_modes"] if deck else []:
+            ax.plot(u, m["frequency_hz"], "^", color="0.45", ms=5)
+            if u == top:
+                ax.annotate(m["name"], (u, m["frequency_hz"]), fontsize=6, xytext=(6, 0),
+                            textcoords="offset points", va="center")
     for name, c in colours.items():
         ax.plot([], [], "-", color=c, label=name)
-    ax.plot([], [], "o", color="k", label="OpenFAST, rigid DOFs")
-    ax.plot([], [], "s", color="k", mfc="none", label="OpenFAST, deck DOFs")
-    ax.plot([], [], "^", color="0.4", label="OpenFAST tower/blade (deck)")
-    ax.plot([], [], "x", color="k", label="fowtfd")
+    ax.plot([], [], "o", color="k", label="OpenFAST, deck DOFs")
+    ax.plot([], [], "o", color="k", mfc="none", label="OpenFAST, rigid / notower (diagnosis)")
+    ax.plot([], [], "^", color="0.45", label="OpenFAST tower and blade (MBC)")
+    ax.plot([], [], "x", color="k", label="fowtfd (rigid)")
     ax.set_yscale("log")
     ax.set_xlabel("mean wind speed [m/s]")
-    ax.set_ylabel("natural frequency [Hz]")
-    ax.set_title("VolturnUS-S: modes matched by shape (MAC), OpenFAST 4.1.2 linearization vs fowtfd")
+    ax.set_ylabel("natural frequency |lambda|/2 pi [Hz]")
+    ax.set_title("VolturnUS-S: OpenFAST 4.1.2 linearization vs fowtfd, modes matched by shape")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    ax.legend(fontsize=7, ncol=2, loc="lower right")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
