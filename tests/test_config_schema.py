@@ -31,6 +31,8 @@ def test_configuration_docs_are_up_to_date():
 #: fields added after the snapshot, each empty (off) by default: the explicit pitch-gain schedule
 #: of ``fowtfd tune`` (issue 30)
 ADDED_SINCE_V0 = {"controller": ("pitch_schedule_deg", "pitch_kp_s", "pitch_ki")}
+#: sections added after the snapshot, rigid/off by default: the tower's bending modes (issue 27)
+SECTIONS_ADDED_SINCE_V0 = {"tower": ("fore_aft_modes", "side_side_modes")}
 
 
 def test_loaded_default_is_unchanged_field_by_field():
@@ -41,6 +43,9 @@ def test_loaded_default_is_unchanged_field_by_field():
     for sec, names in ADDED_SINCE_V0.items():      # new fields: off by default, nothing else
         for name in names:
             assert d[sec].pop(name) == ()
+    for sec, off in SECTIONS_ADDED_SINCE_V0.items():  # new sections: off by default
+        added = d.pop(sec)
+        assert all(added[name] == 0 for name in off), added
     assert json.dumps(d) == json.dumps(before)
 
     def lists(x):

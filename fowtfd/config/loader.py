@@ -15,6 +15,7 @@ from .controller import ControllerConfig
 from .environment import Environment, InflowConfig, MooringConfig
 from .floater import PlantConfig, PlatformConfig
 from .observation import LinearizeConfig, ObserverConfig, SensorsConfig
+from .tower import TowerConfig
 from .turbine import DrivetrainConfig, RotorConfig
 
 __all__ = ["Config", "load_config", "default_config_path", "SECTIONS"]
@@ -35,6 +36,7 @@ class Config:
     sensors: SensorsConfig = field(default_factory=SensorsConfig)
     observer: ObserverConfig = field(default_factory=ObserverConfig)
     linearize: LinearizeConfig = field(default_factory=LinearizeConfig)
+    tower: TowerConfig = field(default_factory=TowerConfig)
     source: str = "built-in default"
 
     def __post_init__(self):
@@ -58,7 +60,8 @@ class Config:
 SECTIONS = {"environment": Environment, "mooring": MooringConfig, "rotor": RotorConfig,
             "drivetrain": DrivetrainConfig, "controller": ControllerConfig,
             "platform": PlatformConfig, "plant": PlantConfig, "inflow": InflowConfig,
-            "sensors": SensorsConfig, "observer": ObserverConfig, "linearize": LinearizeConfig}
+            "sensors": SensorsConfig, "observer": ObserverConfig, "linearize": LinearizeConfig,
+            "tower": TowerConfig}
 _SECTIONS = SECTIONS
 
 
@@ -106,7 +109,8 @@ def _build(data: dict, origin: str) -> Config:
 #: Fields naming a file: a relative path in a configuration file is relative to that file.
 _PATH_FIELDS = (("rotor", "tables_file"), ("drivetrain", "blade_mass_file"),
                 ("platform", "tower_mass_file"), ("platform", "hydro_database_file"),
-                ("platform", "identification_file"), ("plant", "mean_drift_file"))
+                ("platform", "identification_file"), ("plant", "mean_drift_file"),
+                ("tower", "stiffness_file"))
 
 
 def load_config(path: str | Path | None = None) -> Config:

@@ -26,15 +26,17 @@ Decks of OpenFAST 3.5 and 4.x are read, each file's format told from its keys
   black-box DLL with its own discrete states is not.
 
 The output folder holds ``fowtfd.toml`` (every value annotated with the deck file and key it came
-from, or its derivation), ``rotor_tables.h5``, ``hydro.h5``, ``blade_mass.csv``, ``tower_mass.csv``
-and ``import.json`` (files read, their formats, readers used, warnings, MoorDyn failures).  It is
+from, or its derivation), ``rotor_tables.h5``, ``hydro.h5``, ``blade_mass.csv``,
+``tower_mass.csv`` (and ``tower_stiffness.csv`` with tower modes) and ``import.json`` (files read, their formats, readers used, warnings, MoorDyn failures).  It is
 built in a temporary folder beside ``DIR`` and renamed into place: a failed import writes
 nothing.  With ``identify`` (``--identify``)
 the folder also holds ``ident.h5``, the radiation and excitation models of ``hydro.h5``.
 
 What the model cannot hold is an error (BeamDyn, SubDyn, several WAMIT bodies, MoorDyn bodies or
 rods, a downwind rotor, lines that are not one identical radial set) or a recorded warning (flexible
-tower and blades, second-order wave forces, ROSCO features without a counterpart).
+blades and drivetrain, second-order wave forces, ROSCO features without a counterpart).  The
+tower's bending modes the deck turns on (``TwFADOF1/2``, ``TwSSDOF1/2``) are imported into
+``[tower]`` with ``tower_stiffness.csv`` (:mod:`fowtfd.models.tower`).
 """
 
 from __future__ import annotations
@@ -194,6 +196,7 @@ class _Rotor:
     gearbox_ratio: float
     blade_mass: tuple            # (span_m, kg_m, source file name)
     tower_mass: tuple            # (height_m, kg_m, source file name)
+    tower_stiffness: tuple = ()  # (height_m, EI_FA, EI_SS, source file name): flexible modes on
     blade: object = None         # fowtfd.models.rotor.blade.Blade (AeroDyn)
     air_density_kg_m3: float = 0.0
     aero_source: str = ""
@@ -319,11 +322,11 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
     tip_r, hub_r = ed.number("TipRad", lo=0.0), ed.number("HubRad", lo=0.0)
     tower_ht, twr2shft = ed.number("TowerHt"), ed.number("Twr2Shft")
     hub_h = tower_ht + twr2shft + overhang * math.sin(math.radians(tilt_ed))
-    for key in ("FlapDOF1", "FlapDOF2", "EdgeDOF", "TwFADOF1", "TwFADOF2", "TwSSDOF1",
-                "TwSSDOF2", "DrTrDOF"):
-        if str(ed.get(key, "False")).lower() in ("true", "t"):
-            warnings.append(f"{ed.where(key)} = True: fowtfd's turbine is rigid (no blade, "
-                            "tower or drivetrain flexibility); the DOF is not modelled")
+    for key in ("FlapDOF1", "FlapDOF2", "EdgeDOF", "DrTrDOF"):
+        if _flag(ed, key):
+            warnings.append(f"{ed.where(key)} = True: fowtfd's blades and drivetrain are rigid "
+                            "(only the tower's bending modes are modelled, [tower]); the DOF is "
+                            "not modelled")
     if str(ed.get("YawDOF", "False")).lower() in ("true", "t"):
         warnings.append(f"{ed.where('YawDOF')} = True: the nacelle yaw is fixed in fowtfd")
     if abs(ed.number("PtfmRefzt", 0.0)) > 1e-9:
@@ -363,6 +366,8 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
     zt = tower_bs + tprop[:, 0] * (tower_ht - tower_bs)
     mt = tprop[:, 1] * edt.number("AdjTwMa", 1.0)
 
+    tower_stiffness = _tower_modes(ed, edt, tprop, zt, t, warnings)
+
     gb = ed.number("GBRatio", lo=1e-6)
     if abs(ed.number("GBoxEff", 100.0) - 100.0) > 1e-9:
         warnings.append(f"{ed.where('GBoxEff')}: gearbox losses are not modelled (only the "
@@ -398,8 +403,53 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
              == "default" else ""))
     return _Rotor(ed=ed, n_blades=nb, hub_height_m=hub_h, tower_top_m=tower_ht,
                   tower_base_m=tower_bs, gearbox_ratio=gb, blade_mass=(span, mden, edb.path.name),
-                  tower_mass=(zt, mt, edt.path.name), blade=blade, air_density_kg_m3=rho_ad,
+                  tower_mass=(zt, mt, edt.path.name), tower_stiffness=tower_stiffness,
+                  blade=blade, air_density_kg_m3=rho_ad,
                   aero_source=f"BEM over {adb.path.name} and {n_af} polars of {ad.path.name}")
+
+
+def _flag(f: DeckFile, key: str) -> bool:
+    return str(f.get(key, "False")).lower() in ("true", "t")
+
+
+def _tower_modes(ed: DeckFile, edt: DeckFile, tprop: np.ndarray, zt: np.ndarray, t: _Toml,
+                 warnings: list) -> tuple:
+    """ElastoDyn's tower DOFs into ``[tower]`` (the modes the deck turns on, their shapes,
+    damping, tuners, the element count) and the stiffness CSV's columns; ``()`` for a rigid
+    tower (no tower DOF on)."""
+    edn, etn = ed.path.name, edt.path.name
+    counts = {}
+    for d, key in (("fore_aft", "TwFADOF"), ("side_side", "TwSSDOF")):
+        one, two = _flag(ed, f"{key}1"), _flag(ed, f"{key}2")
+        if two and not one:
+            warnings.append(f"{ed.where(key + '2')} = True without {key}1: the second mode alone "
+                            "is not modelled (the tower is rigid in that direction)")
+        counts[d] = (2 if two else 1) if one else 0
+    if not any(counts.values()):
+        return ()
+    if tprop.shape[1] < 4:
+        raise InputError(edt.where("NTwInpSt"), tprop.shape[1], "the TowProp columns HtFract, "
+                         "TMassDen, TwFAStif, TwSSStif")
+    src = {"fore_aft": "TwFADOF1, TwFADOF2", "side_side": "TwSSDOF1, TwSSDOF2"}
+    for d, n in counts.items():
+        t.set("tower", f"{d}_modes", n, f"{edn} {src[d]}")
+    t.set("tower", "stiffness_file", "tower_stiffness.csv", f"{etn} TowProp: TwFAStif x AdjFASt, "
+          "TwSSStif x AdjSSSt at TowerBsHt + HtFract (TowerHt - TowerBsHt)")
+    for d, key in (("fore_aft", "TwFAM"), ("side_side", "TwSSM")):
+        for k in (1, 2):
+            if counts[d] >= k:
+                keys = [f"{key}{k}Sh({j})" for j in range(2, 7)]
+                t.set("tower", f"{d}_mode_{k}", [edt.number(kk) for kk in keys],
+                      f"{etn} {keys[0]} .. {keys[-1]}")
+    for d, dmp, tun in (("fore_aft", "TwrFADmp", "FAStTunr"), ("side_side", "TwrSSDmp",
+                                                               "SSStTunr")):
+        t.set("tower", f"{d}_damping_percent", [edt.number(f"{dmp}({k})", 1.0) for k in (1, 2)],
+              f"{etn} {dmp}(1), {dmp}(2)")
+        t.set("tower", f"{d}_stiffness_tuners", [edt.number(f"{tun}({k})", 1.0) for k in (1, 2)],
+              f"{etn} {tun}(1), {tun}(2)")
+    t.set("tower", "elements", int(ed.number("TwrNodes", 20)), f"{edn} TwrNodes")
+    return (zt, tprop[:, 2] * edt.number("AdjFASt", 1.0), tprop[:, 3] * edt.number("AdjSSSt", 1.0),
+            etn)
 
 
 def _aero_models(ad: DeckFile, warnings: list) -> None:
@@ -512,6 +562,14 @@ def _write(out: Path, fst: Path, t: _Toml, summary: dict, tables, db, drift, ide
             drift[0].to_csv(tmp / "mean_drift.csv", drift[1])
         zt, mt, tw_name = rotor.tower_mass
         _write_csv(tmp / "tower_mass.csv", f"# height_m, mass_kg_m: {tw_name} TowProp", zt, mt)
+        if rotor.tower_stiffness:
+            z, fa, ss, name = rotor.tower_stiffness
+            with open(tmp / "tower_stiffness.csv", "w") as fh:
+                fh.write(f"# height_m, fore_aft_EI_Nm2, side_side_EI_Nm2: {name} TowProp "
+                         "(TowerBsHt + HtFract (TowerHt - TowerBsHt), TwFAStif x AdjFASt, "
+                         "TwSSStif x AdjSSSt)\n")
+                for row in zip(z, fa, ss):
+                    fh.write(",".join(repr(float(v)) for v in row) + "\n")
         header = (f"# fowtfd configuration imported from the OpenFAST deck {fst.name}\n"
                   f"# by `fowtfd import openfast` (fowtfd.importers.openfast).  Each value is "
                   f"followed by the deck file\n# and key it came from.  Warnings: import.json.")

@@ -66,32 +66,54 @@ from .platform import MassBudget, additional_loads, buoyancy_load, gravity_load,
 from .rotor.aero import aero_loads, hub_relative_wind
 from .rotor.controller import controller_ode, optional_states
 from .rotor.operating import rotor_model
+from .tower import flexible_turbine
 
 __all__ = ["DOFS", "STRUCTURAL_STATES", "CONTROLLER_STATES", "OPEN_LOOP_INPUTS", "FowtModel",
-           "fowt_model", "rigid_body_function", "rigid_body_lagrange"]
+           "fowt_model", "rigid_body_function", "rigid_body_lagrange", "ROTOR", "RATES", "POSE",
+           "N_RIGID", "TOWER_OUTPUTS", "structural_states"]
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 STRUCTURAL_STATES = ("rotor_speed",) + tuple(f"{d}_rate" for d in DOFS) + DOFS
+#: named indices of the state vector (the rigid part, the same with a flexible tower)
+ROTOR = 0
+RATES = slice(1, 7)
+POSE = slice(7, 13)
+N_RIGID = len(STRUCTURAL_STATES)
+TOWER_OUTPUTS = ("tower_top_fa_displacement", "tower_top_ss_displacement",
+                 "nacelle_acceleration_fa", "nacelle_acceleration_ss")
 CONTROLLER_STATES = ("speed_filtered", "speed_filtered_rate", "pitch_integrator",
                      "torque_integrator", "wind_filtered")
 OPEN_LOOP_INPUTS = ("blade_pitch", "wind_speed", "generator_torque")
 HYDRO_INPUTS = tuple(f"wave_force_{d}" for d in DOFS) + tuple(f"radiation_memory_{d}" for d in DOFS)
 
 
-def _outputs(n_lines: int) -> tuple[str, ...]:
+def _outputs(n_lines: int, flexible: bool = False) -> tuple[str, ...]:
     return (("rotor_speed",) + DOFS + tuple(f"fairlead_tension_{i + 1}" for i in range(n_lines))
-            + ("blade_pitch", "generator_torque", "thrust", "aero_torque", "wind_relative"))
+            + ("blade_pitch", "generator_torque", "thrust", "aero_torque", "wind_relative")
+            + (TOWER_OUTPUTS if flexible else ()))
+
+
+def structural_states(tower_modes: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """The structural states: the rigid 13, then each tower mode's rate and position
+    (``tower_fa1_rate, ..., tower_fa1, ...``), before any controller state."""
+    return STRUCTURAL_STATES + tuple(f"{m}_rate" for m in tower_modes) + tuple(tower_modes)
 
 
 UNITS = {"rotor_speed": "rad/s", "surge": "m", "sway": "m", "heave": "m", "roll": "rad",
          "pitch": "rad", "yaw": "rad", "blade_pitch": "rad", "generator_torque": "N m",
          "thrust": "N", "aero_torque": "N m", "wind_relative": "m/s", "wind_speed": "m/s",
-         "wave_elevation": "m"}
+         "wave_elevation": "m", "tower_top_fa_displacement": "m",
+         "tower_top_ss_displacement": "m", "nacelle_acceleration_fa": "m/s^2",
+         "nacelle_acceleration_ss": "m/s^2"}
 
 
 def unit_of(name: str) -> str:
     if name.startswith("fairlead_tension"):
         return "N"
+    if name.startswith("tower_") and name[-1].isdigit():
+        return "m"
+    if name.startswith("tower_") and name.endswith("_rate"):
+        return "m/s"
     return UNITS.get(name, "")
 
 
@@ -253,6 +275,26 @@ class FowtModel:
     def nx(self) -> int:
         return len(self.state_names)
 
+    @property
+    def n_tower(self) -> int:
+        """Tower modes in the state (0: the rigid tower)."""
+        return sum(1 for n in self.state_names if n.startswith("tower_")
+                   and not n.endswith("_rate"))
+
+    @property
+    def n_structural(self) -> int:
+        """Structural states: the rigid 13 and the tower modes' rates and positions; the
+        controller's (closed loop) follow."""
+        return N_RIGID + 2 * self.n_tower
+
+    @property
+    def tower_rates(self) -> slice:
+        return slice(N_RIGID, N_RIGID + self.n_tower)
+
+    @property
+    def tower_positions(self) -> slice:
+        return slice(N_RIGID + self.n_tower, self.n_structural)
+
     def output_index(self, name: str) -> int:
         return self.output_names.index(name)
 
@@ -266,11 +308,14 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     A_inf = np.array(db.added_mass_inf, float)
     if a_inf_correction is not None:
         A_inf = A_inf + np.asarray(a_inf_correction, float).reshape(6, 6)
-    rb = rigid_body_function(budget.rigid_body_mass_matrix(), A_inf)
+    ft = flexible_turbine(config, budget, A_inf)
+    nt = 0 if ft is None else ft.n
+    rb = rigid_body_function(budget.rigid_body_mass_matrix(), A_inf) if ft is None else None
     g = config.environment.gravity_m_s2
     tau = config.drivetrain.gearbox_ratio
 
-    nxs = len(STRUCTURAL_STATES)
+    structural = structural_states(() if ft is None else ft.modes.names)
+    nxs = len(structural)
     ctrl_states = CONTROLLER_STATES + optional_states(design)
     nx = nxs + (len(ctrl_states) if closed_loop else 0)
     # everything but the mooring is SX (tight generated code); the mooring's implicit catenary is
@@ -280,15 +325,25 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     d = ca.SX.sym("d", 12)
     f_moor = ca.SX.sym("f_moor", 6)
     tension = ca.SX.sym("tension", lines.n_lines)
-    omega, rate, pose = x[0], x[1:7], x[7:13]
+    omega, rate, pose = x[ROTOR], x[RATES], x[POSE]
+    dqt = x[N_RIGID:N_RIGID + nt]
     if closed_loop:
         wind = u[0]
         # measurements: rotor speed, and (floating feedback) the platform pitch rate, which on the
         # rigid tower is the nacelle's fore-aft rotational velocity ROSCO's Fl_Mode = 2 reads
-        dxc, pitch, q_gen = controller_ode(design, x[13:13 + len(ctrl_states)], omega, wind,
-                                           platform_pitch_rate=rate[4])
+        nac_rate = rate[4] if ft is None else ft.nacelle_pitch_rate(rate, dqt)
+        dxc, pitch, q_gen = controller_ode(design, x[nxs:nxs + len(ctrl_states)], omega, wind,
+                                           platform_pitch_rate=nac_rate)
     else:
         pitch, wind, q_gen = u[0], u[1], u[2]
+    if ft is not None:
+        xdot, y = _flexible(config, ft, rm, x, d, f_moor, tension, pitch, wind, q_gen,
+                            aerodynamics, drag_coefficient, db)
+        if closed_loop:
+            xdot = ca.vertcat(xdot, dxc)
+        return _assemble(config, closed_loop, x, u, d, f_moor, tension, xdot, y, lines,
+                         structural + (ctrl_states if closed_loop else ()), budget, A_inf,
+                         aerodynamics, drag_coefficient, True)
 
     R = rotation_matrix(pose[3], pose[4], pose[5])
     tilt = math.radians(config.rotor.tilt_deg)
@@ -317,18 +372,62 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     if closed_loop:
         xdot = ca.vertcat(xdot, dxc)
     y = ca.vertcat(omega, pose, tension, pitch, q_gen, thrust, q_aero, u_rel)
+    return _assemble(config, closed_loop, x, u, d, f_moor, tension, xdot, y, lines,
+                     structural + (ctrl_states if closed_loop else ()), budget, A_inf,
+                     aerodynamics, drag_coefficient, False)
+
+
+def _flexible(config, ft, rm, x, d, f_moor, tension, pitch, wind, q_gen, aerodynamics,
+              drag_coefficient, db):
+    """``(xdot, y)`` of the structural states with the flexible tower (:mod:`.tower`): the
+    platform's loads as the rigid model's (gravity aside, in the tower's potential), thrust at the
+    deflected hub along the deflected shaft with the hub's own velocity, the drivetrain reaction
+    and the gyroscopic moment on the nacelle."""
+    dtr, tau, nt = rm.drivetrain, config.drivetrain.gearbox_ratio, ft.n
+    omega, rate, pose = x[ROTOR], x[RATES], x[POSE]
+    dqt, qt = x[N_RIGID:N_RIGID + nt], x[N_RIGID + nt:N_RIGID + 2 * nt]
+    q, dq = ca.vertcat(pose, qt), ca.vertcat(rate, dqt)
+    M, b, Gt, _, v_hub, J_hub, omega_n, J_omega, e_shaft, _, top = ft.dynamics(q, dq)
+    if aerodynamics:
+        u_rel = wind - v_hub[0]
+        aero = aero_loads(rm.aero, u_rel, omega, pitch)
+        thrust, q_aero = aero["thrust"], aero["torque"]
+    else:
+        u_rel, thrust, q_aero = wind, ca.SX(0.0), ca.SX(0.0)
+    h = (dtr.rotor_inertia_kg_m2 + tau * dtr.generator_inertia_hss_kg_m2) * omega * e_shaft
+    m_nacelle = tau * q_gen * e_shaft - ca.cross(omega_n, h)
+    F = buoyancy_load(db, pose) + f_moor + d[0:6] - d[6:12]
+    if drag_coefficient > 0:
+        F += _drag_load(config, pose, rate, drag_coefficient)
+    extra = additional_loads(config, pose, rate)
+    if extra is not None:
+        F += extra
+    Q = (b + ca.mtimes(Gt, F) + ca.mtimes(J_hub.T, thrust * e_shaft)
+         + ca.mtimes(J_omega.T, m_nacelle))
+    ddq = ca.solve(M, Q)
+    a_fa, a_ss = ft.accelerometer(q, dq, ddq)
+    domega = (q_aero - tau * q_gen) / dtr.total_inertia_kg_m2
+    xdot = ca.vertcat(domega, ddq[0:6], rate, ddq[6:], dqt)
+    y = ca.vertcat(omega, pose, tension, pitch, q_gen, thrust, q_aero, u_rel, top, a_fa, a_ss)
+    return xdot, y
+
+
+def _assemble(config, closed_loop, x, u, d, f_moor, tension, xdot, y, lines, states, budget,
+              A_inf, aerodynamics, drag_coefficient, flexible) -> FowtModel:
+    """The SX model composed with the MX mooring into ``f(x, u, d, p)``."""
+    nx = x.numel()
     rest = ca.Function("fowt_rigid", [x, u, d, f_moor, tension], [xdot, y], {"cse": True})
     xm, um, dm = ca.MX.sym("x", nx), ca.MX.sym("u", u.numel()), ca.MX.sym("d", 12)
     p = ca.MX.sym("p", 2 * lines.n_lines)
-    moor = mooring_loads(lines, xm[7:13], p)
+    moor = mooring_loads(lines, xm[POSE], p)
     xdot, y = rest(xm, um, dm, moor["force_6dof"], moor["fairlead_tension"])
     x, u, d = xm, um, dm
     mooring_fn = mooring_with_stiffness(lines)
     f = ca.Function("fowt", [x, u, d, p], [xdot, y], ["x", "u", "d", "p"], ["xdot", "y"])
-    states = STRUCTURAL_STATES + (ctrl_states if closed_loop else ())
     return FowtModel(config=config, closed_loop=closed_loop, f=f, state_names=states,
                      input_names=("wind_speed",) if closed_loop else OPEN_LOOP_INPUTS,
-                     hydro_input_names=HYDRO_INPUTS, output_names=_outputs(lines.n_lines),
+                     hydro_input_names=HYDRO_INPUTS,
+                     output_names=_outputs(lines.n_lines, flexible),
                      n_fault=2 * lines.n_lines, budget=budget, added_mass_inf=A_inf,
                      rigid=rest, mooring=mooring_fn,
                      aerodynamics=aerodynamics, drag_coefficient=drag_coefficient)

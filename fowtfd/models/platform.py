@@ -42,7 +42,7 @@ from .rotor.blade import data_dir, read_st
 from .rotor.drivetrain import drivetrain, mass_distribution
 
 __all__ = ["MassItem", "MassBudget", "mass_budget", "gravity_load", "buoyancy_load",
-           "gravity_stiffness",
+           "gravity_stiffness", "tower_mass_per_length",
            "restoring_stiffness", "natural_periods", "natural_periods_with_added_mass",
            "platform_report"]
 
@@ -113,13 +113,19 @@ def _solid_cylinder(m, R, L):
     return np.diag([ixx, ixx, m * R**2 / 2])
 
 
-def _tower(config: Config) -> MassItem:
+def tower_mass_per_length(config: Config) -> tuple[np.ndarray, np.ndarray]:
+    """The tower's stations [m above SWL] and mass per length [kg/m]: ``[platform]
+    tower_mass_file``, else the DTU 10MW land tower's st file."""
     p = config.platform
     if p.tower_mass_file:
-        z_land, m_land = mass_distribution(p.tower_mass_file, "tower")
-    else:
-        st = read_st(data_dir() / "DTU_10MW_RWT_Tower_st.dat")
-        z_land, m_land = st[:, 0], st[:, 1]
+        return mass_distribution(p.tower_mass_file, "tower")
+    st = read_st(data_dir() / "DTU_10MW_RWT_Tower_st.dat")
+    return st[:, 0], st[:, 1]
+
+
+def _tower(config: Config) -> MassItem:
+    p = config.platform
+    z_land, m_land = tower_mass_per_length(config)
     # the floating tower is the land tower's part above tower_base_height_m, heights unchanged
     # the st file has duplicated stations at wall-thickness steps: the trapezoid rule over the
     # stations as listed integrates the step exactly

@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ConvergenceError
-from .fowt import DOFS, FowtModel
+from .fowt import DOFS, POSE, RATES, FowtModel
 from .rotor.controller import controller_steady_state
 from .rotor.operating import operating_point, rotor_model
 
@@ -36,7 +36,7 @@ class SteadyState:
     iterations: int
 
     def pose(self) -> np.ndarray:
-        return self.x[7:13]
+        return self.x[POSE]
 
     def to_dict(self, model: FowtModel) -> dict:
         out = {"wind_speed_m_s": self.wind_speed_m_s,
@@ -44,7 +44,7 @@ class SteadyState:
                "blade_pitch_deg": float(np.degrees(self.u_open[0])),
                "generator_torque_Nm": float(self.u_open[2])}
         for k, d in enumerate(DOFS):
-            v = self.x[7 + k]
+            v = self.x[POSE.start + k]
             out[f"{d}_{'m' if k < 3 else 'deg'}"] = float(v if k < 3 else np.degrees(v))
         n = model.n_fault // 2
         out["fairlead_tension_N"] = [float(self.y[7 + i]) for i in range(n)]
@@ -55,11 +55,18 @@ class SteadyState:
 def _residual_function(model: FowtModel) -> ca.Function:
     """Platform accelerations at rest and their Jacobian w.r.t. the pose (built once per model)."""
     if "steady_residual" not in model.cache:
-        xs, fixed = ca.MX.sym("pose", 6), ca.MX.sym("x", model.nx)
+        nt, ns = model.n_tower, model.n_structural
+        xs, fixed = ca.MX.sym("pose", 6 + nt), ca.MX.sym("x", model.nx)
         u = ca.MX.sym("u", len(model.input_names))
         p = ca.MX.sym("p", model.n_fault)
-        xfull = ca.vertcat(fixed[:7], xs, fixed[13:])
-        r = model.f(xfull, u, ca.DM.zeros(12), p)[0][1:7]
+        if nt == 0:
+            xfull = ca.vertcat(fixed[:7], xs, fixed[13:])
+            r = model.f(xfull, u, ca.DM.zeros(12), p)[0][1:7]
+        else:           # the pose and the tower's static deflection: zero accelerations
+            xfull = ca.vertcat(fixed[:POSE.start], xs[:6], fixed[model.tower_rates], xs[6:],
+                               fixed[ns:])
+            xd = model.f(xfull, u, ca.DM.zeros(12), p)[0]
+            r = ca.vertcat(xd[RATES], xd[model.tower_rates])
         model.cache["steady_residual"] = ca.Function("steady_residual", [xs, fixed, u, p],
                                                      [r, ca.jacobian(r, xs)])
     return model.cache["steady_residual"]
@@ -84,14 +91,14 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
         if wind_m_s is None:
             raise ConvergenceError("a parked steady state needs the open-loop model")
         d = rotor_model(cfg).design
-        x[13:] = controller_steady_state(d, omega, pitch, q_hss * d.gearbox_ratio, wind)
+        x[model.n_structural:] = controller_steady_state(d, omega, pitch, q_hss * d.gearbox_ratio, wind)
         u = np.array([wind])
     else:
         u = np.array([pitch, wind, q_hss])
     fun = _residual_function(model)
     fixed, uu, pp = ca.DM(x), ca.DM(u), ca.DM(p)
-    pose = np.zeros(6)
-    limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05])
+    pose = np.zeros(6 + model.n_tower)          # the pose, then the tower's deflection
+    limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05] + [1.0] * model.n_tower)
     res = np.inf
     for it in range(1, max_iter + 1):
         rv, J = (np.asarray(v) for v in fun(pose, fixed, uu, pp))
@@ -105,11 +112,13 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
         scale = float(np.max(np.abs(step) / limit))
         pose = pose + (step / scale if scale > 1 else step)
     if not res < tol:
-        worst = DOFS[int(np.nanargmax(np.abs(rv)))] if np.isfinite(res) else "(non-finite)"
+        names = DOFS + model.state_names[model.tower_positions]
+        worst = names[int(np.nanargmax(np.abs(rv)))] if np.isfinite(res) else "(non-finite)"
         raise ConvergenceError(f"platform equilibrium at wind {wind_m_s} m/s did not converge: "
                                f"max |acceleration| {res:.3g} left in {worst} after {it} "
                                f"Newton steps")
-    x[7:13] = pose
+    x[POSE] = pose[:6]
+    x[model.tower_positions] = pose[6:]
     xd, y = (np.asarray(v).ravel() for v in model.f(x, u, np.zeros(12), p))
     return SteadyState(wind_speed_m_s=float(wind), x=x, u=u,
                        u_open=np.array([pitch, wind, q_hss]), y=y, p=p,
