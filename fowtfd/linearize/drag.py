@@ -242,14 +242,14 @@ def stochastic_damping(config: Config, wind_speed: float, B_F13: np.ndarray, pos
     """``B_eq`` (6x6) of the configuration's drags at ``wind_speed`` and its report, from the
     closed-loop linear model without it (``closed_loop``: a callable returning that
     :class:`~fowtfd.linearize.LinearModel`, called only if the configuration has drag terms;
-    ``B_F13``: ``d xdot / d F`` of the 13 structural states; ``pose``: the operating pose)."""
+    ``B_F13``: ``d xdot / d F`` of the structural states (13 rigid); ``pose``: the operating pose)."""
     terms = drag_terms(config, pose)
     if not terms:
         return np.zeros((6, 6)), {"method": "stochastic", "terms": 0,
                                   "note": "the configuration has no quadratic drag"}
     cl = closed_loop()
     B_F = np.zeros((cl.n_states, 6))
-    B_F[:13] = B_F13[:13]
+    B_F[:len(B_F13)] = B_F13              # the structural states (13, or more with the tower)
     inputs, info = _inputs(config, cl, db, wind_speed)
     lc = config.linearize
     fp = fixed_point(cl.A, B_F, range(1, 7), inputs, terms, tolerance=lc.drag_tolerance,

@@ -49,7 +49,7 @@ from ..config import Config, load_config
 from ..errors import InputError
 from ..identify import identification_for, load_identification
 from ..io import atomic_path, dataset, provenance
-from ..models.fowt import DOFS, FowtModel, fowt_model
+from ..models.fowt import DOFS, POSE, RATES, FowtModel, fowt_model
 from ..models.hydro.database import database_for
 from ..models.hydro.qtf import drift_dofs, drift_input_names, load_mean_drift
 from ..models.mooring.faults import fault_parameters
@@ -190,14 +190,19 @@ class LinearModel:
         return Path(path)
 
 
-def dominant_groups(A: np.ndarray, blocks: dict):
+def dominant_groups(A: np.ndarray, blocks: dict, state_names=()):
     """Eigen-decomposition of ``A`` and, per eigenvalue, the group of states with the largest
-    participation factor ``|v_i w_i|``: ``(lam, V, names, shares)``."""
+    participation factor ``|v_i w_i|``: ``(lam, V, names, shares)``.  A tower mode in
+    ``state_names`` (``tower_fa1`` and ``tower_fa1_rate``) is a group of its own."""
     lam, V = np.linalg.eig(A)
     P = np.abs(V * np.linalg.inv(V).T)        # participation of state i in mode k: P[i, k]
     groups = {"rotor": [0]}
     for k, d in enumerate(DOFS):
-        groups[d] = [1 + k, 7 + k]
+        groups[d] = [RATES.start + k, POSE.start + k]
+    names = list(state_names)
+    for name in names:
+        if name.startswith("tower_") and f"{name}_rate" in names:
+            groups[name] = [names.index(f"{name}_rate"), names.index(name)]
     for name, sl in blocks.items():
         if name != "structural":
             groups[name] = list(range(sl.start, sl.stop))
@@ -213,9 +218,9 @@ def dominant_groups(A: np.ndarray, blocks: dict):
 def mode_table(A: np.ndarray, state_names, blocks: dict) -> list[dict]:
     """Eigenvalues of ``A`` as modes, each named after the group of states with the largest
     participation factor (:func:`dominant_groups`): ``rotor``, a DOF (its velocity and
-    position), ``controller``, ``radiation`` or ``excitation``.  One entry per complex pair;
+    position), a tower mode (``tower_fa1``, ...), ``controller``, ``radiation`` or ``excitation``.  One entry per complex pair;
     sorted by natural frequency."""
-    lam, _, names, shares = dominant_groups(A, blocks)
+    lam, _, names, shares = dominant_groups(A, blocks, state_names)
     out = []
     for l, name, share in zip(lam, names, shares):
         if l.imag < -1e-12:
@@ -305,7 +310,7 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     A[:ns, :ns] = A1
     A[:ns, ns:ns + nr] = B2 @ rad.C
     A[:ns, ns + nr:] = B3 @ exc.C
-    A[ns:ns + nr, 1:7] = rad.B
+    A[ns:ns + nr, RATES] = rad.B
     A[ns:ns + nr, ns:ns + nr] = rad.A
     A[ns + nr:, ns + nr:] = exc.A
     nu = B1.shape[1]
@@ -321,18 +326,19 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     D[:, :nu] = Du
     names = (model.state_names + tuple(f"radiation_{k + 1}" for k in range(nr))
              + tuple(f"excitation_{k + 1}" for k in range(nw)))
-    blocks = {"structural": slice(0, 13), "radiation": slice(ns, ns + nr),
+    nst = model.n_structural
+    blocks = {"structural": slice(0, nst), "radiation": slice(ns, ns + nr),
               "excitation": slice(ns + nr, n)}
     if closed_loop:
-        blocks["controller"] = slice(13, ns)
+        blocks["controller"] = slice(nst, ns)
     meta = {}
     if drag_mode == "stochastic":       # Borgman's equivalent damping, -B_F B_eq xi' (.drag)
         D_eq, meta["drag_linearization"] = stochastic_damping(
-            config, wind_speed, B3, steady.x[7:13], db=db,
+            config, wind_speed, B3[:nst], steady.x[POSE], db=db,
             closed_loop=lambda: linearize(config, wind_speed, ident=ident, db=db,
                                           closed_loop=True, faults=faults,
                                           drag_linearization="none"))
-        A[:ns, 1:7] -= B3 @ D_eq
+        A[:ns, RATES] -= B3 @ D_eq
     x_op = np.concatenate([steady.x, np.zeros(nr + nw)])
     u_op = np.concatenate([steady.u, [0.0], np.zeros(len(drift))])
     op = steady.to_dict(model)

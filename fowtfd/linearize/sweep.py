@@ -81,7 +81,7 @@ class SweepResult:
 def _tracked_vectors(model: LinearModel):
     """Eigenvalues (upper half plane, radiation and excitation modes left out), their
     eigenvectors on the structural/controller states (unit norm) and their names."""
-    lam, V, names, _ = dominant_groups(model.A, model.blocks)
+    lam, V, names, _ = dominant_groups(model.A, model.blocks, model.state_names)
     sel = [k for k in range(len(lam)) if lam[k].imag >= -1e-12
            and names[k] not in ("radiation", "excitation")]
     vecs = V[:model.blocks["radiation"].start, sel]

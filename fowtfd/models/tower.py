@@ -339,7 +339,7 @@ class FlexibleTurbine:
         3-vectors instead of the energy's second derivatives."""
         n, nq = self.n, 6 + self.n
         q, dq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq)
-        xi, dxi, qt = q[0:6], dq[0:6], q[6:]
+        xi, dxi, qt, dqt = q[0:6], dq[0:6], q[6:], dq[6:]
         R = rotation_matrix(xi[3], xi[4], xi[5])
         pitch, yaw = xi[4], xi[5]
         cp, sp, cy, sy = ca.cos(pitch), ca.sin(pitch), ca.cos(yaw), ca.sin(yaw)
