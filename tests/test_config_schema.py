@@ -33,6 +33,9 @@ def test_configuration_docs_are_up_to_date():
 ADDED_SINCE_V0 = {"controller": ("pitch_schedule_deg", "pitch_kp_s", "pitch_ki")}
 #: sections added after the snapshot, rigid/off by default: the tower's bending modes (issue 27)
 SECTIONS_ADDED_SINCE_V0 = {"tower": ("fore_aft_modes", "side_side_modes")}
+#: fields added after the snapshot with a value, unused by the default: the nacelle accelerometer
+#: (read only from a flexible tower's plant, issue 27)
+ADDED_WITH_DEFAULTS = {"sensors": {"accelerometer_std_m_s2": 0.01, "accelerometer_sample_s": 0.1}}
 
 
 def test_loaded_default_is_unchanged_field_by_field():
@@ -43,6 +46,9 @@ def test_loaded_default_is_unchanged_field_by_field():
     for sec, names in ADDED_SINCE_V0.items():      # new fields: off by default, nothing else
         for name in names:
             assert d[sec].pop(name) == ()
+    for sec, names in ADDED_WITH_DEFAULTS.items():   # new instruments, read only when present
+        for name, value in names.items():
+            assert d[sec].pop(name) == value
     for sec, off in SECTIONS_ADDED_SINCE_V0.items():  # new sections: off by default
         added = d.pop(sec)
         assert all(added[name] == 0 for name in off), added

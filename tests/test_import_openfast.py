@@ -67,7 +67,8 @@ def test_import_writes_the_folder_and_every_value_has_its_source(imported):
     out, s = imported
     assert sorted(p.name for p in out.iterdir()) == ["blade_mass.csv", "fowtfd.toml", "hydro.h5",
                                                     "import.json", "mean_drift.csv",
-                                                    "rotor_tables.h5", "tower_mass.csv"]
+                                                    "rotor_tables.h5", "tower_mass.csv",
+                                                    "tower_stiffness.csv"]
     lines = (out / "fowtfd.toml").read_text().splitlines()
     for k, line in enumerate(lines):
         if "=" in line and not line.startswith("#") and not line.startswith(" "):
@@ -77,7 +78,8 @@ def test_import_writes_the_folder_and_every_value_has_its_source(imported):
     assert not any("Fl_Mode" in w for w in s["warnings"])        # Fl_Mode = 2 is imported
     assert not any("F_TwrTopNotch" in w for w in s["warnings"])    # nor are its notches
     assert not any("SS_Mode" in w for w in s["warnings"])          # nor the set-point smoother
-    assert any("TwFADOF1" in w for w in s["warnings"])
+    assert not any("TwFADOF1" in w for w in s["warnings"])         # the tower modes: [tower]
+    assert any("FlapDOF1" in w for w in s["warnings"])             # the blades stay rigid
     assert any("BlSwpAC" in w for w in s["warnings"])              # sweep is not modelled
     assert json.loads((out / "import.json").read_text())["warnings"] == s["warnings"]
 
@@ -434,10 +436,11 @@ def test_floating_feedback_is_imported_and_damps_the_platform_pitch_mode(cfg):
             c.floating_feedback_highpass_rad_s) == (0.213, 1.0, 0.01042)
     off = dataclasses.replace(cfg, controller=dataclasses.replace(c, floating_feedback_gain_s=()))
     nx_off, T_off, z_off = _closed_loop_modes(off)
-    assert nx_off == 19                                                # 18 and the smoother's
+    nt = 2 * cfg.tower.n_modes                                         # the tower's (8 here)
+    assert nx_off == 19 + nt                                           # 18 and the smoother's
     assert np.any((T_off > 25) & (T_off < 45) & (z_off < -0.02))       # the test can fail
     nx, T, z = _closed_loop_modes(cfg)
-    assert nx == 24                                        # three filter states, a notch's two
+    assert nx == 24 + nt                                   # three filter states, a notch's two
     assert np.all(z[T < 100] > -1e-3), list(zip(T[z < 0], z[z < 0]))
     assert np.sum(z < -1e-3) == 1 and 100 < T[np.argmin(z)] < 120      # surge, named above
 
@@ -821,8 +824,9 @@ def test_the_linear_model_takes_the_slow_drift_through_the_wave_load_columns(cfg
         e[j] = h
         fd = (np.asarray(f(st.x, st.u, e)) - np.asarray(f(st.x, st.u, -e))).ravel() / (2 * h)
         col = lin.B[:, 4 + i]
-        np.testing.assert_allclose(col[:13], fd, rtol=1e-6, atol=1e-9 * np.abs(fd).max())
-        assert not np.any(col[13:])
+        ns = model.n_structural               # 13, more with the deck's tower modes
+        np.testing.assert_allclose(col[:ns], fd, rtol=1e-6, atol=1e-9 * np.abs(fd).max())
+        assert not np.any(col[ns:])
     with pytest.raises(InputError, match="slow_drift"):
         linearize(load_config(), 16.0, slow_drift=True)
     # the generated C of the paper's observer takes them from the caller, and says so

@@ -112,6 +112,9 @@ def _expected(out: Path) -> dict:
     from fowtfd.models.rotor.tables import load_tables
     ed = lambda k: _deck(ED, k)
     dc = lambda k: _deck(DC, k)
+    twr = lambda k: _deck(f"{R}_ElastoDyn_tower.dat", k)
+    assert all(str(ed(k)).lower() == "true" for k in ("TwFADOF1", "TwFADOF2", "TwSSDOF1",
+                                                      "TwSSDOF2"))
     gb = ed("GBRatio")
     rpm = 30 / math.pi / gb
     names, rows = _table(MD, ("Name", "Diam"), 1)
@@ -172,6 +175,16 @@ def _expected(out: Path) -> dict:
         "linearize.drag_linearization": "stochastic",      # AddBQuad is nonzero
         "mooring.line_angles_deg": [math.degrees(math.atan2(pts[k][1], pts[k][0])) % 360
                                     for k in (2, 4, 6)],   # the Fixed points of lines 1-3
+        # ElastoDyn's tower DOFs (TwFADOF1/2, TwSSDOF1/2 True) and its tower file
+        "tower.fore_aft_modes": 2, "tower.side_side_modes": 2,
+        "tower.stiffness_file": "tower_stiffness.csv",
+        **{f"tower.{d}_mode_{k}": [twr(f"{key}{k}Sh({j})") for j in range(2, 7)]
+           for d, key in (("fore_aft", "TwFAM"), ("side_side", "TwSSM")) for k in (1, 2)},
+        "tower.fore_aft_damping_percent": [twr("TwrFADmp(1)"), twr("TwrFADmp(2)")],
+        "tower.side_side_damping_percent": [twr("TwrSSDmp(1)"), twr("TwrSSDmp(2)")],
+        "tower.fore_aft_stiffness_tuners": [twr("FAStTunr(1)"), twr("FAStTunr(2)")],
+        "tower.side_side_stiffness_tuners": [twr("SSStTunr(1)"), twr("SSStTunr(2)")],
+        "tower.elements": ed("TwrNodes"),
         "mooring.upwind_heading_deg": 0.0,
         "mooring.anchor_radius_m": math.hypot(*pts[2][:2]),
         "mooring.anchor_depth_m": -pts[2][2],

@@ -79,6 +79,14 @@ class SensorsConfig:
         source="derivation: behind the rotor the nacelle anemometer sees the wind slowed by the "
         "rotor-plane axial induction a of momentum theory (a from the instantaneous thrust "
         "coefficient); 0 = free stream")
+    accelerometer_std_m_s2: float = param(
+        0.01, unit="m/s^2", lo=0.0, doc="nacelle accelerometer's noise (fore-aft and side-side)",
+        source="assumption: a MEMS accelerometer's ~100 ug/sqrt(Hz) over the 5 Hz band of a "
+        "0.1 s sample (0.002 m/s^2), raised fivefold for the nacelle's mounting vibration; read "
+        "only with a flexible tower ([tower], its outputs nacelle_acceleration_fa/ss)")
+    accelerometer_sample_s: float = param(0.1, **_SAMPLE,
+                                          doc="nacelle accelerometer's sample time",
+                                          source=f"as rotor_speed_sample_s: {_CYCLE}")
     wave_preview: str = param(
         "perfect", unit="", choices=("perfect", "radar", "none"),
         allowed="'perfect' (the paper's), 'radar' or 'none'",

@@ -255,10 +255,20 @@ def _jacobian_function(model: FowtModel, outputs: tuple[str, ...]) -> ca.Functio
         xdot, y = model.f(x, u, d, p)
         idx = [model.output_index(n) for n in outputs]
         ysel = ca.vertcat(*[y[i] for i in idx])
-        model.cache[key] = ca.Function(
-            "linearize", [x, u, d, p],
-            [ca.jacobian(xdot, x), ca.jacobian(xdot, u), ca.jacobian(xdot, d),
-             ca.jacobian(ysel, x), ca.jacobian(ysel, u), ysel])
+        if model.n_tower == 0:
+            model.cache[key] = ca.Function(
+                "linearize", [x, u, d, p],
+                [ca.jacobian(xdot, x), ca.jacobian(xdot, u), ca.jacobian(xdot, d),
+                 ca.jacobian(ysel, x), ca.jacobian(ysel, u), ysel])
+        else:
+            # the outputs' rows with the states' (one forward sweep): the accelerometer reads the
+            # mooring force, and the catenary's reverse-mode derivative alone gives NaNs there
+            nx = model.nx
+            Jx = ca.jacobian(ca.vertcat(xdot, ysel), x)
+            Ju = ca.jacobian(ca.vertcat(xdot, ysel), u)
+            model.cache[key] = ca.Function(
+                "linearize", [x, u, d, p],
+                [Jx[:nx, :], Ju[:nx, :], ca.jacobian(xdot, d), Jx[nx:, :], Ju[nx:, :], ysel])
     return model.cache[key]
 
 

@@ -22,7 +22,8 @@ __all__ = ["DEFAULT_TUNING", "MEASURED_OUTPUTS", "ObserverTuning", "check_schedu
            "scheduled_noise"]
 
 #: the outputs whose measurement noise :class:`ObserverTuning` holds (the field ``<name>_std``)
-MEASURED_OUTPUTS = ("rotor_speed", "surge", "sway", "heave", "roll", "pitch", "yaw")
+MEASURED_OUTPUTS = ("rotor_speed", "surge", "sway", "heave", "roll", "pitch", "yaw",
+                    "nacelle_acceleration_fa", "nacelle_acceleration_ss")
 
 
 #: the declared instruments (``[sensors]``): the paper observer's measurement noise is theirs
@@ -43,6 +44,9 @@ class ObserverTuning:
     heave_std: float = _SENSORS.gnss_vertical_std_m             # m
     roll_std: float = math.radians(_SENSORS.imu_roll_pitch_std_deg)     # rad
     yaw_std: float = math.radians(_SENSORS.gnss_yaw_std_deg)            # rad
+    # the nacelle accelerometer (a flexible tower's outputs, fowtfd.models.tower)
+    nacelle_acceleration_fa_std: float = _SENSORS.accelerometer_std_m_s2   # m/s^2
+    nacelle_acceleration_ss_std: float = _SENSORS.accelerometer_std_m_s2   # m/s^2
     rotor_accel_std: float = 2e-3          # rad/s^2
     platform_accel_std: tuple = (2e-3, 2e-3, 2e-3, 2e-5, 2e-5, 2e-5)   # m/s^2, rad/s^2
     state_floor: float = 1e-10

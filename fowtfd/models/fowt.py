@@ -66,7 +66,7 @@ from .platform import MassBudget, additional_loads, buoyancy_load, gravity_load,
 from .rotor.aero import aero_loads, hub_relative_wind
 from .rotor.controller import controller_ode, optional_states
 from .rotor.operating import rotor_model
-from .tower import flexible_turbine
+from .tower import flexible_turbine, spd_solve
 
 __all__ = ["DOFS", "STRUCTURAL_STATES", "CONTROLLER_STATES", "OPEN_LOOP_INPUTS", "FowtModel",
            "fowt_model", "rigid_body_function", "rigid_body_lagrange", "ROTOR", "RATES", "POSE",
@@ -404,7 +404,7 @@ def _flexible(config, ft, rm, x, d, f_moor, tension, pitch, wind, q_gen, aerodyn
         F += extra
     Q = (b + ca.mtimes(Gt, F) + ca.mtimes(J_hub.T, thrust * e_shaft)
          + ca.mtimes(J_omega.T, m_nacelle))
-    ddq = ca.solve(M, Q)
+    ddq = spd_solve(M, Q)
     a_fa, a_ss = ft.accelerometer(q, dq, ddq)
     domega = (q_aero - tau * q_gen) / dtr.total_inertia_kg_m2
     xdot = ca.vertcat(domega, ddq[0:6], rate, ddq[6:], dqt)

@@ -13,6 +13,9 @@ configuration's ``[sensors]`` section (:class:`fowtfd.config.SensorsConfig`).
 * ``surge, sway, heave`` [m]: GNSS (RTK) positions of the platform reference point;
   ``roll, pitch, yaw`` [rad]: the IMU / motion reference unit (roll, pitch) and a GNSS compass
   (yaw);
+* ``nacelle_acceleration_fa``, ``_ss`` [m/s^2]: the nacelle accelerometer (the tower top's
+  acceleration in the tower-top axes, gravity excluded, as OpenFAST's ``YawBrTAxp``/``YawBrTAyp``;
+  :mod:`.tower`), read when the plant has a flexible tower (``[tower]``);
 * ``fairlead_tension_i`` [N]: load cells at the fairleads, if ``tension_cells``;
 * ``anemometer`` [m/s]: the nacelle anemometer, a *point* at hub height just behind the rotor.
   It sees the hub-point wind of the turbulence field (its own turbulence, more than the rotor
@@ -99,7 +102,9 @@ def instruments(s: SensorsConfig) -> dict:
             "heave": (s.gnss_sample_s, s.gnss_vertical_std_m),
             "roll": (s.imu_sample_s, deg(s.imu_roll_pitch_std_deg)),
             "pitch": (s.imu_sample_s, deg(s.imu_roll_pitch_std_deg)),
-            "yaw": (s.gnss_sample_s, deg(s.gnss_yaw_std_deg))}
+            "yaw": (s.gnss_sample_s, deg(s.gnss_yaw_std_deg)),
+            "nacelle_acceleration_fa": (s.accelerometer_sample_s, s.accelerometer_std_m_s2),
+            "nacelle_acceleration_ss": (s.accelerometer_sample_s, s.accelerometer_std_m_s2)}
 
 
 def read_by_instrument(name: str, x: np.ndarray, dt: float, s: SensorsConfig,
@@ -153,7 +158,8 @@ def measure(run, sensors: SensorsConfig | None = None, *, seed: int = 0, run_id:
     rngs = [np.random.default_rng([seed, run_id, j]) for j in range(len(CHANNELS) + 16)]
     ch = {}
     for j, (name, (ts, std)) in enumerate(instruments(s).items()):
-        ch[name] = _sampled(np.asarray(o[name], float), dt, ts, std, rngs[j])
+        if name in o:                   # the accelerometer: only a flexible tower's plant has it
+            ch[name] = _sampled(np.asarray(o[name], float), dt, ts, std, rngs[j])
     # the nacelle anemometer: hub-point wind relative to the nacelle, induction, lag, noise
     hub = run.wind_hub if run.wind_hub is not None else run.wind
     v_nacelle = run.wind - o["wind_relative"]

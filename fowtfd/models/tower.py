@@ -56,7 +56,7 @@ from .kinematics import rotation_matrix
 from .platform import MassBudget, MassItem, tower_mass_per_length
 
 __all__ = ["TowerModes", "tower_modes", "FlexibleTurbine", "flexible_turbine", "RNA_ITEMS",
-           "shape_polynomial", "read_stiffness"]
+           "shape_polynomial", "read_stiffness", "spd_solve"]
 
 #: the budget's items carried by the tower top (one rigid body); "tower" is the flexible tower
 RNA_ITEMS = ("rotor (blades + hub)", "nacelle", "yaw bearing")
@@ -159,6 +159,28 @@ def tower_modes(config: Config) -> TowerModes | None:
                       base_m=base, length_m=L, h_m=h, mass_kg=mass, phi=phi, phi_top=phi_top,
                       slope_top=slope_top, axial=axial, axial_top=axial_top, stiffness=K,
                       damping=C, modal_mass_kg=modal_mass, frequency_hz=freq)
+
+
+def spd_solve(M, b):
+    """``M^-1 b`` for a symmetric positive definite SX ``M`` by ``L D L^T`` (no pivoting, no
+    square roots): CasADi's symbolic QR takes square roots of column norms, whose derivative
+    is infinite where a column is numerically zero at the operating point (a NaN in the exact
+    Jacobian); the mass matrix needs no pivoting."""
+    n = M.shape[0]
+    L = [[None] * n for _ in range(n)]
+    D = [None] * n
+    for j in range(n):
+        D[j] = M[j, j] - sum((L[j][k] ** 2 * D[k] for k in range(j)), ca.SX(0.0))
+        for i in range(j + 1, n):
+            L[i][j] = (M[i, j] - sum((L[i][k] * L[j][k] * D[k] for k in range(j)),
+                                     ca.SX(0.0))) / D[j]
+    y = []
+    for i in range(n):
+        y.append(b[i] - sum((L[i][k] * y[k] for k in range(i)), ca.SX(0.0)))
+    x = [None] * n
+    for i in reversed(range(n)):
+        x[i] = y[i] / D[i] - sum((L[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0.0))
+    return ca.vertcat(*x)
 
 
 def _rot_x(a):

@@ -17,7 +17,8 @@ KINDS = ("cusum", "paper")
 PREVIEWS = ("perfect", "radar")
 #: the outputs an observer may measure: those with a measurement noise in the observer's tuning
 #: (:data:`fowtfd.linearize.noise.MEASURED_OUTPUTS`; a test holds them equal)
-OUTPUTS = ("rotor_speed", "surge", "sway", "heave", "roll", "pitch", "yaw")
+OUTPUTS = ("rotor_speed", "surge", "sway", "heave", "roll", "pitch", "yaw",
+           "nacelle_acceleration_fa", "nacelle_acceleration_ss")
 #: the paper's (:data:`fowtfd.linearize.names.PAPER_OUTPUTS`)
 PAPER_OUTPUTS = ("rotor_speed", "surge", "pitch")
 

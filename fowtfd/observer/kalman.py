@@ -87,6 +87,7 @@ class Observer:
     spectral_radius: float
     detector: DetectorParams = None
     meta: dict = field(default_factory=dict)
+    D: np.ndarray | None = None         # feedthrough (an accelerometer's); None: D = 0 (paper)
 
     @property
     def n(self) -> int:
@@ -105,13 +106,14 @@ class Observer:
         du = U - self.u_op
         dy = Y - self.y_op
         x = np.zeros(self.n) if x0 is None else np.array(x0, float)
-        M = np.hstack([self.A - self.L @ self.C, self.B, self.L])      # one fused product
+        Bz = self.B if self.D is None else self.B - self.L @ self.D     # z = dy - C x - D du
+        M = np.hstack([self.A - self.L @ self.C, Bz, self.L])          # one fused product
         out = {k: np.empty((N, len(self.output_names))) for k in ("y_hat", "z")}
         X = np.empty((N, self.n))
         status = np.zeros(N, int)
         for k in range(N):
             X[k] = x
-            yh = self.C @ x
+            yh = self.C @ x if self.D is None else self.C @ x + self.D @ du[k]
             out["y_hat"][k] = yh + self.y_op
             if np.all(np.isfinite(dy[k])):
                 out["z"][k] = dy[k] - yh
@@ -140,6 +142,8 @@ class Observer:
         x, u, y, v = S.sym("x_hat", n), S.sym("u", m), S.sym("y", p), S.sym("valid")
         du = u - ca.DM(self.u_op)
         yh = ca.mtimes(ca.DM(self.C), x)
+        if self.D is not None:
+            yh = yh + ca.mtimes(ca.DM(self.D), du)
         z = y - ca.DM(self.y_op) - yh
         x_next = ca.mtimes(ca.DM(self.A), x) + ca.mtimes(ca.DM(self.B), du) \
             + ca.mtimes(ca.DM(self.L), v * z)
@@ -184,4 +188,5 @@ def design_observer(lin, dt: float = 0.1, tuning: ObserverTuning = DEFAULT_TUNIN
     return Observer(A=Ad, B=Bd, C=C, L=L, dt=dt, x_op=lin.x_op, u_op=lin.u_op, y_op=lin.y_op,
                     input_names=lin.input_names, output_names=lin.output_names,
                     wind_speed_m_s=lin.wind_speed_m_s, delay_s=lin.delay_s, tuning=tuning,
-                    spectral_radius=rho, meta={"states": n, "outputs": p})
+                    spectral_radius=rho, meta={"states": n, "outputs": p},
+                    D=lin.D if np.any(lin.D) else None)

@@ -137,9 +137,9 @@ class ScheduledObserver:
     turbulence_class: str
     meta: dict = field(default_factory=dict)
     # the nonlinear prediction (module docstring); None: the linear LPV observer
-    Acs: np.ndarray | None = None        # (G, 13, n) structural rows of the continuous A
-    Bcs: np.ndarray | None = None        # (G, 13, m) and of B
-    Gam: np.ndarray | None = None        # (G, n, 13) int_0^dt e^(A t) dt, structural columns
+    Acs: np.ndarray | None = None        # (G, ns, n) structural rows of the continuous A (ns 13,
+    Bcs: np.ndarray | None = None        # (G, ns, m) and of B             more with the tower)
+    Gam: np.ndarray | None = None        # (G, n, ns) int_0^dt e^(A t) dt, structural columns
     hydro: dict | None = None            # rad_C, exc_C, exc_D, slices of the hydro states
     model_source: tuple | None = None    # (config, db, A_inf correction): rebuilds f_nl
     nl_gate: float = math.inf            # d2 above which the nonlinear term is left out
@@ -243,7 +243,8 @@ class ScheduledObserver:
                     if jd:                      # the slow drift, a known platform load
                         fw[jd] += U[k, 3:3 + len(jd)]
                     d = np.concatenate([fw, h["rad_C"] @ x[rs]])
-                    f = f_nl(x[:13], np.array([U[k, 0], x[self.wind_state], U[k, 1]]), d)
+                    f = f_nl(x[:self.Gam.shape[2]],
+                             np.array([U[k, 0], x[self.wind_state], U[k, 1]]), d)
                     r = f - ((b * self.Acs[i] + a * self.Acs[i + 1]) @ dx
                              + (b * self.Bcs[i] + a * self.Bcs[i + 1]) @ du)
                     if np.all(np.isfinite(r)):
@@ -269,8 +270,10 @@ class ScheduledObserver:
 
 def _augment(lin, wm: WindModel, dt: float):
     """The wind-as-a-state model of ``lin``, discretized (ZOH): (Ad, Bd, C, keep, Aa, Ba, Gam)
-    with the continuous ``Aa``, ``Ba`` and ``Gam = int_0^dt e^(Aa t) dt [:, :13]``."""
+    with the continuous ``Aa``, ``Ba`` and ``Gam = int_0^dt e^(Aa t) dt [:, :ns]`` (``ns`` the
+    structural states: 13, more with the tower's)."""
     A, B, C = lin.A, lin.B, lin.C
+    ns = lin.blocks["structural"].stop
     n = A.shape[0]
     iw = list(lin.input_names).index("wind_speed")
     keep = [j for j in range(B.shape[1]) if j != iw]
@@ -280,15 +283,15 @@ def _augment(lin, wm: WindModel, dt: float):
     M = np.zeros((n + 1 + len(keep),) * 2)
     M[:n + 1, :n + 1], M[:n + 1, n + 1:] = Aa * dt, Ba * dt
     E = scipy.linalg.expm(M)
-    Mg = np.zeros((n + 1 + 13,) * 2)
-    Mg[:n + 1, :n + 1], Mg[:n + 1, n + 1:] = Aa * dt, np.eye(n + 1)[:, :13] * dt
+    Mg = np.zeros((n + 1 + ns,) * 2)
+    Mg[:n + 1, :n + 1], Mg[:n + 1, n + 1:] = Aa * dt, np.eye(n + 1)[:, :ns] * dt
     Gam = scipy.linalg.expm(Mg)[:n + 1, n + 1:]
     return (E[:n + 1, :n + 1], E[:n + 1, n + 1:], np.hstack([C, np.zeros((C.shape[0], 1))]),
             keep, Aa, Ba, Gam)
 
 
 def structural_casadi(config, db, a_inf_correction):
-    """``f(x_s (13), [pitch, wind, torque], d (12: wave load, radiation load)) -> x_s'``: the
+    """``f(x_s (13, more with the tower), [pitch, wind, torque], d (12: wave load, radiation load)) -> x_s'``: the
     healthy open-loop model of :mod:`fowtfd.models.fowt`, its implicit catenary included."""
     model = fowt_model(config, db=db, added_mass_inf_correction=a_inf_correction)
     xs, u, d = ca.MX.sym("x", model.nx), ca.MX.sym("u", 3), ca.MX.sym("d", 12)
@@ -404,7 +407,8 @@ def _grid_point(config, lin, v: float, *, turbulence_class: str, dt: float,
         preview_error_scale=preview_error_scale, wind_known=wind_known,
         wind_noise_scale=wind_noise_scale), Ad.shape[0], C.shape[0])
     return (dict(Ad=Ad, Bd=Bd, C=C, Q=Q, R=R, x_op=np.append(lin.x_op, v), u_op=lin.u_op[keep],
-                 y_op=lin.y_op, Acs=Aa[:13], Bcs=Ba[:13], Gam=Gam), wm, keep)
+                 y_op=lin.y_op, Acs=Aa[:Gam.shape[1]], Bcs=Ba[:Gam.shape[1]], Gam=Gam), wm,
+            keep)
 
 
 def _nonlinear_terms(config, db, ident, lin, basis, full_n: int, p: int) -> dict:
@@ -422,11 +426,12 @@ def _nonlinear_terms(config, db, ident, lin, basis, full_n: int, p: int) -> dict
     if lin.meta.get("slow_drift_dofs"):   # inputs 3.. (after the preview): their DOFs
         hydro["drift_dofs"] = tuple(lin.meta["slow_drift_dofs"])
     if basis is not None:          # the loads from the reduced hydrodynamic coordinates
-        Th, h0 = basis["T"][13:full_n - 1, 13:-1], 13
+        h0 = lin.blocks["structural"].stop
+        Th = basis["T"][h0:full_n - 1, h0:-1]
         hydro.update(rad_C=hydro["rad_C"] @ Th[rs.start - h0:rs.stop - h0],
                      exc_C=hydro["exc_C"] @ Th[ws.start - h0:ws.stop - h0],
-                     radiation=slice(13, 13 + Th.shape[1]),
-                     excitation=slice(13, 13 + Th.shape[1]))
+                     radiation=slice(h0, h0 + Th.shape[1]),
+                     excitation=slice(h0, h0 + Th.shape[1]))
     return {"nl_gate": float(chi2.isf(1e-12, p)), "hydro": hydro,
             "model_source": (config, db, np.asarray(
                 ident.radiation.added_mass_inf_correction, float))}

@@ -472,6 +472,10 @@ def generate(obs, out_dir: str | Path, *, float32: bool = False,
     ``[plant] mean_drift_file``), an observer with slow-drift inputs also gets their FIR,
     ``fowtfd_slow_drift.{h,c}`` (:mod:`.drift_c`), which its Makefile builds into the
     library; without it the caller supplies those inputs (the header says how)."""
+    if getattr(obs, "D", None) is not None:
+        raise FowtfdError(f"the generated observer has no feedthrough D: outputs "
+                          f"{list(obs.output_names)} include one that reads the inputs directly "
+                          "(the nacelle accelerometer); generate C for outputs without it")
     real = "float" if float32 else "double"
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
