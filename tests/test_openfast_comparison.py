@@ -25,12 +25,10 @@ ROOT = Path(__file__).resolve().parent
 DATA = ROOT / "data" / "openfast"
 DECK = ROOT / "data" / "iea15mw_v4" / "IEA-15-240-RWT-UMaineSemi" / "IEA-15-240-RWT-UMaineSemi.fst"
 
-#: targets fowtfd misses on h16_s1 (measured; docs/openfast_comparison.md): never loosened
-MISSED = {"std_rotor_speed": "measured -20.2 % (0.333 against 0.417 rpm): the 0.04-0.1 Hz "
-                             "pitch-control band has half OpenFAST's rotor-speed std (0.063 "
-                             "against 0.139 rpm), 3P and tower/blade modes above 0.3 Hz are "
-                             "absent in a rigid, REWS-driven rotor; a rigid OpenFAST turbine "
-                             "holds a third of the gap (0.388 rpm)"}
+#: targets fowtfd misses on h16_s1 (measured; docs/openfast_comparison.md): never loosened.
+#: The rotor-speed std (-20.2 % with the rigid tower) is met since the importer turns on the
+#: deck's tower modes (issue 27): 0.339 against 0.417 rpm, -18.6 % (bound 20 %)
+MISSED: dict[str, str] = {}
 
 
 @pytest.fixture(scope="module")
