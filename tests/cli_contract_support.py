@@ -108,6 +108,11 @@ class _Field:
 #: configuration fields added after the inventory was written (issue 30's explicit pitch-gain
 #: schedule); a configuration holding them at their empty default hashes as it did before
 CONFIG_FIELDS_ADDED = {"controller": ("pitch_schedule_deg", "pitch_kp_s", "pitch_ki")}
+#: fields and sections added since with a default that changes nothing: the nacelle accelerometer
+#: (read only from a flexible tower) and the rigid tower's [tower] (issue 27)
+CONFIG_DEFAULTS_ADDED = {"sensors": {"accelerometer_std_m_s2": 0.01,
+                                     "accelerometer_sample_s": 0.1}}
+CONFIG_SECTIONS_ADDED = ("tower",)
 
 
 def plain(v, cwd: str):
@@ -141,6 +146,13 @@ def plain(v, cwd: str):
             for name in names:
                 if d.get(sec, {}).get(name) in ((), []):
                     d[sec].pop(name)
+        for sec, fields in CONFIG_DEFAULTS_ADDED.items():
+            for name, value in fields.items():
+                if d.get(sec, {}).get(name) == value:
+                    d[sec].pop(name)
+        for sec in CONFIG_SECTIONS_ADDED:               # rigid (the default): as before
+            if sec in d and dataclasses.asdict(type(getattr(v, sec))()) == d[sec]:
+                d.pop(sec)
         text = json.dumps(plain(d, cwd), sort_keys=True)
         return {"Config": hashlib.sha256(text.encode()).hexdigest()[:16]}
     if dataclasses.is_dataclass(v) and not isinstance(v, type):
