@@ -158,7 +158,7 @@ def test_gravity_softening_against_rayleigh(deck):
     cz = rna.cog_m[2] - cfg.platform.tower_top_height_m
     N = above + rna.mass_kg
     k_geo = -g * (np.trapezoid(N * slope**2, h) + rna.mass_kg * cz * slope[-1] ** 2)
-    M, K = tower_block(flexible_turbine(cfg0, m.budget, np.zeros((6, 6))))
+    _, K = tower_block(flexible_turbine(cfg0, m.budget, np.zeros((6, 6))))
     ratio_rayleigh = math.sqrt(1 + k_geo / K[0, 0])
     print(f"gravity: {f_0:.5f} -> {f_g:.5f} Hz ({100 * (f_g / f_0 - 1):+.3f} %); Rayleigh "
           f"{100 * (ratio_rayleigh - 1):+.3f} %")
@@ -328,7 +328,7 @@ def test_accelerometer_is_the_tower_top_acceleration(deck):
     rng = np.random.default_rng(3)
     x = st.x + rng.normal(size=model.nx) * 0.01
     d0 = np.zeros(12)
-    xdot, y = (np.asarray(v).ravel() for v in model.f(x, st.u, d0, st.p))
+    y = np.asarray(model.f(x, st.u, d0, st.p)[1]).ravel()
     qs = ca.SX.sym("q", 6 + ft.n)
     fr = ft.frames(qs[0:6], qs[6:])
     pos = ca.Function("top", [qs], [fr["top"], fr["R_n"]])
