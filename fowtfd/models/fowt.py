@@ -8,7 +8,10 @@ States (the paper's order, eq. ssmodel): ``x = [Omega, xi' (6), xi (6)]`` plus, 
 controller's ``[Omega_f, Omega_f', x_i, x_q, U_f]`` (and its optional states: the floating
 feedback's filters, the set-point smoother's shift).
 ``xi = [surge, sway, heave, roll, pitch, yaw]``
-(OpenFAST frame; angles are Tait-Bryan, :mod:`.kinematics`).
+(OpenFAST frame; angles are Tait-Bryan, :mod:`.kinematics`).  With a flexible tower (``[tower]``,
+:mod:`.tower`, docs/tower.md) each mode's rate and position follow the 13 (``tower_fa1_rate``, ...,
+``tower_fa1``, ...), before the controller's, and the outputs end with the tower-top deflections
+and the nacelle accelerometer (:data:`TOWER_OUTPUTS`).
 
 Inputs ``u``: open loop ``[blade_pitch (rad), wind_speed (m/s), generator_torque (N m, high-speed
 shaft)]`` (the paper's ``theta, v, Q_G``); closed loop ``[wind_speed]``.  Hydrodynamic inputs
