@@ -29,14 +29,19 @@ def test_configuration_docs_are_up_to_date():
 
 
 #: fields added after the snapshot, each off by default (its default given): the explicit
-#: pitch-gain schedule of ``fowtfd tune`` (issue 30); ROSCO's pitch actuator and AeroDyn's tower
-#: drag (issue 26)
+#: pitch-gain schedule of ``fowtfd tune`` (issue 30); ROSCO's pitch actuator, AeroDyn's tower
+#: drag, the rotor's tilt moment in shear and the coned blades' mass (issue 26)
 ADDED_SINCE_V0 = {"controller": {"pitch_schedule_deg": (), "pitch_kp_s": (), "pitch_ki": (),
                                  "pitch_actuator": "none", "pitch_actuator_corner_rad_s": 1.5708,
                                  "pitch_actuator_damping": 0.707},
                   "rotor": {"shear_tilt_moment": False},
-                  "platform": {"rotor_cog_with_cone": False, "tower_drag_elevation_m": (), "tower_drag_diameter_m": (),
-                               "tower_drag_coefficient": ()}}
+                  "platform": {"rotor_cog_with_cone": False, "tower_drag_elevation_m": (),
+                               "tower_drag_diameter_m": (), "tower_drag_coefficient": ()}}
+#: sections added after the snapshot, rigid/off by default: the tower's bending modes (issue 27)
+SECTIONS_ADDED_SINCE_V0 = {"tower": ("fore_aft_modes", "side_side_modes")}
+#: fields added after the snapshot with a value, unused by the default: the nacelle accelerometer
+#: (read only from a flexible tower's plant, issue 27)
+ADDED_WITH_DEFAULTS = {"sensors": {"accelerometer_std_m_s2": 0.01, "accelerometer_sample_s": 0.1}}
 
 
 def test_loaded_default_is_unchanged_field_by_field():
@@ -47,6 +52,12 @@ def test_loaded_default_is_unchanged_field_by_field():
     for sec, names in ADDED_SINCE_V0.items():      # new fields: off by default, nothing else
         for name, off in names.items():
             assert d[sec].pop(name) == off
+    for sec, names in ADDED_WITH_DEFAULTS.items():   # new instruments, read only when present
+        for name, value in names.items():
+            assert d[sec].pop(name) == value
+    for sec, off in SECTIONS_ADDED_SINCE_V0.items():  # new sections: off by default
+        added = d.pop(sec)
+        assert all(added[name] == 0 for name in off), added
     assert json.dumps(d) == json.dumps(before)
 
     def lists(x):
