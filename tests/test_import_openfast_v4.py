@@ -132,7 +132,7 @@ def _expected(out: Path) -> dict:
                     int(np.flatnonzero(np.isclose(tab.pitch_rad, 0.0, atol=1e-15))[0])]
     rho = _deck(f"{R}.fst", "AirDens")
     assert _deck(f"{R}_AeroDyn15.dat", "TwrAero") == "True"
-    twr = _table(f"{R}_AeroDyn15.dat", ("TwrElev", "TwrDiam", "TwrCd"),
+    twr_ad = _table(f"{R}_AeroDyn15.dat", ("TwrElev", "TwrDiam", "TwrCd"),
                  int(_deck(f"{R}_AeroDyn15.dat", "NumTwrNds")))[1]
     return {
         "environment.water_density_kg_m3": _deck(f"{R}.fst", "WtrDens"),
@@ -245,9 +245,9 @@ def _expected(out: Path) -> dict:
         "controller.pitch_actuator_corner_rad_s": dc("PA_CornerFreq"),
         "controller.pitch_actuator_damping": dc("PA_Damping"),
         # AeroDyn15 TwrAero = True: its tower table (11 nodes)
-        "platform.tower_drag_elevation_m": [float(r[0]) for r in twr],
-        "platform.tower_drag_diameter_m": [float(r[1]) for r in twr],
-        "platform.tower_drag_coefficient": [float(r[2]) for r in twr],
+        "platform.tower_drag_elevation_m": [float(r[0]) for r in twr_ad],
+        "platform.tower_drag_diameter_m": [float(r[1]) for r in twr_ad],
+        "platform.tower_drag_coefficient": [float(r[2]) for r in twr_ad],
         "controller.optimal_torque_gain_Nm_s2": 0.5 * rho * math.pi * tab.rotor_radius_m**5
         * cp_opt / tsr_opt**3,
         "sensors.generator_torque_std_Nm": 0.005 * dc("VS_RtTq"),

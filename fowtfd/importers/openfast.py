@@ -61,6 +61,7 @@ from ..models.rotor.shear import shear_moment_table
 from ..models.rotor.blade import Blade
 from ..models.rotor.tables import DEFAULT_PITCH_RAD, DEFAULT_TSR, aero_interpolants
 from .deck import DeckFile, read_fast, resolve
+from .tower import flag, tower_drag, tower_modes
 from .hydrodyn import hydrodyn
 from .map_file import read_map
 from .moordyn_file import read_moordyn
@@ -326,7 +327,7 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
     tower_ht, twr2shft = ed.number("TowerHt"), ed.number("Twr2Shft")
     hub_h = tower_ht + twr2shft + overhang * math.sin(math.radians(tilt_ed))
     for key in ("FlapDOF1", "FlapDOF2", "EdgeDOF", "DrTrDOF"):
-        if _flag(ed, key):
+        if flag(ed, key):
             warnings.append(f"{ed.where(key)} = True: fowtfd's blades and drivetrain are rigid "
                             "(only the tower's bending modes are modelled, [tower]); the DOF is "
                             "not modelled")
@@ -369,7 +370,7 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
     zt = tower_bs + tprop[:, 0] * (tower_ht - tower_bs)
     mt = tprop[:, 1] * edt.number("AdjTwMa", 1.0)
 
-    tower_stiffness = _tower_modes(ed, edt, tprop, zt, t, warnings)
+    tower_stiffness = tower_modes(ed, edt, tprop, zt, t, warnings)
 
     gb = ed.number("GBRatio", lo=1e-6)
     if abs(ed.number("GBoxEff", 100.0) - 100.0) > 1e-9:
@@ -392,7 +393,7 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
         raise InputError(ad.where("NumAFfiles"), n_af, f"the number of AFNames ({len(names)})")
     polars = [_polar(resolve(ad, "AFNames", nm), warnings) for nm in names]
     files["AeroDyn15 polars"] = f"{n_af} files, {Path(resolve(ad, 'AFNames', names[0])).parent}"
-    _tower_drag(ad, t)
+    tower_drag(ad, t)
     adb = read_fast(ad.file("ADBlFile(1)"), "AeroDyn15 blade")
     files["AeroDyn15 blade"] = str(adb.path)
     sweep = np.asarray(adb["BldAeroNodes"], float)
@@ -410,66 +411,6 @@ def _rotor(main: DeckFile, fst: Path, rho_air: float, t: _Toml, files: dict,
                   tower_mass=(zt, mt, edt.path.name), tower_stiffness=tower_stiffness,
                   blade=blade, air_density_kg_m3=rho_ad,
                   aero_source=f"BEM over {adb.path.name} and {n_af} polars of {ad.path.name}")
-
-
-def _tower_drag(ad: DeckFile, t: _Toml) -> None:
-    """AeroDyn's tower drag (``TwrAero = True``): its tower table's heights, diameters and drag
-    coefficients (``TowProp``: TwrElev, TwrDiam, TwrCd)."""
-    if str(ad.get("TwrAero", False)).strip().lower() not in ("true", "t", "1"):
-        return
-    tab = np.asarray(ad["TowProp"], float)
-    if tab.ndim != 2 or tab.shape[0] < 2 or tab.shape[1] < 3:
-        raise InputError(ad.where("NumTwrNds"), tab.shape, ">= 2 tower nodes of TwrElev, "
-                         "TwrDiam, TwrCd with TwrAero = True")
-    src = f"{ad.path.name} TowProp (TwrAero = True)"
-    for col, key, name in ((0, "TwrElev", "tower_drag_elevation_m"),
-                           (1, "TwrDiam", "tower_drag_diameter_m"),
-                           (2, "TwrCd", "tower_drag_coefficient")):
-        t.set("platform", name, [float(v) for v in tab[:, col]], f"{src}: {key}")
-
-
-def _flag(f: DeckFile, key: str) -> bool:
-    return str(f.get(key, "False")).lower() in ("true", "t")
-
-
-def _tower_modes(ed: DeckFile, edt: DeckFile, tprop: np.ndarray, zt: np.ndarray, t: _Toml,
-                 warnings: list) -> tuple:
-    """ElastoDyn's tower DOFs into ``[tower]`` (the modes the deck turns on, their shapes,
-    damping, tuners, the element count) and the stiffness CSV's columns; ``()`` for a rigid
-    tower (no tower DOF on)."""
-    edn, etn = ed.path.name, edt.path.name
-    counts = {}
-    for d, key in (("fore_aft", "TwFADOF"), ("side_side", "TwSSDOF")):
-        one, two = _flag(ed, f"{key}1"), _flag(ed, f"{key}2")
-        if two and not one:
-            warnings.append(f"{ed.where(key + '2')} = True without {key}1: the second mode alone "
-                            "is not modelled (the tower is rigid in that direction)")
-        counts[d] = (2 if two else 1) if one else 0
-    if not any(counts.values()):
-        return ()
-    if tprop.shape[1] < 4:
-        raise InputError(edt.where("NTwInpSt"), tprop.shape[1], "the TowProp columns HtFract, "
-                         "TMassDen, TwFAStif, TwSSStif")
-    src = {"fore_aft": "TwFADOF1, TwFADOF2", "side_side": "TwSSDOF1, TwSSDOF2"}
-    for d, n in counts.items():
-        t.set("tower", f"{d}_modes", n, f"{edn} {src[d]}")
-    t.set("tower", "stiffness_file", "tower_stiffness.csv", f"{etn} TowProp: TwFAStif x AdjFASt, "
-          "TwSSStif x AdjSSSt at TowerBsHt + HtFract (TowerHt - TowerBsHt)")
-    for d, key in (("fore_aft", "TwFAM"), ("side_side", "TwSSM")):
-        for k in (1, 2):
-            if counts[d] >= k:
-                keys = [f"{key}{k}Sh({j})" for j in range(2, 7)]
-                t.set("tower", f"{d}_mode_{k}", [edt.number(kk) for kk in keys],
-                      f"{etn} {keys[0]} .. {keys[-1]}")
-    for d, dmp, tun in (("fore_aft", "TwrFADmp", "FAStTunr"), ("side_side", "TwrSSDmp",
-                                                               "SSStTunr")):
-        t.set("tower", f"{d}_damping_percent", [edt.number(f"{dmp}({k})", 1.0) for k in (1, 2)],
-              f"{etn} {dmp}(1), {dmp}(2)")
-        t.set("tower", f"{d}_stiffness_tuners", [edt.number(f"{tun}({k})", 1.0) for k in (1, 2)],
-              f"{etn} {tun}(1), {tun}(2)")
-    t.set("tower", "elements", int(ed.number("TwrNodes", 20)), f"{edn} TwrNodes")
-    return (zt, tprop[:, 2] * edt.number("AdjFASt", 1.0), tprop[:, 3] * edt.number("AdjSSSt", 1.0),
-            etn)
 
 
 def _aero_models(ad: DeckFile, warnings: list) -> None:

@@ -1,0 +1,71 @@
+"""The importer's tower parts: AeroDyn's tower drag table and ElastoDyn's tower modes, into the
+configuration being built (``t``: the importer's TOML builder, :func:`fowtfd.importers.openfast`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+from .deck import DeckFile
+
+__all__ = ["flag", "tower_drag", "tower_modes"]
+
+
+def tower_drag(ad: DeckFile, t) -> None:
+    """AeroDyn's tower drag (``TwrAero = True``): its tower table's heights, diameters and drag
+    coefficients (``TowProp``: TwrElev, TwrDiam, TwrCd)."""
+    if str(ad.get("TwrAero", False)).strip().lower() not in ("true", "t", "1"):
+        return
+    tab = np.asarray(ad["TowProp"], float)
+    if tab.ndim != 2 or tab.shape[0] < 2 or tab.shape[1] < 3:
+        raise InputError(ad.where("NumTwrNds"), tab.shape, ">= 2 tower nodes of TwrElev, "
+                         "TwrDiam, TwrCd with TwrAero = True")
+    src = f"{ad.path.name} TowProp (TwrAero = True)"
+    for col, key, name in ((0, "TwrElev", "tower_drag_elevation_m"),
+                           (1, "TwrDiam", "tower_drag_diameter_m"),
+                           (2, "TwrCd", "tower_drag_coefficient")):
+        t.set("platform", name, [float(v) for v in tab[:, col]], f"{src}: {key}")
+
+
+def flag(f: DeckFile, key: str) -> bool:
+    return str(f.get(key, "False")).lower() in ("true", "t")
+
+
+def tower_modes(ed: DeckFile, edt: DeckFile, tprop: np.ndarray, zt: np.ndarray, t,
+                 warnings: list) -> tuple:
+    """ElastoDyn's tower DOFs into ``[tower]`` (the modes the deck turns on, their shapes,
+    damping, tuners, the element count) and the stiffness CSV's columns; ``()`` for a rigid
+    tower (no tower DOF on)."""
+    edn, etn = ed.path.name, edt.path.name
+    counts = {}
+    for d, key in (("fore_aft", "TwFADOF"), ("side_side", "TwSSDOF")):
+        one, two = flag(ed, f"{key}1"), flag(ed, f"{key}2")
+        if two and not one:
+            warnings.append(f"{ed.where(key + '2')} = True without {key}1: the second mode alone "
+                            "is not modelled (the tower is rigid in that direction)")
+        counts[d] = (2 if two else 1) if one else 0
+    if not any(counts.values()):
+        return ()
+    if tprop.shape[1] < 4:
+        raise InputError(edt.where("NTwInpSt"), tprop.shape[1], "the TowProp columns HtFract, "
+                         "TMassDen, TwFAStif, TwSSStif")
+    src = {"fore_aft": "TwFADOF1, TwFADOF2", "side_side": "TwSSDOF1, TwSSDOF2"}
+    for d, n in counts.items():
+        t.set("tower", f"{d}_modes", n, f"{edn} {src[d]}")
+    t.set("tower", "stiffness_file", "tower_stiffness.csv", f"{etn} TowProp: TwFAStif x AdjFASt, "
+          "TwSSStif x AdjSSSt at TowerBsHt + HtFract (TowerHt - TowerBsHt)")
+    for d, key in (("fore_aft", "TwFAM"), ("side_side", "TwSSM")):
+        for k in (1, 2):
+            if counts[d] >= k:
+                keys = [f"{key}{k}Sh({j})" for j in range(2, 7)]
+                t.set("tower", f"{d}_mode_{k}", [edt.number(kk) for kk in keys],
+                      f"{etn} {keys[0]} .. {keys[-1]}")
+    for d, dmp, tun in (("fore_aft", "TwrFADmp", "FAStTunr"), ("side_side", "TwrSSDmp",
+                                                               "SSStTunr")):
+        t.set("tower", f"{d}_damping_percent", [edt.number(f"{dmp}({k})", 1.0) for k in (1, 2)],
+              f"{etn} {dmp}(1), {dmp}(2)")
+        t.set("tower", f"{d}_stiffness_tuners", [edt.number(f"{tun}({k})", 1.0) for k in (1, 2)],
+              f"{etn} {tun}(1), {tun}(2)")
+    t.set("tower", "elements", int(ed.number("TwrNodes", 20)), f"{edn} TwrNodes")
+    return (zt, tprop[:, 2] * edt.number("AdjFASt", 1.0), tprop[:, 3] * edt.number("AdjSSSt", 1.0),
+            etn)
