@@ -107,11 +107,20 @@ class _Field:
 
 #: configuration fields added after the inventory was written (issue 30's explicit pitch-gain
 #: schedule); a configuration holding them at their empty default hashes as it did before
-CONFIG_FIELDS_ADDED = {"controller": ("pitch_schedule_deg", "pitch_kp_s", "pitch_ki")}
+CONFIG_FIELDS_ADDED = {"controller": ("pitch_schedule_deg", "pitch_kp_s", "pitch_ki"),
+                       "platform": ("tower_drag_elevation_m", "tower_drag_diameter_m",
+                                    "tower_drag_coefficient")}
 #: fields and sections added since with a default that changes nothing: the nacelle accelerometer
 #: (read only from a flexible tower) and the rigid tower's [tower] (issue 27)
 CONFIG_DEFAULTS_ADDED = {"sensors": {"accelerometer_std_m_s2": 0.01,
-                                     "accelerometer_sample_s": 0.1}}
+                                     "accelerometer_sample_s": 0.1},
+                         # issue 26's parts of an imported deck, off by default: ROSCO's pitch
+                         # actuator, the shear's tilt moment, the coned blades' mass, tower drag
+                         "controller": {"pitch_actuator": "none",
+                                        "pitch_actuator_corner_rad_s": 1.5708,
+                                        "pitch_actuator_damping": 0.707},
+                         "rotor": {"shear_tilt_moment": False},
+                         "platform": {"rotor_cog_with_cone": False}}
 CONFIG_SECTIONS_ADDED = ("tower",)
 
 
