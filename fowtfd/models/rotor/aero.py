@@ -35,14 +35,17 @@ class RotorAero:
     cq: ca.Function
     radius_m: float
     air_density_kg_m3: float
+    cmy: ca.Function | None = None    # the tilt moment in shear per unit exponent (.shear)
 
 
 @lru_cache(maxsize=8)
 def _cached(path: str | None, rho: float) -> RotorAero:
     tables = load_tables(path)
     fns = aero_interpolants(tables)
+    cmy = None if tables.cmy_shear is None else shear_moment_interpolant(
+        tables.shear_tsr, tables.shear_pitch_rad, tables.cmy_shear)
     return RotorAero(tables=tables, cp=fns["cp"], ct=fns["ct"], cq=fns["cq"],
-                     radius_m=tables.rotor_radius_m, air_density_kg_m3=rho)
+                     radius_m=tables.rotor_radius_m, air_density_kg_m3=rho, cmy=cmy)
 
 
 def rotor_aero(config: Config) -> RotorAero:
@@ -66,23 +69,14 @@ def shear_tilt_moment(aero: RotorAero, wind_rel, rotor_speed, pitch, shear_expon
     """The rotor's tilt moment [N m] in the power-law shear (:mod:`.shear`), positive pitching
     the rotor's top downwind: ``rho/2 pi R^3 U^2 C_my(tsr, pitch) alpha``."""
     t = aero.tables
-    if t.cmy_shear is None:
+    if aero.cmy is None:
         raise ConfigError("rotor.shear_tilt_moment = true needs a rotor table with the shear "
                           f"moment (cmy_shear): {t.source or 'the shipped table'} has none "
                           "(fowtfd import openfast computes it)")
     R, rho = aero.radius_m, aero.air_density_kg_m3
-    fn = _shear_fn(id(t), t)
     tsr = rotor_speed * R / wind_rel
-    return 0.5 * rho * np.pi * R**3 * wind_rel**2 * fn(ca.vertcat(tsr, pitch)) * shear_exponent
-
-
-_SHEAR_FNS: dict = {}
-
-
-def _shear_fn(key, t):
-    if key not in _SHEAR_FNS:
-        _SHEAR_FNS[key] = shear_moment_interpolant(t.shear_tsr, t.shear_pitch_rad, t.cmy_shear)
-    return _SHEAR_FNS[key]
+    return (0.5 * rho * np.pi * R**3 * wind_rel**2 * aero.cmy(ca.vertcat(tsr, pitch))
+            * shear_exponent)
 
 
 def hub_relative_wind(config: Config, wind, pose, pose_rate):
