@@ -232,6 +232,10 @@ def _cases() -> list[Case]:
     # 60 s warm-up): one 1800 s run per wind, a third seed
     c += [Case(f"h{u}_s7", "healthy", float(u), u * 100 + 7, u * 100 + 7, 1800.0, split="cal")
           for u in (12, 16, 20, 24)]
+    # fresh held-out hours (split "fresh"): run after the variance ratio was chosen on the "test"
+    # hours, so that choice is tested on hours nobody had looked at; two 1800 s seeds per wind
+    c += [Case(f"h{u}_s{k}", "healthy", float(u), u * 100 + k, u * 100 + k, 1800.0, split="fresh")
+          for k in (8, 9) for u in (12, 16, 20, 24)]
     return c
 
 
