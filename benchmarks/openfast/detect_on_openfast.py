@@ -116,6 +116,11 @@ def main(argv=None) -> int:
     ap.add_argument("--outputs", default=None,
                     help="the observer's measured outputs, comma-separated (fowtfd detect "
                          "--outputs; default its default, the paper's rotor speed, surge, pitch)")
+    ap.add_argument("--test-split", default="test",
+                    help="the healthy runs' split(s) read as held-out, comma-separated (default "
+                         "%(default)s; 'fresh': the hours run after R = 2 was chosen)")
+    ap.add_argument("--failures", default=None,
+                    help="only these failure cases, comma-separated (default: every failure run)")
     a = ap.parse_args(argv)
     work = Path(a.work).resolve()
     work.mkdir(parents=True, exist_ok=True)
@@ -126,8 +131,14 @@ def main(argv=None) -> int:
                                         "--force", "--identify", "-q")
         cfg = work / "iea15" / "fowtfd.toml"
     data = [Path(d) for d in (a.data or [DATA])]
-    cal, test = cases("healthy", "cal", data), cases("healthy", "test", data)
+    cal = cases("healthy", "cal", data)
+    test = [p for sp in a.test_split.split(",") for p in cases("healthy", sp.strip(), data)]
     fail = cases("failure", None, data)
+    if a.failures:
+        keep = {n.strip() for n in a.failures.split(",")}
+        fail = [p for p in fail if p.stem in keep]
+        if missing := keep - {p.stem for p in fail}:
+            raise SystemExit(f"--failures: no failure run {sorted(missing)} in the data")
     if not cal:
         raise SystemExit(f"no healthy calibration case in {', '.join(map(str, data))}")
     det = work / f"detector_{a.kind}.json"
