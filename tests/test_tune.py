@@ -219,6 +219,37 @@ def test_floating_gain_reaches_the_damping_target(iea, iea_models):
         assert platform_pitch_mode(A0 + 0.9 * g * dA)[0] < 0.2
 
 
+def test_floating_gain_keeps_the_disk_margin(iea, iea_models):
+    """With a disk-margin constraint the gain chosen keeps the pitch loop's margin wherever a
+    stable gain does: the margin of the affine loop (``_Disk``) is the direct loop's at a gain
+    between the two it is built from, and the constraint binds (without it a gain of smaller
+    margin is chosen at some wind; with it every margin is at or above the target)."""
+    from fowtfd.control.floating import _Disk
+
+    d0 = design_of(iea)
+    models = [m for m in iea_models if m.wind_m_s < 19.0][::3]
+    ps = pitch_schedule(iea_models, natural_frequency_rad_s=0.2, damping_ratio=1.0,
+                        gearbox_ratio=1.0, constant_power=False,
+                        rated_mech_power_W=d0.rated_mech_power_W)
+    d = design_with(d0, pitch=(ps.pitch_rad, ps.kp_s, ps.ki))
+    disk = _Disk(d, models[0])
+    direct = disk_margin(LoopResponse(loop_at_pitch(
+        design_with(d, floating=((models[0].wind_m_s,), (6.3,))), models[0])))
+    assert disk(6.3) == pytest.approx(direct, rel=1e-8)
+    free = floating_design(d, models, target=0.3, gain_max_s=40.0, points=41)
+    margins = [_Disk(d, m)(g) for m, g in zip(models, free.gain_s)]
+    dt = float(np.median(margins))             # a target the free design misses somewhere
+    assert min(margins) < dt
+    tied = floating_design(d, models, target=0.3, gain_max_s=40.0, points=41, disk_target=dt)
+    ok = [c in ("reached", "best_damping") for c in tied.choice]
+    assert any(ok)
+    assert np.all(tied.disk_margin[ok] >= dt - 1e-9)
+    assert np.all(tied.damping[ok] > 0.0)
+    for m, g, c in zip(models, tied.gain_s, tied.choice):   # the record is the loop's own
+        if c != "unstable":
+            assert _Disk(d, m)(g) == pytest.approx(tied.disk_margin[models.index(m)])
+
+
 def test_margins_and_nyquist(iea, iea_models):
     """At 16 m/s: the disk margin is python-control's (skew 0); the Nyquist count agrees with the
     eigenvalues; the loop's gain times 8 is unstable and the count says so."""

@@ -19,6 +19,17 @@ measure) below 0.5 Hz.  The gain chosen is the smallest on the grid ``0 .. float
 whose platform-pitch damping reaches the target, refined by bisection between grid points; where
 no gain reaches it, the gain of the largest damping.  Every other closed-loop mode is checked
 afterwards (:mod:`.checks`).
+
+With a disk-margin target (``fowtfd tune`` passes ``[tune] disk_margin_target``) only gains whose
+pitch loop keeps that balanced disk margin (:func:`.checks.disk_margin`, the loop broken at the
+pitch command with the floating feedback inside it) are candidates: the smallest reaching the
+damping target, else the one of largest damping among them; where no gain of positive damping
+keeps the margin, the stable gain of the largest margin (then the gain of the largest damping).
+The margin is not monotonic in the gain: on the imported VolturnUS-S with its tower modes it dips
+to 0.03-0.2 where the platform-pitch mode crosses zero damping near the pitch loop's crossover,
+and falls again at large gains (12 m/s: 0.13 at 0, 0.03 at 10 s, 0.40 at 30 s, 0.18 at 40 s;
+docs/tune.md), so the grid is searched whole.  Without the constraint the damping target alone
+chose 22 s at 14 m/s (disk margin 0.42) where 15 s gives damping 0.23 and margin 0.61.
 """
 
 from __future__ import annotations
@@ -26,9 +37,11 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+import control
 import numpy as np
 
 from ..models.rotor.controller import ControllerDesign
+from .checks import LoopResponse, disk_margin, loop_at_pitch
 from .plant import PITCH_RATE_STATE, PITCH_STATE, OperatingModel, closed_loop
 
 __all__ = [
@@ -54,6 +67,9 @@ class FloatingDesign:
     grid_s: np.ndarray                  # the searched gains ...
     grid_damping: np.ndarray            # ... and the damping at each (winds, gains)
     rosco_fl_kp: np.ndarray | None = None   # ROSCO's toolbox formula on fowtfd's rotor row
+    disk_margin: np.ndarray | None = None   # the pitch loop's with the chosen gain
+    disk_target: float | None = None        # the constraint (None: none)
+    choice: tuple[str, ...] = ()            # per wind: how the gain was chosen (``_pick``)
 
     @property
     def fl_kp(self) -> np.ndarray:
@@ -67,7 +83,9 @@ class FloatingDesign:
                 "platform_pitch_damping_without": self.damping_without.tolist(),
                 "target": self.target, "reached": self.reached.tolist(),
                 "rosco_toolbox_Fl_Kp_s": (None if self.rosco_fl_kp is None
-                                          else self.rosco_fl_kp.tolist())}
+                                          else self.rosco_fl_kp.tolist()),
+                "disk_margin": None if self.disk_margin is None else self.disk_margin.tolist(),
+                "disk_margin_target": self.disk_target, "choice": list(self.choice)}
 
 
 def rosco_float_gain(models: list[OperatingModel], tower_height_m: float) -> np.ndarray:
@@ -125,8 +143,54 @@ def _refine(A0, dA, lo: float, hi: float, target: float, steps: int = 12) -> flo
     return hi
 
 
+class _Disk:
+    """The balanced disk margin of the pitch loop at ``m``'s wind as a function of the floating
+    gain, each value computed once, when asked for.
+
+    The loop (:func:`.checks.loop_at_pitch`) is affine in the gain, as the closed loop is (module
+    docstring; with ROSCO's pitch actuator among the controller's states the gain reaches its
+    state matrix too): two loops a wind, ``L(k) = L(0) + k (L(1) - L(0))`` matrix by matrix,
+    then one eigen-decomposition a gain (:class:`.checks.LoopResponse`)."""
+
+    def __init__(self, d: ControllerDesign, m: OperatingModel):
+        loops = [loop_at_pitch(design_with(d, floating=((m.wind_m_s,), (g,))), m)
+                 for g in (0.0, 1.0)]
+        self._mats = [(np.asarray(a.A), np.asarray(a.B), np.asarray(a.C)) for a in loops]
+        self._cache: dict[float, float] = {}
+
+    def __call__(self, g: float) -> float:
+        g = float(g)
+        if g not in self._cache:
+            A, B, C = (x0 + g * (x1 - x0) for x0, x1 in zip(*self._mats))
+            self._cache[g] = disk_margin(LoopResponse(control.ss(A, B, C, 0.0)))
+        return self._cache[g]
+
+
+def _pick(z: np.ndarray, grid: np.ndarray, disk, target: float,
+          disk_target: float | None) -> tuple[int, str]:
+    """The grid index chosen and why (module docstring): ``reached`` (the smallest gain reaching
+    the damping target within the margin), ``best_damping`` (none reaches it: the largest damping
+    within the margin), ``best_margin`` (no gain of positive damping keeps the margin: the stable
+    gain of the largest margin), ``unstable`` (none is stable: the largest damping).  ``disk``
+    (a :class:`_Disk`) is asked only for the candidates in the order of preference."""
+    if disk_target is None:
+        reach = np.flatnonzero(z >= target)
+        return (int(reach[0]), "reached") if reach.size else (int(np.argmax(z)), "best_damping")
+    for i in np.flatnonzero(z >= target):
+        if disk(grid[i]) >= disk_target:
+            return int(i), "reached"
+    stable = np.flatnonzero(z > 0.0)
+    for i in stable[np.argsort(-z[stable], kind="stable")]:
+        if disk(grid[i]) >= disk_target:
+            return int(i), "best_damping"
+    if stable.size:
+        return int(stable[np.argmax([disk(grid[i]) for i in stable])]), "best_margin"
+    return int(np.argmax(z)), "unstable"
+
+
 def floating_design(d: ControllerDesign, models: list[OperatingModel], *, target: float,
-                    gain_max_s: float, points: int) -> FloatingDesign:
+                    gain_max_s: float, points: int,
+                    disk_target: float | None = None) -> FloatingDesign:
     """The floating gain at each pitch-regulated wind of ``models``, with ``d``'s pitch loop.
 
     Parameters
@@ -142,6 +206,9 @@ def floating_design(d: ControllerDesign, models: list[OperatingModel], *, target
         The largest gain searched (fowtfd's sign, ``-Fl_Kp``).
     points : int
         The search grid's points on ``0 .. gain_max_s`` (then bisection).
+    disk_target : float, optional
+        The pitch loop's balanced disk margin every candidate gain must keep (module docstring);
+        None: no constraint.
 
     Returns
     -------
@@ -153,20 +220,25 @@ def floating_design(d: ControllerDesign, models: list[OperatingModel], *, target
     """
     above = [m for m in models if m.region == 3]
     grid = np.linspace(0.0, gain_max_s, points)
-    gains, zs, fs, z0s, hit, table = [], [], [], [], [], []
+    gains, zs, fs, z0s, hit, table, dms, why = [], [], [], [], [], [], [], []
     for m in above:
         A0, dA = _affine(d, m)
         z = np.array([platform_pitch_mode(A0 + g * dA)[0] for g in grid])
+        disk = None if disk_target is None else _Disk(d, m)
         table.append(z)
-        ok = np.flatnonzero(z >= target)
-        if ok.size:
-            i = int(ok[0])
-            g = 0.0 if i == 0 else _refine(A0, dA, grid[i - 1], grid[i], target)
-        else:
-            g = float(grid[int(np.argmax(z))])
+        i, how = _pick(z, grid, disk, target, disk_target)
+        g = float(grid[i])
+        if how == "reached" and i > 0:
+            g = _refine(A0, dA, grid[i - 1], grid[i], target)
+            if disk is not None and disk(g) < disk_target:
+                g = float(grid[i])
         zg, fg = platform_pitch_mode(A0 + g * dA)
-        gains.append(g), zs.append(zg), fs.append(fg), z0s.append(z[0]), hit.append(ok.size > 0)
+        gains.append(g), zs.append(zg), fs.append(fg), z0s.append(z[0])
+        hit.append(how == "reached"), why.append(how)
+        dms.append(disk(g) if disk is not None else np.nan)
     return FloatingDesign(wind_m_s=np.array([m.wind_m_s for m in above]), gain_s=np.array(gains),
                           damping=np.array(zs), frequency_hz=np.array(fs),
                           damping_without=np.array(z0s), reached=np.array(hit), target=target,
-                          grid_s=grid, grid_damping=np.array(table))
+                          grid_s=grid, grid_damping=np.array(table),
+                          disk_margin=None if disk_target is None else np.array(dms),
+                          disk_target=disk_target, choice=tuple(why))

@@ -56,11 +56,14 @@ class TuneSettings:
     platform_damping_target: float = param(
         0.30, unit="-", lo=0.0, lo_open=True, hi=1.0,
         doc="damping ratio of the platform-pitch mode the floating feedback gain is chosen for "
-            "(the smallest gain that reaches it; the best gain where none does)",
-        source="derivation on the IEA 15 MW (docs/tune.md): 0.3 keeps the pitch loop's disk "
-               "margin >= 0.5 at every wind (0.2 leaves 0.45 at 12 m/s, 0.1 0.31) and the "
-               "platform-pitch std in turbulence at or below the deck's to 18 m/s; the deck's "
-               "Fl_Kp = -9.1984 s gives 0.16-0.35 at 14-19 m/s with fowtfd's own pitch gains")
+            "(the smallest gain that reaches it within disk_margin_target; the gain of the "
+            "largest damping within it where none does)",
+        source="derivation on the IEA 15 MW (docs/tune.md): on the rigid model 0.3 kept the "
+               "pitch loop's disk margin >= 0.5 at every wind (0.2 left 0.45 at 12 m/s, 0.1 "
+               "0.31) and the platform-pitch std in turbulence at or below the deck's to 18 m/s; "
+               "with the tower modes the margin is a constraint of the search (0.29 at 12 m/s "
+               "without it); the deck's Fl_Kp = -9.1984 s gives 0.16-0.35 at 14-19 m/s with "
+               "fowtfd's own pitch gains")
     floating_gain_max_s: float = param(
         40.0, unit="s", lo=0.0, lo_open=True, hi=200.0,
         doc="largest floating feedback gain searched (fowtfd's sign, = -Fl_Kp)",
@@ -89,7 +92,8 @@ class TuneSettings:
         0.05, unit="-", lo=0.0, hi=1.0, doc="damping ratio every closed-loop mode should reach",
         source="issue 30")
     disk_margin_target: float = param(
-        0.5, unit="-", lo=0.0, hi=2.0, doc="symmetric disk margin the pitch loop should reach",
+        0.5, unit="-", lo=0.0, hi=2.0, doc="symmetric disk margin the pitch loop should reach "
+        "(also the floating gain search's constraint; 0: none)",
         source="issue 30; Seiler, Packard & Gahinet (2020), IEEE Control Systems 40(3): "
                "alpha = 0.5 is gain margin [0.6, 1.67] and phase margin 28 deg at once")
 

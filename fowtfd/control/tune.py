@@ -188,7 +188,8 @@ def tune(config: Config, settings: TuneSettings | None = None, *, ident=None, db
     if s.floating and d0.floating_feedback:
         say("[tune] the floating feedback gain on the coupled loop")
         fd = floating_design(d, models, target=s.platform_damping_target,
-                             gain_max_s=s.floating_gain_max_s, points=s.floating_gain_points)
+                             gain_max_s=s.floating_gain_max_s, points=s.floating_gain_points,
+                             disk_target=s.disk_margin_target or None)
         fd = dataclasses.replace(fd, rosco_fl_kp=rosco_float_gain(
             models, config.platform.tower_top_height_m))
         d = design_with(d, floating=(fd.wind_m_s, fd.gain_s))
