@@ -146,6 +146,7 @@ class Case:
     raw: bool = False  # also write text output (OutFileFmt 3) and copy trimmed raw files
     init: tuple = ()  # decay: ((ElastoDyn key, value), ...)
     edits: tuple = ()  # attribution variant: ((module, key, value), ...), set after all else
+    discon_file: str = ""  # a DISCON.IN (repository-relative) replacing the deck's (before edits)
 
     @property
     def sea_state(self):
@@ -170,6 +171,9 @@ def sea_state(wind: float) -> tuple[float, float]:
 
 
 STEADY_WINDS = (4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 25)  # m/s: issue 26 item 4, cut-in 3 to cut-out 25
+
+
+TUNED_DISCON = "tests/data/openfast/tuned/IEA-15-240-RWT-UMaineSemi_DISCON.IN"
 
 
 def _cases() -> list[Case]:
@@ -232,6 +236,10 @@ def _cases() -> list[Case]:
     # 60 s warm-up): one 1800 s run per wind, a third seed
     c += [Case(f"h{u}_s7", "healthy", float(u), u * 100 + 7, u * 100 + 7, 1800.0, split="cal")
           for u in (12, 16, 20, 24)]
+    # issue 30 item 4: fowtfd tune's DISCON.IN (tests/data/openfast/tuned/README.md) in OpenFAST
+    # with ROSCO's library, on the fields and seas of h16_s1 and h20_s1 (split "tuned")
+    c += [Case(f"h{u}_s1_tuned", "healthy", float(u), u * 100 + 1, u * 100 + 1, 900.0,
+               split="tuned", discon_file=TUNED_DISCON) for u in (16, 20, 12, 24)]
     # fresh held-out hours (split "fresh"): run after the variance ratio was chosen on the "test"
     # hours, so that choice is tested on hours nobody had looked at; two 1800 s seeds per wind
     c += [Case(f"h{u}_s{k}", "healthy", float(u), u * 100 + k, u * 100 + k, 1800.0, split="fresh")
@@ -401,6 +409,8 @@ def prepare(case: Case, deck: Path, work: Path, discon: Path, bts: Path | None) 
         add_failure(f["MD"], case.fail_line, case.fail_time)
     f["HD"] = d / (stem + "_HydroDyn.dat")
     f["DISCON"] = d / (stem + "_DISCON.IN")
+    if case.discon_file:
+        shutil.copyfile(REPO / case.discon_file, f["DISCON"])
     for m, key, val in case.edits:
         if m == "DISCON":
             set_discon(f[m], key, val)

@@ -122,8 +122,10 @@ def reference_cases(st: OpenFASTSettings) -> list[tuple[str, Path, dict, Path]]:
             r = rews_file_of(data, c)
             if r is not None:
                 found[c["name"]] = (c["name"], p, c, r)
-    # an attribution variant (a part of OpenFAST's model switched off) is compared only by name
-    names = st.cases or tuple(n for n, v in found.items() if v[2].get("split") != "attribution")
+    # an attribution variant (a part of OpenFAST's model switched off) and a run of another
+    # controller tuning (split "tuned") are compared only by name
+    names = st.cases or tuple(n for n, v in found.items()
+                              if v[2].get("split") not in ("attribution", "tuned"))
     for n in names:
         if n not in found:
             raise InputError("openfast.cases (--openfast-cases)", n, "a healthy case longer "
