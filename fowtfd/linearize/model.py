@@ -275,7 +275,7 @@ def _jacobian_function(model: FowtModel, outputs: tuple[str, ...]) -> ca.Functio
 def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=None, db=None,
               closed_loop: bool = False, outputs: tuple[str, ...] = PAPER_OUTPUTS,
               faults=(), drag_linearization: str | None = None,
-              slow_drift: bool | None = None) -> LinearModel:
+              slow_drift: bool | None = None, rotor_operating_point=None) -> LinearModel:
     """The wave-excited linear model at mean ``wind_speed`` [m/s] (module docstring).
 
     ``ident``: an :class:`fowtfd.identify.Identification` or an ``ident.h5`` path (default: the
@@ -288,7 +288,10 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     slow-drift load as known inputs ``slow_drift_<dof>`` after the preview, one per DOF with a
     drift (:func:`fowtfd.models.hydro.qtf.drift_dofs`), through the wave load's columns ``B_3``;
     the caller computes them from the preview
-    (:func:`~fowtfd.models.hydro.qtf.slow_drift_inputs`)."""
+    (:func:`~fowtfd.models.hydro.qtf.slow_drift_inputs`).
+    ``rotor_operating_point`` (open loop only; default: the controller's steady state):
+    ``(rotor speed [rad/s], blade pitch [rad], generator torque [N m])`` to linearize at, the
+    platform's pose solved there (:func:`fowtfd.models.steady.steady_state`'s ``rotor``)."""
     t0 = time.perf_counter()
     config = config if config is not None else load_config()
     drag_mode = config.linearize.drag_linearization if drag_linearization is None \
@@ -309,7 +312,16 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     if bad:
         raise InputError("outputs", bad, f"names from {list(model.output_names)}")
     p = fault_parameters(faults, config.mooring.n_lines)
-    steady = steady_state(model, wind_speed, p=p)
+    if rotor_operating_point is not None:
+        if closed_loop:
+            raise InputError("rotor_operating_point", rotor_operating_point,
+                             "None with closed_loop=True (the controller sets the rotor)")
+        if len(rotor_operating_point) != 3 or not all(np.isfinite(rotor_operating_point)):
+            raise InputError("rotor_operating_point", rotor_operating_point,
+                             "three finite numbers (rad/s, rad, N m)")
+        steady = steady_state(model, wind_speed, p=p, rotor=rotor_operating_point)
+    else:
+        steady = steady_state(model, wind_speed, p=p)
     A1, B1, Bd, Cx, Du, y0 = (np.asarray(v) for v in _jacobian_function(model, tuple(outputs))(
         steady.x, steady.u, np.zeros(12), p))
     rad, exc = ident.radiation, ident.excitation

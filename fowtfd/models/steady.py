@@ -73,14 +73,23 @@ def _residual_function(model: FowtModel) -> ca.Function:
 
 
 def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None = None,
-                 max_iter: int = 60, tol: float = 1e-9) -> SteadyState:
+                 max_iter: int = 60, tol: float = 1e-9, rotor=None) -> SteadyState:
     """Steady state of ``model`` at mean wind ``wind_m_s`` (``None``: parked, no wind, which needs a
-    model built with ``aerodynamics=False``) and fault vector ``p`` (default intact)."""
+    model built with ``aerodynamics=False``) and fault vector ``p`` (default intact).
+
+    ``rotor``: ``(rotor speed [rad/s], blade pitch [rad], generator torque [N m, hss])`` held
+    instead of the controller's operating point (open loop only): the platform's pose is solved
+    at that rotor state, whose own torque balance is left as it is (to linearize at another
+    model's operating point, e.g. OpenFAST's open-loop linearization)."""
     cfg = model.config
     n = model.n_fault // 2
     p = np.concatenate([np.ones(n), np.zeros(n)]) if p is None else np.asarray(p, float)
+    if rotor is not None and (wind_m_s is None or model.closed_loop):
+        raise ConvergenceError("a held rotor operating point needs the open-loop model in wind")
     if wind_m_s is None:
         omega, pitch, q_hss, wind = 0.0, 0.0, 0.0, 0.0
+    elif rotor is not None:
+        (omega, pitch, q_hss), wind = (float(v) for v in rotor), float(wind_m_s)
     else:
         op = operating_point(cfg, wind_m_s)
         omega, pitch, wind = op.rotor_speed_rad_s, op.blade_pitch_rad, op.wind_speed_m_s

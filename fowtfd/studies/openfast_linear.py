@@ -55,6 +55,9 @@ __all__ = [
     "match_modes",
     "mode_rows",
     "openfast_modes",
+    "openfast_rotor_modes",
+    "openfast_rotor_state",
+    "without_azimuth",
     "write_modes",
 ]
 
@@ -267,6 +270,8 @@ def fowtfd_modes(lin, fmax: float = 1.0) -> list[dict]:
     names = list(lin.state_names)
     groups = {"rotor": [names.index("rotor_speed")]}
     groups |= {d: [names.index(f"{d}_rate"), names.index(d)] for d in PLATFORM}
+    groups |= {t: [names.index(f"{t}_rate"), names.index(t)] for t in names
+               if t.startswith("tower_") and f"{t}_rate" in names}
     groups |= {b: list(range(sl.start, sl.stop)) for b, sl in lin.blocks.items()
                if b != "structural"}
     shared = {d: names.index(d) for d in PLATFORM} | {"rotor": names.index("rotor_speed")}
@@ -280,7 +285,7 @@ def _mac(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def match_modes(of_modes, fw_modes, min_share: float = 0.2, fmax: float = 0.3,
-                min_mac: float = 0.5) -> list[dict]:
+                min_mac: float = 0.5, rotor_modes=None) -> list[dict]:
     """Pair each of fowtfd's rigid-body and rotor modes with one of OpenFAST's by mode shape.
 
     Parameters
@@ -296,6 +301,9 @@ def match_modes(of_modes, fw_modes, min_share: float = 0.2, fmax: float = 0.3,
         A pair with a lower MAC is reported unmatched (``openfast_name`` None): OpenFAST has no
         mode of that shape and type.  Oscillatory (complex) modes pair only with oscillatory ones,
         real with real.
+    rotor_modes : list of dict, optional
+        OpenFAST's candidates for the rotor-speed mode (default ``of_modes``;
+        :func:`openfast_rotor_modes`: without the azimuth's coupling).
 
     Returns
     -------
@@ -312,7 +320,7 @@ def match_modes(of_modes, fw_modes, min_share: float = 0.2, fmax: float = 0.3,
             fw.append(max(own, key=lambda m: m["participation"][d]))
     cand = [m for m in of_modes if 1e-6 < m["frequency_hz"] <= fmax
             and sum(m["participation"].get(d, 0.0) for d in PLATFORM) >= min_share]
-    rotor = _match_rotor(of_modes, fw_modes)
+    rotor = _match_rotor(of_modes if rotor_modes is None else rotor_modes, fw_modes)
     if not fw or not cand:
         return rotor
     osc = lambda m: abs(m["eigenvalue"][1]) > 1e-9        # an oscillatory (complex) mode
@@ -421,13 +429,25 @@ def _region2_slope(ref: OpenFASTLinear) -> float:
     return 2 * k * ref.rotor_speed_rad_s
 
 
-def fowtfd_model(config, ref: OpenFASTLinear, ident=None):
-    """fowtfd's linear model at the reference's wind: drag off, no slow-drift inputs, and below
-    rated the reference's generator-torque slope closing the torque input (module docstring)."""
+def openfast_rotor_state(ref: OpenFASTLinear) -> tuple[float, float, float]:
+    """OpenFAST's open-loop operating point: (rotor speed [rad/s], blade pitch [rad], generator
+    torque [N m]), the rotor speed averaged over the linearization azimuths, the pitch and torque
+    its ``ED BldPitch1`` and ``SrvD GenTq`` outputs' operating point."""
+    y = {s.split(",")[0]: v for s, v in zip(ref.output_names, ref.y_op)}
+    return (ref.rotor_speed_rad_s, math.radians(float(y["ED BldPitch1"])),
+            1e3 * float(y["SrvD GenTq"]))
+
+
+def fowtfd_model(config, ref: OpenFASTLinear, ident=None, same_operating_point: bool = True):
+    """fowtfd's linear model at the reference's wind: drag off, no slow-drift inputs, at
+    OpenFAST's rotor speed, blade pitch and generator torque (``same_operating_point``; else
+    fowtfd's own controller steady state) and below rated the reference's generator-torque slope
+    closing the torque input (module docstring)."""
     from ..linearize import linearize  # lazy: CasADi model build
 
+    rotor = openfast_rotor_state(ref) if same_operating_point else None
     lin = linearize(config, ref.wind_speed, ident=ident, drag_linearization="none",
-                    slow_drift=False)
+                    slow_drift=False, rotor_operating_point=rotor)
     slope = _region2_slope(ref)
     if slope:
         A = lin.A.copy()
@@ -437,17 +457,73 @@ def fowtfd_model(config, ref: OpenFASTLinear, ident=None):
     return lin
 
 
+def without_azimuth(ref: OpenFASTLinear) -> np.ndarray:
+    """OpenFAST's A with the rotor azimuth's column zeroed.  In the azimuth-averaged MBC model the
+    azimuth (``DOF_GeAz``) reaches only the blade rows (measured: 20-28 s^-2 into the flap and
+    edge accelerations, nothing into the platform or the rotor speed): an advance of the rotor
+    against the MBC's reference azimuth turns the blades' cyclic gravity sag with it.  Through
+    the rotor speed it closes a loop that pairs the rotor-speed root with a slow azimuth root
+    (8 m/s: 0.0128 and 0.0051 Hz, against 0.0196 Hz alone); a rotor in steady wind has no
+    restoring moment on its azimuth, and fowtfd has no azimuth state, so the rotor mode is
+    compared without it (issue 27, item 4)."""
+    A = ref.A.copy()
+    az = _ed_index(ref.state_names)["rotor"][0]
+    A[:, az] = 0.0
+    return A
+
+
+def openfast_rotor_modes(ref: OpenFASTLinear, near_hz: float, k: int = 8) -> list[dict]:
+    """OpenFAST's real modes near ``near_hz`` [Hz] of :func:`without_azimuth`'s A (sparse
+    shift-invert, the left eigenvectors by one inverse iteration each), with their rotor-speed
+    participation ``|v_i w_i| / sum |v w|`` (``participation["rotor"]``)."""
+    from scipy.sparse.linalg import eigs
+
+    A = sp.csc_matrix(without_azimuth(ref))
+    ed = _ed_index(ref.state_names)
+    i_rot = ed["rotor"][1]
+    lam, V = eigs(A, k=k, sigma=-2 * math.pi * near_hz)
+    eye = sp.identity(A.shape[0], format="csc")
+    rng = np.random.default_rng(0)
+    out = []
+    for l, v in zip(lam, V.T):
+        if abs(l.imag) > 1e-9 * max(1.0, abs(l)) or l.real >= 0:
+            continue
+        lu = splu((A - (l.real * (1 + 1e-7)) * eye).T.tocsc())
+        w = rng.normal(size=A.shape[0])
+        for _ in range(3):
+            w = lu.solve(w)
+            w /= np.linalg.norm(w)
+        P = np.abs(v.real * w)
+        out.append({"name": "rotor", "eigenvalue": [float(l.real), 0.0],
+                    "frequency_hz": abs(l.real) / (2 * math.pi), "damping_ratio": 1.0,
+                    "participation": {"rotor": float(P[i_rot] / P.sum())}})
+    return out
+
+
 def compare_wind(ref: OpenFASTLinear, lin, of_modes=None) -> dict:
-    """One reference against fowtfd's model: matched modes, OpenFAST's tower and blade modes,
-    Bode differences."""
+    """One reference against fowtfd's model: matched modes (the rotor's on OpenFAST's model
+    without the azimuth coupling, :func:`without_azimuth`), OpenFAST's tower and blade modes,
+    fowtfd's tower modes, Bode differences."""
     of_modes = openfast_modes(ref) if of_modes is None else of_modes
     flex = [{k: m[k] for k in ("name", "frequency_hz", "damping_ratio")} for m in of_modes
             if m["name"].startswith(("tower", "flap", "edge"))]
+    fw_modes = fowtfd_modes(lin, fmax=3.0)
     return {"wind_speed_m_s": ref.wind_speed, "rigid": ref.rigid, "variant": ref.variant,
             "openfast_rotor_speed_rpm": ref.rotor_speed_rad_s * 30 / math.pi,
             "fowtfd_rotor_speed_rpm": lin.operating_point["rotor_speed_rpm"],
-            "modes": match_modes(of_modes, fowtfd_modes(lin)), "openfast_flexible_modes": flex,
+            "modes": match_modes(of_modes, fw_modes, rotor_modes=openfast_rotor_modes(
+                ref, next(m["frequency_hz"] for m in fw_modes if m["name"] == "rotor"))),
+            "openfast_flexible_modes": flex,
+            "fowtfd_tower_modes": [{k: m[k] for k in ("name", "frequency_hz", "damping_ratio")}
+                                   for m in fw_modes if m["name"].startswith("tower_")],
             "bode": bode_differences(ref, lin)}
+
+
+def _steady_rpm(config, wind: float) -> float:
+    """fowtfd's own steady rotor speed [rpm] at ``wind`` (its controller's operating point)."""
+    from ..models.rotor.operating import operating_point  # lazy: CasADi rotor build
+
+    return operating_point(config, wind).rotor_speed_rad_s * 30 / math.pi
 
 
 def compare_linearizations(config, data_dir, ident=None, files=None) -> list[dict]:
@@ -461,6 +537,7 @@ def compare_linearizations(config, data_dir, ident=None, files=None) -> list[dic
             cache[ref.wind_speed] = fowtfd_model(config, ref, ident=ident)
         row = compare_wind(ref, cache[ref.wind_speed])
         row["file"] = p.name
+        row["fowtfd_steady_rotor_speed_rpm"] = _steady_rpm(config, ref.wind_speed)
         out.append(row)
     return sorted(out, key=lambda r: (r["variant"], r["wind_speed_m_s"]))
 
