@@ -64,7 +64,7 @@ MISSED: dict[str, str] = {
     'frequency_yaw': 'measured worst +21.4 % at 20 m/s (0.0115 against 0.0095 Hz): OpenFAST\'s yaw restoring',
     'damping_yaw': 'measured worst -0.283 at 20 m/s (0.001 against 0.285): the rotor\'s aerodynamic yaw damping (2.2e9 N m s/rad) fowtfd has not',
     'frequency_rotor': 'measured worst +29.6 % at 12 m/s (0.0075 against 0.0058 Hz; OpenFAST without its azimuth coupling): coupled with OpenFAST\'s soft surge; -26.8 % at 20 m/s (the flexible blades)',
-    'frequency_tower_fa1': 'measured worst -3.9 % at 16 m/s (0.5161 against 0.5374 Hz): OpenFAST\'s flexible blades; against its rigid-blade lin_16_noblade -0.7 %',
+    'frequency_tower_fa1': 'measured worst -4.0 % at 16 m/s (0.5161 against 0.5374 Hz): OpenFAST\'s flexible blades; against its rigid-blade lin_16_noblade -0.7 %',
     'bode_pitch->rotor_speed': 'measured worst 26.9 dB at 0.359 Hz, 8 m/s (median over the band 5.41 dB): dQ/dpitch near zero at the optimal pitch',
     'bode_wind->rotor_speed': 'measured worst 34.6 dB at 0.035 Hz, 20 m/s (median over the band 0.73 dB): the roll mode\'s antiresonance, fowtfd\'s roll damping 0.003 against 0.047',
     'bode_wave->pitch': 'measured worst 23.2 dB at 0.010 Hz, 12 m/s (median over the band 3.10 dB)',
@@ -327,7 +327,7 @@ def test_tower_damping_within_0_02(results):
 
 def test_tower_fa1_against_openfasts_rigid_blade_linearization(iea15_v4_config):
     """The first fore-aft mode against OpenFAST's with the blades rigid (lin_16_noblade: 0.5195
-    Hz): within 1 % (measured -0.7 %), so the -3.9 % against the deck's DOFs is the flexible
+    Hz): within 1 % (measured -0.7 %), so the -4.0 % against the deck's DOFs is the flexible
     blades (fowtfd's are rigid)."""
     cfg, ident = iea15_v4_config
     r = compare_linearizations(cfg, LIN, ident=ident, files=[LIN / "lin_16_noblade.h5"])[0]

@@ -30,7 +30,6 @@ from fowtfd.studies.openfast_parts import (
     platform_mass,
     read_ss_radiation,
     reduced_modes,
-    reduced_openfast,
 )
 
 ROOT = Path(__file__).resolve().parent
@@ -142,7 +141,7 @@ def _worst_k(models, i):
 
 K_MISSED = {
     "surge": "measured worst +68.6 % at 20 m/s (8.94e4 against 5.30e4 N/m)",
-    "heave": "measured worst +7.8 % at 20 m/s (4.500e6 against 4.173e6 N/m)",
+    "heave": "measured worst -9.6 % at 8 m/s (4.500e6 against 4.977e6 N/m; +7.8 % at 20 m/s)",
     "roll": "measured worst -26.8 % at 8 m/s (1.323e9 against 1.807e9 N m/rad)",
     "pitch": "measured worst +42.5 % at 20 m/s (1.362e9 against 9.56e8 N m/rad)",
 }
@@ -213,4 +212,3 @@ def test_reduced_modes_reads_a_known_oscillator():
     m = reduced_modes(A)
     assert m["pitch"] == pytest.approx((0.03, 0.1), rel=1e-9)
     assert m["rotor"][0] == pytest.approx(0.2 / (2 * np.pi))
-    assert reduced_openfast is not None

@@ -8,7 +8,7 @@ figure of the matched modes over wind speed.
 
     fowtfd import openfast tests/data/iea15mw_v4/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi.fst --out CFG --identify
     python benchmarks/openfast/linear_comparison.py --config CFG/fowtfd.toml --out results/openfast_linear \
-        [--figure docs/figures/openfast_linear_campbell.png]
+        [--figure docs/figures/openfast_linear_campbell.png] [--parts]
 """
 
 from __future__ import annotations
@@ -62,6 +62,64 @@ def flexible_rows(results) -> list[str]:
     return rows
 
 
+def tower_rows(results) -> list[str]:
+    rows = [("| U [m/s] | OpenFAST DOFs | mode | OpenFAST f [Hz] | fowtfd f [Hz] | error | "
+             "OpenFAST zeta | fowtfd zeta |"), "|" + " --- |" * 8]
+    for r in results:
+        for name, of_name in (("tower_fa1", "tower FA1"), ("tower_ss1", "tower SS1")):
+            of = next((m for m in r["openfast_flexible_modes"] if m["name"] == of_name), None)
+            fw = next((m for m in r.get("fowtfd_tower_modes", []) if m["name"] == name), None)
+            if of is None or fw is None:
+                continue
+            rows.append(f"| {r['wind_speed_m_s']:g} | {r['variant']} | {name} | "
+                        f"{of['frequency_hz']:.4f} | {fw['frequency_hz']:.4f} | "
+                        f"{100 * (fw['frequency_hz'] / of['frequency_hz'] - 1):+.1f} % | "
+                        f"{of['damping_ratio']:.4f} | {fw['damping_ratio']:.4f} |")
+    return rows
+
+
+#: the parts printed by :func:`parts_rows` (key, label, format)
+PARTS = (("rotor_inertia_kg_m2", "rotor inertia [kg m^2]"), ("dQ_dOmega_Nms", "dQ/dOmega [N m s]"),
+         ("dQ_dU_Ns", "dQ/dU [N s]"), ("dQ_dpitch_Nm", "dQ/dpitch [N m/rad]"),
+         ("dT_dOmega_Ns", "dT/dOmega [N s]"), ("dT_dU_Ns_m", "dT/dU [N s/m]"),
+         ("dT_dpitch_N", "dT/dpitch [N/rad]"))
+
+
+def parts_rows(config, data: Path, ident_path) -> list[str]:
+    """Each part of the two models at the deck-DOF winds (:mod:`fowtfd.studies.openfast_parts`)."""
+    import numpy as np
+
+    from fowtfd.identify import load_identification
+    from fowtfd.studies.openfast_linear import fowtfd_model, load_reference
+    from fowtfd.studies.openfast_parts import parts
+
+    ident = load_identification(ident_path)
+    hydro = REPO / "tests" / "data" / "iea15mw_v4" / "IEA-15-240-RWT-UMaineSemi" / "HydroData"
+    rows = ["| U [m/s] | part | OpenFAST | fowtfd | difference |", "|" + " --- |" * 5]
+    swaps = ["| U [m/s] | model | pitch f [Hz] | pitch zeta | roll f | yaw f | yaw zeta | rotor f |",
+             "|" + " --- |" * 8]
+    for u in (8, 12, 16, 20):
+        ref = load_reference(data / f"lin_{u}.h5")
+        p = parts(ref, fowtfd_model(config, ref, ident=ident),
+                  hydro / "IEA-15-240-RWT-UMaineSemi.ss", ident.radiation.C, config)
+        o, f = p["openfast"], p["fowtfd"]
+        items = [(lab, o[k], f[k]) for k, lab in PARTS]
+        for i, d in enumerate(("surge", "sway", "heave", "roll", "pitch", "yaw")):
+            items += [(f"M {d}", o["M"][i, i], f["M"][i, i]), (f"K {d}", o["K"][i, i], f["K"][i, i]),
+                      (f"C {d}", o["C"][i, i], f["C"][i, i]),
+                      (f"K mooring {d} (OpenFAST inferred)", o["K_mooring_inferred"][i, i],
+                       f["K_mooring"][i, i])]
+        for lab, a, b in items:
+            rows.append(f"| {u} | {lab} | {a:.4g} | {b:.4g} | "
+                        f"{100 * (b - a) / abs(a) if a else np.nan:+.1f} % |")
+        for name, m in p["swaps"].items():
+            def g(d, k, m=m):
+                return f"{m[d][k]:.4f}" if d in m else "-"
+            swaps.append(f"| {u} | {name} | {g('pitch', 0)} | {g('pitch', 1)} | {g('roll', 0)} | "
+                         f"{g('yaw', 0)} | {g('yaw', 1)} | {g('rotor', 0)} |")
+    return rows + [""] + swaps
+
+
 def campbell(results, path: Path) -> None:
     """Natural frequency over wind: OpenFAST's modes matched by shape (deck DOFs: filled; the
     rigid/notower diagnosis: hollow), fowtfd's (x), OpenFAST's tower and blade modes (grey)."""
@@ -92,7 +150,7 @@ def campbell(results, path: Path) -> None:
     ax.plot([], [], "o", color="k", label="OpenFAST, deck DOFs")
     ax.plot([], [], "o", color="k", mfc="none", label="OpenFAST, rigid / notower (diagnosis)")
     ax.plot([], [], "^", color="0.45", label="OpenFAST tower and blade (MBC)")
-    ax.plot([], [], "x", color="k", label="fowtfd (rigid)")
+    ax.plot([], [], "x", color="k", label="fowtfd (flexible tower, rigid blades)")
     ax.set_yscale("log")
     ax.set_xlabel("mean wind speed [m/s]")
     ax.set_ylabel("natural frequency |lambda|/2 pi [Hz]")
@@ -116,6 +174,8 @@ def main(argv=None) -> int:
     ap.add_argument("--data", default=str(REPO / "tests" / "data" / "openfast" / "lin"))
     ap.add_argument("--out", default="results/openfast_linear")
     ap.add_argument("--figure", default=None, help="also write the Campbell figure here")
+    ap.add_argument("--parts", action="store_true",
+                    help="also the part-by-part tables (fowtfd.studies.openfast_parts)")
     opts = ap.parse_args(argv)
     cfg = Path(opts.config)
     ident = opts.ident or str(cfg.parent / "ident.h5")
@@ -129,7 +189,10 @@ def main(argv=None) -> int:
     (out / "results.json").write_text(json.dumps(strip, indent=1, default=str) + "\n")
     text = ["## References", *reference_rows(Path(opts.data)), "",
             "## Modes", *mode_rows(res), "", "## Bode", *bode_rows(res), "",
-            "## OpenFAST's tower and blade modes (deck DOFs)", *flexible_rows(res), ""]
+            "## OpenFAST's tower and blade modes (deck DOFs)", *flexible_rows(res), "",
+            "## Tower modes, fowtfd against OpenFAST", *tower_rows(res), ""]
+    if opts.parts:
+        text += ["## Parts (deck DOFs)", *parts_rows(load_config(cfg), Path(opts.data), ident), ""]
     (out / "tables.md").write_text("\n".join(text))
     print("\n".join(text))
     if opts.figure:
