@@ -212,3 +212,15 @@ def test_reduced_modes_reads_a_known_oscillator():
     m = reduced_modes(A)
     assert m["pitch"] == pytest.approx((0.03, 0.1), rel=1e-9)
     assert m["rotor"][0] == pytest.approx(0.2 / (2 * np.pi))
+
+
+@pytest.mark.parametrize("bad", [(1.0, 0.1), (np.nan, 0.1, 1e7)])
+def test_rotor_operating_point_is_checked(bad):
+    """``linearize(rotor_operating_point=...)`` names the parameter and its allowed values."""
+    from fowtfd.errors import InputError
+    from fowtfd.linearize import linearize
+
+    with pytest.raises(InputError, match="rotor_operating_point"):
+        linearize(None, 16.0, rotor_operating_point=bad)
+    with pytest.raises(InputError, match="open loop only"):
+        linearize(None, 16.0, closed_loop=True, rotor_operating_point=(0.79, 0.2, 2e7))

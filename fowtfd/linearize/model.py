@@ -298,6 +298,11 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
         else drag_linearization
     if drag_mode not in ("none", "stochastic"):
         raise InputError("drag_linearization", drag_mode, "'none' or 'stochastic'")
+    if rotor_operating_point is not None and (
+            closed_loop or np.shape(rotor_operating_point) != (3,)
+            or not np.all(np.isfinite(rotor_operating_point))):
+        raise InputError("rotor_operating_point", rotor_operating_point,
+                         "three finite numbers (rad/s, rad, N m), open loop only")
     db = db if db is not None else database_for(config)
     if ident is None:
         ident = identification_for(db, config.platform.identification_file)
@@ -312,16 +317,8 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     if bad:
         raise InputError("outputs", bad, f"names from {list(model.output_names)}")
     p = fault_parameters(faults, config.mooring.n_lines)
-    if rotor_operating_point is not None:
-        if closed_loop:
-            raise InputError("rotor_operating_point", rotor_operating_point,
-                             "None with closed_loop=True (the controller sets the rotor)")
-        if len(rotor_operating_point) != 3 or not all(np.isfinite(rotor_operating_point)):
-            raise InputError("rotor_operating_point", rotor_operating_point,
-                             "three finite numbers (rad/s, rad, N m)")
-        steady = steady_state(model, wind_speed, p=p, rotor=rotor_operating_point)
-    else:
-        steady = steady_state(model, wind_speed, p=p)
+    steady = steady_state(model, wind_speed, p=p) if rotor_operating_point is None else \
+        steady_state(model, wind_speed, p=p, rotor=rotor_operating_point)
     A1, B1, Bd, Cx, Du, y0 = (np.asarray(v) for v in _jacobian_function(model, tuple(outputs))(
         steady.x, steady.u, np.zeros(12), p))
     rad, exc = ident.radiation, ident.excitation
