@@ -9,8 +9,8 @@ MBC-transformed and azimuth-averaged (``tests/data/openfast/lin/lin_<wind>[_rigi
   the platform pitch mode near the committed free decay's period;
 * fowtfd's linear model of the imported deck against the references with the deck's DOFs (the
   rigid ones, tower and blade DOFs off, disagree with OpenFAST's own nonlinear rigid run and are
-  kept as a diagnosis; fowtfd's turbine is rigid, and the nonlinear runs show the platform modes
-  hardly move with the tower and blade DOFs): issue 27's targets (mode frequencies within 3 %, damping ratios
+  kept as a diagnosis: their linearized restoring is not a mooring's, tests/test_openfast_parts.py;
+  fowtfd has the deck's tower modes and rigid blades): issue 27's targets (mode frequencies within 3 %, damping ratios
   within 0.02, Bode magnitudes within 2 dB over 0.01-0.5 Hz) asserted where met and strict
   xfails quoting the measured numbers where missed (never a loosened bound).
 """
