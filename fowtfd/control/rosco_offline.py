@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["rosco_input_file", "drive_rosco", "read_rosco_dbg"]
+__all__ = ["drive_rosco", "read_rosco_dbg", "rosco_input_file"]
 
 #: what ROSCO reads from the swap array, by the names of :func:`drive_rosco`
 SIGNALS = ("blade_pitch", "rotor_speed", "generator_speed", "generator_torque", "power", "wind")
@@ -43,18 +43,18 @@ def rosco_input_file(src: str | Path, dst: str | Path, *, perf_file: str | Path 
     src, dst = Path(src), Path(dst)
     text = src.read_text()
     if perf_file is None:
-        m = re.search(r'^\s*"([^"]+)"\s+! PerfFileName', text, flags=re.M)
+        m = re.search(r'^\s*"([^"]+)"\s+! PerfFileName', text, flags=re.MULTILINE)
         if m is None:
             raise InputError("DISCON.IN", str(src), "a file with a PerfFileName line")
         perf_file = (src.parent / m.group(1)).resolve()
     if not Path(perf_file).is_file():
         raise InputError("perf_file", str(perf_file), "ROSCO's Cp/Ct/Cq table (an existing file)")
     for key, value in {"LoggingLevel": "1", "Ext_Interface": "0", **changes}.items():
-        text, n = re.subn(rf"^[^!\n]*?(\s+! {key}\b)", rf"{value}\1", text, count=1, flags=re.M)
+        text, n = re.subn(rf"^[^!\n]*?(\s+! {key}\b)", rf"{value}\1", text, count=1, flags=re.MULTILINE)
         if n != 1:
             raise InputError("DISCON.IN", str(src), f"a file with one '{key}' line")
     text, n = re.subn(r'^\s*"[^"]+"(\s+! PerfFileName)', rf'"{Path(perf_file).resolve()}"\1',
-                      text, count=1, flags=re.M)
+                      text, count=1, flags=re.MULTILINE)
     dst.write_text(text)
     return dst
 
@@ -78,7 +78,8 @@ def read_rosco_dbg(path: str | Path, columns=None) -> dict[str, np.ndarray]:
 
 def drive_rosco(lib: str | Path, discon: str | Path, *, time: np.ndarray, signals: dict,
                 dt: float | None = None, perf_file: str | Path | None = None,
-                columns=("Time", "WE_Vw"), timeout_s: float = 900.0) -> dict[str, np.ndarray]:
+                columns=("Time", "WE_Vw"), changes: dict | None = None,
+                timeout_s: float = 3600.0) -> dict[str, np.ndarray]:
     """ROSCO's ``DISCON`` (the library ``lib``) on a copy of the ``DISCON.IN`` ``discon``,
     stepped at ``dt`` (default the log's step) over ``time`` [s], told ``signals`` (SI:
     ``blade_pitch`` rad, ``rotor_speed``, ``generator_speed`` rad/s, ``generator_torque`` N m,
@@ -92,7 +93,8 @@ def drive_rosco(lib: str | Path, discon: str | Path, *, time: np.ndarray, signal
     ROSCO's open-loop mode (``OL_Mode = 1``): its pitch command at each step is the logged pitch
     one step later (what it reads as measured at the next call, as in the loop), its torque
     command the logged torque, ``PA_Mode = 0`` (its actuator model off: the log's pitch is the
-    actuator's output).  Everything else (the estimator's tables, filters, gains) is the file's.
+    actuator's output).  Everything else (the estimator's tables, filters, gains) is the file's,
+    but for ``changes`` (more keys replaced, as :func:`rosco_input_file`).
 
     Raises :class:`InputError` for a missing library or signal and ROSCO's own failure message.
     """
@@ -124,11 +126,11 @@ def drive_rosco(lib: str | Path, discon: str | Path, *, time: np.ndarray, signal
                    "(s) (N m) (rad) (rad) (rad)")
         infile = rosco_input_file(discon, tmp / "DISCON.IN", perf_file=perf_file, PA_Mode="0",
                                   OL_Mode="1", OL_Filename=f'"{ol}"', Ind_Breakpoint="1",
-                                  Ind_GenTq="2", Ind_BldPitch="3 4 5")
+                                  Ind_GenTq="2", Ind_BldPitch="3 4 5", **(changes or {}))
         np.save(tmp / "u.npy", np.column_stack([tk, u]))
         r = subprocess.run([sys.executable, "-m", "fowtfd.control.rosco_offline", str(lib),
                             str(infile), str(tmp / "u.npy"), str(tmp / "run"), repr(step)],
-                           capture_output=True, text=True, timeout=timeout_s)
+                           capture_output=True, text=True, timeout=timeout_s, check=False)
         if r.returncode != 0:
             raise InputError("ROSCO off-line drive", str(discon),
                              f"a run ROSCO accepts; it said: {(r.stderr or r.stdout)[-800:]}")
