@@ -96,7 +96,7 @@ def _rosco_files():
 #: a run where the off-line drive does not reproduce the loop to the tolerance (measured)
 _OFFLINE_MISSES = {
     "h12_s4": "measured: off-line - in-loop std 0.051 m/s, largest 0.26 m/s, all of it after "
-              "700 s (std 0.003 m/s before), once the turbine has dropped below rated "
+              "700 s (std 0.002-0.005 m/s in 50 s windows before), once the turbine is below rated "
               "(9.2 m/s at 650-700 s, the pitch at its minimum); not ROSCO's pitch saturation "
               "(PS_Mode = 0 off-line gives the same); the cause is not found",
 }
@@ -143,8 +143,7 @@ def test_rosco_library_driven_offline_reproduces_the_committed_estimate():
                "generator_torque": c["GenTq"][k].astype(float) * 1e3,
                "power": c["GenPwr"][k].astype(float) * 1e3, "wind": c["Wind1VelX"][k]}
     with h5py.File(p, "r") as f:
-        tr, inl = f["time"][:].astype(float), f["we_vw_inloop"][:].astype(float)
-        ref = f["we_vw_offline"][:].astype(float)
+        tr, ref = f["time"][:].astype(float), f["we_vw_offline"][:].astype(float)
         dt = float(f.attrs["drive_dt_s"])
     out = drive_rosco(ROSCO_LIB, DISCON, time=t[k], signals=sig, dt=dt,
                       perf_file=ROSCO_WE / "Cp_Ct_Cq.IEA15MW.txt")
