@@ -78,6 +78,20 @@ def test_pooled_std_is_the_std_of_the_concatenated_errors():
     assert pooled["std_m_s"] > max(r["std_m_s"] for r in rows)   # the biases' spread counts
 
 
+def test_drive_rosco_bad_input_is_an_input_error(tmp_path):
+    t = np.arange(10) * 0.05
+    sig = {k: np.ones(10) for k in ("blade_pitch", "rotor_speed", "generator_speed",
+                                     "generator_torque", "power", "wind")}
+    with pytest.raises(InputError, match="ROSCO library"):
+        drive_rosco(tmp_path / "none.so", DISCON, time=t, signals=sig)
+    with pytest.raises(InputError, match="missing"):
+        drive_rosco(DISCON, DISCON, time=t, signals={"wind": t})      # any existing file
+    with pytest.raises(InputError, match="pitch_floor_rad"):
+        drive_rosco(DISCON, DISCON, time=t, signals=sig, pitch_floor_rad=-1.0)
+    with pytest.raises(InputError, match="time"):
+        drive_rosco(DISCON, DISCON, time=t[::-1], signals=sig)
+
+
 def test_bad_input_is_an_input_error():
     with pytest.raises(InputError, match="estimate"):
         estimate_errors(np.zeros(10), np.zeros(11), DT)
@@ -93,22 +107,11 @@ def _rosco_files():
     return sorted(ROSCO_WE.glob("h*.h5"))
 
 
-#: a run where the off-line drive does not reproduce the loop to the tolerance (measured)
-_OFFLINE_MISSES = {
-    "h12_s4": "measured: off-line - in-loop std 0.051 m/s, largest 0.26 m/s, all of it after "
-              "700 s (std 0.002-0.005 m/s in 50 s windows before), once the turbine is below rated "
-              "(9.2 m/s at 650-700 s, the pitch at its minimum); not ROSCO's pitch saturation "
-              "(PS_Mode = 0 off-line gives the same); the cause is not found",
-}
-
-
 def _agrees(d) -> bool:
     return abs(d.mean()) < 0.03 and d.std() < 0.03 and np.abs(d).max() < 0.15
 
 
-@pytest.mark.parametrize("name", [
-    pytest.param(p.stem, marks=pytest.mark.xfail(strict=True, reason=_OFFLINE_MISSES[p.stem]))
-    if p.stem in _OFFLINE_MISSES else p.stem for p in sorted(ROSCO_WE.glob("h*.h5"))])
+@pytest.mark.parametrize("name", [p.stem for p in sorted(ROSCO_WE.glob("h*.h5"))])
 def test_committed_rosco_reference_offline_equals_in_loop(name):
     """The committed off-line drive of ROSCO's library (rosco_we_reference.py) reproduces the
     in-loop WE_Vw of the run after the 200 s start (mean and std of the difference below

@@ -17,6 +17,7 @@ lengths, 60 number of blades.
 
 from __future__ import annotations
 
+import math
 import re
 import subprocess
 import sys
@@ -79,6 +80,7 @@ def read_rosco_dbg(path: str | Path, columns=None) -> dict[str, np.ndarray]:
 def drive_rosco(lib: str | Path, discon: str | Path, *, time: np.ndarray, signals: dict,
                 dt: float | None = None, perf_file: str | Path | None = None,
                 columns=("Time", "WE_Vw"), changes: dict | None = None,
+                pitch_floor_rad: float = 1e-6,
                 timeout_s: float = 3600.0) -> dict[str, np.ndarray]:
     """ROSCO's ``DISCON`` (the library ``lib``) on a copy of the ``DISCON.IN`` ``discon``,
     stepped at ``dt`` (default the log's step) over ``time`` [s], told ``signals`` (SI:
@@ -96,6 +98,14 @@ def drive_rosco(lib: str | Path, discon: str | Path, *, time: np.ndarray, signal
     actuator's output).  Everything else (the estimator's tables, filters, gains) is the file's,
     but for ``changes`` (more keys replaced, as :func:`rosco_input_file`).
 
+    A logged pitch below ``pitch_floor_rad`` is raised to it: in the loop ROSCO's own commands,
+    which it reads as the measured pitch, approach its fine pitch (0) from above (down to
+    7.9e-7 rad on the reference run h12_s4), and a log's resolution rounds them to exactly 0
+    (OpenFAST's ``.outb`` stores int16 steps, 3.2e-6 rad on that run's pitch); fed a pitch of
+    exactly 0 ROSCO 2.10.6's estimator stopped following the wind (h12_s4 at 721.6 s: off-line
+    and in-loop 0.26 m/s apart after it, 0.017 m/s with the floor; measured,
+    docs/tune.md).  1e-6 rad is below any log's step; ``0`` turns it off.
+
     Raises :class:`InputError` for a missing library or signal and ROSCO's own failure message.
     """
     lib, discon = Path(lib), Path(discon)
@@ -112,6 +122,10 @@ def drive_rosco(lib: str | Path, discon: str | Path, *, time: np.ndarray, signal
     if missing:
         raise InputError("signals", sorted(signals), f"every one of {SIGNALS} (missing {missing})")
     tk = t[0] + np.arange(int(np.floor((t[-1] - t[0]) / step + 1e-9)) + 1) * step
+    if not (pitch_floor_rad >= 0 and math.isfinite(pitch_floor_rad)):
+        raise InputError("pitch_floor_rad", pitch_floor_rad, "a finite value >= 0 rad")
+    signals = {**signals, "blade_pitch": np.maximum(np.asarray(signals["blade_pitch"], float),
+                                                    pitch_floor_rad)}
     u = np.column_stack([np.interp(tk, t, np.asarray(signals[k], float)) for k in SIGNALS])
     # the open-loop table on the log's own samples (ROSCO interpolates it linearly, and its
     # look-up scans the table at every call: a table per step would cost twice as much)
