@@ -36,7 +36,7 @@ DECK = (ROOT / "tests" / "data" / "iea15mw_v4" / "IEA-15-240-RWT-UMaineSemi"
 def _fowtfd(*args) -> tuple[dict, float]:
     t0 = time.perf_counter()
     p = subprocess.run([sys.executable, "-m", "fowtfd.cli", *map(str, args), "--json"],
-                       capture_output=True, text=True, cwd=ROOT)
+                       check=False, capture_output=True, text=True, cwd=ROOT)
     wall = time.perf_counter() - t0
     try:
         out = json.loads(p.stdout)
@@ -121,6 +121,9 @@ def main(argv=None) -> int:
                          "%(default)s; 'fresh': the hours run after R = 2 was chosen)")
     ap.add_argument("--failures", default=None,
                     help="only these failure cases, comma-separated (default: every failure run)")
+    ap.add_argument("--detector", default=None,
+                    help="a detector file made by an earlier run of this script: skip the "
+                         "calibration (its settings, outputs and calibration cases are the file's)")
     a = ap.parse_args(argv)
     work = Path(a.work).resolve()
     work.mkdir(parents=True, exist_ok=True)
@@ -150,9 +153,17 @@ def main(argv=None) -> int:
         outputs += ["--noise-model", a.noise_model]
     if a.variance_ratio:
         outputs += ["--variance-ratio", a.variance_ratio]
-    calib, timing["calibrate_s"] = _fowtfd("detect", "--calibrate", *cal, "--detector", det,
-                                           "--config", cfg, "--skip", a.skip, "--kind", a.kind,
-                                           *noise, *outputs, "-q")
+    if a.detector:
+        det = Path(a.detector).resolve()
+        dj = json.loads(det.read_text())
+        c = dj["calibration"]
+        calib = {"threshold": dj["threshold"], "cusum": dj.get("cusum", {}),
+                 **{k: c.get(k) for k in ("healthy_seconds", "nis_before", "nis_after")}}
+        cal = [Path(x["path"]) for x in c.get("logs", [])] or cal
+    else:
+        calib, timing["calibrate_s"] = _fowtfd("detect", "--calibrate", *cal, "--detector", det,
+                                               "--config", cfg, "--skip", a.skip,
+                                               "--kind", a.kind, *noise, *outputs, "-q")
     logs = test + fail
     res, timing["detect_s"] = _fowtfd("detect", *logs, "--detector", det, "--skip", a.skip,
                                       *noise, "--out", work / f"detect_{a.kind}", "-q")

@@ -236,6 +236,10 @@ def _cases() -> list[Case]:
     # 60 s warm-up): one 1800 s run per wind, a third seed
     c += [Case(f"h{u}_s7", "healthy", float(u), u * 100 + 7, u * 100 + 7, 1800.0, split="cal")
           for u in (12, 16, 20, 24)]
+    # f24_l2_s2: after line 2's failure at 24 m/s the platform drifts sideways and the rotor left
+    # the 420 m wide box at 440.4 s (OpenFAST: "Grid too small in Y direction. Y=-210.08"); 430 s
+    # keeps 130 s after the failure, twice the issue's worst detection time
+    c = [dataclasses.replace(x, duration=430.0) if x.name == "f24_l2_s2" else x for x in c]
     # issue 30 item 4: fowtfd tune's DISCON.IN (tests/data/openfast/tuned/README.md) in OpenFAST
     # with ROSCO's library, on the fields and seas of h16_s1 and h20_s1 (split "tuned")
     c += [Case(f"h{u}_s1_tuned", "healthy", float(u), u * 100 + 1, u * 100 + 1, 900.0,
