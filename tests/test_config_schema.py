@@ -39,6 +39,9 @@ ADDED_SINCE_V0 = {"controller": {"pitch_schedule_deg": (), "pitch_kp_s": (), "pi
                                "tower_drag_diameter_m": (), "tower_drag_coefficient": ()}}
 #: sections added after the snapshot, rigid/off by default: the tower's bending modes (issue 27)
 SECTIONS_ADDED_SINCE_V0 = {"tower": ("fore_aft_modes", "side_side_modes")}
+#: sections added after the snapshot whose "off" is not 0: the sea's directions and swell (issue
+#: 28): long-crested (one direction), heading 0, no swell
+SECTIONS_OFF_SINCE_V0 = {"sea": {"heading_deg": 0.0, "directions": 1, "swell_hs_m": 0.0}}
 #: fields added after the snapshot with a value, unused by the default: the nacelle accelerometer
 #: (read only from a flexible tower's plant, issue 27)
 ADDED_WITH_DEFAULTS = {"sensors": {"accelerometer_std_m_s2": 0.01, "accelerometer_sample_s": 0.1}}
@@ -58,6 +61,9 @@ def test_loaded_default_is_unchanged_field_by_field():
     for sec, off in SECTIONS_ADDED_SINCE_V0.items():  # new sections: off by default
         added = d.pop(sec)
         assert all(added[name] == 0 for name in off), added
+    for sec, off in SECTIONS_OFF_SINCE_V0.items():
+        added = d.pop(sec)
+        assert all(added[name] == value for name, value in off.items()), added
     assert json.dumps(d) == json.dumps(before)
 
     def lists(x):

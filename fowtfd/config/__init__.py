@@ -21,7 +21,7 @@ from .loader import SECTIONS, Config, default_config_path, load_config
 from .loader import _PATH_FIELDS, _SECTIONS, _build, _read_toml  # noqa: F401  (the old module's)
 from .observation import LinearizeConfig, ObserverConfig, SensorsConfig
 from .render import render_markdown, render_toml
-from .sea import JONSWAP_GAMMA, PAPER_SEA, SeaState
+from .sea import JONSWAP_GAMMA, PAPER_SEA, SeaConfig, SeaState
 from .schema import check_number as _check  # noqa: F401  (the old module's range check)
 from .tower import TowerConfig
 from .turbine import DrivetrainConfig, RotorConfig
@@ -30,5 +30,5 @@ __all__ = ["Environment", "MooringConfig", "RotorConfig", "DrivetrainConfig", "C
            "PlatformConfig", "PlantConfig", "InflowConfig", "SensorsConfig", "ObserverConfig",
            "LinearizeConfig", "TowerConfig", "Config", "load_config", "default_config_path",
            "SECTIONS",
-           "SeaState", "PAPER_SEA", "JONSWAP_GAMMA", "render_toml", "render_markdown"]
+           "SeaState", "SeaConfig", "PAPER_SEA", "JONSWAP_GAMMA", "render_toml", "render_markdown"]
 

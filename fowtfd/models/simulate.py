@@ -70,9 +70,11 @@ from ..identify.radiation import retardation_kernel
 from ..io import atomic_path, dataset, provenance
 from .fowt import FowtModel, fowt_model, unit_of
 from .hydro.database import HydroDatabase, database_for
+from .hydro.headings import heading_table_for
 from .hydro.qtf import load_mean_drift, slow_drift_record
 from .inflow.turbulence import WindField
 from .mooring.faults import Fault, fault_parameters
+from .sea_directional import directional_components
 from .steady import steady_state
 from .waves import WaveComponents, elevation_at, excitation_record, wave_components
 
@@ -348,8 +350,12 @@ class Plant:
         band = (float(self.db.omega[0]), float(self.db.omega[-1]))
         if waves is None:
             record = math.ceil(record_min_s / 100.0) * 100.0
-            waves = wave_components(hs, tp, seed=seed, record_s=record, omega_band=band,
-                                    gamma=gamma)
+            if self.config.sea.is_default:          # the paper's long-crested sea, as before
+                waves = wave_components(hs, tp, seed=seed, record_s=record, omega_band=band,
+                                        gamma=gamma)
+            else:
+                waves = directional_components(self.config.sea, hs, tp, seed=seed,
+                                               record_s=record, omega_band=band, gamma=gamma)
         else:
             w = np.asarray(waves.omega)
             if w.size and (w.min() < band[0] * (1 - 1e-9) or w.max() > band[1] * (1 + 1e-9)):
@@ -360,7 +366,16 @@ class Plant:
             if abs(n_rec * dt_f - waves.record_s) > 1e-9 * waves.record_s:
                 raise InputError("waves", f"record of {waves.record_s} s",
                                  f"a multiple of the plant's fine step {dt_f} s")
-        eta_rec, F_rec = excitation_record(waves, self.db, dt_f)
+        table = None
+        if waves.direction_deg is not None:
+            table = heading_table_for(self.config, self.db)
+            if self.config.plant.second_order == "newman" and np.any(
+                    np.abs(np.asarray(waves.direction_deg) - self.db.wave_heading_deg) > 1e-9):
+                raise InputError("sea", "directions other than the database's heading",
+                                 "a long-crested sea at the database's heading with "
+                                 "[plant] second_order = 'newman' (the mean-drift file is one "
+                                 "heading's; OpenFAST SeaState: no spreading with Newman)")
+        eta_rec, F_rec = excitation_record(waves, self.db, dt_f, table)
         idx = np.arange(n_fine) % len(eta_rec)          # the record is periodic
         ramp = wave_ramp(np.arange(n_fine) * dt_f, self.config.plant.wave_ramp_s)
         F_fine = F_rec[idx] * ramp[:, None]
@@ -440,6 +455,10 @@ class SimulationResult:
                         ("amplitude", self.waves.amplitude, "m", "wave component amplitudes"),
                         ("phase", self.waves.phase, "rad", "wave component phases")):
                     dataset(gw, k, v, units=un, description=what)
+                if self.waves.direction_deg is not None:
+                    dataset(gw, "direction", self.waves.direction_deg, units="deg",
+                            description="wave component headings (the direction they travel "
+                            "to, from +x towards +y; OpenFAST WaveDir)")
                 gw.attrs.update(self.waves.to_attrs())
                 h.attrs.update({k: v for k, v in self.waves.to_attrs().items()})
             ds = dataset(h, "states", self.states, units="SI (see names)",

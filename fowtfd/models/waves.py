@@ -30,8 +30,9 @@ can be driven by the waves another simulator saw.
 
 from __future__ import annotations
 
+import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.fft
@@ -40,7 +41,8 @@ from ..config import PAPER_SEA
 from ..errors import InputError
 
 __all__ = ["jonswap", "WaveComponents", "wave_components", "elevation_at", "excitation_record",
-           "band_energy_fraction", "check_sea", "components_from_elevation"]
+           "band_energy_fraction", "check_sea", "components_from_elevation",
+           "at_reference_point", "interp_complex", "directional_record"]
 
 
 def jonswap(omega: np.ndarray, hs: float, tp: float,
@@ -66,10 +68,18 @@ class WaveComponents:
     tp_s: float
     gamma: float
     seed: int
+    #: each component's heading [deg] (the direction it travels to, OpenFAST's WaveDir); None:
+    #: every component at the hydrodynamic database's own heading (the long-crested sea)
+    direction_deg: np.ndarray | None = None
+    #: the directional sea's description (JSON-able), kept with a run; {} for a long-crested one
+    sea: dict = field(default_factory=dict)
 
     def to_attrs(self) -> dict:
-        return {"hs_m": self.hs_m, "tp_s": self.tp_s, "gamma": self.gamma, "seed": self.seed,
-                "record_s": self.record_s}
+        out = {"hs_m": self.hs_m, "tp_s": self.tp_s, "gamma": self.gamma, "seed": self.seed,
+               "record_s": self.record_s}
+        if self.sea:
+            out["sea"] = json.dumps(self.sea)
+        return out
 
 
 def check_sea(hs: float, tp: float, gamma: float) -> None:
@@ -106,8 +116,26 @@ def band_energy_fraction(hs: float, tp: float, gamma: float, omega_band) -> floa
     return float(np.trapezoid(s * inside, w) / np.trapezoid(s, w))
 
 
+def at_reference_point(waves: WaveComponents) -> WaveComponents:
+    """The components as they pass the platform's reference point (the origin, where every
+    direction's phase is its own): those of one frequency summed, ``a e^{i phi} = sum_j a_j
+    e^{i phi_j}``, one component per frequency, no directions.  The elevation there is the same;
+    a long-crested set (``direction_deg`` None) is returned unchanged."""
+    if waves.direction_deg is None:
+        return waves
+    k = np.rint(waves.omega * waves.record_s / (2 * math.pi)).astype(int)
+    uk, inv = np.unique(k, return_inverse=True)
+    c = np.zeros(len(uk), complex)
+    np.add.at(c, inv, waves.amplitude * np.exp(1j * waves.phase))
+    return WaveComponents(omega=uk * 2 * math.pi / waves.record_s, amplitude=np.abs(c),
+                          phase=np.mod(np.angle(c), 2 * math.pi), record_s=waves.record_s,
+                          hs_m=waves.hs_m, tp_s=waves.tp_s, gamma=waves.gamma, seed=waves.seed,
+                          sea=waves.sea)
+
+
 def elevation_at(waves: WaveComponents, t: np.ndarray) -> np.ndarray:
     """``eta`` [m] at the platform's reference point at times ``t`` (any, e.g. shifted)."""
+    waves = at_reference_point(waves)
     t = np.asarray(t, float)
     out = np.zeros(t.shape)
     for lo in range(0, len(waves.omega), 256):                   # bounded memory
@@ -116,18 +144,25 @@ def elevation_at(waves: WaveComponents, t: np.ndarray) -> np.ndarray:
     return out
 
 
-def _interp_complex(w: np.ndarray, omega: np.ndarray, X: np.ndarray) -> np.ndarray:
+def interp_complex(w: np.ndarray, omega: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """``X`` (on ``omega``) at ``w``, linear in magnitude and unwrapped phase."""
     mag = np.interp(w, omega, np.abs(X))
     ph = np.interp(w, omega, np.unwrap(np.angle(X)))
     return mag * np.exp(1j * ph)
 
 
-def excitation_record(waves: WaveComponents, db, dt: float) -> tuple[np.ndarray, np.ndarray]:
+def excitation_record(waves: WaveComponents, db, dt: float,
+                      headings=None) -> tuple[np.ndarray, np.ndarray]:
     """Elevation (N,) and excitation load (N, 6) on ``t_n = n dt`` over the whole record, by one
-    inverse FFT each (``record_s / dt`` must be an integer)."""
+    inverse FFT each (``record_s / dt`` must be an integer).  Components with directions
+    (``direction_deg``) take ``X(omega, beta)`` from ``headings`` (a
+    :class:`~.hydro.headings.HeadingTable`), summed over the directions of each frequency before
+    the one inverse FFT per DOF (:func:`directional_record`, :mod:`.sea_directional`)."""
     n = int(round(waves.record_s / dt))
     if abs(n * dt - waves.record_s) > 1e-9 * waves.record_s:
         raise InputError("dt", dt, f"a divisor of the wave record length {waves.record_s} s")
+    if waves.direction_deg is not None:
+        return directional_record(waves, db, n, headings)
     k = np.rint(waves.omega * waves.record_s / (2 * math.pi)).astype(int)
     c = np.zeros(n, complex)
     c[k] = waves.amplitude * np.exp(1j * waves.phase)
@@ -135,8 +170,35 @@ def excitation_record(waves: WaveComponents, db, dt: float) -> tuple[np.ndarray,
     F = np.empty((n, 6))
     for j in range(6):
         cj = np.zeros(n, complex)
-        cj[k] = _interp_complex(waves.omega, db.omega, db.excitation[:, j]) * c[k]
+        cj[k] = interp_complex(waves.omega, db.omega, db.excitation[:, j]) * c[k]
         F[:, j] = scipy.fft.ifft(cj).real * n
+    return eta, F
+
+
+def directional_record(waves: WaveComponents, db, n: int, headings) -> tuple[np.ndarray,
+                                                                                np.ndarray]:
+    """Elevation (n,) and excitation (n, 6) of directional components on ``n`` samples of the
+    record: the directions of each frequency summed, then one inverse FFT per signal."""
+    if headings is None:
+        raise InputError("headings", None, "an excitation heading table for a directional sea "
+                         "(fowtfd.models.hydro.headings.heading_table_for)")
+    k = np.rint(waves.omega * waves.record_s / (2 * math.pi)).astype(int)
+    if k.size and (k.min() < 1 or k.max() >= n // 2):
+        raise InputError("waves", f"frequencies {waves.omega.min():.4g}..{waves.omega.max():.4g}",
+                         "below the record's Nyquist frequency")
+    ca = waves.amplitude * np.exp(1j * waves.phase)
+    c = np.zeros(n, complex)
+    np.add.at(c, k, ca)
+    eta = scipy.fft.ifft(c).real * n
+    C = np.zeros((n, 6), complex)
+    dirs = np.asarray(waves.direction_deg, float)
+    for beta in np.unique(dirs):
+        sel = dirs == beta
+        Xb = headings.on_grid(beta)                                  # (N_db, 6)
+        for j in range(6):
+            np.add.at(C[:, j], k[sel], interp_complex(waves.omega[sel], db.omega, Xb[:, j])
+                      * ca[sel])
+    F = scipy.fft.ifft(C, axis=0).real * n
     return eta, F
 
 

@@ -1,0 +1,226 @@
+"""Directional and two-peaked seas (issue 28): the [sea] section, the cos-2s spreading, the
+components, the excitation per heading, and the default's bit-for-bit identity with today's sea."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.special import gammaln
+
+from fowtfd.config import ConfigError, SeaConfig, load_config
+from fowtfd.errors import InputError
+from fowtfd.models.hydro.database import load_database
+from fowtfd.models.hydro.headings import HeadingTable, expand_symmetry
+from fowtfd.models.sea_directional import (
+    cos2s,
+    directional_components,
+    directional_record,
+    spreading_weights,
+)
+from fowtfd.models.waves import (
+    at_reference_point,
+    elevation_at,
+    excitation_record,
+    jonswap,
+    wave_components,
+)
+
+HS, TP, GAMMA = 2.66, 7.42, 3.3      # the paper's sea (section 4)
+REC = 2100.0
+DT_F = 0.025                          # the plant's RK4 half substep (0.1 s / 2 substeps / 2)
+
+
+@pytest.fixture(scope="module")
+def db():
+    return load_database()
+
+
+@pytest.fixture(scope="module")
+def band(db):
+    return (float(db.omega[0]), float(db.omega[-1]))
+
+
+def isotropic_table(db) -> HeadingTable:
+    """The heading-0 excitation turned with the heading every 5 deg: the table of a hull whose
+    excitation is isotropic (a C3 hull's in the long-wave limit; a check table, not the
+    TripleSpar's)."""
+    h, X, worst = expand_symmetry([0.0], db.excitation[:, None, :], rotations=72, mirror=True)
+    assert worst < 1e-9           # sway, roll, yaw at heading 0 are BEM noise (~1e-11 of surge)
+    return HeadingTable(omega=db.omega, headings_deg=h, excitation=X, periodic=True,
+                        source="isotropic check table")
+
+
+# ----------------------------------------------------------------------------- the section
+def test_sea_section_defaults_are_the_paper_sea():
+    cfg = load_config()
+    assert cfg.sea == SeaConfig() and cfg.sea.is_default
+    assert not dataclasses.replace(cfg.sea, heading_deg=30.0).is_default
+    assert not dataclasses.replace(cfg.sea, directions=5).is_default
+    assert not dataclasses.replace(cfg.sea, swell_hs_m=1.0).is_default
+
+
+def test_sea_section_ranges(tmp_path):
+    with pytest.raises(InputError, match="sea.heading_deg"):
+        SeaConfig(heading_deg=200.0)
+    with pytest.raises(InputError, match="sea.directions"):
+        SeaConfig(directions=0)
+    p = tmp_path / "c.toml"
+    p.write_text("[sea]\nswell_hs_m = -1.0\n")
+    with pytest.raises(ConfigError, match="swell_hs_m"):
+        load_config(p)
+    p.write_text("[sea]\nheading_deg = 90.0\ndirections = 9\nexcitation_headings_file = 'x.h5'\n")
+    c = load_config(p)
+    assert c.sea.heading_deg == 90.0 and c.sea.directions == 9
+    assert c.sea.excitation_headings_file == str(tmp_path / "x.h5")     # relative to the file
+
+
+# ----------------------------------------------------------------------------- spreading
+@pytest.mark.parametrize("s", [0.5, 1.0, 4.0, 10.0, 25.0, 75.0])
+def test_cos2s_is_normalised_and_has_its_circular_moment(s):
+    """DNV-RP-C205 3.5.8.4: int D = 1 over the circle; the first circular moment of
+    cos^2s(theta/2) is s / (s + 1) (int cos^2s(x) cos 2x over |x| <= pi/2)."""
+    th = np.linspace(-math.pi, math.pi, 400001)
+    d = cos2s(th, s)
+    assert np.trapezoid(d, th) == pytest.approx(1.0, abs=1e-9)
+    assert np.trapezoid(d * np.cos(th), th) == pytest.approx(s / (s + 1), abs=1e-9)
+    # negative control: the full-angle cos^2s normalised as the half-angle one is not a density
+    wrong = math.exp(gammaln(s + 1) - gammaln(s + 0.5)) / (2 * math.sqrt(math.pi)) \
+        * np.cos(th / 1) ** 2 * np.cos(th) ** (2 * s - 2)
+    assert abs(np.trapezoid(np.where(np.abs(th) <= math.pi / 2, wrong, 0), th) - 1) > 1e-2
+
+
+def test_spreading_weights():
+    o, w, held = spreading_weights(10.0, 1)
+    assert o.tolist() == [0.0] and w.tolist() == [1.0] and held == 1.0
+    o, w, held = spreading_weights(10.0, 9, 360.0)
+    assert w.sum() == pytest.approx(1.0, abs=1e-14) and held == pytest.approx(1.0, abs=1e-12)
+    assert o[4] == 0.0 and np.allclose(o, -o[::-1]) and np.allclose(w, w[::-1])
+    assert w.argmax() == 4
+    # the bins' mean direction: s / (s + 1) when the bins are fine (9 bins of 40 deg: 0.891, the
+    # cos of a bin's centre against its mean over the bin)
+    o, w, _ = spreading_weights(10.0, 61, 360.0)
+    assert np.sum(w * np.cos(np.radians(o))) == pytest.approx(10 / 11, abs=1e-3)
+    o, w, held = spreading_weights(1.0, 5, 90.0)        # a narrow range of a broad spread
+    assert held < 0.6 and w.sum() == pytest.approx(1.0)
+
+
+# ----------------------------------------------------------------------------- components
+def test_one_direction_at_heading_0_is_todays_sea_bit_for_bit(db, band):
+    """The directional synthesis with one direction, heading 0, no swell draws today's
+    components, and its record (summed over directions first) is today's, bit for bit."""
+    today = wave_components(HS, TP, seed=5, record_s=REC, omega_band=band, gamma=GAMMA)
+    sea = SeaConfig()
+    same = directional_components(sea, HS, TP, seed=5, record_s=REC, omega_band=band,
+                                  gamma=GAMMA)
+    for k in ("omega", "amplitude", "phase"):
+        assert np.array_equal(getattr(today, k), getattr(same, k)), k
+    e0, F0 = excitation_record(today, db, DT_F)
+    e1, F1 = excitation_record(same, db, DT_F, HeadingTable.from_database(db))
+    assert np.array_equal(e0, e1) and np.array_equal(F0, F1)
+    # negative control: another seed is another sea
+    other = directional_components(sea, HS, TP, seed=6, record_s=REC, omega_band=band,
+                                   gamma=GAMMA)
+    assert not np.array_equal(other.phase, today.phase)
+
+
+def test_spread_and_swell_variance_and_independent_phases(db, band):
+    sea = SeaConfig(directions=9, heading_deg=30.0, swell_hs_m=1.5, swell_tp_s=14.0,
+                    swell_heading_deg=-90.0)
+    w = directional_components(sea, HS, TP, seed=5, record_s=REC, omega_band=band, gamma=GAMMA)
+    n_k = len(wave_components(HS, TP, seed=5, record_s=REC, omega_band=band).omega)
+    assert len(w.omega) == 2 * 9 * n_k
+    m0 = 0.5 * np.sum(w.amplitude ** 2)
+    om = np.linspace(band[0], band[1], 400001)
+    want = np.trapezoid(jonswap(om, HS, TP, GAMMA) + jonswap(om, 1.5, 14.0, GAMMA), om)
+    assert m0 == pytest.approx(want, rel=1e-3)
+    wind = w.direction_deg[: 9 * n_k]
+    assert set(np.round(np.unique(wind) - 30.0, 9) % 360) == set(np.arange(-4, 5) * 40.0 % 360)
+    assert np.all((wind > -180) & (wind <= 180))
+    # the swell leaves the wind sea's phases as they were
+    alone = directional_components(dataclasses.replace(sea, swell_hs_m=0.0), HS, TP, seed=5,
+                                   record_s=REC, omega_band=band, gamma=GAMMA)
+    assert np.array_equal(alone.phase, w.phase[: 9 * n_k])
+    # the elevation at the reference point: the sum of all components, collapsed per frequency
+    t = np.arange(0, 200, 0.7)
+    ref = sum(a * np.cos(om * t + ph) for om, a, ph in zip(w.omega, w.amplitude, w.phase))
+    assert np.allclose(elevation_at(w, t), ref, atol=1e-9)
+    assert len(at_reference_point(w).omega) == n_k
+
+
+def test_spread_loads_sum_over_directions(db, band):
+    """The record of a spread sea equals the sum of the records of its directions taken one at a
+    time (each a long-crested sea at its heading): the summing over directions is exact."""
+    table = isotropic_table(db)
+    sea = SeaConfig(directions=5, heading_deg=20.0, spreading_exponent=4.0)
+    w = directional_components(sea, HS, TP, seed=2, record_s=REC, omega_band=band, gamma=GAMMA)
+    n = round(REC / DT_F)
+    _, F = directional_record(w, db, n, table)
+    acc = np.zeros_like(F)
+    for beta in np.unique(w.direction_deg):
+        sel = w.direction_deg == beta
+        one = dataclasses.replace(w, omega=w.omega[sel], amplitude=w.amplitude[sel],
+                                  phase=w.phase[sel], direction_deg=w.direction_deg[sel])
+        acc += directional_record(one, db, n, table)[1]
+    assert np.allclose(F, acc, rtol=0, atol=1e-9 * np.abs(F).max())
+    assert np.std(F[:, 1]) > 0.2 * np.std(F[:, 0])          # sway appears off the x axis
+
+
+# ----------------------------------------------------------------------------- heading tables
+def write_table(path, headings, X, *, rotations=1, mirror=False, omega=None, db=None):
+    import h5py
+    with h5py.File(path, "w") as h:
+        h["omega"] = db.omega if omega is None else omega
+        h["headings_deg"] = np.asarray(headings, float)
+        h["excitation"] = X
+        h.attrs["symmetry_rotations"] = rotations
+        h.attrs["symmetry_mirror"] = mirror
+    return path
+
+
+def test_heading_table_interpolation_and_range(db):
+    t = isotropic_table(db)
+    assert np.array_equal(t.on_grid(0.0), db.excitation)                   # a stored heading
+    assert np.array_equal(t.on_grid(-30.0), t.on_grid(330.0))               # periodic
+    mid = t.on_grid(2.5)
+    assert np.allclose(mid, 0.5 * (t.on_grid(0.0) + t.on_grid(5.0)))        # linear, complex
+    one = HeadingTable.from_database(db)
+    assert np.array_equal(one.on_grid(360.0), db.excitation)
+    with pytest.raises(InputError, match="wave heading"):
+        one.on_grid(30.0)
+    part = HeadingTable(omega=db.omega, headings_deg=np.array([0.0, 90.0]),
+                        excitation=t.excitation[:, [0, 18]], periodic=False)
+    assert np.allclose(part.on_grid(-270.0), part.on_grid(90.0))
+    with pytest.raises(InputError, match="0..90"):
+        part.on_grid(120.0)
+
+
+def test_symmetry_expansion_turns_and_mirrors(db):
+    """C3 + mirror from a 0..60 domain: the image of 60 (itself, and -60 turned by 120) agree for
+    a table that has the symmetry, and not for one that does not (negative control)."""
+    h, X, worst = expand_symmetry([0.0], db.excitation[:, None, :], rotations=4, mirror=False)
+    assert h.tolist() == [0.0, 90.0, 180.0, 270.0] and worst == 0.0
+    assert np.allclose(X[:, 1, 1], X[:, 0, 0]) and np.allclose(X[:, 1, 3], -X[:, 0, 4])
+    assert np.allclose(X[:, 2, 0], -X[:, 0, 0]) and np.allclose(X[:, 2, 2], X[:, 0, 2])
+    iso = isotropic_table(db)
+    dom = iso.excitation[:, :13]                                 # 0..60 deg
+    h, X, worst = expand_symmetry(np.arange(0, 61, 5.0), dom, rotations=3, mirror=True)
+    assert len(h) == 72 and worst < 1e-12
+    assert np.allclose(X, iso.excitation, atol=1e-9 * np.abs(dom).max())
+    bad = dom.copy()
+    bad[:, 12, 1] += 0.1 * np.abs(dom[..., 0]).max()      # a sway at 60 deg its mirror lacks
+    assert expand_symmetry(np.arange(0, 61, 5.0), bad, rotations=3, mirror=True)[2] > 0.05
+
+
+def test_heading_table_file_checks(tmp_path, db):
+    from fowtfd.models.hydro.headings import load_heading_table
+    p = write_table(tmp_path / "t.h5", [0.0], db.excitation[:, None, :], rotations=72,
+                    mirror=True, db=db)
+    t = load_heading_table(p, db)
+    assert t.periodic and len(t.headings_deg) == 72
+    q = write_table(tmp_path / "q.h5", [0.0], db.excitation[:-1, None, :], db=db,
+                    omega=db.omega[:-1])
+    with pytest.raises(ConfigError, match="frequencies"):
+        load_heading_table(q, db)
+    with pytest.raises(ConfigError, match="not found"):
+        load_heading_table(tmp_path / "none.h5", db)
