@@ -71,7 +71,12 @@ def main() -> None:
         z = np.load(ck)
         if np.array_equal(z["omega"], db.omega[:len(z["omega"])]) and \
                 np.array_equal(z["headings"], heads) and float(z["panel"]) == panel:
-            X = list(z["X"])
+            X = np.asarray(z["X"])
+            if "ordered" not in z:       # a first run's checkpoint: Capytaine's sorted order
+                Xo = np.empty_like(X)
+                Xo[:, np.argsort(heads)] = X
+                X = Xo
+            X = list(X)
     t0 = time.perf_counter()
     for n in range(len(X), len(db.omega)):
         w = float(db.omega[n])
@@ -81,11 +86,14 @@ def main() -> None:
             "water_depth": [np.inf if deep else db.water_depth],
             "rho": [env.water_density_kg_m3], "g": [env.gravity_m_s2]}), body, progress_bar=False)
         x = np.conj(ds.diffraction_force.values[0] + ds.Froude_Krylov_force.values[0])  # (M, 6)
+        # Capytaine returns the wave directions sorted: back to the order of ``heads``
+        got = np.degrees(np.asarray(ds.wave_direction.values, float))
+        x = x[[int(np.argmin(np.abs(got - h))) for h in heads]]
         X.append(x)
         ck.parent.mkdir(parents=True, exist_ok=True)
         with atomic_path(ck) as tmp, open(tmp, "wb") as fh:
             np.savez(fh, omega=db.omega[:n + 1], headings=np.array(heads), X=np.array(X),
-                     panel=panel)
+                     panel=panel, ordered=True)
         print(f"{n + 1}/{len(db.omega)} omega {w:.3f}: {time.perf_counter() - t0:.0f} s",
               file=sys.stderr, flush=True)
     X = np.array(X)                                   # (N, M, 6)
@@ -104,6 +112,7 @@ def main() -> None:
         dataset(h, "check_excitation", X[:, m:], units="N/m, N m/m (per unit wave amplitude)",
                 description="complex excitation at the check headings")
         h.attrs.update({"symmetry": "C3 about z (120 deg) and the mirror y -> -y",
+                        "symmetry_rotations": 3, "symmetry_mirror": True,
                         "fundamental_domain_deg": np.array([0.0, 60.0]),
                         "database_fingerprint": db.fingerprint(),
                         "heading0_max_error_per_dof": err,

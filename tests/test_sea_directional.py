@@ -27,6 +27,14 @@ from fowtfd.models.waves import (
 )
 
 HS, TP, GAMMA = 2.66, 7.42, 3.3      # the paper's sea (section 4)
+#: measured on the shipped table (benchmarks/hydro_headings.py, docs/sea.md), with a margin:
+#: heading 0 against the 1.5 m database 0.91 % (surge) of the band's largest force; 90 deg
+#: solved against its symmetry image 0.04 %; 7.5 and 32.5 deg against the interpolation 0.90 %;
+#: the parked plant's wave-band surge and pitch at 90 deg 0.25 and 0.26 of the head sea's (the
+#: hull's X(omega, 90) has a surge and a pitch part: three columns are not mirror-symmetric about
+#: x = 0; the plant matches the RAO with it)
+BOUNDS = {"heading0": 0.012, "symmetry": 0.002, "interpolation": 0.012,
+          "beam_surge_pitch": 0.3}
 REC = 2100.0
 DT_F = 0.025                          # the plant's RK4 half substep (0.1 s / 2 substeps / 2)
 
@@ -224,3 +232,189 @@ def test_heading_table_file_checks(tmp_path, db):
         load_heading_table(q, db)
     with pytest.raises(ConfigError, match="not found"):
         load_heading_table(tmp_path / "none.h5", db)
+
+
+# ----------------------------------------------------------------------------- the plant
+@pytest.fixture(scope="module")
+def parked_nodrag(config):
+    from fowtfd.models.simulate import Plant
+    return Plant(config, aerodynamics=False, closed_loop=False, drag=False)
+
+
+def _with_sea(plant, **sea):
+    """The same compiled plant with another [sea] (the sea is not part of the compiled code)."""
+    p = object.__new__(type(plant))
+    p.__dict__.update(plant.__dict__)
+    p.config = dataclasses.replace(plant.config, sea=SeaConfig(**sea))
+    return p
+
+
+def _x_direct(path, omega, beta):
+    """X(omega, beta) read from the table file at a stored heading: magnitude and unwrapped phase
+    interpolated in frequency (the plant's documented interpolation), by hand."""
+    import h5py
+    with h5py.File(path, "r") as h:
+        om, hd, X = h["omega"][()], h["headings_deg"][()], h["excitation"][()]
+    j = int(np.flatnonzero(np.abs(hd - beta) < 1e-9)[0])
+    return np.array([np.interp(omega, om, np.abs(X[:, j, d]))
+                     * np.exp(1j * np.interp(omega, om, np.unwrap(np.angle(X[:, j, d]))))
+                     for d in range(6)])
+
+
+@pytest.mark.parametrize("which", ["isotropic", "shipped"])
+def test_plant_load_of_one_component_at_30_deg_is_the_tables(parked_nodrag, db, tmp_path, which):
+    """One regular component travelling to 30 deg: the plant's load (after its start-up ramp) is
+    Re X(omega, 30) a e^{i(omega t + phi)}, X read from the table file directly (the shipped
+    TripleSpar table, which stores 30 deg, and a check table); sway and roll are loaded; the
+    same component at 0 deg loads them not."""
+    from fowtfd.models.hydro.headings import shipped_heading_table_path
+    table = shipped_heading_table_path() if which == "shipped" else write_table(
+        tmp_path / "iso.h5", np.arange(0, 360, 30.0), isotropic_table(db).excitation[:, ::6],
+        db=db)
+    pl = _with_sea(parked_nodrag, heading_deg=30.0,
+                   excitation_headings_file="" if which == "shipped" else str(table))
+    rec, k = 400.0, 51                                   # omega = 0.801 rad/s
+    om = 2 * math.pi * k / rec
+    one = dict(omega=np.array([om]), amplitude=np.array([1.3]), phase=np.array([0.4]),
+               record_s=rec, hs_m=0.0, tp_s=0.0, gamma=math.nan, seed=-1)
+    from fowtfd.models.waves import WaveComponents
+    w30 = WaveComponents(**one, direction_deg=np.array([30.0]))
+    n_fine = 2 * pl.ns * 3000 + 1                        # 300 s
+    _, eta, F = pl._wave_loads(w30, None, n_fine, 0, 0, 0, 0, 0)
+    t = np.arange(n_fine) * pl.dt / (2 * pl.ns)
+    late = t >= pl.config.plant.wave_ramp_s
+    X = _x_direct(table, om, 30.0)
+    want = (np.exp(1j * (om * t[late] + 0.4))[:, None] * 1.3 * X[None, :]).real
+    scale = np.abs(want).max(axis=0)
+    assert np.allclose(F[late], want, rtol=0, atol=1e-9 * scale.max())
+    assert np.all(np.abs(want).max(axis=0)[[1, 3]] > 0.3 * scale[[0, 4]])   # sway, roll
+    assert np.allclose(eta[late], 1.3 * np.cos(om * t[late] + 0.4), atol=1e-12)
+    w0 = WaveComponents(**one, direction_deg=np.array([0.0]))
+    F0 = pl._wave_loads(w0, None, n_fine, 0, 0, 0, 0, 0)[2]
+    assert np.abs(F0[:, [1, 3, 5]]).max() < 1e-6 * np.abs(F0[:, 0]).max()
+    assert np.allclose(F0[late], (np.exp(1j * (om * t[late] + 0.4))[:, None] * 1.3
+                                  * _x_direct(table, om, 0.0)[None, :]).real,
+                       rtol=0, atol=1e-9 * scale.max())
+    # negative control: the table's 60 deg column is not the 30 deg load
+    assert not np.allclose(F[late], (np.exp(1j * (om * t[late] + 0.4))[:, None] * 1.3
+                                     * _x_direct(table, om, 60.0)[None, :]).real,
+                           rtol=0, atol=1e-3 * scale.max())
+
+
+def test_newman_with_a_directional_sea_is_refused(parked_nodrag, db, tmp_path):
+    table = write_table(tmp_path / "iso.h5", [0.0], db.excitation[:, None, :], rotations=72,
+                        mirror=True, db=db)
+    pl = _with_sea(parked_nodrag, heading_deg=45.0, excitation_headings_file=str(table))
+    pl.config = dataclasses.replace(pl.config, plant=dataclasses.replace(
+        pl.config.plant, second_order="newman", mean_drift_file="x.csv"))
+    with pytest.raises(InputError, match="newman"):
+        pl.run(wind=0.0, duration_s=10.0, hs=HS, tp=TP)
+
+
+def _rao_std(pl, waves, table, beta, lo, hi):
+    """The wave-band std of each DOF from the database's RAO: xi_k = Z(omega_k)^-1 X(omega_k,
+    beta) a_k, Z = -w^2 (M + A) + i w B + K (the parked plant's stiffness at its equilibrium)."""
+    import casadi as ca
+
+    from fowtfd.models.steady import steady_state
+    from fowtfd.models.waves import interp_complex
+    m, db = pl.model, pl.db
+    s = steady_state(m, None)
+    pose = ca.MX.sym("pose", 6)
+    xd = m.f(ca.vertcat(ca.DM(s.x[:7]), pose), s.u, ca.DM.zeros(12), s.p)[0]
+    J = np.asarray(ca.Function("J", [pose], [ca.jacobian(xd[1:7], pose)])(s.x[7:13]))
+    M = m.budget.rigid_body_mass_matrix()
+    K = -(M + m.added_mass_inf) @ J
+    Xb = table.on_grid(beta)
+    var = np.zeros(6)
+    for w, a in zip(waves.omega, waves.amplitude):
+        if not lo <= w <= hi:
+            continue
+        A = np.array([[np.interp(w, db.omega, db.added_mass[:, i, j]) for j in range(6)]
+                      for i in range(6)])
+        B = np.array([[np.interp(w, db.omega, db.radiation_damping[:, i, j]) for j in range(6)]
+                      for i in range(6)])
+        X = np.array([interp_complex(np.array([w]), db.omega, Xb[:, d])[0] for d in range(6)])
+        xi = np.linalg.solve(-w**2 * (M + A) + 1j * w * B + K, X * a)
+        var += np.abs(xi) ** 2 / 2
+    return np.sqrt(var)
+
+
+def _band_std(y, dt, lo, hi):
+    c = np.fft.rfft(y - y.mean())
+    w = 2 * math.pi * np.fft.rfftfreq(len(y), dt)
+    c[(w < lo) | (w > hi)] = 0
+    return float(np.std(np.fft.irfft(c, len(y))))
+
+
+@pytest.mark.parametrize("which", ["isotropic", "shipped"])
+def test_beam_sea_response_matches_the_rao(parked_nodrag, db, tmp_path, which):
+    """Waves travelling to 90 deg (long-crested, the paper's Hs and Tp): the parked plant's
+    response in the wave band (0.3..2.3 rad/s) matches the database's RAO with X(omega, 90)
+    within 5 % in every DOF that moves (above 5 % of the largest of its kind); sway and roll
+    appear and surge and pitch drop against the head sea (0 deg).  Two tables: the isotropic
+    check table (surge and pitch vanish at 90 deg) and the shipped TripleSpar table."""
+    path = "" if which == "shipped" else str(write_table(
+        tmp_path / "iso.h5", [0.0], db.excitation[:, None, :], rotations=72, mirror=True, db=db))
+    lo, hi = 0.3, 2.3
+    out = {}
+    from fowtfd.models.hydro.headings import heading_table_for
+    for beta in (0.0, 90.0):
+        pl = _with_sea(parked_nodrag, heading_deg=beta, excitation_headings_file=path)
+        r = pl.run(wind=0.0, duration_s=1400.0, hs=HS, tp=TP, seed=4)
+        sel = r.time >= 200.0
+        got = np.array([_band_std(r.outputs[k][sel], r.dt, lo, hi)
+                        for k in ("surge", "sway", "heave", "roll", "pitch", "yaw")])
+        want = _rao_std(pl, r.waves, heading_table_for(pl.config, pl.db), beta, lo, hi)
+        out[beta] = got
+        for d in range(5):
+            kind = want[:3] if d < 3 else want[3:]
+            if want[d] > 0.05 * kind.max():
+                assert got[d] == pytest.approx(want[d], rel=0.05), (which, beta, d, got, want)
+    assert out[90.0][1] > 0.9 * out[0.0][0] and out[90.0][3] > 0.5 * out[0.0][4]
+    drop = 0.02 if which == "isotropic" else BOUNDS["beam_surge_pitch"]
+    assert out[90.0][0] < drop * out[0.0][0] and out[90.0][4] < drop * out[0.0][4], out
+    assert out[0.0][1] < 0.02 * out[90.0][1]
+
+
+# ----------------------------------------------------------------------------- the shipped table
+@pytest.fixture(scope="module")
+def shipped(db):
+    import h5py
+
+    from fowtfd.models.hydro.headings import load_heading_table, shipped_heading_table_path
+    path = shipped_heading_table_path()
+    with h5py.File(path, "r") as h:
+        raw = {k: h[k][()] for k in ("headings_deg", "excitation", "check_headings_deg",
+                                     "check_excitation")}
+        raw["attrs"] = dict(h.attrs)
+    return load_heading_table(path, db), raw
+
+
+def _band_error(a, b, db, lo=0.3, hi=1.6):
+    """max over the sea's band (0.3..1.6 rad/s: 99 % of the paper sea's variance below 1.6) of
+    |a - b|, relative to the band's largest |b| of the forces, of the moments."""
+    sel = (db.omega >= lo) & (db.omega <= hi)
+    scale = np.repeat([np.abs(b[sel, :3]).max(), np.abs(b[sel, 3:]).max()], 3)
+    return np.abs(a[sel] - b[sel]).max(axis=0) / scale
+
+
+def test_shipped_table_against_the_database_symmetry_and_interpolation(shipped, db):
+    """The shipped table (benchmarks/hydro_headings.py): heading 0 against the shipped database
+    (the coarser mesh's error), the symmetry (90 deg solved against its image of -30 deg turned
+    by 120), the interpolation between 5-deg headings (7.5 and 32.5 deg solved); measured
+    bounds (docs/sea.md)."""
+    table, raw = shipped
+    assert len(table.headings_deg) == 72 and table.periodic
+    e0 = _band_error(table.on_grid(0.0), db.excitation, db)
+    assert e0[[0, 2, 4]].max() < BOUNDS["heading0"], e0
+    checks = dict(zip(raw["check_headings_deg"].tolist(), np.moveaxis(raw["check_excitation"],
+                                                                          1, 0)))
+    e90 = _band_error(table.on_grid(90.0), checks[90.0], db)
+    assert e90.max() < BOUNDS["symmetry"], e90
+    for b in (7.5, 32.5):
+        e = _band_error(table.on_grid(b), checks[b], db)
+        assert e.max() < BOUNDS["interpolation"], (b, e)
+    # negative control: the nearest stored heading without interpolation is worse
+    near = _band_error(table.on_grid(30.0), checks[32.5], db)
+    assert near.max() > _band_error(table.on_grid(32.5), checks[32.5], db).max()

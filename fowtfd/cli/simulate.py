@@ -11,6 +11,7 @@ too.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 from ..config import PAPER_SEA, load_config
@@ -21,6 +22,31 @@ _HELP = ("Simulate the closed-loop nonlinear FOWT (rotor, 6-DOF platform, implic
          "controller) from the steady state of the mean wind. Output every 0.1 s to OUT (HDF5, "
          "layout in fowtfd.models.simulate) and a PNG next to it. The step is generated C, "
          "compiled once and cached. The command line is checked before the plant is built.")
+
+
+#: the sea's directions and swell on the command line: flag, [sea] field, type, help
+SEA_FLAGS = (
+    ("--wave-heading", "heading_deg", float, "the wind sea's heading [deg]: the direction the "
+     "waves travel to, from +x (the wind's direction) towards +y; the wind-wave misalignment"),
+    ("--directions", "directions", int, "cos-2s direction bins of each component (1: "
+     "long-crested)"),
+    ("--spreading", "spreading_exponent", float, "the wind sea's cos-2s exponent s"),
+    ("--swell-hs", "swell_hs_m", float, "the swell's significant wave height [m] (0: none)"),
+    ("--swell-tp", "swell_tp_s", float, "the swell's peak period [s]"),
+    ("--swell-gamma", "swell_gamma", float, "the swell's JONSWAP peak enhancement"),
+    ("--swell-heading", "swell_heading_deg", float, "the swell's heading [deg], as "
+     "--wave-heading"),
+    ("--swell-spreading", "swell_spreading_exponent", float, "the swell's cos-2s exponent s"))
+
+
+def with_sea_flags(cfg, args):
+    """``cfg`` with the command line's ``[sea]`` flags (:data:`SEA_FLAGS`) applied (checked by
+    the section: an out-of-range value names ``sea.<field>``)."""
+    given = {field: getattr(args, f"sea_{field}") for _, field, _, _ in SEA_FLAGS
+             if getattr(args, f"sea_{field}", None) is not None}
+    if not given:
+        return cfg
+    return dataclasses.replace(cfg, sea=dataclasses.replace(cfg.sea, **given))
 
 
 def add_parser(sub) -> None:
@@ -34,6 +60,9 @@ def add_parser(sub) -> None:
     p.add_argument("--tp", type=float, default=sea.tp_s, help=f"peak period [s] ({sea.tp_s})")
     p.add_argument("--gamma", type=float, default=sea.gamma,
                    help=f"JONSWAP peak enhancement ({sea.gamma})")
+    for flag, field, kind, what in SEA_FLAGS:
+        p.add_argument(flag, type=kind, default=None, dest=f"sea_{field}",
+                       help=f"{what} (overrides [sea] {field}; default: the configuration's)")
     p.add_argument("--duration", type=float, default=1600.0, help="run length [s] (1600)")
     p.add_argument("--seed", type=int, default=0, help="wave phase seed (bit-reproducible)")
     p.add_argument("--fault", action="append", default=[], metavar="SPEC",
@@ -106,7 +135,7 @@ def _plant(cfg, args):
 
 
 def run(args) -> dict:
-    cfg = load_config(args.config)
+    cfg = with_sea_flags(load_config(args.config), args)
     faults = check(cfg, args)
     wfield = wind_field(cfg, args, args.wind, args.duration, args.seed)
     plant = _plant(cfg, args)
@@ -121,6 +150,8 @@ def run(args) -> dict:
                 "wind_speed_m_s": float(res.wind.mean()) if wfield is not None else args.wind,
                 "seed": args.seed,
                 "hs_m": args.hs, "tp_s": args.tp, "gamma": args.gamma})
+    if not cfg.sea.is_default:
+        out["sea"] = dataclasses.asdict(cfg.sea)
     if "moordyn" in res.extra:
         out["moordyn"] = res.extra["moordyn"]
     if not args.no_plot:

@@ -16,7 +16,10 @@ What the plant computes, and how:
   is second order in the 0.1 s motion, below 1e-4 of the tension change, ``tests/test_simulate.py``
   compares it with the catenary at every RK4 stage, ``mooring_per_stage=True``, 2.4x slower).
 * **Wave excitation** by superposition of the JONSWAP components with ``X(w)`` (:mod:`.waves`),
-  sampled at the RK4 stages' half steps.  The sea starts calm and builds up over
+  sampled at the RK4 stages' half steps.  A ``[sea]`` other than the default (a heading, cos-2s
+  spreading, a swell: :mod:`.sea_directional`) has components per (frequency, direction) and
+  ``X(w, beta)`` from the heading table (:mod:`.hydro.headings`), summed over the directions of
+  each frequency before the one inverse FFT per DOF.  The sea starts calm and builds up over
   ``[plant] wave_ramp_s`` (60 s, raised cosine, on the elevation and the loads alike): switching a
   full sea on at once is a step in the wave load that rings the 300-600 s surge and sway modes for
   the whole run (0.6 m at Hs 0.5 m), which the sea itself does not do.  The stored elevation and
@@ -45,6 +48,8 @@ attributes)::
     /waves/omega, /waves/amplitude, /waves/phase   the components: eta(t) at any (shifted) t is
                                         r(t) sum a cos(omega t + phase), r the start-up ramp
                                         (wave_ramp; SimulationResult.elevation_at)
+    /waves/direction              (K,)  deg, each component's heading (a [sea] with directions
+                                        or a swell only; attribute "sea": its [sea], JSON)
     /states                       (N, nx) the plant's state at each output time
     attributes: config (JSON), faults (list of strings), wind_speed_m_s, seed, hs_m, tp_s, gamma,
                 dt_s, substeps, radiation_memory_s, wave_ramp_s, status, provenance
