@@ -418,3 +418,27 @@ def test_shipped_table_against_the_database_symmetry_and_interpolation(shipped, 
     # negative control: the nearest stored heading without interpolation is worse
     near = _band_error(table.on_grid(30.0), checks[32.5], db)
     assert near.max() > _band_error(table.on_grid(32.5), checks[32.5], db).max()
+
+
+# ----------------------------------------------------------------------------- the command line
+def test_simulate_sea_flags_map_to_the_section(capsys):
+    import argparse
+
+    from fowtfd.cli import main
+    from fowtfd.cli.simulate import SEA_FLAGS, add_parser, with_sea_flags
+    sub = argparse.ArgumentParser().add_subparsers()
+    add_parser(sub)
+    args = sub.choices["simulate"].parse_args(
+        ["--wave-heading", "45", "--directions", "7", "--spreading", "4", "--swell-hs", "1.2",
+         "--swell-tp", "13", "--swell-gamma", "2", "--swell-heading", "-90",
+         "--swell-spreading", "30"])
+    sea = with_sea_flags(load_config(), args).sea
+    assert (sea.heading_deg, sea.directions, sea.spreading_exponent, sea.swell_hs_m,
+            sea.swell_tp_s, sea.swell_gamma, sea.swell_heading_deg,
+            sea.swell_spreading_exponent) == (45.0, 7, 4.0, 1.2, 13.0, 2.0, -90.0, 30.0)
+    assert {f for _, f, _, _ in SEA_FLAGS} <= {f.name for f in dataclasses.fields(SeaConfig)}
+    none = sub.choices["simulate"].parse_args([])
+    assert with_sea_flags(load_config(), none).sea == SeaConfig()        # no flag: the config's
+    assert main(["simulate", "--wave-heading", "200", "--duration", "10", "--json",
+                 "--out", "x.h5"]) == 2
+    assert "sea.heading_deg" in capsys.readouterr().out

@@ -26,16 +26,16 @@ _HELP = ("Simulate the closed-loop nonlinear FOWT (rotor, 6-DOF platform, implic
 
 #: the sea's directions and swell on the command line: flag, [sea] field, type, help
 SEA_FLAGS = (
-    ("--wave-heading", "heading_deg", float, "the wind sea's heading [deg]: the direction the "
-     "waves travel to, from +x (the wind's direction) towards +y; the wind-wave misalignment"),
-    ("--directions", "directions", int, "cos-2s direction bins of each component (1: "
-     "long-crested)"),
+    ("--wave-heading", "heading_deg", float, ("the wind sea's heading [deg]: the direction the "
+     "waves travel to, from +x (the wind's direction) towards +y; the wind-wave misalignment")),
+    ("--directions", "directions", int, ("cos-2s direction bins of each component (1: "
+     "long-crested)")),
     ("--spreading", "spreading_exponent", float, "the wind sea's cos-2s exponent s"),
     ("--swell-hs", "swell_hs_m", float, "the swell's significant wave height [m] (0: none)"),
     ("--swell-tp", "swell_tp_s", float, "the swell's peak period [s]"),
     ("--swell-gamma", "swell_gamma", float, "the swell's JONSWAP peak enhancement"),
-    ("--swell-heading", "swell_heading_deg", float, "the swell's heading [deg], as "
-     "--wave-heading"),
+    ("--swell-heading", "swell_heading_deg", float, ("the swell's heading [deg], as "
+     "--wave-heading")),
     ("--swell-spreading", "swell_spreading_exponent", float, "the swell's cos-2s exponent s"))
 
 
