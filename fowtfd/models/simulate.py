@@ -16,7 +16,10 @@ What the plant computes, and how:
   is second order in the 0.1 s motion, below 1e-4 of the tension change, ``tests/test_simulate.py``
   compares it with the catenary at every RK4 stage, ``mooring_per_stage=True``, 2.4x slower).
 * **Wave excitation** by superposition of the JONSWAP components with ``X(w)`` (:mod:`.waves`),
-  sampled at the RK4 stages' half steps.  The sea starts calm and builds up over
+  sampled at the RK4 stages' half steps.  A ``[sea]`` other than the default (a heading, cos-2s
+  spreading, a swell: :mod:`.sea_directional`) has components per (frequency, direction) and
+  ``X(w, beta)`` from the heading table (:mod:`.hydro.headings`), summed over the directions of
+  each frequency before the one inverse FFT per DOF.  The sea starts calm and builds up over
   ``[plant] wave_ramp_s`` (60 s, raised cosine, on the elevation and the loads alike): switching a
   full sea on at once is a step in the wave load that rings the 300-600 s surge and sway modes for
   the whole run (0.6 m at Hs 0.5 m), which the sea itself does not do.  The stored elevation and
@@ -45,6 +48,8 @@ attributes)::
     /waves/omega, /waves/amplitude, /waves/phase   the components: eta(t) at any (shifted) t is
                                         r(t) sum a cos(omega t + phase), r the start-up ramp
                                         (wave_ramp; SimulationResult.elevation_at)
+    /waves/direction              (K,)  deg, each component's heading (a [sea] with directions
+                                        or a swell only; attribute "sea": its [sea], JSON)
     /states                       (N, nx) the plant's state at each output time
     attributes: config (JSON), faults (list of strings), wind_speed_m_s, seed, hs_m, tp_s, gamma,
                 dt_s, substeps, radiation_memory_s, wave_ramp_s, status, provenance
@@ -70,9 +75,11 @@ from ..identify.radiation import retardation_kernel
 from ..io import atomic_path, dataset, provenance
 from .fowt import FowtModel, fowt_model, unit_of
 from .hydro.database import HydroDatabase, database_for
+from .hydro.headings import heading_table_for
 from .hydro.qtf import load_mean_drift, slow_drift_record
 from .inflow.turbulence import WindField
 from .mooring.faults import Fault, fault_parameters
+from .sea_directional import directional_components
 from .steady import steady_state
 from .waves import WaveComponents, elevation_at, excitation_record, wave_components
 
@@ -348,8 +355,12 @@ class Plant:
         band = (float(self.db.omega[0]), float(self.db.omega[-1]))
         if waves is None:
             record = math.ceil(record_min_s / 100.0) * 100.0
-            waves = wave_components(hs, tp, seed=seed, record_s=record, omega_band=band,
-                                    gamma=gamma)
+            if self.config.sea.is_default:          # the paper's long-crested sea, as before
+                waves = wave_components(hs, tp, seed=seed, record_s=record, omega_band=band,
+                                        gamma=gamma)
+            else:
+                waves = directional_components(self.config.sea, hs, tp, seed=seed,
+                                               record_s=record, omega_band=band, gamma=gamma)
         else:
             w = np.asarray(waves.omega)
             if w.size and (w.min() < band[0] * (1 - 1e-9) or w.max() > band[1] * (1 + 1e-9)):
@@ -360,7 +371,16 @@ class Plant:
             if abs(n_rec * dt_f - waves.record_s) > 1e-9 * waves.record_s:
                 raise InputError("waves", f"record of {waves.record_s} s",
                                  f"a multiple of the plant's fine step {dt_f} s")
-        eta_rec, F_rec = excitation_record(waves, self.db, dt_f)
+        table = None
+        if waves.direction_deg is not None:
+            table = heading_table_for(self.config, self.db)
+            if self.config.plant.second_order == "newman" and np.any(
+                    np.abs(np.asarray(waves.direction_deg) - self.db.wave_heading_deg) > 1e-9):
+                raise InputError("sea", "directions other than the database's heading",
+                                 "a long-crested sea at the database's heading with "
+                                 "[plant] second_order = 'newman' (the mean-drift file is one "
+                                 "heading's; OpenFAST SeaState: no spreading with Newman)")
+        eta_rec, F_rec = excitation_record(waves, self.db, dt_f, table)
         idx = np.arange(n_fine) % len(eta_rec)          # the record is periodic
         ramp = wave_ramp(np.arange(n_fine) * dt_f, self.config.plant.wave_ramp_s)
         F_fine = F_rec[idx] * ramp[:, None]
@@ -440,6 +460,10 @@ class SimulationResult:
                         ("amplitude", self.waves.amplitude, "m", "wave component amplitudes"),
                         ("phase", self.waves.phase, "rad", "wave component phases")):
                     dataset(gw, k, v, units=un, description=what)
+                if self.waves.direction_deg is not None:
+                    dataset(gw, "direction", self.waves.direction_deg, units="deg",
+                            description="wave component headings (the direction they travel "
+                            "to, from +x towards +y; OpenFAST WaveDir)")
                 gw.attrs.update(self.waves.to_attrs())
                 h.attrs.update({k: v for k, v in self.waves.to_attrs().items()})
             ds = dataset(h, "states", self.states, units="SI (see names)",
