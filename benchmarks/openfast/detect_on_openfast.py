@@ -119,6 +119,9 @@ def main(argv=None) -> int:
     ap.add_argument("--test-split", default="test",
                     help="the healthy runs' split(s) read as held-out, comma-separated (default "
                          "%(default)s; 'fresh': the hours run after R = 2 was chosen)")
+    ap.add_argument("--cal-split", default="cal",
+                    help="the healthy runs' split(s) calibrated on, comma-separated (default "
+                         "%(default)s)")
     ap.add_argument("--failures", default=None,
                     help="only these failure cases, comma-separated (default: every failure run)")
     ap.add_argument("--detector", default=None,
@@ -134,7 +137,7 @@ def main(argv=None) -> int:
                                         "--force", "--identify", "-q")
         cfg = work / "iea15" / "fowtfd.toml"
     data = [Path(d) for d in (a.data or [DATA])]
-    cal = cases("healthy", "cal", data)
+    cal = [p for sp in a.cal_split.split(",") for p in cases("healthy", sp.strip(), data)]
     test = [p for sp in a.test_split.split(",") for p in cases("healthy", sp.strip(), data)]
     fail = cases("failure", None, data)
     if a.failures:
