@@ -433,3 +433,34 @@ def test_plant_observer_and_linearization_run_with_the_tower(deck):
         times.append(time.perf_counter() - t0)
     print(f"linearize with the first tower modes: {[round(1e3 * t) for t in times]} ms")
     assert min(times) < 0.1           # the issue's 50 ms, with room for a loaded machine
+
+
+def test_generated_c_observer_with_the_tower_and_accelerometers(deck):
+    """The generated C observer of the deck with every tower mode on (111 states, the
+    configuration's 45 balanced ones) and both nacelle accelerometers as outputs, whose
+    feedthrough ``D`` the C carries (``FOWTFD_D``): equal to the Python observer to 1e-9 over 200
+    steps.  Negative control: the same C without ``D`` misses the accelerometers' prediction."""
+    from fowtfd.linearize.reduce import observer_model
+    from fowtfd.observer.kalman import design_observer
+    from fowtfd.targets.observer_c import build, generate
+
+    cfg = deck[0]
+    assert cfg.tower.fore_aft_modes == 2 and cfg.tower.side_side_modes == 2
+    outs = ("rotor_speed", "surge", "pitch", "nacelle_acceleration_fa", "nacelle_acceleration_ss")
+    lin = linearize(cfg, 16.0, outputs=outs, drag_linearization="none")
+    assert lin.n_states == 111 and np.flatnonzero(np.any(lin.D, axis=1)).tolist() == [3, 4]
+    obs = design_observer(observer_model(lin, cfg))
+    assert obs.n == cfg.observer.states and obs.D is not None
+    rng = np.random.default_rng(4)
+    U = obs.u_op + rng.normal(size=(200, obs.B.shape[1])) * 0.01 * np.maximum(1, abs(obs.u_op))
+    Y = obs.y_op + rng.normal(size=(200, len(outs))) * [1e-3, 0.1, 1e-3, 0.05, 0.05]
+    ref = obs.run(U, Y)
+    out = build(obs).run(U, Y)
+    err = {k: float(np.max(np.abs(out[k] - ref[k]))) for k in ("y_hat", "z", "d")}
+    print(f"C vs Python, {obs.n} states, 200 steps: {err}")
+    assert max(err.values()) < 1e-9 and np.all(out["status"] == 0)
+    no_d = build(dataclasses.replace(obs, D=None)).run(U, Y)          # negative control
+    assert np.max(np.abs(no_d["y_hat"][:, 3:] - ref["y_hat"][:, 3:])) > 1e-3
+    src = Path(generate(dataclasses.replace(obs, D=None), deck[2] / "c_no_d")
+               ["fowtfd_observer.c"]).read_text()
+    assert "FOWTFD_D" not in src                  # without a feedthrough, the code is as before
