@@ -464,3 +464,39 @@ def test_generated_c_observer_with_the_tower_and_accelerometers(deck):
     src = Path(generate(dataclasses.replace(obs, D=None), deck[2] / "c_no_d")
                ["fowtfd_observer.c"]).read_text()
     assert "FOWTFD_D" not in src                  # without a feedthrough, the code is as before
+
+
+def test_observer_process_noise_covers_the_tower(deck):
+    """The Kalman observer's process noise on a flexible tower's modal rates is
+    ``(tower_accel_std dt)^2`` (2e-3 m/s^2, fowtfd.linearize.noise), on the full model and through
+    the balanced truncation's noise input (one column per tower rate).  Negative control: with the
+    floor alone (the tuning set to it, the old design) the accelerometer's gain on the tower's
+    states is far smaller, the filter trusting the model's tower."""
+    from fowtfd.linearize.noise import DEFAULT_TUNING
+    from fowtfd.linearize.reduce import (
+        observer_model,
+        process_noise_input,
+        tower_rate_states,
+    )
+    from fowtfd.observer.kalman import design_observer
+
+    cfg = first_modes(deck[0])
+    outs = ("rotor_speed", "surge", "pitch", "nacelle_acceleration_fa", "nacelle_acceleration_ss")
+    lin = linearize(cfg, 16.0, outputs=outs, drag_linearization="none")
+    tower = tower_rate_states(lin.state_names)
+    assert [lin.state_names[i] for i in tower] == ["tower_fa1_rate", "tower_ss1_rate"]
+    E = process_noise_input(lin)
+    assert E.shape == (lin.n_states, 9) and np.all(E[tower, 7:] == np.eye(2))
+    floor = dataclasses.replace(DEFAULT_TUNING,
+                                tower_accel_std=math.sqrt(DEFAULT_TUNING.state_floor) / 0.1)
+    red = observer_model(lin, cfg)
+    assert red.noise_input.shape == (cfg.observer.states, 9)
+    # measured: 0.005795 against 0.002977 on the tower rows of the full model (107 states), 7.994
+    # against 5.965 on all 45 balanced states (deterministic designs; the platform's noise
+    # already reaches the tower through the coupling, hence no larger factors)
+    for model, rows, factor in ((lin, tower, 1.5), (red, slice(None), 1.2)):
+        gain = np.linalg.norm(design_observer(model).L[rows, 3:])
+        gain_floor = np.linalg.norm(design_observer(model, tuning=floor).L[rows, 3:])
+        print(f"accelerometer gain on the tower states ({model.n_states} states): {gain:.4g}, "
+              f"floor only {gain_floor:.4g}")
+        assert gain > factor * gain_floor

@@ -49,7 +49,18 @@ class ObserverTuning:
     nacelle_acceleration_ss_std: float = _SENSORS.accelerometer_std_m_s2   # m/s^2
     rotor_accel_std: float = 2e-3          # rad/s^2
     platform_accel_std: tuple = (2e-3, 2e-3, 2e-3, 2e-5, 2e-5, 2e-5)   # m/s^2, rad/s^2
+    # the flexible tower's modal rates (fowtfd.models.tower; each coordinate is the tower top's
+    # deflection in m, the mode shapes being 1 at the top): what the model leaves out of the
+    # tower's loads (turbulence over the rotor, the blades' flexibility) taken at the platform's
+    # translational level above, 2e-3 m/s^2; the rigid model has no such state (unchanged)
+    tower_accel_std: float = 2e-3          # m/s^2
     state_floor: float = 1e-10
+
+    def accel_std(self, columns: int = 7) -> np.ndarray:
+        """The process noise's stds of ``columns`` noise inputs: rotor, surge..yaw
+        accelerations, then ``columns - 7`` tower modal accelerations (``tower_accel_std``)."""
+        return np.concatenate([[self.rotor_accel_std], np.asarray(self.platform_accel_std, float),
+                               np.full(columns - 7, float(self.tower_accel_std))])
 
     def measurement_std(self, outputs) -> np.ndarray:
         """The measurement noise std of each of ``outputs`` (SI units): the field

@@ -39,17 +39,25 @@ from ..errors import InputError
 from ..identify.radiation import _balanced_truncation, truncation
 from .noise import DEFAULT_TUNING
 
-__all__ = ["reduce_model", "process_noise_input", "observer_model"]
+__all__ = ["reduce_model", "process_noise_input", "tower_rate_states", "observer_model"]
 
 
 def process_noise_input(lin) -> np.ndarray:
     """The process-noise input matrix of ``lin``: its own ``noise_input``, or for a full model
-    the rotor-speed and six platform-velocity states (columns: rotor, surge..yaw accelerations)."""
+    the rotor-speed and six platform-velocity states (columns: rotor, surge..yaw accelerations),
+    then a flexible tower's modal rates (``tower_fa1_rate``, ...: one column each)."""
     if lin.noise_input is not None:
         return lin.noise_input
-    E = np.zeros((lin.n_states, 7))
+    tower = tower_rate_states(lin.state_names)
+    E = np.zeros((lin.n_states, 7 + len(tower)))
     E[:7, :7] = np.eye(7)
+    E[tower, 7 + np.arange(len(tower))] = 1.0
     return E
+
+
+def tower_rate_states(state_names) -> list:
+    """The indices of a flexible tower's modal rates among ``state_names`` (none when rigid)."""
+    return [i for i, s in enumerate(state_names) if s.startswith("tower_") and s.endswith("_rate")]
 
 
 def _split(A: np.ndarray, margin: float):
@@ -77,7 +85,7 @@ def reduce_model(lin, states: int, *, tuning=None, margin: float = 1e-9):
     if states == n:
         return lin
     E = process_noise_input(lin)
-    acc = np.concatenate([[tuning.rotor_accel_std], np.asarray(tuning.platform_accel_std, float)])
+    acc = tuning.accel_std(E.shape[1])
     Bfull = np.hstack([lin.B, E * acc])                 # inputs, then the scaled process noise
     sy = tuning.measurement_std(lin.output_names)
     Cs = lin.C / sy[:, None]

@@ -23,6 +23,10 @@ Kalman gain: ``L = A P C^T (C P C^T + R)^-1`` from the discrete algebraic Riccat
   innovation squared ``z^T (C P C^T + R)^-1 z`` averages 3.04 over 1400 s (ideal: 3, the number
   of outputs; 2.3 at ten times the process noise, 3.16 at a third of it;
   ``tests/test_observer.py``);
+* with a flexible tower (:mod:`fowtfd.models.tower`) the same on its modal rates,
+  ``(tower_accel_std dt)^2``, ``tower_accel_std`` 2e-3 m/s^2 (the platform's translational level;
+  the coordinate is the tower top's deflection in m), so that the accelerometer and the platform
+  sensors correct the tower's states (with the floor alone the filter trusts the model's tower);
 * a floor of 1e-10 on every other state's variance so that the Riccati equation is well posed
   (the identified radiation and excitation states are stable, but not driven by noise).
 * on a balanced truncation of the model (:mod:`fowtfd.linearize.reduce`, ``[observer] states``)
@@ -49,6 +53,7 @@ import scipy.linalg
 
 from ..errors import FowtfdError, InputError
 from ..linearize.noise import DEFAULT_TUNING, ObserverTuning
+from ..linearize.reduce import tower_rate_states
 
 __all__ = ["Observer", "design_observer", "DetectorParams"]
 
@@ -169,11 +174,13 @@ def design_observer(lin, dt: float = 0.1, tuning: ObserverTuning = DEFAULT_TUNIN
     if getattr(lin, "noise_input", None) is None:
         q = np.full(n, tuning.state_floor)
         q[0:7] = (acc * dt) ** 2
+        q[tower_rate_states(lin.state_names)] = (tuning.tower_accel_std * dt) ** 2
         Q = np.diag(q)
     else:               # a reduced model (fowtfd.linearize.reduce): W Q W^T of the full one
         # full Q = E S E^T + floor (I - E E^T) with E = [I_7; 0], projected: W E = noise_input
         E, f = lin.noise_input, tuning.state_floor
         F = np.eye(n) if lin.noise_floor_shape is None else lin.noise_floor_shape
+        acc = tuning.accel_std(E.shape[1])          # the 7 above, then the tower's (if any)
         Q = E @ np.diag((acc * dt) ** 2 - f) @ E.T + f * F
         Q = 0.5 * (Q + Q.T)
     try:
