@@ -500,3 +500,20 @@ def test_observer_process_noise_covers_the_tower(deck):
         print(f"accelerometer gain on the tower states ({model.n_states} states): {gain:.4g}, "
               f"floor only {gain_floor:.4g}")
         assert gain > factor * gain_floor
+
+
+def test_codegen_cli_with_the_accelerometers(deck, tmp_path, capsys):
+    """``fowtfd codegen --outputs ...`` on the imported deck (every tower mode on): the nacelle
+    accelerometers are observer outputs of the generated C, whose feedthrough table it holds and
+    which compiles with the strict flags (``--compile``)."""
+    import json
+
+    from fowtfd.cli import main
+
+    outs = "rotor_speed,surge,pitch,nacelle_acceleration_fa,nacelle_acceleration_ss"
+    assert main(["codegen", "--config", str(deck[2] / "fowtfd.toml"), "--out", str(tmp_path),
+                 "--outputs", outs, "--no-detector", "--compile", "--json", "-q"]) == 0
+    js = json.loads(capsys.readouterr().out)
+    assert js["outputs"] == outs.split(",") and js["compiled"] and js["states"] == 45
+    assert "FOWTFD_D[" in (tmp_path / "fowtfd_observer.c").read_text()
+    assert "#define FOWTFD_OBSERVER_NY 5\n" in (tmp_path / "fowtfd_observer.h").read_text()

@@ -7,7 +7,7 @@ import time
 
 from ..config import load_config
 from ..errors import InputError
-from .common import add_common, check_output, log
+from .common import add_common, check_output, log, parse_names
 
 _HELP = ("Write a self-contained C99 library of the Kalman observer step with the Mahalanobis "
          "fault detector (fowtfd_observer.c/.h), a Makefile, an example main.c and a replay "
@@ -27,6 +27,10 @@ def add_parser(sub) -> None:
     p.add_argument("--no-detector", action="store_true",
                    help="skip the detector's calibration (d is then the plain residual norm and "
                    "alarm is never raised)")
+    p.add_argument("--outputs", type=parse_names, default=None, metavar="A,B,..",
+                   help="the observer's measured outputs, comma-separated (default: linearize's, "
+                   "rotor_speed,surge,pitch); with a flexible tower also nacelle_acceleration_fa,"
+                   "nacelle_acceleration_ss (their feedthrough D is in the C)")
     p.add_argument("--float32", action="store_true", help="single-precision build")
     p.add_argument("--compile", action="store_true", help="also run make in OUT")
     add_common(p)
@@ -43,7 +47,8 @@ def _observer(cfg, args):
     from ..runs.signals import calibration_residuals  # lazy: start-up time
 
     log.info(f"[codegen] linearizing at {args.wind:g} m/s and designing the observer")
-    obs = design_observer(observer_model(linearize(cfg, args.wind), cfg))
+    kw = {} if args.outputs is None else {"outputs": args.outputs}
+    obs = design_observer(observer_model(linearize(cfg, args.wind, **kw), cfg))
     if args.no_detector:
         return obs, 0.0
     log.info("[codegen] calibrating the detector on 2 healthy plant runs")
