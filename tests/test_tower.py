@@ -433,3 +433,87 @@ def test_plant_observer_and_linearization_run_with_the_tower(deck):
         times.append(time.perf_counter() - t0)
     print(f"linearize with the first tower modes: {[round(1e3 * t) for t in times]} ms")
     assert min(times) < 0.1           # the issue's 50 ms, with room for a loaded machine
+
+
+def test_generated_c_observer_with_the_tower_and_accelerometers(deck):
+    """The generated C observer of the deck with every tower mode on (111 states, the
+    configuration's 45 balanced ones) and both nacelle accelerometers as outputs, whose
+    feedthrough ``D`` the C carries (``FOWTFD_D``): equal to the Python observer to 1e-9 over 200
+    steps.  Negative control: the same C without ``D`` misses the accelerometers' prediction."""
+    from fowtfd.linearize.reduce import observer_model
+    from fowtfd.observer.kalman import design_observer
+    from fowtfd.targets.observer_c import build, generate
+
+    cfg = deck[0]
+    assert cfg.tower.fore_aft_modes == 2 and cfg.tower.side_side_modes == 2
+    outs = ("rotor_speed", "surge", "pitch", "nacelle_acceleration_fa", "nacelle_acceleration_ss")
+    lin = linearize(cfg, 16.0, outputs=outs, drag_linearization="none")
+    assert lin.n_states == 111 and np.flatnonzero(np.any(lin.D, axis=1)).tolist() == [3, 4]
+    obs = design_observer(observer_model(lin, cfg))
+    assert obs.n == cfg.observer.states and obs.D is not None
+    rng = np.random.default_rng(4)
+    U = obs.u_op + rng.normal(size=(200, obs.B.shape[1])) * 0.01 * np.maximum(1, abs(obs.u_op))
+    Y = obs.y_op + rng.normal(size=(200, len(outs))) * [1e-3, 0.1, 1e-3, 0.05, 0.05]
+    ref = obs.run(U, Y)
+    out = build(obs).run(U, Y)
+    err = {k: float(np.max(np.abs(out[k] - ref[k]))) for k in ("y_hat", "z", "d")}
+    print(f"C vs Python, {obs.n} states, 200 steps: {err}")
+    assert max(err.values()) < 1e-9 and np.all(out["status"] == 0)
+    no_d = build(dataclasses.replace(obs, D=None)).run(U, Y)          # negative control
+    assert np.max(np.abs(no_d["y_hat"][:, 3:] - ref["y_hat"][:, 3:])) > 1e-3
+    src = Path(generate(dataclasses.replace(obs, D=None), deck[2] / "c_no_d")
+               ["fowtfd_observer.c"]).read_text()
+    assert "FOWTFD_D" not in src                  # without a feedthrough, the code is as before
+
+
+def test_observer_process_noise_covers_the_tower(deck):
+    """The Kalman observer's process noise on a flexible tower's modal rates is
+    ``(tower_accel_std dt)^2`` (2e-3 m/s^2, fowtfd.linearize.noise), on the full model and through
+    the balanced truncation's noise input (one column per tower rate).  Negative control: with the
+    floor alone (the tuning set to it, the old design) the accelerometer's gain on the tower's
+    states is far smaller, the filter trusting the model's tower."""
+    from fowtfd.linearize.noise import DEFAULT_TUNING
+    from fowtfd.linearize.reduce import (
+        observer_model,
+        process_noise_input,
+        tower_rate_states,
+    )
+    from fowtfd.observer.kalman import design_observer
+
+    cfg = first_modes(deck[0])
+    outs = ("rotor_speed", "surge", "pitch", "nacelle_acceleration_fa", "nacelle_acceleration_ss")
+    lin = linearize(cfg, 16.0, outputs=outs, drag_linearization="none")
+    tower = tower_rate_states(lin.state_names)
+    assert [lin.state_names[i] for i in tower] == ["tower_fa1_rate", "tower_ss1_rate"]
+    E = process_noise_input(lin)
+    assert E.shape == (lin.n_states, 9) and np.all(E[tower, 7:] == np.eye(2))
+    floor = dataclasses.replace(DEFAULT_TUNING,
+                                tower_accel_std=math.sqrt(DEFAULT_TUNING.state_floor) / 0.1)
+    red = observer_model(lin, cfg)
+    assert red.noise_input.shape == (cfg.observer.states, 9)
+    # measured: 0.005795 against 0.002977 on the tower rows of the full model (107 states), 7.994
+    # against 5.965 on all 45 balanced states (deterministic designs; the platform's noise
+    # already reaches the tower through the coupling, hence no larger factors)
+    for model, rows, factor in ((lin, tower, 1.5), (red, slice(None), 1.2)):
+        gain = np.linalg.norm(design_observer(model).L[rows, 3:])
+        gain_floor = np.linalg.norm(design_observer(model, tuning=floor).L[rows, 3:])
+        print(f"accelerometer gain on the tower states ({model.n_states} states): {gain:.4g}, "
+              f"floor only {gain_floor:.4g}")
+        assert gain > factor * gain_floor
+
+
+def test_codegen_cli_with_the_accelerometers(deck, tmp_path, capsys):
+    """``fowtfd codegen --outputs ...`` on the imported deck (every tower mode on): the nacelle
+    accelerometers are observer outputs of the generated C, whose feedthrough table it holds and
+    which compiles with the strict flags (``--compile``)."""
+    import json
+
+    from fowtfd.cli import main
+
+    outs = "rotor_speed,surge,pitch,nacelle_acceleration_fa,nacelle_acceleration_ss"
+    assert main(["codegen", "--config", str(deck[2] / "fowtfd.toml"), "--out", str(tmp_path),
+                 "--outputs", outs, "--no-detector", "--compile", "--json", "-q"]) == 0
+    js = json.loads(capsys.readouterr().out)
+    assert js["outputs"] == outs.split(",") and js["compiled"] and js["states"] == 45
+    assert "FOWTFD_D[" in (tmp_path / "fowtfd_observer.c").read_text()
+    assert "#define FOWTFD_OBSERVER_NY 5\n" in (tmp_path / "fowtfd_observer.h").read_text()
