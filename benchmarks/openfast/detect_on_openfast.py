@@ -53,10 +53,13 @@ def _case(path: Path) -> dict:
 
 
 def cases(kind: str, split: str | None = None, data=(DATA,)) -> list[Path]:
+    """The runs of ``kind`` in ``data`` of at least 300 s, of the comma-separated ``split``s
+    (None: any)."""
+    splits = None if split is None else {x.strip() for x in split.split(",")}
     out = []
     for p in sorted((q for d in data for q in Path(d).glob("*.h5")), key=lambda q: q.name):
         c = _case(p)
-        if c["kind"] == kind and (split is None or c.get("split") == split) \
+        if c["kind"] == kind and (splits is None or c.get("split") in splits) \
                 and c["duration"] >= 300:
             out.append(p)
     return out
@@ -137,8 +140,7 @@ def main(argv=None) -> int:
                                         "--force", "--identify", "-q")
         cfg = work / "iea15" / "fowtfd.toml"
     data = [Path(d) for d in (a.data or [DATA])]
-    cal = [p for sp in a.cal_split.split(",") for p in cases("healthy", sp.strip(), data)]
-    test = [p for sp in a.test_split.split(",") for p in cases("healthy", sp.strip(), data)]
+    cal, test = (cases("healthy", sp, data) for sp in (a.cal_split, a.test_split))
     fail = cases("failure", None, data)
     if a.failures:
         keep = {n.strip() for n in a.failures.split(",")}

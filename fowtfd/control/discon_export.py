@@ -55,7 +55,9 @@ def discon_values(result) -> dict:
     return out
 
 
-def _replace(text: str, key: str, value: str, where: str) -> str:
+def replace_value(text: str, key: str, value: str, where: str) -> str:
+    """``text`` (a ROSCO DISCON.IN) with the value of its ``VALUE ! key`` line replaced by
+    ``value``; an :class:`InputError` naming ``where`` and ``key`` if there is no such line."""
     pat = re.compile(rf"^(\s*)(\S.*?)(\s+!\s*{re.escape(key)}\b.*)$", re.MULTILINE)
     new, n = pat.subn(lambda m: f"{m.group(1)}{value}{m.group(3)}", text, count=1)
     if n != 1:
@@ -91,7 +93,7 @@ def export_discon(source: str | Path, out: str | Path, result) -> dict:
     new = text
     vals = discon_values(result)
     for key, v in vals.items():
-        new = _replace(new, key, _fmt(v), source.name)
+        new = replace_value(new, key, _fmt(v), source.name)
     diff = "".join(difflib.unified_diff(text.splitlines(True), new.splitlines(True),
                                         fromfile=str(source), tofile=str(out)))
     with atomic_path(out) as tmp:

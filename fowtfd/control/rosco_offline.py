@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from .discon_export import replace_value
 
 __all__ = ["drive_rosco", "read_rosco_dbg", "rosco_input_file"]
 
@@ -50,12 +51,10 @@ def rosco_input_file(src: str | Path, dst: str | Path, *, perf_file: str | Path 
         perf_file = (src.parent / m.group(1)).resolve()
     if not Path(perf_file).is_file():
         raise InputError("perf_file", str(perf_file), "ROSCO's Cp/Ct/Cq table (an existing file)")
-    for key, value in {"LoggingLevel": "1", "Ext_Interface": "0", **changes}.items():
-        text, n = re.subn(rf"^[^!\n]*?(\s+! {key}\b)", rf"{value}\1", text, count=1, flags=re.MULTILINE)
-        if n != 1:
-            raise InputError("DISCON.IN", str(src), f"a file with one '{key}' line")
-    text, n = re.subn(r'^\s*"[^"]+"(\s+! PerfFileName)', rf'"{Path(perf_file).resolve()}"\1',
-                      text, count=1, flags=re.MULTILINE)
+    changes = {"LoggingLevel": "1", "Ext_Interface": "0", **changes,
+               "PerfFileName": f'"{Path(perf_file).resolve()}"'}
+    for key, value in changes.items():
+        text = replace_value(text, key, value, str(src))
     dst.write_text(text)
     return dst
 

@@ -64,56 +64,11 @@ def decay_comparison(data_dir, fowtfd_periods: dict) -> dict:
     return rows
 
 
-def openfast_steady(path: Path) -> tuple[dict, dict]:
-    """A steady OpenFAST case's settings and its last 200 s of the channels compared."""
-    with h5py.File(path, "r") as f:
-        c = json.loads(f.attrs["case"])
-        t = f["time"][:]
-        k = t >= t[-1] - 200.0
-        return c, {n: f["channels"][n][:].astype(float)[k] for n in STEADY_CHANNELS.values()}
-
-
-#: fowtfd quantity -> OpenFAST channel of the steady comparison
-STEADY_CHANNELS = {"surge": "PtfmSurge", "pitch": "PtfmPitch", "rotor_speed": "RotSpeed",
-                   "blade_pitch": "BldPitch1", "fairlead_tension_1": "FAIRTEN1"}
-
-
-def steady_comparison(plant, data_dir, case: str = "st16") -> dict | None:
-    """The steady OpenFAST case against fowtfd's plant at the same constant wind, still water."""
-    p = Path(data_dir) / f"{case}.h5"
-    if not p.is_file():
-        return None
-    c, of = openfast_steady(p)
-    rews = steady_rews(plant.config, float(c["wind"]))
-    run = plant.run(wind=rews, duration_s=100.0, hs=0.0)
-    o = {q: float(np.mean(run.outputs[q][-100:])) for q in
-         ("surge", "pitch", "rotor_speed", "blade_pitch", "fairlead_tension_1")}
-    mine = {"surge": o["surge"], "pitch": math.degrees(o["pitch"]),
-            "rotor_speed": o["rotor_speed"] * 30 / math.pi,
-            "blade_pitch": math.degrees(o["blade_pitch"]),
-            "fairlead_tension_1": o["fairlead_tension_1"] / 1e3}
-    theirs = {"surge": of["PtfmSurge"], "pitch": of["PtfmPitch"], "rotor_speed": of["RotSpeed"],
-              "blade_pitch": of["BldPitch1"], "fairlead_tension_1": of["FAIRTEN1"] / 1e3}
-    bounds = {"surge": ("relative", 0.10), "pitch": ("relative", 0.10),
-              "rotor_speed": ("absolute", 0.1), "blade_pitch": ("absolute", 1.0),
-              "fairlead_tension_1": ("relative", None)}
-    units = {"surge": "m", "pitch": "deg", "rotor_speed": "rpm", "blade_pitch": "deg",
-             "fairlead_tension_1": "kN"}
-    rows = {}
-    for q, (kind, bound) in bounds.items():
-        m = float(np.mean(theirs[q]))
-        err = (mine[q] - m) / m if kind == "relative" else mine[q] - m
-        rows[q] = {"fowtfd": mine[q], "openfast": m, "openfast_std": float(np.std(theirs[q])),
-                   "unit": units[q], "error": err, "kind": kind, "bound": bound,
-                   "met": None if bound is None else bool(abs(err) <= bound)}
-    return {"case": case, "wind_m_s": float(c["wind"]), "rews_m_s": rews, "window_s": 200.0,
-            "rows": rows}
-
-
-#: the steady sweep's quantities: fowtfd output -> (OpenFAST channel, factor fowtfd's SI -> the
-#: unit, factor OpenFAST's -> the unit, unit, target kind, bound; a rotor-speed bound above rated
-#: only).  Not the thrust: OpenFAST's RotThrust (LSShftFxa) is the shaft's axial force, which
-#: holds the rotor's weight along the tilted shaft besides the aerodynamic thrust.
+#: the steady comparisons' quantities: fowtfd output -> (OpenFAST channel, factor fowtfd's SI ->
+#: the unit, factor OpenFAST's -> the unit, unit, target kind, bound; a rotor-speed bound above
+#: rated only in the sweep).  Not the thrust: OpenFAST's RotThrust (LSShftFxa) is the shaft's
+#: axial force, which holds the rotor's weight along the tilted shaft besides the aerodynamic
+#: thrust.
 SWEEP = {"surge": ("PtfmSurge", 1.0, 1.0, "m", "relative", 0.10),
          "pitch": ("PtfmPitch", 180 / math.pi, 1.0, "deg", "relative", 0.10),
          "rotor_speed": ("RotSpeed", 30 / math.pi, 1.0, "rpm", "absolute", 0.1),
@@ -121,12 +76,59 @@ SWEEP = {"surge": ("PtfmSurge", 1.0, 1.0, "m", "relative", 0.10),
          "fairlead_tension_1": ("FAIRTEN1", 1e-3, 1e-3, "kN", "relative", None),
          "fairlead_tension_2": ("FAIRTEN2", 1e-3, 1e-3, "kN", "relative", None)}
 
+#: fowtfd quantity -> OpenFAST channel of the single-case steady comparison
+STEADY_CHANNELS = {q: SWEEP[q][0] for q in ("surge", "pitch", "rotor_speed", "blade_pitch",
+                                            "fairlead_tension_1")}
+
+
+def openfast_steady(path: Path, channels=None) -> tuple[dict, dict]:
+    """A steady OpenFAST case's settings and its last 200 s of ``channels`` (default
+    :data:`STEADY_CHANNELS`' values)."""
+    with h5py.File(path, "r") as f:
+        c = json.loads(f.attrs["case"])
+        t = f["time"][:]
+        k = t >= t[-1] - 200.0
+        names = STEADY_CHANNELS.values() if channels is None else channels
+        return c, {n: f["channels"][n][:].astype(float)[k] for n in names}
+
+
+def _steady_rows(plant, path: Path, quantities, rated_wind_m_s: float | None = None):
+    """``(case settings, REWS, rows)``: the means of OpenFAST's last 200 s of ``path`` against
+    fowtfd's last 100 s of a 100 s run from its steady state at the same constant wind in still
+    water, for each of ``quantities`` (keys of :data:`SWEEP`); with ``rated_wind_m_s``, no
+    rotor-speed bound below it."""
+    c, of = openfast_steady(path, [SWEEP[q][0] for q in quantities])
+    wind = float(c["wind"])
+    rews = steady_rews(plant.config, wind)
+    run = plant.run(wind=rews, duration_s=100.0, hs=0.0)
+    rows = {}
+    for q in quantities:
+        ch, fac, fac_of, unit, kind, bound = SWEEP[q]
+        mine = float(np.mean(run.outputs[q][-100:])) * fac
+        m = float(np.mean(of[ch])) * fac_of
+        err = (mine - m) / m if kind == "relative" else mine - m
+        if rated_wind_m_s is not None and q == "rotor_speed" and wind < rated_wind_m_s:
+            bound = None
+        rows[q] = {"fowtfd": mine, "openfast": m, "openfast_std": float(np.std(of[ch])) * fac_of,
+                   "unit": unit, "error": err, "kind": kind, "bound": bound,
+                   "met": None if bound is None else bool(abs(err) <= bound)}
+    return c, rews, rows
+
+
+def steady_comparison(plant, data_dir, case: str = "st16") -> dict | None:
+    """The steady OpenFAST case against fowtfd's plant at the same constant wind, still water."""
+    p = Path(data_dir) / f"{case}.h5"
+    if not p.is_file():
+        return None
+    c, rews, rows = _steady_rows(plant, p, tuple(STEADY_CHANNELS))
+    return {"case": case, "wind_m_s": float(c["wind"]), "rews_m_s": rews, "window_s": 200.0,
+            "rows": rows}
+
 
 def steady_sweep(plant, data_dir, rated_wind_m_s: float) -> dict | None:
     """Every steady OpenFAST case ``st<U>`` in ``data_dir`` (not the attribution variants)
-    against fowtfd's plant at the same constant wind in still water: the means of OpenFAST's last
-    200 s and of fowtfd's last 100 s of a 100 s run from its steady state, per wind; issue 26's
-    bounds (the rotor speed's above ``rated_wind_m_s`` only)."""
+    against fowtfd's plant at the same constant wind in still water (:func:`_steady_rows`), per
+    wind; issue 26's bounds (the rotor speed's above ``rated_wind_m_s`` only)."""
     found = []
     for p in Path(data_dir).glob("st*.h5"):
         with h5py.File(p, "r") as f:
@@ -137,24 +139,8 @@ def steady_sweep(plant, data_dir, rated_wind_m_s: float) -> dict | None:
         return None
     rows = []
     for wind, p in sorted(found):
-        with h5py.File(p, "r") as f:
-            t = f["time"][:]
-            k = t >= t[-1] - 200.0
-            of = {q: f["channels"][v[0]][:].astype(float)[k] for q, v in SWEEP.items()}
-        rews = steady_rews(plant.config, wind)
-        run = plant.run(wind=rews, duration_s=100.0, hs=0.0)
-        row = {"wind_m_s": wind, "rews_m_s": rews, "case": p.stem}
-        for q, (_, fac, fac_of, unit, kind, bound) in SWEEP.items():
-            mine = float(np.mean(run.outputs[q][-100:])) * fac
-            m = float(np.mean(of[q])) * fac_of
-            err = (mine - m) / m if kind == "relative" else mine - m
-            if q == "rotor_speed" and wind < rated_wind_m_s:
-                bound = None
-            row[q] = {"fowtfd": mine, "openfast": m,
-                      "openfast_std": float(np.std(of[q])) * fac_of, "unit": unit, "error": err,
-                      "kind": kind, "bound": bound,
-                      "met": None if bound is None else bool(abs(err) <= bound)}
-        rows.append(row)
+        _, rews, r = _steady_rows(plant, p, tuple(SWEEP), rated_wind_m_s)
+        rows.append({"wind_m_s": wind, "rews_m_s": rews, "case": p.stem, **r})
     met = [r[q]["met"] for r in rows for q in SWEEP if r[q]["met"] is not None]
     return {"rows": rows, "window_s": 200.0, "targets_met": int(sum(met)),
             "targets_checked": len(met)}
