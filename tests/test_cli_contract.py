@@ -339,3 +339,22 @@ def test_ctrl_c_ends_with_130_and_one_json_object(tmp_path):
     assert json.loads(stdout) == {"error": "interrupted", "error_type": "KeyboardInterrupt"}
     assert "Traceback" not in seen + stderr
     assert not list(tmp_path.iterdir())              # nothing half-written
+
+
+def test_ctrl_c_inside_a_c_extension_still_ends_with_130(monkeypatch, capsys):
+    """A SIGINT landing in CasADi's DM.__array__ reaches Python as a SystemError caused by the
+    KeyboardInterrupt (CI, stop 34); it is still an interruption, not a bug report."""
+    import importlib
+    cli_main = importlib.import_module("fowtfd.cli.main")
+
+    def run(args):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise SystemError("<function DM.__array__> returned a result with an exception set") \
+                from exc
+    monkeypatch.setattr(cli_main.COMMANDS["config"], "run", run)
+    assert main(["config", "--json"]) == 130
+    out, err = capsys.readouterr()
+    assert json.loads(out) == {"error": "interrupted", "error_type": "KeyboardInterrupt"}
+    assert "Traceback" not in err

@@ -152,6 +152,21 @@ def _print(out: dict, want_json: bool) -> None:
         print(text if text is not None else json.dumps(out, indent=2))
 
 
+def _interrupted(exc: BaseException) -> bool:
+    """Whether ``exc`` wraps a Ctrl-C.
+
+    A SIGINT that lands while CasADi converts a matrix for NumPy surfaces as a ``SystemError``
+    ("returned a result with an exception set") whose cause is the ``KeyboardInterrupt``.
+    """
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one command line (``sys.argv[1:]`` by default); the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -174,6 +189,8 @@ def main(argv: list[str] | None = None) -> int:
             _fail(args.command, exc, args.json)
             return 2
         except Exception as exc:                    # noqa: BLE001 - a bug: still one object
+            if _interrupted(exc):                   # Ctrl-C inside a C extension's call
+                raise KeyboardInterrupt from exc
             if not args.json:
                 raise
             traceback.print_exc(file=sys.stderr)
