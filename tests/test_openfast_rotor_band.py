@@ -44,3 +44,12 @@ def test_the_fresh_runs_ring_near_1_75_hz(run):
     f, p = welch(rs[sel] - rs[sel].mean(), fs=1.0 / float(t[1] - t[0]), nperseg=2048)
     band = (f > 1.0) & (f < 4.0)
     assert 1.6 < f[band][np.argmax(p[band])] < 1.9
+
+
+def test_the_line_is_the_blades_edgewise_mode():
+    """Which blade DOF: with ElastoDyn's EdgeDOF alone off the 1.5-3 Hz band falls tenfold (seen
+    0.0025 against 0.0252 rpm, the spectrum's peak leaves 1.73 Hz); with FlapDOF2 alone off
+    (the negative control) it stays (0.0270 rpm, peak 1.71 Hz).  Same field and sea as h16_s1."""
+    full = band_std_rpm("h16_s1")
+    assert band_std_rpm("h16_s1_noedge") < full / 5
+    assert band_std_rpm("h16_s1_noflap2") == pytest.approx(full, rel=0.2)

@@ -127,6 +127,9 @@ def main(argv=None) -> int:
                          "%(default)s)")
     ap.add_argument("--failures", default=None,
                     help="only these failure cases, comma-separated (default: every failure run)")
+    ap.add_argument("--rotor-speed-lowpass", type=float, default=None, metavar="HZ",
+                    help="fowtfd detect --rotor-speed-lowpass: the observer's low-pass on the "
+                         "rotor speed (0.16 Hz: ROSCO's on the deck's generator speed)")
     ap.add_argument("--detector", default=None,
                     help="a detector file made by an earlier run of this script: skip the "
                          "calibration (its settings, outputs and calibration cases are the file's)")
@@ -158,6 +161,8 @@ def main(argv=None) -> int:
         outputs += ["--noise-model", a.noise_model]
     if a.variance_ratio:
         outputs += ["--variance-ratio", a.variance_ratio]
+    if a.rotor_speed_lowpass:
+        outputs += ["--rotor-speed-lowpass", a.rotor_speed_lowpass]
     if a.detector:
         det = Path(a.detector).resolve()
         dj = json.loads(det.read_text())
@@ -179,6 +184,8 @@ def main(argv=None) -> int:
            "fit_platform": json.loads(det.read_text())["settings"].get("fit_platform"),
            "noise_model": json.loads(det.read_text())["settings"].get("noise_model"),
            "variance_ratio": json.loads(det.read_text())["settings"].get("variance_ratio"),
+           "rotor_speed_lowpass_hz": json.loads(det.read_text())["settings"].get(
+               "rotor_speed_lowpass_hz", 0.0),
            "calibration": {"cases": [p.stem for p in cal], "threshold": calib["threshold"],
                            "healthy_hours": calib["healthy_seconds"] / 3600,
                            "nis_before": calib["nis_before"], "nis_after": calib["nis_after"],

@@ -248,6 +248,18 @@ def _cases() -> list[Case]:
     # hours, so that choice is tested on hours nobody had looked at; two 1800 s seeds per wind
     c += [Case(f"h{u}_s{k}", "healthy", float(u), u * 100 + k, u * 100 + k, 1800.0, split="fresh")
           for k in (8, 9) for u in (12, 16, 20, 24)]
+    # which blade DOF makes the 1.75 Hz rotor-speed line that false-alarmed the fresh hours
+    # (h16_s1_rigid and the noblade variant put it in the blades): the edgewise mode alone off,
+    # then the second flap mode alone off
+    c += [Case("h16_s1_noedge", "healthy", 16.0, 1601, 1601, 900.0, split="attribution",
+               edits=(("ED", "EdgeDOF", False),)),
+          Case("h16_s1_noflap2", "healthy", 16.0, 1601, 1601, 900.0, split="attribution",
+               edits=(("ED", "FlapDOF2", False),))]
+    # a second fresh held-out set (split "fresh2"), run before the rotor-speed change of the
+    # 25 Dec (third session) was chosen and not read until it was: the "fresh" hours were spent
+    # as a test when they showed the 1.75 Hz false alarms
+    c += [Case(f"h{u}_s{k}", "healthy", float(u), u * 100 + k, u * 100 + k, 1800.0, split="fresh2")
+          for k in (10, 11) for u in (12, 16, 20, 24)]
     return c
 
 

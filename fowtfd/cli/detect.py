@@ -27,6 +27,8 @@ _FLAGS = {  # setting -> (flag, help); defaults and units from DetectorSettings
     "fit_iterations": ("--fit-iterations", "noise fit: fit-redesign passes at most"),
     "fit_platform": ("--fit-platform", "noise fit: platform accelerations, one factor or each"),
     "noise_model": ("--noise-model", "noise fit: one model for all winds, or one per wind"),
+    "rotor_speed_lowpass_hz": ("--rotor-speed-lowpass",
+                               "calibration: the observer's low-pass on the rotor speed [Hz], 0 off"),
     "turbulence_class": ("--turbulence-class", "IEC class of the wind state's shaping filter"),
     "seed": ("--seed", "seed of the radar preview's error"),
 }

@@ -86,6 +86,13 @@ class DetectorSettings:
     turbulence_class: str = param("B", unit="", choices=("A+", "A", "B", "C"),
                                   doc="the IEC class of the wind state's shaping filter",
                                   source="IEC 61400-1 ed. 4 (the turbulence study's class)")
+    rotor_speed_lowpass_hz: float = param(
+        0.0, unit="Hz", lo=0.0, hi=2.5,
+        doc="the CUSUM observer's second-order low-pass (damping 0.7) on the measured rotor "
+            "speed, modelled as two observer states; 0 off. 0.16 Hz is ROSCO's on the "
+            "VolturnUS-S generator speed",
+        source="docs/detect.md (the fresh hours' 1.75 Hz blade line); ROSCO DISCON.IN "
+               "F_LPFCornerFreq 1.0081 rad/s, F_LPFDamping 0.7 (fowtfd.observer.lowpass)")
     seed: int = param(0, unit="", lo=0, hi=2**32 - 1,
                       doc="seed of the radar preview's error and of the instruments' noise",
                       source="bit-reproducible runs")

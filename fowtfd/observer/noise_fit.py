@@ -351,7 +351,10 @@ def design_arguments(sobs: ScheduledObserver) -> dict:
             "preview_error_scale": m["preview_error_scale"],
             "wind_noise_scale": m["wind_noise_scale"], "nonlinear": sobs.nonlinear,
             "wind_known": m["wind_known"], "outputs": tuple(sobs.output_names),
-            "noise_schedule": tuple(m.get("noise_schedule", ()))}
+            "noise_schedule": tuple(m.get("noise_schedule", ())),
+            **({} if not m.get("rotor_speed_lowpass_hz") else
+               {"rotor_speed_lowpass_hz": m["rotor_speed_lowpass_hz"],
+                "rotor_speed_lowpass_damping": m["rotor_speed_lowpass_damping"]})}
 
 
 def _parameters(design: dict, outputs) -> dict:

@@ -80,6 +80,8 @@ from ..models.hydro.database import database_for
 from ..models.inflow.turbulence import TurbulenceSpec, length_scale, rews_theory, rotor_points
 from ..models.inflow.wind import rotor_radius
 from ..models.mooring.faults import fault_parameters
+from .lowpass import SpeedLowpass, insert_lowpass, lowpass_for, lowpass_op, measured_lowpass
+from .noise_terms import ACCEL_TERMS, NoiseTerm, noise_covariances, noise_terms
 from .reduce_scheduled import N_KEPT, common_basis
 
 __all__ = ["ACCEL_TERMS", "DEFAULT_WINDS", "NoiseTerm", "ScheduledObserver", "WindModel",
@@ -143,6 +145,7 @@ class ScheduledObserver:
     hydro: dict | None = None            # rad_C, exc_C, exc_D, slices of the hydro states
     model_source: tuple | None = None    # (config, db, A_inf correction): rebuilds f_nl
     nl_gate: float = math.inf            # d2 above which the nonlinear term is left out
+    lowpass: SpeedLowpass | None = None  # the rotor-speed low-pass (:mod:`.lowpass`), if any
 
     def __getstate__(self):              # the compiled structural model is rebuilt, not pickled
         st = dict(self.__dict__)
@@ -199,6 +202,8 @@ class ScheduledObserver:
         if U.shape[1] != len(self.input_names) or Y.shape[1] != len(self.output_names):
             raise InputError("observer inputs/outputs", (U.shape, Y.shape),
                              f"(N, {len(self.input_names)}) and (N, {len(self.output_names)})")
+        if getattr(self, "lowpass", None) is not None:   # (an observer pickled before it: none)
+            Y = measured_lowpass(Y, self.lowpass, self.dt)
         N, p = len(U), len(self.output_names)
         v = float(np.median(self.winds) if wind0 is None else wind0)
         v = min(max(v, self.winds[0]), self.winds[-1]) if v == v else self.winds[0]
@@ -268,8 +273,9 @@ class ScheduledObserver:
                 "outside_envelope": int(outside), "nonlinear_dropped": int(dropped), "x_hat": X}
 
 
-def _augment(lin, wm: WindModel, dt: float):
-    """The wind-as-a-state model of ``lin``, discretized (ZOH): (Ad, Bd, C, keep, Aa, Ba, Gam)
+def _augment(lin, wm: WindModel, dt: float, lp: SpeedLowpass | None = None):
+    """The wind-as-a-state model of ``lin`` (and the rotor-speed low-pass's states if ``lp``,
+    :func:`.lowpass.insert_lowpass`), discretized (ZOH): (Ad, Bd, C, keep, Aa, Ba, Gam)
     with the continuous ``Aa``, ``Ba`` and ``Gam = int_0^dt e^(Aa t) dt [:, :ns]`` (``ns`` the
     structural states: 13, more with the tower's)."""
     A, B, C = lin.A, lin.B, lin.C
@@ -280,14 +286,17 @@ def _augment(lin, wm: WindModel, dt: float):
     Aa = np.zeros((n + 1, n + 1))
     Aa[:n, :n], Aa[:n, n], Aa[n, n] = A, B[:, iw], -1.0 / wm.tau_s
     Ba = np.vstack([B[:, keep], np.zeros((1, len(keep)))])
-    M = np.zeros((n + 1 + len(keep),) * 2)
-    M[:n + 1, :n + 1], M[:n + 1, n + 1:] = Aa * dt, Ba * dt
+    Ca = np.hstack([C, np.zeros((C.shape[0], 1))])
+    if lp is not None:
+        Aa, Ba, Ca = insert_lowpass(Aa, Ba, Ca, lp)
+    na = Aa.shape[0]
+    M = np.zeros((na + len(keep),) * 2)
+    M[:na, :na], M[:na, na:] = Aa * dt, Ba * dt
     E = scipy.linalg.expm(M)
-    Mg = np.zeros((n + 1 + ns,) * 2)
-    Mg[:n + 1, :n + 1], Mg[:n + 1, n + 1:] = Aa * dt, np.eye(n + 1)[:, :ns] * dt
-    Gam = scipy.linalg.expm(Mg)[:n + 1, n + 1:]
-    return (E[:n + 1, :n + 1], E[:n + 1, n + 1:], np.hstack([C, np.zeros((C.shape[0], 1))]),
-            keep, Aa, Ba, Gam)
+    Mg = np.zeros((na + ns,) * 2)
+    Mg[:na, :na], Mg[:na, na:] = Aa * dt, np.eye(na)[:, :ns] * dt
+    Gam = scipy.linalg.expm(Mg)[:na, na:]
+    return E[:na, :na], E[:na, na:], Ca, keep, Aa, Ba, Gam
 
 
 def structural_casadi(config, db, a_inf_correction):
@@ -327,78 +336,16 @@ def _symmetric(Q: np.ndarray) -> np.ndarray:
     return 0.5 * (Q + Q.T)
 
 
-@dataclass(frozen=True)
-class NoiseTerm:
-    """One term of a grid point's noise covariances, ``weight * unit`` added to ``Q`` (``target``
-    "Q", n x n) or to ``R`` ("R", p x p); ``weight`` is the design's (0 for a term it leaves out:
-    the wind's for ``wind_known``, the preview's when its error is 0), ``unit`` is PSD."""
-
-    name: str
-    target: str
-    unit: np.ndarray
-    weight: float
-
-
-#: the velocity states' process-noise terms, in the state order (rotor, surge .. yaw)
-ACCEL_TERMS = ("rotor_accel", "surge_accel", "sway_accel", "heave_accel", "roll_accel",
-               "pitch_accel", "yaw_accel")
-
-
-def noise_terms(output_names, n: int, wm: WindModel, b_preview: np.ndarray, v: float, *,
-                dt: float, tuning: ObserverTuning, accel_scale: float, near_rated_scale: float,
-                near_rated_until_m_s: float, preview_error_std_m: float,
-                preview_error_scale: float, wind_known: bool,
-                wind_noise_scale: float = 1.0) -> tuple:
-    """The noise covariances of one grid point at the wind ``v``, one :class:`NoiseTerm` per
-    tuning parameter: the measurement variances (one per output), the velocity states'
-    ``(std * scale * dt)^2`` (:data:`ACCEL_TERMS`, ``scale`` blended from ``near_rated_scale``
-    to ``accel_scale`` above ``near_rated_until_m_s``), the floor on the other states, the wind
-    state's ``wind_noise_scale * 2 sigma_R^2 dt / tau`` (its shaping filter's) and the preview
-    error's ``preview_error_scale * preview_error_std_m^2 b b^T`` (``b`` the elevation's column of
-    the discrete ``B``).  :func:`noise_covariances` sums them; the autocovariance
-    least squares fit (:mod:`.noise_fit`) takes each as one basis element."""
-    p = len(output_names)
-    eye_p, eye_n = np.eye(p), np.eye(n)
-    terms = [NoiseTerm(o, "R", np.outer(eye_p[i], eye_p[i]), float(s) ** 2) for i, (o, s) in
-             enumerate(zip(output_names, tuning.measurement_std(output_names)))]
-    blend = min(max(v - near_rated_until_m_s, 0.0), 1.0)
-    scale = near_rated_scale + blend * (accel_scale - near_rated_scale)
-    acc = np.concatenate([[tuning.rotor_accel_std],
-                          np.asarray(tuning.platform_accel_std, float)]) * scale
-    q = (acc * dt) ** 2
-    terms += [NoiseTerm(name, "Q", np.outer(eye_n[i], eye_n[i]), float(q[i]))
-              for i, name in enumerate(ACCEL_TERMS)]
-    floor = np.zeros((n, n))
-    floor[range(7, n - 1), range(7, n - 1)] = 1.0
-    wind = 0.0 if wind_known else wind_noise_scale * 2 * wm.sigma_m_s**2 * dt / wm.tau_s
-    b = np.asarray(b_preview, float).reshape(-1, 1)
-    terms += [NoiseTerm("state_floor", "Q", floor, float(tuning.state_floor)),
-              NoiseTerm("wind", "Q", np.outer(eye_n[n - 1], eye_n[n - 1]), float(wind)),
-              NoiseTerm("preview", "Q", b @ b.T,
-                        float(preview_error_scale * preview_error_std_m**2))]
-    return tuple(terms)
-
-
-def noise_covariances(terms, n: int, p: int) -> tuple:
-    """``(Q, R)``: the sums of ``terms``' ``weight * unit`` (:func:`noise_terms`)."""
-    Q, R = np.zeros((n, n)), np.zeros((p, p))
-    for t in terms:
-        if t.target == "Q":
-            Q = Q + t.weight * t.unit
-        else:
-            R = R + t.weight * t.unit
-    return Q, R
-
-
 def _grid_point(config, lin, v: float, *, turbulence_class: str, dt: float,
                 tuning: ObserverTuning, accel_scale: float, near_rated_scale: float,
                 near_rated_until_m_s: float, preview_error_std_m: float,
-                preview_error_scale: float, wind_known: bool, wind_noise_scale: float = 1.0):
+                preview_error_scale: float, wind_known: bool, wind_noise_scale: float = 1.0,
+                lp: SpeedLowpass | None = None):
     """One grid point of :func:`design_scheduled_observer` at the wind ``v``: its discrete model
     (the linear model ``lin`` with the REWS state), noise covariances (:func:`noise_terms`) and
     operating point (a dict), its wind model and the inputs kept: ``(point, wind_model, keep)``."""
     wm = rews_wind_model(config, v, turbulence_class)
-    Ad, Bd, C, keep, Aa, Ba, Gam = _augment(lin, wm, dt)
+    Ad, Bd, C, keep, Aa, Ba, Gam = _augment(lin, wm, dt, lp)
     j = [lin.input_names[i] for i in keep].index(WAVE_INPUT)
     Q, R = noise_covariances(noise_terms(
         lin.output_names, Ad.shape[0], wm, Bd[:, j], v, dt=dt, tuning=tuning,
@@ -406,7 +353,8 @@ def _grid_point(config, lin, v: float, *, turbulence_class: str, dt: float,
         near_rated_until_m_s=near_rated_until_m_s, preview_error_std_m=preview_error_std_m,
         preview_error_scale=preview_error_scale, wind_known=wind_known,
         wind_noise_scale=wind_noise_scale), Ad.shape[0], C.shape[0])
-    return (dict(Ad=Ad, Bd=Bd, C=C, Q=Q, R=R, x_op=np.append(lin.x_op, v), u_op=lin.u_op[keep],
+    x_op = np.append(lowpass_op(lin.x_op, lin.y_op, lp), v)
+    return (dict(Ad=Ad, Bd=Bd, C=C, Q=Q, R=R, x_op=x_op, u_op=lin.u_op[keep],
                  y_op=lin.y_op, Acs=Aa[:Gam.shape[1]], Bcs=Ba[:Gam.shape[1]], Gam=Gam), wm,
             keep)
 
@@ -490,7 +438,8 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                               ident=None, db=None, progress=None,
                               linear_models: dict | None = None,
                               states: int = 0, outputs=None,
-                              noise_schedule=()) -> ScheduledObserver:
+                              noise_schedule=(), rotor_speed_lowpass_hz: float = 0.0,
+                              rotor_speed_lowpass_damping: float = 0.7) -> ScheduledObserver:
     """Linearize at every wind of ``winds`` and design each point's wind-estimating Kalman
     predictor; ``nonlinear`` (default) adds the nonlinear prediction (module docstring).
 
@@ -518,12 +467,20 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     (:meth:`ObserverTuning.measurement_std`).  A ``linear_models`` dict holds the models of
     other outputs under ``(wind, outputs)``.
     ``noise_schedule``: a noise model per wind instead of ``tuning``, ``wind_noise_scale`` and
-    the preview's error (:func:`scheduled_noise`; empty: the one noise model)."""
+    the preview's error (:func:`scheduled_noise`; empty: the one noise model).
+    ``rotor_speed_lowpass_hz``: 0, or the corner of a second-order low-pass (damping
+    ``rotor_speed_lowpass_damping``) on the measured rotor speed, modelled as two more states
+    (:mod:`.lowpass`; the full observer only)."""
     outputs = _outputs(outputs, tuning)
     noise_schedule = check_schedule(noise_schedule)
     _ = [_outputs(outputs, t) for _, t, _, _ in noise_schedule]
     near_rated_scale = accel_scale if near_rated_scale is None else near_rated_scale
     winds = _checked_design(winds, schedule_filter_s, wind_noise_scale, states)
+    lp = lowpass_for(PAPER_OUTPUTS if outputs is None else outputs, rotor_speed_lowpass_hz,
+                     rotor_speed_lowpass_damping, dt)
+    if lp is not None and states:
+        raise InputError("scheduled observer states", states,
+                         "0 with a rotor-speed low-pass (the reduction keeps no filter states)")
     db = db if db is not None else database_for(config)
     ident = ident if ident is not None else identification_for(
         db, config.platform.identification_file)
@@ -549,7 +506,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                                    dt=dt, accel_scale=accel_scale,
                                    near_rated_scale=near_rated_scale,
                                    near_rated_until_m_s=near_rated_until_m_s,
-                                   wind_known=wind_known, **noise)
+                                   wind_known=wind_known, lp=lp, **noise)
         points.append(pt)
         models.append(wm)
     full_n = points[0]["Ad"].shape[0]
@@ -593,5 +550,8 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                                    "states": int(C.shape[1]), "nonlinear": bool(nonlinear),
                                    "full_states": int(full_n),
                                    **({} if basis is None else basis["meta"]),
-                                   "wind_known": bool(wind_known)},
-                             **nl, **{k: np.array(v) for k, v in stacks.items()})
+                                   "wind_known": bool(wind_known),
+                                   "rotor_speed_lowpass_hz": float(rotor_speed_lowpass_hz),
+                                   "rotor_speed_lowpass_damping": float(
+                                       rotor_speed_lowpass_damping)},
+                             lowpass=lp, **nl, **{k: np.array(v) for k, v in stacks.items()})

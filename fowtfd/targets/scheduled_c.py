@@ -177,10 +177,11 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
     threshold = big if cusum_params is None else min(cusum_params.threshold, big)
     G, n, m = sobs.B.shape
     p = sobs.C.shape[0]
+    lp = getattr(sobs, "lowpass", None)
     real = "float" if float32 else "double"
     head = (HEADER.replace("@NX@", str(n)).replace("@NU@", str(m)).replace("@NY@", str(p))
             .replace("@NG@", str(G)).replace("@REAL@", real)
-            .replace("@INPUTDOC@", _input_doc(sobs)))
+            .replace("@INPUTDOC@", _input_doc(sobs)).replace("@LPFIELDS@", _LP_FIELDS if lp else ""))
     if float32:
         lit = lambda v: float(np.float32(v)).hex() + "f"           # noqa: E731
     else:
@@ -226,7 +227,13 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
             ("ACS", acs), ("RADC", h["rad_C"]),
             ("EXCC", h["exc_C"]), ("EXCD", h["exc_D"])))
         casadi = embedded_source(f, prefix="fowtfd_sched_sf_", real=real)
-    body = BODY.replace("@DRIFT@", _drift_lines(sobs))
+    body = BODY.replace("@DRIFT@", _drift_lines(sobs)).replace(
+        "@LPINIT@", "    s->lp_on = 0;\n" if lp else "").replace("@LPSTEP@", _LP_STEP if lp else "")
+    if lp:                             # the rotor-speed low-pass's tables (Tustin, .lowpass)
+        la, lb, lc, ld, ls = lp.discrete(sobs.dt)
+        consts += f"#define JLP {lp.index}\nstatic const sreal LPD = {lit(ld)};\n"
+        tables += "".join(tab(k, v) for k, v in (("LPA", la), ("LPB", lb), ("LPC", lc),
+                                                 ("LPS", ls)))
     src = ('/* fowtfd: the scheduled wind-estimating observer with its CUSUM (generated). */\n'
            '#include <math.h>\n#include <string.h>\n#include "fowtfd_sched.h"\n' + casadi
            + DEFINES + consts + tables + _DOT2 + body)
@@ -235,6 +242,30 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
         with atomic_path(out / name) as tmp:
             tmp.write_text(text)
     return {k: str(out / k) for k in files}
+
+
+_LP_FIELDS = """    fowtfd_sched_real lp[2];     /* the rotor-speed low-pass's state (Tustin) */
+    int lp_on;                   /* 0 until the first finite rotor speed: then at rest on it */
+"""
+
+#: the rotor-speed low-pass on y[JLP] (fowtfd.observer.lowpass.measured_lowpass: the same sums)
+_LP_STEP = """    sreal yv[NY];
+    for (j = 0; j < NY; ++j) yv[j] = y[j];
+    if (isfinite(y[JLP])) {            /* a gap leaves the filter's state as it was */
+        sreal f0, f1;
+        if (!s->lp_on) {
+            s->lp[0] = LPS[0] * y[JLP];
+            s->lp[1] = LPS[1] * y[JLP];
+            s->lp_on = 1;
+        }
+        yv[JLP] = (LPC[0] * s->lp[0] + LPC[1] * s->lp[1]) + LPD * y[JLP];
+        f0 = (LPA[0] * s->lp[0] + LPA[1] * s->lp[1]) + LPB[0] * y[JLP];
+        f1 = (LPA[2] * s->lp[0] + LPA[3] * s->lp[1]) + LPB[1] * y[JLP];
+        s->lp[0] = f0;
+        s->lp[1] = f1;
+    }
+    y = yv;                            /* the filtered measurement from here on */
+"""
 
 
 def _input_doc(sobs) -> str:
@@ -259,13 +290,15 @@ def _drift_lines(sobs) -> str:
             + "".join(f"    dd[{j}] += u[{3 + i}];\n" for i, j in enumerate(dofs)))
 
 
-def state_struct(n: int, float32: bool = False):
-    """``fowtfd_sched_state`` as a ctypes Structure (its layout as the header declares it)."""
+def state_struct(n: int, float32: bool = False, lowpass: bool = False):
+    """``fowtfd_sched_state`` as a ctypes Structure (its layout as the header declares it;
+    ``lowpass``: with the rotor-speed low-pass's state)."""
     real = ctypes.c_float if float32 else ctypes.c_double
 
     class State(ctypes.Structure):
         _fields_ = [("x", real * n), ("vs", real), ("g", real), ("k", ctypes.c_long),
-                    ("outside", ctypes.c_long)]
+                    ("outside", ctypes.c_long)] + (
+                        [("lp", real * 2), ("lp_on", ctypes.c_int)] if lowpass else [])
     return State
 
 
@@ -275,12 +308,13 @@ class CompiledScheduled:
     n: int
     compiled_now: bool
     float32: bool = False
+    lowpass: bool = False
 
     def __post_init__(self):
         self._lib = ctypes.CDLL(str(self.library))
         self._real = ctypes.c_float if self.float32 else ctypes.c_double
         self._dtype = np.float32 if self.float32 else np.float64
-        self._state = state_struct(self.n, self.float32)()
+        self._state = state_struct(self.n, self.float32, self.lowpass)()
 
     def run(self, U, Y, wind0: float, wind=None) -> dict:
         """The library over ``U``, ``Y`` from ``fowtfd_sched_init(wind0)`` (in the library's
@@ -332,7 +366,8 @@ def build_scheduled(sobs, cusum_params, out_dir=None, *, settle_steps: int = 200
                                flags=tuple(flags))
     if tmp is not None:
         tmp.cleanup()
-    return CompiledScheduled(library=lib, n=sobs.n, compiled_now=now, float32=float32)
+    return CompiledScheduled(library=lib, n=sobs.n, compiled_now=now, float32=float32,
+                             lowpass=getattr(sobs, "lowpass", None) is not None)
 
 
 def float32_check(sobs, cusum_params, runs, *, settle_steps: int = 2000,

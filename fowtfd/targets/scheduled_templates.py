@@ -26,7 +26,7 @@ typedef struct {
     fowtfd_sched_real g;                   /* the CUSUM [nats] */
     long k;                      /* steps taken */
     long outside;                /* steps whose scheduling wind was clipped to the grid */
-} fowtfd_sched_state;
+@LPFIELDS@} fowtfd_sched_state;
 void fowtfd_sched_init(fowtfd_sched_state *s, fowtfd_sched_real wind0);
 int fowtfd_sched_step(fowtfd_sched_state *s, const fowtfd_sched_real u[FOWTFD_SCHED_NU],
                       const fowtfd_sched_real y[FOWTFD_SCHED_NY],
@@ -111,7 +111,7 @@ void fowtfd_sched_init(fowtfd_sched_state *s, sreal wind0) {
     s->g = (sreal)0;
     s->k = 0;
     s->outside = 0;
-}
+@LPINIT@}
 
 int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY],
                       sreal y_hat[NY], sreal z[NY], sreal *d2, sreal *wind_hat, sreal *g,
@@ -122,7 +122,7 @@ int fowtfd_sched_step(fowtfd_sched_state *s, const sreal u[NU], const sreal y[NY
     int nlon = 0;
 #endif
     int i, n, j, c, ok = 1, status = 0;
-    locate(s->vs, &i, &a, &c);
+@LPSTEP@    locate(s->vs, &i, &a, &c);
     s->outside += c;
     b = (sreal)1 - a;
     blend(XOP + (i) * NX, XOP + (i + 1) * NX, b, a, s->x, xo, w, NX);
