@@ -162,3 +162,36 @@ def test_the_generated_c_filters_as_python_does(plant_case, tmp_path):
     assert "lp_on" not in text and "@LP" not in text
     src = generate_scheduled(filt, None, tmp_path / "filt")
     assert "lp_on" in Path(src["fowtfd_sched.h"]).read_text()
+
+
+def test_a_statistic_without_the_rotor_speed(plant_case, config):
+    """``statistic_outputs``: the observer unchanged (its innovations and wind estimate the
+    same once started), ``d2`` the marginal chi-square of the other outputs, checked against the marginal
+    inverse built by hand from the full innovation covariance at the scheduling wind; the
+    generated C's d2 the same (its CUSUM's constant for p = 2)."""
+    from fowtfd.observer.scheduled import design_scheduled_observer
+    from fowtfd.targets.scheduled_c import run_compiled
+    plain, _, _, U, Y = plant_case
+    lins = {}
+    two = design_scheduled_observer(config, winds=(14.0, 16.0, 18.0), linear_models=lins,
+                                    statistic_outputs=("surge", "pitch"))
+    assert two.statistic_outputs == ("surge", "pitch") and plain.statistic_outputs == \
+        plain.output_names
+    o, o2 = plain.run(U, Y, wind0=16.0), two.run(U, Y, wind0=16.0)
+    k = slice(2000, None)       # (the start's large d2 meets the nonlinear gate, p's, unlike)
+    assert np.max(np.abs(o["wind_hat"][k] - o2["wind_hat"][k])) < 1e-6
+    assert np.all(np.max(np.abs(o["z"][k] - o2["z"][k]), 0) < 1e-3 * np.std(o["z"][k], 0))
+    full_inv = [np.linalg.inv(np.linalg.inv(s)) for s in plain.S_inv]    # = S_inv
+    marg = [np.linalg.inv(np.linalg.inv(s)[1:, 1:]) for s in full_inv]
+    want = []
+    for z, v in zip(o2["z"][k], o2["wind_sched"][k]):
+        i, a, _ = plain._at(v)
+        want.append(z[1:] @ ((1 - a) * marg[i] + a * marg[i + 1]) @ z[1:])
+    assert np.allclose(o2["d2"][k], want, rtol=1e-9)
+    assert 1.6 < np.nanmean(o2["d2"][k]) < 2.4                  # chi-square(2) on average
+    assert not np.allclose(o2["d2"][k], o["d2"][k], rtol=0.1)   # it is another statistic
+    c = run_compiled(two, U, Y, wind0=16.0)
+    assert np.nanmax(np.abs(c["d2"][k] - o2["d2"][k])) < 1e-9 * np.nanmax(o2["d2"][k])
+    with pytest.raises(InputError, match="statistic_outputs"):
+        design_scheduled_observer(config, winds=(14.0, 16.0), linear_models=lins,
+                                  statistic_outputs=("sway",))

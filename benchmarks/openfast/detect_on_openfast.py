@@ -130,6 +130,9 @@ def main(argv=None) -> int:
     ap.add_argument("--rotor-speed-lowpass", type=float, default=None, metavar="HZ",
                     help="fowtfd detect --rotor-speed-lowpass: the observer's low-pass on the "
                          "rotor speed (0.16 Hz: ROSCO's on the deck's generator speed)")
+    ap.add_argument("--statistic", default=None, choices=("all", "platform"),
+                    help="fowtfd detect --statistic: the CUSUM over every output or all but the "
+                         "rotor speed")
     ap.add_argument("--detector", default=None,
                     help="a detector file made by an earlier run of this script: skip the "
                          "calibration (its settings, outputs and calibration cases are the file's)")
@@ -163,6 +166,8 @@ def main(argv=None) -> int:
         outputs += ["--variance-ratio", a.variance_ratio]
     if a.rotor_speed_lowpass:
         outputs += ["--rotor-speed-lowpass", a.rotor_speed_lowpass]
+    if a.statistic:
+        outputs += ["--statistic", a.statistic]
     if a.detector:
         det = Path(a.detector).resolve()
         dj = json.loads(det.read_text())
@@ -186,6 +191,7 @@ def main(argv=None) -> int:
            "variance_ratio": json.loads(det.read_text())["settings"].get("variance_ratio"),
            "rotor_speed_lowpass_hz": json.loads(det.read_text())["settings"].get(
                "rotor_speed_lowpass_hz", 0.0),
+           "statistic": json.loads(det.read_text())["settings"].get("statistic", "all"),
            "calibration": {"cases": [p.stem for p in cal], "threshold": calib["threshold"],
                            "healthy_hours": calib["healthy_seconds"] / 3600,
                            "nis_before": calib["nis_before"], "nis_after": calib["nis_after"],

@@ -29,6 +29,7 @@ _FLAGS = {  # setting -> (flag, help); defaults and units from DetectorSettings
     "noise_model": ("--noise-model", "noise fit: one model for all winds, or one per wind"),
     "rotor_speed_lowpass_hz": ("--rotor-speed-lowpass",
                                "calibration: the observer's low-pass on the rotor speed [Hz], 0 off"),
+    "statistic": ("--statistic", "calibration: the CUSUM over every output, or all but the rotor speed"),
     "turbulence_class": ("--turbulence-class", "IEC class of the wind state's shaping filter"),
     "seed": ("--seed", "seed of the radar preview's error"),
 }

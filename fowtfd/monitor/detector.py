@@ -185,7 +185,19 @@ def _initial_design(settings: DetectorSettings) -> dict:
                          "tuning": DEFAULT_TUNING, "accel_scale": 3.0, "near_rated_scale": 3.0,
                          "preview_error_std_m": 0.0, "preview_error_scale": 10.0,
                          "outputs": tuple(settings.outputs),
-                         **({"rotor_speed_lowpass_hz": lp} if lp else {})})
+                         **({"rotor_speed_lowpass_hz": lp} if lp else {}),
+                         **_statistic(settings)})
+
+
+def _statistic(settings: DetectorSettings) -> dict:
+    """The design's ``statistic_outputs`` for ``settings.statistic`` (none for "all")."""
+    if settings.statistic == "all":
+        return {}
+    sel = tuple(o for o in settings.outputs if o != "rotor_speed")
+    if settings.kind != "cusum" or not sel:
+        raise InputError("statistic", settings.statistic,
+                         "'all' for the paper's detector or an observer of the rotor speed alone")
+    return {"statistic_outputs": sel}
 
 
 def _radar_std(config, logs, horizon_s: float) -> float:
@@ -301,7 +313,7 @@ def calibrate_detector(config_path, logs, settings: DetectorSettings | None = No
            "seconds_to_calibrate": None}
     if st.kind == "cusum":
         say("setting the CUSUM threshold")
-        p = len(obs.output_names)
+        p = len(obs.statistic_outputs)
         cp = calibrate_cusum([o["d2"][warm:] for o in after], obs.dt, p,
                              variance_ratio=st.variance_ratio,
                              target_mtbfa_s=st.target_years * SECONDS_PER_YEAR)
@@ -412,7 +424,7 @@ def run_detector(det: Detector, log) -> dict:
     warm = int(round(st.warmup_s / obs.dt))
     o = _residuals(obs, run, st.kind, warm)
     if st.kind == "cusum":
-        stat = cusum(o["d2"], len(obs.output_names), st.variance_ratio)
+        stat = cusum(o["d2"], len(obs.statistic_outputs), st.variance_ratio)
     else:
         p = det.paper
         zi = np.linalg.inv(np.asarray(p["sigma"]))

@@ -44,7 +44,9 @@ def write_detection(out_dir, det, results, *, plot: bool = True) -> dict:
                     else "the paper's Mahalanobis distance of the residual")
             if r["d2"] is not None:
                 dataset(grp, "d2", r["d2"], units="1", description="normalised innovation "
-                        "squared z^T S^-1 z (NaN in the warm-up)")
+                        "squared z^T S^-1 z of " + ", ".join(getattr(
+                            det.observer, "statistic_outputs", det.observer.output_names))
+                        + " (NaN in the warm-up)")
             dataset(grp, "z", r["z"], units="rad/s, m, rad",
                     description="innovations y - y_hat of " + ", ".join(
                         det.observer.output_names))
@@ -56,7 +58,8 @@ def write_detection(out_dir, det, results, *, plot: bool = True) -> dict:
                 detection_figure(png, time=r["time"], statistic=r["statistic"],
                                  threshold=det.threshold, d2=r["d2"], wind_hat=r["wind_hat"],
                                  wind=r["run"].signals.get("wind"), alarms=r["alarms"],
-                                 p=len(det.observer.output_names), title=str(g.path),
+                                 p=len(getattr(det.observer, "statistic_outputs",
+                                               det.observer.output_names)), title=str(g.path),
                                  statistic_label="CUSUM g [nats]" if kind == "cusum"
                                  else "Mahalanobis d [-]")
             rows.append({"path": str(g.path), "group": name, "alarms": r["alarms"],

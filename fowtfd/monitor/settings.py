@@ -93,6 +93,12 @@ class DetectorSettings:
             "VolturnUS-S generator speed",
         source="docs/detect.md (the fresh hours' 1.75 Hz blade line); ROSCO DISCON.IN "
                "F_LPFCornerFreq 1.0081 rad/s, F_LPFDamping 0.7 (fowtfd.observer.lowpass)")
+    statistic: str = param(
+        "all", unit="", choices=("all", "platform"),
+        doc="the CUSUM's residual: every measured output, or all but the rotor speed (the "
+            "observer still measures it, as its wind sensor); its marginal chi-square",
+        source="docs/detect.md (25 Dec 2026: the rotor speed's gust-time model error, not a "
+               "mooring's, made the fresh hours' false alarms)")
     seed: int = param(0, unit="", lo=0, hi=2**32 - 1,
                       doc="seed of the radar preview's error and of the instruments' noise",
                       source="bit-reproducible runs")

@@ -352,6 +352,8 @@ def design_arguments(sobs: ScheduledObserver) -> dict:
             "wind_noise_scale": m["wind_noise_scale"], "nonlinear": sobs.nonlinear,
             "wind_known": m["wind_known"], "outputs": tuple(sobs.output_names),
             "noise_schedule": tuple(m.get("noise_schedule", ())),
+            **({} if not m.get("statistic_outputs") else
+               {"statistic_outputs": tuple(m["statistic_outputs"])}),
             **({} if not m.get("rotor_speed_lowpass_hz") else
                {"rotor_speed_lowpass_hz": m["rotor_speed_lowpass_hz"],
                 "rotor_speed_lowpass_damping": m["rotor_speed_lowpass_damping"]})}
@@ -514,7 +516,7 @@ def calibrate_noise(config, observer: ScheduledObserver, records, *, terms=None,
 
     sobs, outs = observer, run(observer)
     before, history, converged = nis(outs), [], False
-    p = len(observer.output_names)
+    p = len(observer.statistic_outputs)          # d2's chi-square degrees of freedom
     best = (max(abs(n / p - 1) for n in before), design, before, -1)   # the design as given
     old = _parameters(design, observer.output_names)
     profile = _profile(old)

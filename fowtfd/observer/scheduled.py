@@ -172,6 +172,11 @@ class ScheduledObserver:
         return self.A.shape[1]
 
     @property
+    def statistic_outputs(self) -> tuple:
+        """The outputs ``d2`` is over (:func:`design_scheduled_observer`'s ``statistic_outputs``)."""
+        return tuple(self.meta.get("statistic_outputs") or self.output_names)
+
+    @property
     def wind_state(self) -> int:
         return self.n - 1
 
@@ -399,6 +404,46 @@ def _outputs(outputs, tuning: ObserverTuning):
     return None if outputs == PAPER_OUTPUTS else outputs
 
 
+def _stack_points(points, winds, basis, stat, stacks: dict) -> np.ndarray:
+    """Each grid point's Kalman predictor (on the reduced ``basis`` if given) appended to
+    ``stacks``, ``d2`` over the outputs ``stat``; returns the (common) output matrix."""
+    for pt, v in zip(points, winds):
+        if basis is not None:
+            T, Wp = basis["T"], basis["W"]
+            pt = dict(pt, Ad=Wp @ pt["Ad"] @ T, Bd=Wp @ pt["Bd"], C=pt["C"] @ T,
+                      Q=_symmetric(Wp @ pt["Q"] @ Wp.T), x_op=Wp @ pt["x_op"],
+                      Acs=pt["Acs"] @ T, Gam=Wp @ pt["Gam"])
+        L, S = _kalman(pt, v)
+        for key, val in (("A", pt["Ad"]), ("B", pt["Bd"]), ("L", L),
+                         ("S_inv", _marginal_inverse(S, stat)), ("x_op", pt["x_op"]),
+                         ("u_op", pt["u_op"]), ("y_op", pt["y_op"]), ("Acs", pt["Acs"]),
+                         ("Bcs", pt["Bcs"]), ("Gam", pt["Gam"])):
+            stacks[key].append(val)
+    return pt["C"]
+
+
+def _statistic_index(outputs, statistic_outputs) -> list:
+    """Indices in ``outputs`` of ``statistic_outputs`` (None: all of them), checked."""
+    names = list(outputs)
+    if statistic_outputs is None:
+        return list(range(len(names)))
+    sel = tuple(statistic_outputs)
+    if isinstance(statistic_outputs, str) or not sel or len(set(sel)) != len(sel) \
+            or not set(sel) <= set(names):
+        raise InputError("statistic_outputs", list(sel) if not isinstance(statistic_outputs, str)
+                         else statistic_outputs, f"distinct names among the outputs {names}")
+    return [names.index(o) for o in sel]
+
+
+def _marginal_inverse(S: np.ndarray, idx: list) -> np.ndarray:
+    """``S``'s marginal inverse on ``idx``: ``inv(S[idx, idx])`` in those rows and columns, zero
+    elsewhere, so that ``z^T M z`` is the chi-square(len(idx)) statistic of those outputs alone
+    (the others' innovations still correct the state; they only leave the statistic)."""
+    M = np.zeros_like(S)
+    M[np.ix_(idx, idx)] = np.linalg.inv(S[np.ix_(idx, idx)])
+    return M
+
+
 def _checked_design(winds, schedule_filter_s, wind_noise_scale, states) -> np.ndarray:
     """The scheduling winds, sorted, after the design's arguments are checked (an
     :class:`InputError` naming the one that is not allowed)."""
@@ -439,7 +484,8 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                               linear_models: dict | None = None,
                               states: int = 0, outputs=None,
                               noise_schedule=(), rotor_speed_lowpass_hz: float = 0.0,
-                              rotor_speed_lowpass_damping: float = 0.7) -> ScheduledObserver:
+                              rotor_speed_lowpass_damping: float = 0.7,
+                              statistic_outputs=None) -> ScheduledObserver:
     """Linearize at every wind of ``winds`` and design each point's wind-estimating Kalman
     predictor; ``nonlinear`` (default) adds the nonlinear prediction (module docstring).
 
@@ -470,17 +516,18 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     the preview's error (:func:`scheduled_noise`; empty: the one noise model).
     ``rotor_speed_lowpass_hz``: 0, or the corner of a second-order low-pass (damping
     ``rotor_speed_lowpass_damping``) on the measured rotor speed, modelled as two more states
-    (:mod:`.lowpass`; the full observer only)."""
+    (:mod:`.lowpass`; the full observer only).  ``statistic_outputs``: the outputs ``d2`` is
+    over (None: all), the marginal ``z_s^T (S_ss)^-1 z_s`` of the others' (:func:`_marginal_inverse`)."""
     outputs = _outputs(outputs, tuning)
     noise_schedule = check_schedule(noise_schedule)
     _ = [_outputs(outputs, t) for _, t, _, _ in noise_schedule]
     near_rated_scale = accel_scale if near_rated_scale is None else near_rated_scale
     winds = _checked_design(winds, schedule_filter_s, wind_noise_scale, states)
-    lp = lowpass_for(PAPER_OUTPUTS if outputs is None else outputs, rotor_speed_lowpass_hz,
-                     rotor_speed_lowpass_damping, dt)
+    measured = PAPER_OUTPUTS if outputs is None else outputs
+    lp = lowpass_for(measured, rotor_speed_lowpass_hz, rotor_speed_lowpass_damping, dt)
+    stat = _statistic_index(measured, statistic_outputs)
     if lp is not None and states:
-        raise InputError("scheduled observer states", states,
-                         "0 with a rotor-speed low-pass (the reduction keeps no filter states)")
+        raise InputError("scheduled observer states", states, "0 with a rotor-speed low-pass")
     db = db if db is not None else database_for(config)
     ident = ident if ident is not None else identification_for(
         db, config.platform.identification_file)
@@ -517,23 +564,11 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
     elif states and states != full_n:
         raise InputError("scheduled observer states", states,
                          f"0 (the full {full_n}) or an integer in [{N_KEPT + 1}, {full_n}]")
-    for pt, v in zip(points, winds):
-        if basis is not None:
-            T, Wp = basis["T"], basis["W"]
-            pt = dict(pt, Ad=Wp @ pt["Ad"] @ T, Bd=Wp @ pt["Bd"], C=pt["C"] @ T,
-                      Q=_symmetric(Wp @ pt["Q"] @ Wp.T), x_op=Wp @ pt["x_op"],
-                      Acs=pt["Acs"] @ T, Gam=Wp @ pt["Gam"])
-        L, S = _kalman(pt, v)
-        C = pt["C"]
-        for key, val in (("A", pt["Ad"]), ("B", pt["Bd"]), ("L", L),
-                         ("S_inv", np.linalg.inv(S)), ("x_op", pt["x_op"]),
-                         ("u_op", pt["u_op"]), ("y_op", pt["y_op"]), ("Acs", pt["Acs"]),
-                         ("Bcs", pt["Bcs"]), ("Gam", pt["Gam"])):
-            stacks[key].append(val)
+    C = _stack_points(points, winds, basis, stat, stacks)
     names = tuple(lin.input_names[j] for j in keep)
     nl = {}
     if nonlinear:
-        nl = _nonlinear_terms(config, db, ident, lin, basis, full_n, C.shape[0])
+        nl = _nonlinear_terms(config, db, ident, lin, basis, full_n, len(stat))
     else:
         for k in ("Acs", "Bcs", "Gam"):
             stacks.pop(k)
@@ -553,5 +588,7 @@ def design_scheduled_observer(config, winds=DEFAULT_WINDS, *, turbulence_class: 
                                    "wind_known": bool(wind_known),
                                    "rotor_speed_lowpass_hz": float(rotor_speed_lowpass_hz),
                                    "rotor_speed_lowpass_damping": float(
-                                       rotor_speed_lowpass_damping)},
+                                       rotor_speed_lowpass_damping),
+                                   "statistic_outputs": statistic_outputs and tuple(
+                                       statistic_outputs)},
                              lowpass=lp, **nl, **{k: np.array(v) for k, v in stacks.items()})

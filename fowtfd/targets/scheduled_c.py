@@ -189,7 +189,7 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
     tab = lambda name, v: c_table(name, v, float32=float32, per_line=6)   # noqa: E731
     consts = (f"static const sreal BETA = {lit(sobs.dt / sobs.schedule_filter_s)};\n"
               f"static const sreal C1 = {lit(0.5 * (1 - 1 / r))};\n"
-              f"static const sreal C0 = {lit(0.5 * p * math.log(r))};\n"
+              f"static const sreal C0 = {lit(0.5 * len(sobs.statistic_outputs) * math.log(r))};\n"
               f"static const sreal THRESHOLD = {lit(threshold)};\n"
               f"static const long SETTLE = {int(settle_steps)};\n"
               f"static const sreal RESET_D2 = {lit(RESET_D2)};\n")
