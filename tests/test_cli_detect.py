@@ -75,6 +75,15 @@ def test_detect_errors_keep_the_contract(capsys, logs, tmp_path):
     rc, out, _ = _cli(capsys, "detect", "--calibrate", logs / "h1.h5", "--detector",
                       tmp_path / "y.json", "--kind", "lidar")
     assert rc == 2 and "lidar" in out["error"]
+    for extra, what in ((("--rotor-speed-lowpass", 3.0), "rotor_speed_lowpass_hz"),
+                        (("--kind", "paper", "--rotor-speed-lowpass", 0.16), "paper"),
+                        (("--kind", "paper", "--statistic", "platform"), "statistic"),
+                        (("--outputs", "rotor_speed", "--statistic", "platform"), "statistic"),
+                        (("--statistic", "rotor"), "rotor")):
+        rc, out, _ = _cli(capsys, "detect", "--calibrate", logs / "h1.h5", "--detector",
+                          tmp_path / "z.json", *extra)
+        assert rc == 2 and what in out["error"], (extra, out)
+        assert not (tmp_path / "z.json").exists()
 
 
 def test_a_changed_configuration_is_refused(capsys, logs, tmp_path):
