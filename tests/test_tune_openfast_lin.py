@@ -1,0 +1,109 @@
+"""``fowtfd tune``'s floating gain held against OpenFAST's own linearization (issue 30,
+docs/tune.md "The 12 m/s oscillation in OpenFAST").
+
+fowtfd's rotor is rigid; OpenFAST's blades flap.  Closed around OpenFAST 4.1.2's linearization of
+the VolturnUS-S at 12 m/s (tests/data/openfast/lin/lin_12.h5, all DOFs, quasi-steady
+aerodynamics), fowtfd's controller with the tuned DISCON.IN's pitch gains has a pitch-loop mode
+near 0.066 Hz (rotor speed, the floating feedback's low-pass, the collective flap) whose damping
+falls with the floating gain (measured: 0.18 at the deck's 9.2 s, 0.16 at 16 s, 0.065 at the
+tuned 26 s, -0.056 at 39 s); on OpenFAST's model with rigid tower and blades
+(``lin_12_rigid.h5``), as on fowtfd's, it stays at 0.34-0.35 at 26 s.  The tuned DISCON.IN
+(tests/data/openfast/tuned/) oscillated at 0.044 Hz in OpenFAST's turbulent run h12_s1_tuned.
+The controller is fowtfd's (``controller_linear``) at OpenFAST's operating point; the deck is
+imported on a coarse BEM grid (the controller's filters, actuator and smoother are the
+DISCON.IN's, the rotor table does not enter).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from threadpoolctl import threadpool_limits
+
+from fowtfd.config import load_config
+from fowtfd.control.floating import design_with
+from fowtfd.control.plant import OperatingModel, controller_linear, design_of
+from fowtfd.control.tune import deck_design
+from fowtfd.importers.deck import read_discon
+from fowtfd.studies.openfast_linear import load_reference, openfast_rotor_state
+
+DATA = Path(__file__).parent / "data"
+FST = DATA / "iea15mw_v4" / "IEA-15-240-RWT-UMaineSemi" / "IEA-15-240-RWT-UMaineSemi.fst"
+TUNED = DATA / "openfast" / "tuned" / "IEA-15-240-RWT-UMaineSemi_DISCON.IN"
+LIN = DATA / "openfast" / "lin"
+#: the pitch-loop mode's damping a tuning should keep on OpenFAST's plant (docs/tune.md)
+PITCH_LOOP_DAMPING = 0.1
+
+
+@pytest.fixture(scope="module")
+def tuned_design(tmp_path_factory):
+    from fowtfd.importers.openfast import import_openfast
+
+    out = tmp_path_factory.mktemp("iea15_osc") / "cfg"
+    import_openfast(FST, out, tsr=np.arange(3.0, 11.01, 2.0),
+                    pitch_rad=np.radians(np.arange(-2.0, 28.01, 6.0)))
+    d, _ = deck_design(design_of(load_config(out / "fowtfd.toml")), read_discon(TUNED))
+    return d
+
+
+def pitch_loop_damping(d, ref) -> tuple[float, float]:
+    """``(damping ratio, frequency [Hz])`` of the least-damped closed-loop mode of 0.04-0.12 Hz
+    with at least 0.1 participation in the rotor speed: fowtfd's controller ``d`` closed around
+    OpenFAST's linear plant ``ref`` (its generator DOF's rate the rotor speed, direct drive; its
+    platform pitch rate the floating feedback's measurement)."""
+    names = ref.state_names
+    i_om = next(i for i, s in enumerate(names) if "derivative of Variable speed generator" in s)
+    i_rate = next(i for i, s in enumerate(names) if "derivative of Platform pitch tilt" in s)
+    om, pitch, torque = openfast_rotor_state(ref)
+    op = OperatingModel(wind_m_s=ref.wind_speed, region=3, omega_rad_s=om, pitch_rad=pitch,
+                        torque_hss_Nm=torque, lin=None)
+    Ac, Bc, Cc, Dc = controller_linear(d, op)
+    n = ref.A.shape[0]
+    S = np.zeros((3, n))
+    S[0, i_om], S[2, i_rate] = 1.0, 1.0
+    Bpq = ref.B[:, [ref.input_keys.index("blade_pitch"), ref.input_keys.index("generator_torque")]]
+    A = np.block([[ref.A + Bpq @ Dc @ S, Bpq @ Cc], [Bc @ S, Ac]])
+    with threadpool_limits(1):
+        lam, V = np.linalg.eig(A)
+        W = np.linalg.inv(V).T
+    P = np.abs(V * W)
+    share = P[i_om] / P.sum(0)
+    f = np.abs(lam) / (2 * math.pi)
+    ok = (lam.imag > 0) & (f >= 0.04) & (f <= 0.12) & (share >= 0.1)
+    z = -lam.real / np.maximum(np.abs(lam), 1e-30)
+    k = np.flatnonzero(ok)[np.argmin(z[ok])]
+    return float(z[k]), float(f[k])
+
+
+@pytest.fixture(scope="module")
+def lin12():
+    return load_reference(LIN / "lin_12.h5")
+
+
+def _at(d, gain_s: float):
+    return design_with(d, floating=((12.0,), (gain_s,)))
+
+
+def test_blade_flexibility_takes_the_pitch_loop_damping_at_large_floating_gains(tuned_design,
+                                                                                 lin12):
+    """The cause: the damping falls with the gain on OpenFAST's full model, not on its rigid one
+    (the negative control: with tower and blades rigid the same gain keeps the mode damped)."""
+    z_deck, f_deck = pitch_loop_damping(_at(tuned_design, 9.1984), lin12)
+    z_tuned, f_tuned = pitch_loop_damping(_at(tuned_design, 26.0), lin12)
+    z_rigid, _ = pitch_loop_damping(_at(tuned_design, 26.0), load_reference(LIN / "lin_12_rigid.h5"))
+    assert 0.05 < f_tuned < 0.08 and 0.05 < f_deck < 0.09
+    assert z_deck > 0.15 and z_tuned < PITCH_LOOP_DAMPING
+    assert z_rigid > 0.3
+
+
+@pytest.mark.xfail(strict=True, reason="measured: the tuned DISCON.IN's Fl_Kp at 12 m/s (-26 s) "
+                   "leaves the pitch-loop mode at 0.066 Hz damping 0.065 on OpenFAST's lin_12 "
+                   "(-0.056 at its 11 m/s -39 s); fowtfd's rigid rotor gives 0.35 (docs/tune.md)")
+def test_tuned_discon_keeps_openfasts_pitch_loop_damped(tuned_design, lin12):
+    fl = read_discon(TUNED)
+    gain = -float(np.interp(12.0, np.asarray(fl["Fl_U"], float), np.asarray(fl["Fl_Kp"], float)))
+    z, f = pitch_loop_damping(_at(tuned_design, gain), lin12)
+    assert z >= PITCH_LOOP_DAMPING, f"pitch-loop mode at {f:.4f} Hz, damping {z:.3f}"
