@@ -180,6 +180,31 @@ def _closed(Ap, Bb, Bq, i_om, i_rate, d, op):
     return np.block([[Ap + Bpq @ Dc @ S, Bpq @ Cc], [Bc @ S, Ac]]), n
 
 
+def mode_shape(r, d, op, i_om, i_rate, i_pitch, near_hz: float) -> dict:
+    """The closed-loop mode of ``d`` around OpenFAST's ``r`` nearest ``near_hz`` (an oscillatory
+    one): rotor speed, platform pitch and the floating feedback's pitch command ``k_f v``
+    (:mod:`fowtfd.models.rotor.controller`: ``v = y_l - h`` through the tower-top notch) as
+    gain and phase against the platform pitch rate, as the run's cross-spectra are."""
+    Bb = r.B[:, [r.input_keys.index("blade_pitch")]]
+    Bq = r.B[:, [r.input_keys.index("generator_torque")]]
+    A, n = _closed(r.A, Bb, Bq, i_om, i_rate, d, op)
+    lam, V = np.linalg.eig(A)
+    k = int(np.argmin(np.where(lam.imag > 0, np.abs(np.abs(lam) / (2 * math.pi) - near_hz), np.inf)))
+    v, xc = V[:, k], V[n:, k]
+    g = d.floating_gain_s[0]
+    fl = xc[5] - xc[7]
+    for j, (wn, bn, bd) in enumerate(zip(d.floating_notch_rad_s, d.floating_notch_beta_num,
+                                         d.floating_notch_beta_den)):
+        fl = fl + 2 * (bn - bd) * wn * xc[9 + 2 * j]
+
+    def rel(x):
+        q = x / v[i_rate]
+        return {"gain": float(abs(q)), "phase_deg": float(np.degrees(np.angle(q)))}
+    return {"frequency_hz": float(abs(lam[k]) / (2 * math.pi)),
+            "damping_ratio": float(-lam[k].real / abs(lam[k])), "rotor_speed": rel(v[i_om]),
+            "platform_pitch": rel(v[i_pitch]), "floating_command": rel(g * fl)}
+
+
 def linear(config_path: Path) -> dict:
     """Part 3 of the module docstring."""
     from fowtfd.config import load_config
@@ -229,6 +254,10 @@ def linear(config_path: Path) -> dict:
                 A, _ = _closed(r.A, Bb, Bq, i_om, i_rate, design_with(pi, floating=((u,), (g,))), op)
                 rows[f"{pi_name} {g:g}"] = _modes(A, groups)
         out["plants"][name] = rows
+        if name == "lin_12":
+            out["lin_12_mode_shape_tuned_26s"] = mode_shape(
+                r, design_with(tuned, floating=((u,), (26.0,))), op, i_om, i_rate,
+                si("Platform pitch tilt rotation DOF ("), 0.066)
         print(f"[oscillation_12] {name} done", file=sys.stderr, flush=True)
     return out
 
