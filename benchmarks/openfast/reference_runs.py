@@ -260,6 +260,13 @@ def _cases() -> list[Case]:
     # as a test when they showed the 1.75 Hz false alarms
     c += [Case(f"h{u}_s{k}", "healthy", float(u), u * 100 + k, u * 100 + k, 1800.0, split="fresh2")
           for k in (10, 11) for u in (12, 16, 20, 24)]
+    # issue 30: the tuned controller's 0.044 Hz oscillation at 12 m/s (docs/tune.md, "The 12 m/s
+    # oscillation in OpenFAST"): the tuned file with Fl_Kp held at -16 s over 11-16 m/s, and the
+    # tuned file with the blades' DOFs off (fowtfd's rotor is rigid); h12_s1's box and sea
+    c += [Case("h12_s1_tuned_fl16", "healthy", 12.0, 1201, 1201, 900.0, split="tuned",
+               discon_file="tests/data/openfast/tuned/IEA-15-240-RWT-UMaineSemi_DISCON_fl16.IN"),
+          Case("h12_s1_tuned_noblade", "healthy", 12.0, 1201, 1201, 900.0, split="attribution",
+               discon_file=TUNED_DISCON, edits=VARIANTS["noblade"])]
     return c
 
 
