@@ -107,3 +107,31 @@ def test_tuned_discon_keeps_openfasts_pitch_loop_damped(tuned_design, lin12):
     gain = -float(np.interp(12.0, np.asarray(fl["Fl_U"], float), np.asarray(fl["Fl_Kp"], float)))
     z, f = pitch_loop_damping(_at(tuned_design, gain), lin12)
     assert z >= PITCH_LOOP_DAMPING, f"pitch-loop mode at {f:.4f} Hz, damping {z:.3f}"
+
+
+def _ratio_044(run: str, channel: str = "RotSpeed") -> tuple[float, float]:
+    """A committed run's ``channel`` after 200 s: (std, P(0.045 Hz) / P(0.0225 Hz)), Welch 400 s."""
+    import h5py
+    from scipy.signal import welch
+    path = Path(__file__).parent / "data" / "openfast" / f"{run}.h5"
+    if not path.exists():
+        pytest.skip(f"{path} not committed")
+    with h5py.File(path) as f:
+        t, x = f["time"][:], f["channels"][channel][:].astype(float)
+    x = x[t >= 200.0]
+    dt = float(t[1] - t[0])
+    fr, p = welch(x - x.mean(), fs=1.0 / dt, nperseg=int(400 / dt))
+    return float(x.std()), float(p[np.argmin(abs(fr - 0.045))] / p[np.argmin(abs(fr - 0.0225))])
+
+
+def test_the_confirming_runs_settle_the_cause():
+    """The two OpenFAST runs on h12_s1's box and sea (25 Dec 2026, third session): the tuned file
+    with Fl_Kp held at -16 s over 11-16 m/s, and the tuned file with the blades rigid.  Neither
+    shows the 0.045 Hz line the tuned file makes (its rotor-speed power ratio 50.6, seen; the
+    deck's 0.04; fl16 0.07; rigid blades 0.35), and fl16's rotor-speed std is the deck's (0.367
+    against 0.363 rpm; tuned 0.756): the near-rated floating gain against flexible blades."""
+    deck, tuned = _ratio_044("h12_s1"), _ratio_044("h12_s1_tuned")
+    fl16, rigid = _ratio_044("h12_s1_tuned_fl16"), _ratio_044("h12_s1_tuned_noblade")
+    assert tuned[1] > 10 and deck[1] < 1                        # the line, and the control
+    assert fl16[1] < 1 and rigid[1] < 2
+    assert fl16[0] == pytest.approx(deck[0], rel=0.05) and tuned[0] > 1.5 * deck[0]
