@@ -358,3 +358,20 @@ def test_ctrl_c_inside_a_c_extension_still_ends_with_130(monkeypatch, capsys):
     out, err = capsys.readouterr()
     assert json.loads(out) == {"error": "interrupted", "error_type": "KeyboardInterrupt"}
     assert "Traceback" not in err
+
+    def swallowed(args):          # SWIG's overload dispatch: the interrupt replaced, no cause
+        try:
+            cli_main._on_sigint(signal.SIGINT, None)
+        except KeyboardInterrupt:
+            pass
+        raise NotImplementedError("Wrong number or type of arguments for function 'Function_call'")
+    monkeypatch.setattr(cli_main.COMMANDS["config"], "run", swallowed)
+    assert main(["config", "--json"]) == 130
+    out, err = capsys.readouterr()
+    assert json.loads(out) == {"error": "interrupted", "error_type": "KeyboardInterrupt"}
+
+    def a_bug(args):              # the same error without a Ctrl-C is a bug: exit 2
+        raise NotImplementedError("Wrong number or type of arguments")
+    monkeypatch.setattr(cli_main.COMMANDS["config"], "run", a_bug)
+    assert main(["config", "--json"]) == 2
+    assert json.loads(capsys.readouterr()[0])["error_type"] == "NotImplementedError"

@@ -16,6 +16,7 @@ import argparse
 import json
 import logging
 import os
+import signal
 import sys
 import traceback
 
@@ -152,12 +153,29 @@ def _print(out: dict, want_json: bool) -> None:
         print(text if text is not None else json.dumps(out, indent=2))
 
 
-def _interrupted(exc: BaseException) -> bool:
-    """Whether ``exc`` wraps a Ctrl-C.
+#: set by :func:`_on_sigint` when a Ctrl-C arrives during a command
+_SIGINT = {"seen": False}
 
-    A SIGINT that lands while CasADi converts a matrix for NumPy surfaces as a ``SystemError``
-    ("returned a result with an exception set") whose cause is the ``KeyboardInterrupt``.
+
+def _on_sigint(signum, frame):
+    """Python's own Ctrl-C (raise ``KeyboardInterrupt``), remembered: a C extension may turn the
+    exception into another (below)."""
+    _SIGINT["seen"] = True
+    raise KeyboardInterrupt
+
+
+def _interrupted(exc: BaseException) -> bool:
+    """Whether ``exc`` stands for a Ctrl-C.
+
+    A SIGINT that lands inside CasADi surfaces as another exception: as a ``SystemError``
+    ("returned a result with an exception set") caused by the ``KeyboardInterrupt`` when it
+    lands in ``DM.__array__`` (CI of stop 34), as a ``NotImplementedError`` ("Wrong number or
+    type of arguments") with no trace of it when it lands in SWIG's overload dispatch of
+    ``Function.call`` (CI of this fix's first version): so a Ctrl-C received during the command
+    counts too (:func:`_on_sigint`).
     """
+    if _SIGINT["seen"]:
+        return True
     seen = set()
     while exc is not None and id(exc) not in seen:
         if isinstance(exc, KeyboardInterrupt):
@@ -172,6 +190,18 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     want_json = "--json" in argv
     command = _command_of(argv)
+    _SIGINT["seen"] = False
+    before = signal.getsignal(signal.SIGINT)
+    if before is signal.default_int_handler:        # not SIG_IGN (a background process)
+        signal.signal(signal.SIGINT, _on_sigint)
+    try:
+        return _main(argv, want_json, command)
+    finally:
+        if before is signal.default_int_handler:
+            signal.signal(signal.SIGINT, before)
+
+
+def _main(argv: list[str], want_json: bool, command: str) -> int:
     try:
         try:
             args = parse_args(argv)
@@ -182,15 +212,12 @@ def main(argv: list[str] | None = None) -> int:
         _one_blas_thread()
         try:
             out = COMMANDS[args.command].run(args)
-        except FowtfdError as exc:
-            _fail(args.command, exc, args.json)
-            return 2
-        except OSError as exc:                      # a file the library could not read or write
-            _fail(args.command, exc, args.json)
-            return 2
         except Exception as exc:                    # noqa: BLE001 - a bug: still one object
             if _interrupted(exc):                   # Ctrl-C inside a C extension's call
                 raise KeyboardInterrupt from exc
+            if isinstance(exc, (FowtfdError, OSError)):   # bad input; a file not read/written
+                _fail(args.command, exc, args.json)
+                return 2
             if not args.json:
                 raise
             traceback.print_exc(file=sys.stderr)
