@@ -184,14 +184,13 @@ def main(argv=None) -> int:
                                       *noise, "--out", work / f"detect_{a.kind}", "-q")
     ev = evaluate(res)
     log_h = sum(r["seconds"] for r in res["logs"]) / 3600
-    outs = json.loads(det.read_text())["calibration"]["outputs"]
+    written = json.loads(det.read_text())
+    outs, used = written["calibration"]["outputs"], written["settings"]
     out = {"kind": a.kind, "config": str(cfg), "outputs": outs,
-           "fit_platform": json.loads(det.read_text())["settings"].get("fit_platform"),
-           "noise_model": json.loads(det.read_text())["settings"].get("noise_model"),
-           "variance_ratio": json.loads(det.read_text())["settings"].get("variance_ratio"),
-           "rotor_speed_lowpass_hz": json.loads(det.read_text())["settings"].get(
-               "rotor_speed_lowpass_hz", 0.0),
-           "statistic": json.loads(det.read_text())["settings"].get("statistic", "all"),
+           "fit_platform": used.get("fit_platform"), "noise_model": used.get("noise_model"),
+           "variance_ratio": used.get("variance_ratio"),
+           "rotor_speed_lowpass_hz": used.get("rotor_speed_lowpass_hz", 0.0),
+           "statistic": used.get("statistic", "all"),
            "calibration": {"cases": [p.stem for p in cal], "threshold": calib["threshold"],
                            "healthy_hours": calib["healthy_seconds"] / 3600,
                            "nis_before": calib["nis_before"], "nis_after": calib["nis_after"],

@@ -176,28 +176,14 @@ def _initial_design(settings: DetectorSettings) -> dict:
     nonlinear prediction), the preview's error set by :func:`_radar_std` for the radar preview;
     the measured outputs the settings' (each output's measurement noise the default tuning's:
     the configured instruments')."""
-    lp = settings.rotor_speed_lowpass_hz
-    if lp and settings.kind != "cusum":
-        raise InputError("rotor_speed_lowpass_hz", lp, "0 for the paper's detector (its observer "
-                         "models no filter)")
+    lp, stat = settings.rotor_speed_lowpass_hz, settings.statistic_outputs
     return _json_design({"winds": [float(w) for w in range(8, 26)],
                          "turbulence_class": settings.turbulence_class, "dt": 0.1,
                          "tuning": DEFAULT_TUNING, "accel_scale": 3.0, "near_rated_scale": 3.0,
                          "preview_error_std_m": 0.0, "preview_error_scale": 10.0,
                          "outputs": tuple(settings.outputs),
                          **({"rotor_speed_lowpass_hz": lp} if lp else {}),
-                         **_statistic(settings)})
-
-
-def _statistic(settings: DetectorSettings) -> dict:
-    """The design's ``statistic_outputs`` for ``settings.statistic`` (none for "all")."""
-    if settings.statistic == "all":
-        return {}
-    sel = tuple(o for o in settings.outputs if o != "rotor_speed")
-    if settings.kind != "cusum" or not sel:
-        raise InputError("statistic", settings.statistic,
-                         "'all' for the paper's detector or an observer of the rotor speed alone")
-    return {"statistic_outputs": sel}
+                         **({"statistic_outputs": stat} if stat else {})})
 
 
 def _radar_std(config, logs, horizon_s: float) -> float:

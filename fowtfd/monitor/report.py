@@ -44,8 +44,7 @@ def write_detection(out_dir, det, results, *, plot: bool = True) -> dict:
                     else "the paper's Mahalanobis distance of the residual")
             if r["d2"] is not None:
                 dataset(grp, "d2", r["d2"], units="1", description="normalised innovation "
-                        "squared z^T S^-1 z of " + ", ".join(getattr(
-                            det.observer, "statistic_outputs", det.observer.output_names))
+                        "squared z^T S^-1 z of " + ", ".join(det.observer.statistic_outputs)
                         + " (NaN in the warm-up)")
             dataset(grp, "z", r["z"], units="rad/s, m, rad",
                     description="innovations y - y_hat of " + ", ".join(
@@ -58,8 +57,7 @@ def write_detection(out_dir, det, results, *, plot: bool = True) -> dict:
                 detection_figure(png, time=r["time"], statistic=r["statistic"],
                                  threshold=det.threshold, d2=r["d2"], wind_hat=r["wind_hat"],
                                  wind=r["run"].signals.get("wind"), alarms=r["alarms"],
-                                 p=len(getattr(det.observer, "statistic_outputs",
-                                               det.observer.output_names)), title=str(g.path),
+                                 p=len(det.observer.statistic_outputs), title=str(g.path),
                                  statistic_label="CUSUM g [nats]" if kind == "cusum"
                                  else "Mahalanobis d [-]")
             rows.append({"path": str(g.path), "group": name, "alarms": r["alarms"],

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..config.schema import param, validate
+from ..errors import InputError
 
 __all__ = ["KINDS", "OUTPUTS", "PAPER_OUTPUTS", "PREVIEWS", "DetectorSettings"]
 
@@ -105,3 +106,20 @@ class DetectorSettings:
 
     def __post_init__(self):
         validate(self)
+
+    def _check_relations(self):
+        """The settings only the wind-estimating observer has (:func:`validate` calls it)."""
+        if self.rotor_speed_lowpass_hz and self.kind != "cusum":
+            raise InputError("rotor_speed_lowpass_hz", self.rotor_speed_lowpass_hz,
+                             "0 for the paper's detector (its observer models no filter)")
+        if self.statistic != "all" and (self.kind != "cusum"
+                                        or not set(self.outputs) - {"rotor_speed"}):
+            raise InputError("statistic", self.statistic,
+                             "'all' for the paper's detector or an observer of the rotor speed alone")
+
+    @property
+    def statistic_outputs(self) -> tuple[str, ...] | None:
+        """The outputs of the CUSUM's residual (None: all the measured ones)."""
+        if self.statistic == "all":
+            return None
+        return tuple(o for o in self.outputs if o != "rotor_speed")

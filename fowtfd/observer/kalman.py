@@ -98,6 +98,11 @@ class Observer:
     def n(self) -> int:
         return self.A.shape[0]
 
+    @property
+    def statistic_outputs(self) -> tuple:
+        """The outputs its residual statistic is over: all (as the scheduled observer's default)."""
+        return tuple(self.output_names)
+
     def with_detector(self, det: DetectorParams) -> "Observer":
         return replace(self, detector=det)
 

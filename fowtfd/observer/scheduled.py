@@ -207,7 +207,7 @@ class ScheduledObserver:
         if U.shape[1] != len(self.input_names) or Y.shape[1] != len(self.output_names):
             raise InputError("observer inputs/outputs", (U.shape, Y.shape),
                              f"(N, {len(self.input_names)}) and (N, {len(self.output_names)})")
-        if getattr(self, "lowpass", None) is not None:   # (an observer pickled before it: none)
+        if self.lowpass is not None:       # (an observer pickled before it: the class default)
             Y = measured_lowpass(Y, self.lowpass, self.dt)
         N, p = len(U), len(self.output_names)
         v = float(np.median(self.winds) if wind0 is None else wind0)

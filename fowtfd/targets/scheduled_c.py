@@ -177,7 +177,7 @@ def generate_scheduled(sobs, cusum_params, out_dir, *, settle_steps: int = 2000,
     threshold = big if cusum_params is None else min(cusum_params.threshold, big)
     G, n, m = sobs.B.shape
     p = sobs.C.shape[0]
-    lp = getattr(sobs, "lowpass", None)
+    lp = sobs.lowpass
     real = "float" if float32 else "double"
     head = (HEADER.replace("@NX@", str(n)).replace("@NU@", str(m)).replace("@NY@", str(p))
             .replace("@NG@", str(G)).replace("@REAL@", real)
@@ -367,7 +367,7 @@ def build_scheduled(sobs, cusum_params, out_dir=None, *, settle_steps: int = 200
     if tmp is not None:
         tmp.cleanup()
     return CompiledScheduled(library=lib, n=sobs.n, compiled_now=now, float32=float32,
-                             lowpass=getattr(sobs, "lowpass", None) is not None)
+                             lowpass=sobs.lowpass is not None)
 
 
 def float32_check(sobs, cusum_params, runs, *, settle_steps: int = 2000,
