@@ -9,6 +9,9 @@ import pytest
 from fowtfd.config import Config, load_config
 from fowtfd.models.mooring.system import line_set
 
+# the IEA 15 MW deck's module-scoped import (iea15_imported, iea15_cfg)
+pytest_plugins = ("iea15_deck_support",)
+
 
 @pytest.fixture(scope="session")
 def config() -> Config:

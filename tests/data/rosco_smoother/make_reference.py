@@ -1,6 +1,6 @@
 """Make ``smoother_reference.csv``: ROSCO's own set-point smoother (its compiled controller,
 ``libdiscon.so`` of the ``rosco`` 2.10.6 wheel) on a wind ramp across rated, for
-``tests/test_import_openfast.py::test_setpoint_smoother_against_roscos_compiled_controller``.
+``tests/test_import_openfast_controller.py::test_setpoint_smoother_against_roscos_compiled_controller``.
 
 fowtfd's plant (the imported IEA 15 MW / VolturnUS-S, set-point smoother on) runs a 9 -> 13 -> 9 m/s
 ramp; its rotor speed, generator torque and power, pitch and wind are handed, step by step, to
