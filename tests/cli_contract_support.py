@@ -120,7 +120,9 @@ CONFIG_DEFAULTS_ADDED = {"sensors": {"accelerometer_std_m_s2": 0.01,
                          # actuator, the shear's tilt moment, the coned blades' mass, tower drag
                          "controller": {"pitch_actuator": "none",
                                         "pitch_actuator_corner_rad_s": 1.5708,
-                                        "pitch_actuator_damping": 0.707},
+                                        "pitch_actuator_damping": 0.707,
+                                        # issue 30: ROSCO's Fl_Mode 1 beside 2 (2 as before)
+                                        "floating_feedback_signal": "rotational"},
                          "rotor": {"shear_tilt_moment": False},
                          # issue 28: the excitation model at the sea's heading, off
                          "linearize": {"excitation_heading": "database"},

@@ -33,7 +33,9 @@ def test_configuration_docs_are_up_to_date():
 #: drag, the rotor's tilt moment in shear and the coned blades' mass (issue 26)
 ADDED_SINCE_V0 = {"controller": {"pitch_schedule_deg": (), "pitch_kp_s": (), "pitch_ki": (),
                                  "pitch_actuator": "none", "pitch_actuator_corner_rad_s": 1.5708,
-                                 "pitch_actuator_damping": 0.707},
+                                 "pitch_actuator_damping": 0.707,
+                                 # issue 30: ROSCO's Fl_Mode 1 beside 2 (2, as before)
+                                 "floating_feedback_signal": "rotational"},
                   "rotor": {"shear_tilt_moment": False},
                   # issue 28: the excitation model at the sea's heading, off = the database's
                   "linearize": {"excitation_heading": "database"},

@@ -26,13 +26,22 @@ def cfg(iea15_cfg):
 
 # --- bad decks ----------------------------------------------------------------------------------
 
-def test_a_floating_feedback_mode_not_implemented_is_warned_and_off(tmp_path):
+def test_fl_mode_1_is_the_translational_feedback_and_3_an_error(tmp_path):
+    """ROSCO's ``Fl_Mode = 1`` (the nacelle's translational velocity) is imported with its gain
+    (it was left out before); ROSCO accepts no ``Fl_Mode`` above 2 (``ReadSetParameters.f90``),
+    nor does the importer: an error naming the file and line, nothing written."""
     fst = copy_deck(tmp_path)
-    edit_file(fst.parent / "IEA-15-240-RWT-UMaineSemi_DISCON.IN", "2                   ! Fl_Mode",
-          "1                   ! Fl_Mode")
+    discon = fst.parent / "IEA-15-240-RWT-UMaineSemi_DISCON.IN"
+    edit_file(discon, "2                   ! Fl_Mode", "1                   ! Fl_Mode")
     s = import_deck(fst, tmp_path / "cfg")
-    assert any("Fl_Mode = 1" in w and "left out" in w for w in s["warnings"])
-    assert load_config(tmp_path / "cfg" / "fowtfd.toml").controller.floating_feedback_gain_s == ()
+    assert not any("Fl_Mode" in w for w in s["warnings"])
+    c = load_config(tmp_path / "cfg" / "fowtfd.toml").controller
+    assert c.floating_feedback_signal == "translational"
+    assert c.floating_feedback_gain_s == pytest.approx((9.1984,))      # -Fl_Kp of the deck
+    edit_file(discon, "1                   ! Fl_Mode", "3                   ! Fl_Mode")
+    with pytest.raises(InputError, match=r"DISCON\.IN:\d+ Fl_Mode.*0, 1 or 2"):
+        import_deck(fst, tmp_path / "cfg3")
+    assert not (tmp_path / "cfg3").exists()
 
 
 @pytest.mark.parametrize("changes, match", [

@@ -240,6 +240,8 @@ def _expected(out: Path) -> dict:
                                            for x in ps_pitch],
         "controller.min_pitch_max_cp_near_rated": False,   # PS_Mode = 1: ROSCO's own table
         "controller.min_pitch_wind_filter_s": 1 / dc("F_WECornerFreq"),
+        "controller.floating_feedback_signal": {1: "translational", 2: "rotational"}[
+            dc("Fl_Mode")],
         "controller.floating_feedback_gain_s": [-dc("Fl_Kp")],
         "controller.floating_feedback_lowpass_rad_s": dc("F_FlCornerFreq")[0],
         "controller.floating_feedback_lowpass_damping": dc("F_FlCornerFreq")[1],

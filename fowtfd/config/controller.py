@@ -126,6 +126,15 @@ class ControllerConfig:
         "pitch rate; empty = off, and no filter states",
         source=f"{_HTC} and the paper: the baseline controller has no floating feedback (ROSCO's "
         "Fl_Mode = 0): off, no filter states")
+    floating_feedback_signal: str = param(
+        "rotational", unit="", choices=("rotational", "translational"),
+        doc="what the floating feedback measures: the nacelle's fore-aft rotational velocity "
+        "[rad/s] (ROSCO's Fl_Mode = 2) or its fore-aft translational velocity [m/s] (Fl_Mode = 1: "
+        "the tower top's, along the nacelle's x axis); the gain's unit is then s or rad s/m",
+        source="ROSCO Controllers.f90 FloatingFeedback (Fl_Mode 1: FA_AccF integrated, 2: "
+        "NacIMU_FA_AccF integrated; both through F_FlCornerFreq, F_FlHighPassFreq and the "
+        "tower-top notches, Filters.f90); rotational: the feedback as before; an imported deck: "
+        "DISCON.IN Fl_Mode")
     floating_feedback_wind_m_s: tuple[float, ...] = param(
         (), unit="m/s", doc="the floating feedback gain's schedule over the filtered wind",
         bound="as many strictly increasing as floating_feedback_gain_s, for two or more gains",

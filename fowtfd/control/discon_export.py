@@ -4,8 +4,8 @@
   ``VALUE ! KEY - description`` lines ROSCO reads, ``ROSCO/src/ReadSetParameters.f90``): the pitch
   schedule ``PC_GS_n``, ``PC_GS_angles``, ``PC_GS_KP``, ``PC_GS_KI`` (``PC_GS_KD``, ``PC_GS_TF``
   zeros of the new length), the torque controller ``VS_KP``, ``VS_KI``, ``VS_Rgn2K``,
-  ``VS_TSRopt``, and the floating feedback ``Fl_n``, ``Fl_Kp``, ``Fl_U``; every other line as it
-  was (the set-point smoother, the minimum-pitch table, the filters).  Written atomically
+  ``VS_TSRopt``, and the floating feedback ``Fl_Mode`` (1 or 2: its signal), ``Fl_n``,
+  ``Fl_Kp``, ``Fl_U``; every other line as it was (the set-point smoother, the minimum-pitch table, the filters).  Written atomically
   (:func:`fowtfd.io.atomic_path`) with a unified diff of what changed beside it.
 * ``fowtfd.toml``: the configuration's file with the ``[controller]`` keys of the tuned
   controller set (the explicit pitch schedule, the torque PI and optimal gain, the floating gain
@@ -30,7 +30,7 @@ __all__ = ["discon_values", "export_discon", "export_toml", "toml_values"]
 
 #: the DISCON.IN keys ``export_discon`` writes
 DISCON_KEYS = ("PC_GS_n", "PC_GS_angles", "PC_GS_KP", "PC_GS_KI", "PC_GS_KD", "PC_GS_TF",
-               "VS_Rgn2K", "VS_KP", "VS_KI", "VS_TSRopt", "Fl_n", "Fl_Kp", "Fl_U")
+               "VS_Rgn2K", "VS_KP", "VS_KI", "VS_TSRopt", "Fl_Mode", "Fl_n", "Fl_Kp", "Fl_U")
 
 
 def _fmt(v) -> str:
@@ -51,7 +51,8 @@ def discon_values(result) -> dict:
            "VS_Rgn2K": td.rosco_rgn2k, "VS_KP": td.vs_kp, "VS_KI": td.vs_ki,
            "VS_TSRopt": td.tsr_opt}
     if fd is not None:
-        out.update({"Fl_n": len(fd.gain_s), "Fl_Kp": fd.fl_kp, "Fl_U": fd.wind_m_s})
+        out.update({"Fl_Mode": 1 if result.design.floating_signal == "translational" else 2,
+                    "Fl_n": len(fd.gain_s), "Fl_Kp": fd.fl_kp, "Fl_U": fd.wind_m_s})
     return out
 
 
@@ -113,6 +114,7 @@ def toml_values(result) -> dict:
            "optimal_torque_gain_Nm_s2": td.optimal_gain_lss_Nm_s2,
            "torque_pi_kp_Nm_s": abs(td.vs_kp) * gb**2, "torque_pi_ki_Nm": abs(td.vs_ki) * gb**2}
     if fd is not None:
+        out["floating_feedback_signal"] = result.design.floating_signal
         out["floating_feedback_gain_s"] = [float(v) for v in fd.gain_s]
         out["floating_feedback_wind_m_s"] = ([float(v) for v in fd.wind_m_s]
                                              if len(fd.gain_s) > 1 else [])

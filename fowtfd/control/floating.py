@@ -1,4 +1,4 @@
-r"""The floating feedback gain (ROSCO's ``Fl_Kp``, ``Fl_Mode = 2``) chosen on the coupled linear
+r"""The floating feedback gain (ROSCO's ``Fl_Kp``, ``Fl_Mode = 2`` or ``1``) chosen on the coupled linear
 model: rotor, platform, hydrodynamics and the closed pitch loop (:func:`.plant.closed_loop`).
 
 ROSCO's toolbox sets ``Fl_Kp`` from the rotor alone, ``Kp_float = (dtau/dv) / (dtau/dbeta) N_g
@@ -92,7 +92,9 @@ def rosco_float_gain(models: list[OperatingModel], tower_height_m: float) -> np.
     """ROSCO's toolbox's own ``Fl_Kp`` at each pitch-regulated wind of ``models``, on fowtfd's
     rotor row: ``Kp_float = (dtau/dv) / (dtau/dbeta) N_g H_tower`` (``Fl_Mode = 2``;
     ``rosco/toolbox/controller.py``, ``tune_Fl``), ``= (dOmega'/dU) / (dOmega'/dbeta) H_tower``
-    [s], ``H_tower`` ElastoDyn's ``TowerHt`` (``[platform] tower_top_height_m``)."""
+    [s], ``H_tower`` ElastoDyn's ``TowerHt`` (``[platform] tower_top_height_m``); for
+    ``Fl_Mode = 1`` (the translational signal) the toolbox leaves ``H_tower`` out (the caller
+    divides by it)."""
     return np.array([m.lin.B[0, 1] / m.lin.B[0, 0] * tower_height_m for m in models
                      if m.region == 3])
 

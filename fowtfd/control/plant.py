@@ -11,7 +11,8 @@ linearized about the same operating point, and their closed loop, all exact (Cas
   (:func:`~fowtfd.models.rotor.controller.controller_steady_state`): ``x_c' = A_c x_c + B_c m``,
   ``[pitch, Q_hss] = C_c x_c + D_c m`` with the measurements ``m = [Omega, U, theta_p']`` (rotor
   speed, the free wind the minimum-pitch schedule reads, the platform pitch rate the floating
-  feedback reads: :func:`fowtfd.models.fowt._build`'s wiring).
+  feedback reads, or with ``floating_feedback_signal = "translational"`` the nacelle's fore-aft
+  velocity, :attr:`OperatingModel.floating_row`: :func:`fowtfd.models.fowt._build`'s wiring).
 * The closed loop, ``m = S x + e_U U``:
 
   .. math:: A_{cl} = \begin{bmatrix} A + B_{pq} D_c S & B_{pq} C_c\\ B_c S & A_c\end{bmatrix}
@@ -30,7 +31,8 @@ import numpy as np
 
 from ..config import Config
 from ..linearize import LinearModel, linearize
-from ..models.fowt import CONTROLLER_STATES
+from ..models.fowt import CONTROLLER_STATES, N_RIGID, POSE, RATES, fowt_model
+from ..models.nacelle import floating_measurement
 from ..models.rotor.controller import (
     ControllerDesign,
     controller_ode,
@@ -39,6 +41,7 @@ from ..models.rotor.controller import (
     optional_states,
 )
 from ..models.rotor.operating import operating_points, rotor_model
+from ..models.tower import flexible_turbine
 
 __all__ = [
     "PITCH_RATE_STATE",
@@ -65,6 +68,9 @@ class OperatingModel:
     pitch_rad: float
     torque_hss_Nm: float
     lin: LinearModel
+    #: the translational floating feedback's measurement row ``d v_fa / d x`` (``None`` for the
+    #: rotational one, whose row is the platform pitch rate's unit vector)
+    floating_row: np.ndarray | None = None
 
     @property
     def A_rotor(self) -> float:
@@ -115,10 +121,38 @@ def operating_models(config: Config, winds, *, ident=None, db=None,
             lins[k] = dataclasses.replace(lins[k], A=lins[k].A + corr,
                                           meta={**lins[k].meta, "drag_linearization":
                                                 f"stochastic, interpolated from {len(at)} winds"})
+    row = _floating_row_function(config, db)
     return [OperatingModel(wind_m_s=op.wind_speed_m_s, region=op.region,
                            omega_rad_s=op.rotor_speed_rad_s, pitch_rad=op.blade_pitch_rad,
-                           torque_hss_Nm=op.generator_torque_Nm, lin=lin)
+                           torque_hss_Nm=op.generator_torque_Nm, lin=lin,
+                           floating_row=None if row is None else row(lin))
             for op, lin in zip(ops, lins)]
+
+
+def _floating_row_function(config: Config, db=None):
+    """With ``[controller] floating_feedback_signal = "translational"``, the function ``lin ->
+    d v_fa / d x`` at ``lin``'s operating point (the exact Jacobian of
+    :func:`fowtfd.models.nacelle.floating_measurement` over the structural states, zero over the
+    others); else ``None``."""
+    if config.controller.floating_feedback_signal != "translational":
+        return None
+    model = fowt_model(config, closed_loop=False, db=db)
+    ft = flexible_turbine(config, model.budget, model.added_mass_inf)
+    nt, nm = model.n_tower, model.n_modal
+    nxs = N_RIGID + 2 * nm
+    x = ca.SX.sym("x", nxs)
+    design = rotor_model(config).design
+    v = floating_measurement(config, design, ft, x[POSE], x[RATES],
+                             x[N_RIGID + nm:N_RIGID + nm + nt], x[N_RIGID:N_RIGID + nt])
+    jac = ca.Function("floating_row", [x], [ca.jacobian(v, x)])
+
+    def row(lin: LinearModel) -> np.ndarray:
+        if tuple(lin.state_names[:nxs]) != tuple(model.state_names[:nxs]):
+            raise ValueError("the linear model's first states are not the structural states")
+        out = np.zeros(lin.n_states)
+        out[:nxs] = np.asarray(jac(lin.x_op[:nxs])).ravel()
+        return out
+    return row
 
 
 def controller_linear(d: ControllerDesign, m: OperatingModel):
@@ -146,7 +180,14 @@ def closed_loop(d: ControllerDesign, m: OperatingModel) -> LinearModel:
     Ac, Bc, Cc, Dc = controller_linear(d, m)
     n, nc = lin.n_states, Ac.shape[0]
     S = np.zeros((3, n))
-    S[0, 0], S[2, PITCH_RATE_STATE] = 1.0, 1.0
+    S[0, 0] = 1.0
+    if d.floating_signal == "translational":
+        if m.floating_row is None:
+            raise ValueError("a translational floating feedback needs the operating models of a "
+                             "configuration with floating_feedback_signal = 'translational'")
+        S[2] = m.floating_row
+    else:
+        S[2, PITCH_RATE_STATE] = 1.0
     eU = np.array([[0.0], [1.0], [0.0]])
     Bpq = lin.B[:, [0, 2]]
     A = np.block([[lin.A + Bpq @ Dc @ S, Bpq @ Cc], [Bc @ S, Ac]])

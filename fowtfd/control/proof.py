@@ -35,7 +35,8 @@ def deck_config(config: Config, discon) -> Config:
     gb = config.drivetrain.gearbox_ratio
     c = dataclasses.replace(config.controller, pitch_schedule_deg=tuple(np.degrees(ang)),
                             pitch_kp_s=tuple(-gb * kp), pitch_ki=tuple(-gb * ki))
-    if int(discon.number("Fl_Mode", 0)) == 2 and c.floating_feedback_gain_s:
+    mode = {"translational": 1, "rotational": 2}[c.floating_feedback_signal]
+    if int(discon.number("Fl_Mode", 0)) == mode and c.floating_feedback_gain_s:
         fl = np.atleast_1d(np.asarray(discon["Fl_Kp"], float))
         u = np.atleast_1d(np.asarray(discon.get("Fl_U", [0.0]), float))
         c = dataclasses.replace(c, floating_feedback_gain_s=tuple(-fl),

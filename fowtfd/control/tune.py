@@ -100,6 +100,10 @@ def targets(checks: list[WindCheck], models: list[OperatingModel], s: TuneSettin
             "nyquist_consistent": all(c.nyquist.get("consistent", True) for c in checks)}
 
 
+#: ROSCO's Fl_Mode of each floating feedback signal (``[controller] floating_feedback_signal``)
+_FL_MODE = {"translational": 1, "rotational": 2}
+
+
 def deck_design(d: ControllerDesign, discon) -> tuple[ControllerDesign, dict]:
     """``d`` with a DISCON.IN's pitch gains and floating gain (the deck's ROSCO tuning run in
     fowtfd's controller) and the DISCON.IN's numbers."""
@@ -109,7 +113,7 @@ def deck_design(d: ControllerDesign, discon) -> tuple[ControllerDesign, dict]:
             "VS_KP_Nm_s": discon.number("VS_KP"), "VS_KI_Nm": discon.number("VS_KI"),
             "VS_Rgn2K_Nm_s2": discon.number("VS_Rgn2K"), "file": str(discon.path)}
     out = design_with(d, pitch=(ang, -gb * kp, -gb * ki))
-    if int(discon.number("Fl_Mode", 0)) == 2:
+    if int(discon.number("Fl_Mode", 0)) == _FL_MODE[d.floating_signal]:
         fl = np.atleast_1d(np.asarray(discon["Fl_Kp"], float))
         u = np.atleast_1d(np.asarray(discon.get("Fl_U", [0.0]), float))
         info.update({"Fl_Kp_s": fl, "Fl_U_m_s": u})
@@ -187,11 +191,15 @@ def tune(config: Config, settings: TuneSettings | None = None, *, ident=None, db
     fd = None
     if s.floating and d0.floating_feedback:
         say("[tune] the floating feedback gain on the coupled loop")
+        # the translational signal's gain [rad s/m] is the rotational one's over the tower
+        # height (v = H theta' on the rigid tower): the same search range
+        h = config.platform.tower_top_height_m
+        per = 1.0 / h if d0.floating_signal == "translational" else 1.0
         fd = floating_design(d, models, target=s.platform_damping_target,
-                             gain_max_s=s.floating_gain_max_s, points=s.floating_gain_points,
+                             gain_max_s=s.floating_gain_max_s * per,
+                             points=s.floating_gain_points,
                              disk_target=s.disk_margin_target or None)
-        fd = dataclasses.replace(fd, rosco_fl_kp=rosco_float_gain(
-            models, config.platform.tower_top_height_m))
+        fd = dataclasses.replace(fd, rosco_fl_kp=rosco_float_gain(models, h) * per)
         d = design_with(d, floating=(fd.wind_m_s, fd.gain_s))
     t2 = time.perf_counter()
     say("[tune] checks of the closed loop at every wind")

@@ -29,12 +29,13 @@ _LABEL = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\(\d+\))?$")
 
 
 def line_of(path: Path, label: str) -> int:
-    """1-based line of the first line of ``path`` whose label (second token) is ``label``;
-    0 if none."""
+    """1-based line of the first line of ``path`` whose label (second token, or the third after
+    a ``!``: ROSCO's ``VALUE ! KEY``) is ``label``; 0 if none."""
     try:
         for n, raw in enumerate(Path(path).read_text(errors="replace").splitlines(), 1):
             tok = raw.split()
-            if len(tok) >= 2 and tok[1] == label:
+            if len(tok) >= 2 and tok[1] == label or len(tok) >= 3 and tok[1] == "!" \
+                    and tok[2] == label:
                 return n
     except OSError:
         pass

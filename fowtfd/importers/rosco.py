@@ -1,6 +1,6 @@
 """ServoDyn + ROSCO's ``DISCON.IN`` (and the ROSCO tuning ``.yaml`` beside it) as fowtfd's baseline
 controller, for :func:`fowtfd.importers.openfast.import_openfast`: the torque law, the
-gain-scheduled pitch PI, the minimum-pitch schedule, the floating feedback (``Fl_Mode = 2``, with
+gain-scheduled pitch PI, the minimum-pitch schedule, the floating feedback (``Fl_Mode = 1`` or ``2``, with
 its tower-top notches), the set-point smoother (``SS_Mode = 1``);
 what fowtfd's controller has no counterpart for is warned with its file and key.  ``t`` is the
 importer's annotated TOML writer (``t.set(section, key, value, source)``)."""
@@ -121,25 +121,25 @@ def controller(main: DeckFile, gb: float, pitch_grid: np.ndarray, t, files: dict
 
 
 def _floating_feedback(dc: DeckFile, t, warnings: list) -> None:
-    """ROSCO's floating feedback: ``Fl_Mode = 2`` (the nacelle's rotational velocity to pitch) into
-    fowtfd's (:mod:`fowtfd.models.rotor.controller`); other modes warned and left out."""
+    """ROSCO's floating feedback into fowtfd's (:mod:`fowtfd.models.rotor.controller`):
+    ``Fl_Mode = 2`` the nacelle's rotational velocity, ``1`` its translational velocity
+    (``floating_feedback_signal``); ROSCO accepts no other (``ReadSetParameters.f90``)."""
     c, dcn = "controller", dc.path.name
     mode = int(dc.number("Fl_Mode", 0))
+    if mode not in (0, 1, 2):
+        raise InputError(dc.where("Fl_Mode"), mode, "0, 1 or 2 (ROSCO's floating feedback modes)")
     if mode == 0:
         t.set(c, "floating_feedback_gain_s", [], f"{dcn} Fl_Mode = 0 (no floating feedback)")
         return
-    if mode != 2:
-        warnings.append(f"{dc.where('Fl_Mode')} = {mode}: only ROSCO's Fl_Mode = 2 (rotational "
-                        "velocity) is implemented in fowtfd's baseline controller; this floating "
-                        "feedback (1: translational velocity) is left out")
-        t.set(c, "floating_feedback_gain_s", [], f"{dcn} Fl_Mode = {mode}: not implemented, off")
-        return
+    signal = "translational" if mode == 1 else "rotational"
+    t.set(c, "floating_feedback_signal", signal, f"{dcn} Fl_Mode = {mode} (the nacelle's "
+          f"{signal} fore-aft velocity)")
     n = int(dc.number("Fl_n", 1)) or 1
     kp = np.atleast_1d(np.asarray(dc["Fl_Kp"], float))
     if len(kp) != n:
         raise InputError(dc.where("Fl_n"), n, f"the length of Fl_Kp ({len(kp)})")
     t.set(c, "floating_feedback_gain_s", (-kp).tolist(), f"{dcn} -Fl_Kp (ROSCO adds -Fl_Kp x "
-          "the filtered nacelle pitch rate to the pitch command)")
+          f"the filtered nacelle {signal} velocity to the pitch command)")
     if n > 1:
         u = np.atleast_1d(np.asarray(dc["Fl_U"], float))
         if len(u) != n:

@@ -72,6 +72,7 @@ from ..config import Config
 from .current import current_on, current_velocity
 from .hydro.database import HydroDatabase, database_for
 from .kinematics import angular_velocity, point_velocity, rotation_matrix
+from .nacelle import floating_measurement
 from .mooring import MooringSystem
 from .mooring.catenary import catenary_function
 from .mooring.system import _line_geometry, line_set, mooring_loads
@@ -383,9 +384,10 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
     dqt = x[N_RIGID:N_RIGID + nt]
     if closed_loop:
         wind = u[0]
-        # measurements: rotor speed, and (floating feedback) the platform pitch rate, which on the
-        # rigid tower is the nacelle's fore-aft rotational velocity ROSCO's Fl_Mode = 2 reads
-        nac_rate = rate[4] if ft is None else ft.nacelle_pitch_rate(rate, dqt)
+        # measurements: rotor speed, and the floating feedback's (models/nacelle.py)
+        nm = nt + (0 if ft is None else ft.nb)
+        nac_rate = floating_measurement(config, design, ft, pose, rate,
+                                        x[N_RIGID + nm:N_RIGID + nm + nt], dqt)
         dxc, pitch, q_gen = controller_ode(design, x[nxs:nxs + nc], omega, wind,
                                            platform_pitch_rate=nac_rate)
     else:

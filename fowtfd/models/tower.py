@@ -515,6 +515,14 @@ class FlexibleTurbine:
                            [ca.dot(R_n[:, 0], a), ca.dot(R_n[:, 1], a)],
                            ["q", "dq", "ddq"], ["a_fa", "a_ss"], {"cse": True})
 
+    def nacelle_fa_velocity(self, pose, rate, qt, dqt):
+        """The tower top's velocity along the tower-top frame's x axis [m/s] (the integral of
+        the accelerometer's ``a_fa``, :meth:`_accelerometer`; ROSCO's ``Fl_Mode = 1`` input):
+        exact, the frames' positions differentiated by CasADi along ``(rate, dqt)``."""
+        q, dq = ca.vertcat(pose, qt), ca.vertcat(rate, dqt)
+        fr = self.frames(pose, qt)
+        return ca.dot(fr["R_n"][:, 0], ca.jtimes(fr["top"], q, dq))
+
     def nacelle_pitch_rate(self, rate, dqt):
         """The nacelle's fore-aft rotational rate: platform pitch rate plus the top's slope rate
         (what a nacelle gyro reads, ROSCO's floating feedback input)."""

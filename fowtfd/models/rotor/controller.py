@@ -54,6 +54,11 @@ nacelle's on a rigid tower) is filtered, with three more states ``[y_l, y_l', h]
 ``theta += k_f(U_f) (y_l - h)`` with ``k_f = -Fl_Kp`` (> 0: a platform pitching downwind pitches the
 blades to feather, countering the speed loop's negative damping of the platform).  The steady state
 of the three is zero.
+With ``Fl_Mode = 1`` (``[controller] floating_feedback_signal = "translational"``) ROSCO
+feeds back the tower top's fore-aft *translational* acceleration (``avrSWAP(53)``, turned into
+the nacelle's frame) through the same filters and integrator: here the nacelle's fore-aft
+velocity [m/s] is the filtered signal (:func:`fowtfd.models.nacelle.floating_measurement`); the
+gain is then in rad s/m.  It reaches the surge too, which the rotational signal does not.
 
 Tower-top notch filters (ROSCO's ``F_TwrTopNotch_N``; only with the floating feedback).  ROSCO
 notches the low- and high-passed angular acceleration before it integrates it,
@@ -152,6 +157,7 @@ class ControllerDesign:
     wind_filter_s: float = 12.5           # time constant of the wind filter of that schedule
     ramp_slope_Nm_s: float = 0.0          # slope of the region-2.5 ramp (0: torque_kp_Nm_s)
     floating_gain_s: tuple[float, ...] = ()      # floating feedback gain (empty: off) ...
+    floating_signal: str = "rotational"   # its measurement: rotational (Fl_Mode 2) | translational (1)
     floating_wind_m_s: tuple[float, ...] = ()    # ... scheduled over the filtered wind
     floating_lowpass_rad_s: float         # the feedback's filters ([controller], from DISCON.IN)
     floating_lowpass_damping: float
@@ -259,7 +265,10 @@ def pitch_gains(d: ControllerDesign, pitch):
 def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitch_rate=None):
     """``(x_c', pitch_command [rad], generator_torque_hss [N m])`` of the controller; ``wind`` is
     the wind speed the minimum-pitch schedule is filtered from (the DTU controller's hub wind);
-    ``platform_pitch_rate`` [rad/s] the floating feedback's measurement (needed with it on)."""
+    ``platform_pitch_rate`` the floating feedback's measurement (needed with it on): the
+    nacelle's fore-aft rotational velocity [rad/s], or with ``d.floating_signal ==
+    "translational"`` its fore-aft translational velocity [m/s]
+    (:func:`fowtfd.models.nacelle.floating_measurement`)."""
     wf, zf = d.filter_rad_s, d.filter_damping
     om_f, om_f_dot, x_i, x_q, u_f = x_c[0], x_c[1], x_c[2], x_c[3], x_c[4]
     th_min = min_pitch(d, u_f)
@@ -278,7 +287,8 @@ def controller_ode(d: ControllerDesign, x_c, omega_measured, wind, platform_pitc
     command, dx_opt = x_i + kp * e, []
     if d.floating_feedback:
         if platform_pitch_rate is None:
-            raise ValueError("the floating feedback needs the platform pitch rate")
+            raise ValueError("the floating feedback needs its measurement (the nacelle's "
+                             "fore-aft velocity)")
         y, yd, h = x_c[5], x_c[6], x_c[7]
         wl, zl, wh = d.floating_lowpass_rad_s, d.floating_lowpass_damping, d.floating_highpass_rad_s
         dx_opt = [yd, wl**2 * (platform_pitch_rate - y) - 2 * zl * wl * yd, wh * (y - h)]

@@ -222,6 +222,7 @@ def rotor_model(config: Config) -> RotorModel:
         damping_ratio=c.pitch_damping_ratio, wind_filter_s=c.min_pitch_wind_filter_s,
         ramp_slope_Nm_s=c.torque_ramp_slope_Nm_s,
         floating_gain_s=c.floating_feedback_gain_s, floating_wind_m_s=c.floating_feedback_wind_m_s,
+        floating_signal=c.floating_feedback_signal,
         floating_lowpass_rad_s=c.floating_feedback_lowpass_rad_s,
         floating_lowpass_damping=c.floating_feedback_lowpass_damping,
         floating_highpass_rad_s=c.floating_feedback_highpass_rad_s,
