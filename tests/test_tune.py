@@ -377,11 +377,38 @@ def test_roscos_compiled_controller_reads_the_exported_discon(tuned, tmp_path):
     assert fail < 0 and "PC_GS" in msg, msg
 
 
+def test_pitch_plant_rosco_table_gives_the_decks_gains(iea, tuned, tmp_path):
+    """``pitch_plant = "rosco_table"``: the pitch PI from ROSCO's own model of the DISCON.IN's Cp
+    table (fowtfd.control.rosco_table) is the deck's ``PC_GS_*`` to 1e-4; the default's (fowtfd's
+    linearization) is not (measured: 24 % more ``|KP|`` at the first point, docs/tune.md); without
+    a DISCON.IN it is an InputError naming the setting."""
+    deck = tmp_path / "semi"
+    deck.mkdir()
+    (tmp_path / "IEA-15-240-RWT").mkdir()       # the file's PerfFileName, ../IEA-15-240-RWT/...
+    (deck / DISCON.name).write_text(DISCON.read_text())
+    perf = Path(__file__).parent / "data" / "openfast" / "rosco_we" / "Cp_Ct_Cq.IEA15MW.txt"
+    (tmp_path / "IEA-15-240-RWT" / perf.name).write_text(perf.read_text())
+    dc = read_discon(deck / DISCON.name)
+    s = TuneSettings(wind_min_m_s=9.0, wind_step_m_s=2.0, pitch_plant="rosco_table",
+                     floating=False)
+    res = tune(iea, s, discon=dc)
+    ang, kp, ki = deck_pitch_gains(dc)
+    assert np.max(np.abs(res.pitch.pitch_rad - ang)) < 2e-6
+    assert np.max(np.abs(res.pitch.rosco_kp - kp)) < 2e-4
+    assert np.max(np.abs(res.pitch.rosco_ki / ki - 1)) < 1e-4
+    own = tuned[0].pitch                          # the default, the same grid
+    assert abs(np.interp(own.pitch_rad[0], ang, kp) / own.rosco_kp[0] - 1) > 0.1
+    with pytest.raises(InputError, match="tune.pitch_plant"):
+        tune(iea, s)
+
+
 def test_bad_settings_are_input_errors():
     with pytest.raises(InputError, match="tune.platform_damping_target"):
         TuneSettings(platform_damping_target=0.0)
     with pytest.raises(InputError, match="tune.wind_step_m_s"):
         TuneSettings(wind_step_m_s=-1.0)
+    with pytest.raises(InputError, match="tune.pitch_plant"):
+        TuneSettings(pitch_plant="openfast")
 
 
 # --- the command line --------------------------------------------------------------------------

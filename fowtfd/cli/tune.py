@@ -20,6 +20,8 @@ _FLAGS = {  # setting -> (flag, help); defaults and units from TuneSettings
     "pitch_natural_frequency_rad_s": ("--omega-pc", ("pitch loop's natural frequency; 0: the "
                                                      "configuration's")),
     "pitch_damping_ratio": ("--zeta-pc", "pitch loop's damping ratio; 0: the configuration's"),
+    "pitch_plant": ("--pitch-plant", ("the pitch PI's rotor model: fowtfd's linearization, or "
+                                      "ROSCO's from the DISCON.IN's Cp table (its gains)")),
     "torque_natural_frequency_rad_s": ("--omega-vs", "torque PI's natural frequency"),
     "torque_damping_ratio": ("--zeta-vs", "torque PI's damping ratio"),
     "platform_damping_target": ("--platform-damping", ("platform-pitch damping the floating "

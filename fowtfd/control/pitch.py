@@ -34,7 +34,8 @@ import numpy as np
 from ..errors import InputError
 from .plant import OperatingModel
 
-__all__ = ["PitchSchedule", "deck_pitch_gains", "pitch_schedule", "rosco_pitch_gains"]
+__all__ = ["PitchSchedule", "deck_pitch_gains", "pitch_schedule", "rosco_pitch_gains",
+           "rosco_table_schedule"]
 
 
 @dataclass(frozen=True)
@@ -139,6 +140,26 @@ def pitch_schedule(models: list[OperatingModel], *, natural_frequency_rad_s: flo
                          B_pitch=B_use[keep], A_raw=A[keep], B_raw=B[keep],
                          kp_s=-gearbox_ratio * kp_r[keep], ki=-gearbox_ratio * ki_r[keep],
                          gearbox_ratio=gearbox_ratio,
+                         natural_frequency_rad_s=natural_frequency_rad_s,
+                         damping_ratio=damping_ratio, linear_fit=linear_fit)
+
+
+def rosco_table_schedule(rotor, *, natural_frequency_rad_s: float, damping_ratio: float,
+                         linear_fit: bool = True) -> PitchSchedule:
+    """The schedule of ROSCO's own rotor model (:func:`.rosco_table.rosco_rotor`: a DISCON.IN's
+    Cp table and turbine numbers, not fowtfd's plant) by the same pole placement: what
+    reproduces the deck's ``PC_GS_KP``/``PC_GS_KI`` (``TuneSettings.pitch_plant =
+    "rosco_table"``; docs/tune.md)."""
+    u, A, gb = rotor.wind_m_s, rotor.A, rotor.turbine.gearbox_ratio
+    B = rotor.B_gen / gb                                    # low-speed shaft, as pitch_schedule
+    A_use, B_use = A, B
+    if linear_fit:                  # ROSCO: np.polyfit(v, A, 1), np.polyfit(v, B, 1)
+        A_use, B_use = np.polyval(np.polyfit(u, A, 1), u), np.polyval(np.polyfit(u, B, 1), u)
+    kp_r, ki_r = rosco_pitch_gains(A_use, gb * B_use, damping_ratio, natural_frequency_rad_s)
+    keep = np.concatenate([[True], np.diff(rotor.pitch_rad) > 1e-6])
+    return PitchSchedule(wind_m_s=u[keep], pitch_rad=rotor.pitch_rad[keep], A=A_use[keep],
+                         B_pitch=B_use[keep], A_raw=A[keep], B_raw=B[keep],
+                         kp_s=-gb * kp_r[keep], ki=-gb * ki_r[keep], gearbox_ratio=gb,
                          natural_frequency_rad_s=natural_frequency_rad_s,
                          damping_ratio=damping_ratio, linear_fit=linear_fit)
 

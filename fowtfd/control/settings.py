@@ -45,6 +45,14 @@ class TuneSettings:
         doc="fit the rotor's A and B_beta by straight lines in wind speed before the pole "
             "placement, as ROSCO does (second_order_PI(linearize=True)); false: each wind's own",
         source=f"{_ROSCO}, ControllerTypes.second_order_PI: np.polyfit(v, A, 1), (v, B, 1)")
+    pitch_plant: str = param(
+        "linearization", unit="", choices=("linearization", "rosco_table"),
+        doc="the rotor model the pitch PI is placed on: fowtfd's exact linearization (its rotor "
+            "row: rotor-only, the platform held), or ROSCO's own rigid model from the DISCON.IN's "
+            "Cp table and turbine numbers (WE_Jtot, WE_BladeRadius, PC_RefSpd, WE_FOPoles_v; "
+            "fowtfd.control.rosco_table), which reproduces the deck's PC_GS_KP/KI",
+        source=f"{_ROSCO}; docs/tune.md: the deck's WE_Jtot is 11.3 % below ElastoDyn's rotor "
+               "inertia, which makes most of the 24 % in PC_GS_KP")
     torque_natural_frequency_rad_s: float = param(
         0.12, unit="rad/s", lo=0.0, lo_open=True, hi=10.0,
         doc="closed-loop natural frequency of the torque PI below rated (ROSCO's omega_vs)",

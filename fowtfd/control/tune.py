@@ -24,7 +24,7 @@ from ..errors import InputError
 from ..models.rotor.controller import ControllerDesign
 from .checks import OMEGA, LoopResponse, WindCheck, check_wind, loop_at_pitch
 from .floating import FloatingDesign, design_with, floating_design, rosco_float_gain
-from .pitch import PitchSchedule, deck_pitch_gains, pitch_schedule
+from .pitch import PitchSchedule, deck_pitch_gains, pitch_schedule, rosco_table_schedule
 from .plant import OperatingModel, design_of, operating_models
 from .settings import TuneSettings
 from .torque import TorqueDesign, torque_design
@@ -165,6 +165,9 @@ def tune(config: Config, settings: TuneSettings | None = None, *, ident=None, db
     say = progress or (lambda _msg: None)
     c = config.controller
     t0 = time.perf_counter()
+    if s.pitch_plant == "rosco_table" and discon is None:
+        raise InputError("tune.pitch_plant", s.pitch_plant, "a DISCON.IN (--discon, or an "
+                         "imported configuration's) whose Cp table and WE_* numbers to use")
     lo = max(c.cut_in_wind_m_s, s.wind_min_m_s)
     if lo >= c.cut_out_wind_m_s:
         raise InputError("tune.wind_min_m_s", s.wind_min_m_s,
@@ -178,9 +181,16 @@ def tune(config: Config, settings: TuneSettings | None = None, *, ident=None, db
     d0 = design_of(config)
     wn = s.pitch_natural_frequency_rad_s or c.pitch_natural_frequency_rad_s
     zeta = s.pitch_damping_ratio or c.pitch_damping_ratio
-    ps = pitch_schedule(models, natural_frequency_rad_s=wn, damping_ratio=zeta,
-                        gearbox_ratio=d0.gearbox_ratio, constant_power=d0.constant_power,
-                        rated_mech_power_W=d0.rated_mech_power_W, linear_fit=s.rosco_linear_fit)
+    if s.pitch_plant == "rosco_table":
+        from .rosco_table import rosco_rotor, rosco_turbine  # lazy: scipy
+
+        ps = rosco_table_schedule(rosco_rotor(rosco_turbine(discon)), natural_frequency_rad_s=wn,
+                                  damping_ratio=zeta, linear_fit=s.rosco_linear_fit)
+    else:
+        ps = pitch_schedule(models, natural_frequency_rad_s=wn, damping_ratio=zeta,
+                            gearbox_ratio=d0.gearbox_ratio, constant_power=d0.constant_power,
+                            rated_mech_power_W=d0.rated_mech_power_W,
+                            linear_fit=s.rosco_linear_fit)
     td = torque_design(config, models, natural_frequency_rad_s=s.torque_natural_frequency_rad_s,
                        damping_ratio=s.torque_damping_ratio)
     d = design_with(d0, pitch=(ps.pitch_rad, ps.kp_s, ps.ki))
