@@ -176,7 +176,9 @@ def test_gains_against_the_decks_discon(iea, iea_models):
     """At ROSCO's own 30 winds: ROSCO's formula with its straight-line fit over wind, on fowtfd's
     exact rotor row, against the DISCON.IN's PC_GS_KP / PC_GS_KI.  Measured: PC_GS_KI within
     12.5 %, PC_GS_KP within 0.14 s; the cause is the rotor, fowtfd's dOmega'/dbeta 10-12 %
-    smaller than ROSCO's Cp-surface gradient (the implied B_beta = omega_pc^2 / KI).  Stated
+    smaller than ROSCO's (the implied B_beta = omega_pc^2 / KI): mostly the inertia, the
+    DISCON.IN's WE_Jtot 11.3 % below ElastoDyn's rotor inertia (docs/tune.md, "Why the tuned KP
+    is 24 % above the deck's").  Stated
     tolerances 15 % and 0.16 s; omega_pc 25 % higher (0.25 rad/s) fails them."""
     ang, kp, ki = deck_pitch_gains(read_discon(DISCON))
     d = design_of(iea)
