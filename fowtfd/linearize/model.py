@@ -55,6 +55,7 @@ from ..errors import InputError
 from ..identify import identification_for, load_identification
 from ..identify.heading import at_heading
 from ..io import atomic_path, dataset, provenance
+from ..models.composed import composed_jacobian
 from ..models.fowt import DOFS, POSE, RATES, FowtModel, fowt_model
 from ..models.hydro.database import database_for
 from ..models.hydro.headings import heading_table_for
@@ -279,6 +280,21 @@ def _jacobian_function(model: FowtModel, outputs: tuple[str, ...]) -> ca.Functio
     return model.cache[key]
 
 
+def _jacobians(model: FowtModel, outputs: tuple[str, ...], x, u, p) -> tuple[np.ndarray, ...]:
+    """``(A_1, B_1, [B_3 B_2], C_x, D_u, y)`` at ``(x, u)``, no hydrodynamic input.  The rigid
+    model's by :func:`_jacobian_function` (bit for bit as before); with flexible modes by the
+    chain rule through the mooring (:func:`fowtfd.models.composed.composed_jacobian`: 3x
+    cheaper with the blades on, equal to :func:`_jacobian_function` to rounding)."""
+    if model.n_modal == 0:
+        return tuple(np.asarray(v) for v in _jacobian_function(model, outputs)(
+            x, u, np.zeros(12), p))
+    nx, nu = model.nx, len(model.input_names)
+    rows = tuple(range(nx)) + tuple(nx + model.output_index(n) for n in outputs)
+    z, J = composed_jacobian(model, rows, x, u, np.zeros(12), p)
+    return (J[:nx, :nx], J[:nx, nx:nx + nu], J[:nx, nx + nu:], J[nx:, :nx],
+            J[nx:, nx:nx + nu], z[nx:].reshape(-1, 1))
+
+
 def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=None, db=None,
               closed_loop: bool = False, outputs: tuple[str, ...] = PAPER_OUTPUTS,
               faults=(), drag_linearization: str | None = None,
@@ -328,8 +344,7 @@ def linearize(config: Config | None = None, wind_speed: float = 16.0, *, ident=N
     p = fault_parameters(faults, config.mooring.n_lines)
     steady = steady_state(model, wind_speed, p=p) if rotor_operating_point is None else \
         steady_state(model, wind_speed, p=p, rotor=rotor_operating_point)
-    A1, B1, Bd, Cx, Du, y0 = (np.asarray(v) for v in _jacobian_function(model, tuple(outputs))(
-        steady.x, steady.u, np.zeros(12), p))
+    A1, B1, Bd, Cx, Du, y0 = _jacobians(model, tuple(outputs), steady.x, steady.u, p)
     rad, exc = ident.radiation, ident.excitation
     ns, nr, nw = model.nx, rad.states, exc.states
     n = ns + nr + nw

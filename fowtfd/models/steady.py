@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ConvergenceError
+from .composed import composed_jacobian
 from .fowt import DOFS, POSE, RATES, FowtModel
 from .rotor.controller import controller_steady_state
 from .rotor.operating import operating_point, rotor_model
@@ -31,7 +32,7 @@ __all__ = ["SteadyState", "steady_state"]
 #: instead of 112 on the imported IEA 15 MW (benchmarks/bench_linearize_flexible.py)
 BLADE_STEP_M = 20.0
 #: the residual [m/s^2] below which the next Newton iterate is checked on its residual alone
-_NEAR_ROOT = 1e-6
+_NEAR_ROOT = 1e-2
 
 
 @dataclass(frozen=True)
@@ -83,6 +84,31 @@ def _residual_function(model: FowtModel, jacobian: bool = True) -> ca.Function:
         model.cache[key] = ca.Function(key, [xs, fixed, u, p],
                                        [r, ca.jacobian(r, xs)] if jacobian else [r])
     return model.cache[key]
+
+
+def _residual_and_jacobian(model: FowtModel, x: np.ndarray, u: np.ndarray, p: np.ndarray):
+    """``pose -> (residual, its Jacobian)`` (numpy) at the fixed states ``x`` and inputs ``u``.
+
+    With flexible modes by the chain rule through the mooring (:mod:`.composed`: the model's SX
+    part in reverse mode, one sweep per residual row; 2-3x cheaper than the forward mode of
+    :func:`_residual_function`, equal to it to rounding); the rigid model's by
+    :func:`_residual_function` (unchanged, bit for bit)."""
+    if model.n_modal == 0:
+        fun, fixed, uu, pp = _residual_function(model), ca.DM(x), ca.DM(u), ca.DM(p)
+
+        def evaluate(pose):
+            rv, J = fun(pose, fixed, uu, pp)
+            return np.asarray(rv).ravel(), np.asarray(J)
+        return evaluate
+    rates, pos = (np.r_[RATES, model.modal_rates], np.r_[POSE, model.modal_positions])
+    rows, d0 = tuple(int(i) for i in rates), np.zeros(12)
+
+    def evaluate(pose):
+        xx = np.array(x, float)
+        xx[pos] = pose
+        rv, J = composed_jacobian(model, rows, xx, u, d0, p)
+        return rv, J[:, pos]
+    return evaluate
 
 
 def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None = None,
@@ -137,7 +163,7 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
         u = np.array([wind])
     else:
         u = np.array([pitch, wind, q_hss])
-    fun, check = _residual_function(model), _residual_function(model, jacobian=False)
+    fun, check = _residual_and_jacobian(model, x, u, p), _residual_function(model, jacobian=False)
     fixed, uu, pp = ca.DM(x), ca.DM(u), ca.DM(p)
     pose = np.zeros(6 + model.n_modal)          # the pose, then the modal deflections
     limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05] + [1.0] * model.n_tower
@@ -150,15 +176,14 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
         if res < _NEAR_ROOT:
             rv = np.asarray(check(pose, fixed, uu, pp)).ravel()
         else:
-            rv, J = (np.asarray(v) for v in fun(pose, fixed, uu, pp))
-            rv = rv.ravel()
+            rv, J = fun(pose)
         res = float(np.max(np.abs(rv)))
         if not np.isfinite(res):
             break
         if res < tol:
             break
         if J is None:
-            J = np.asarray(fun(pose, fixed, uu, pp)[1])
+            J = fun(pose)[1]
         step = -np.linalg.solve(J, rv)
         scale = float(np.max(np.abs(step) / limit))
         pose = pose + (step / scale if scale > 1 else step)
