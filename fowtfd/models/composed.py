@@ -29,7 +29,7 @@ import numpy as np
 from .fowt import POSE, FowtModel
 from .mooring.system import line_set, mooring_loads
 
-__all__ = ["mooring_jacobian", "rest_jacobian", "composed_jacobian"]
+__all__ = ["composed_jacobian", "mooring_jacobian", "rest_jacobian"]
 
 
 def mooring_jacobian(model: FowtModel) -> ca.Function:

@@ -111,6 +111,40 @@ def _residual_and_jacobian(model: FowtModel, x: np.ndarray, u: np.ndarray, p: np
     return evaluate
 
 
+def _newton(fun, check, pose, limit, tol, max_iter, polish):
+    """Newton's method on ``fun(pose) -> (residual, Jacobian)`` (``check``: the residual alone)
+    from ``pose``, each step scaled to within ``limit``: ``(pose, residual, max |residual|,
+    iterations)``.  ``polish``: once below ``tol``, one more full step if the residual is above
+    ``tol`` / 1000 (kept if it lowers the residual): the root to rounding whichever path the
+    iterates took (with the blades' modes, whose step limit :data:`BLADE_STEP_M` changed it)."""
+    res, best = np.inf, None
+    for it in range(1, max_iter + 1):
+        # near the root (Newton's quadratic convergence: the next residual likely below the
+        # tolerance) the residual alone first; its Jacobian only if another step is needed
+        J = None
+        if res < _NEAR_ROOT:
+            rv = check(pose)
+        else:
+            rv, J = fun(pose)
+        res = float(np.max(np.abs(rv)))
+        if best is not None:            # the polishing step's result
+            if not res < best[2]:
+                pose, rv, res = best
+            break
+        if not np.isfinite(res):
+            break
+        if res < tol:
+            if not polish or res <= 1e-3 * tol:
+                break
+            best = (pose, rv, res)
+        if J is None:
+            J = fun(pose)[1]
+        step = -np.linalg.solve(J, rv)
+        scale = float(np.max(np.abs(step) / limit))
+        pose = pose + (step / scale if scale > 1 else step)
+    return pose, rv, res, it
+
+
 def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None = None,
                  max_iter: int = 60, tol: float = 1e-9, rotor=None,
                  rotor_wind: float | None = None) -> SteadyState:
@@ -168,25 +202,8 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
     pose = np.zeros(6 + model.n_modal)          # the pose, then the modal deflections
     limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05] + [1.0] * model.n_tower
                      + [BLADE_STEP_M] * model.n_blade)
-    res = np.inf
-    for it in range(1, max_iter + 1):
-        # near the root (Newton's quadratic convergence: the next residual likely below the
-        # tolerance) the residual alone first; its Jacobian only if another step is needed
-        J = None
-        if res < _NEAR_ROOT:
-            rv = np.asarray(check(pose, fixed, uu, pp)).ravel()
-        else:
-            rv, J = fun(pose)
-        res = float(np.max(np.abs(rv)))
-        if not np.isfinite(res):
-            break
-        if res < tol:
-            break
-        if J is None:
-            J = fun(pose)[1]
-        step = -np.linalg.solve(J, rv)
-        scale = float(np.max(np.abs(step) / limit))
-        pose = pose + (step / scale if scale > 1 else step)
+    pose, rv, res, it = _newton(fun, lambda q: np.asarray(check(q, fixed, uu, pp)).ravel(),
+                                pose, limit, tol, max_iter, polish=model.n_blade > 0)
     if not res < tol:
         names = DOFS + model.state_names[model.modal_positions]
         worst = names[int(np.nanargmax(np.abs(rv)))] if np.isfinite(res) else "(non-finite)"
