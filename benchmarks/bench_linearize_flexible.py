@@ -9,10 +9,15 @@ them, docs/blades.md; timed also with the blades rigid) with
 the plant's quadratic drag dropped (``drag_linearization = "none"``, as the comparison with
 OpenFAST's linearization uses it: docs/openfast_linearization.md); the deck's default
 ``"stochastic"`` drag (Borgman's fixed point, closed-loop linearizations inside) is timed once
-beside it, and the same with the tower off.  Prints one JSON object.
+beside it, and the same with the tower off.  Prints one JSON object: per configuration the
+per-linearization time a script or ``fowtfd sweep`` gets once the model is built (wall and this
+process's CPU time, median of the repeats), the first call's (model build included) and the
+4-25 m/s sweep's; ``--cli`` adds the wall and CPU time of ``fowtfd linearize`` run as a command
+on the configuration as it is (a fresh process: the model built once more, and the deck's
+drag linearization).
 
     fowtfd import openfast tests/data/iea15mw_v4/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi.fst --out CFG --identify
-    python benchmarks/bench_linearize_flexible.py --config CFG/fowtfd.toml [--repeat 7]
+    python benchmarks/bench_linearize_flexible.py --config CFG/fowtfd.toml [--repeat 7] [--cli]
 """
 
 from __future__ import annotations
@@ -22,7 +27,10 @@ import dataclasses
 import json
 import os
 import platform
+import resource
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -63,13 +71,35 @@ def _times(cfg, ident, repeat: int) -> dict:
             "sweep_seconds": t_sweep, "sweep_cpu_seconds": c_sweep}
 
 
+def _cli_linearize(config: str, ident: str) -> dict:
+    """``fowtfd linearize --json`` in a fresh process: its wall and CPU time (rusage of the
+    child) and the ``seconds`` it reports (the linearization, model build included)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        proc = subprocess.run(
+            [sys.executable, "-c", "import sys; from fowtfd.cli import main; sys.exit(main())",
+             "linearize", "--config", config, "--ident", ident, "--out", str(Path(tmp) / "l.h5"),
+             "--json", "-q"], capture_output=True, text=True, check=True,
+            env={**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])})
+        wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    out = json.loads(proc.stdout)
+    return {"wall_seconds": wall,
+            "cpu_seconds": (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
+            "reported_seconds": out.get("seconds"),
+            "drag_linearization": (out.get("drag_linearization") or {}).get("method", "none")}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--config", required=True, help="fowtfd.toml of the imported deck")
     ap.add_argument("--ident", default=None, help="ident.h5 (default: beside the config)")
     ap.add_argument("--repeat", type=int, default=7, help="timed linearizations")
     ap.add_argument("--skip-stochastic", action="store_true")
+    ap.add_argument("--cli", action="store_true", help="also time `fowtfd linearize` as a command")
     opts = ap.parse_args(argv)
+    load0 = os.getloadavg()
     cfg = load_config(opts.config)
     ident = load_identification(opts.ident or Path(opts.config).parent / "ident.h5")
     # the blades on, as --flexible-blades imports them (the importer leaves them off by default)
@@ -90,6 +120,9 @@ def main(argv=None) -> int:
         t0 = time.perf_counter()
         linearize(cfg, 16.0, ident=ident)
         out["stochastic_drag_flexible_one_point_seconds"] = time.perf_counter() - t0
+    if opts.cli:
+        out["cli_linearize"] = _cli_linearize(
+            str(opts.config), str(opts.ident or Path(opts.config).parent / "ident.h5"))
     out["targets"] = {"linearization_s": 0.05, "sweep_4_25_s": 10.0}
     f = out["drag_none_flexible"]
     out["met"] = {"linearization": f["median_linearization_seconds"] <= 0.05,
@@ -98,7 +131,8 @@ def main(argv=None) -> int:
                   "linearization_cpu": f["median_linearization_cpu_seconds"] <= 0.05,
                   "sweep_cpu": f["sweep_cpu_seconds"] < 10.0}
     out["machine"] = {"processor": platform.processor() or platform.machine(),
-                      "cpus": os.cpu_count(), "load_average": os.getloadavg()}
+                      "cpus": os.cpu_count(), "load_average_start": load0,
+                      "load_average": os.getloadavg()}
     print(json.dumps(out))
     return 0
 
