@@ -6,7 +6,12 @@ problem).  The platform's mean pose then solves ``G^T F(xi) = 0``: thrust, drive
 mooring (the implicit catenary), gravity and buoyancy in balance, with zero velocities.  It is
 solved by Newton's method on the model's exact Jacobian (CasADi), with the step limited to 20 m and
 0.05 rad so that the soft mooring's large surge offset (tens of metres) is reached from the
-neutral pose without overshooting onto the taut branch.
+neutral pose without overshooting onto the taut branch.  The tower's modal deflections (with
+the flexible tower, :mod:`.tower`) are limited to 1 m a step, the blades' (:mod:`.blades`) to
+20 m, as surge; with flexible modes the Jacobian is the chain rule through the mooring
+(:mod:`.composed`), and with the blades one polishing step follows (:func:`_newton`): on the
+imported IEA 15 MW with both, 4-5 Jacobians a solve instead of 6-16, each 2-3x cheaper (issue
+27's speed target, docs/blades.md).
 """
 
 from __future__ import annotations
