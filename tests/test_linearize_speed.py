@@ -133,11 +133,12 @@ def test_default_is_the_old_path_bit_for_bit():
 
 def test_flexible_linearization_time(flexible):
     """Issue 27: a linearization with the tower's and the blades' modes in <= 50 ms (the best
-    CPU time of five winds: this process's own time on a shared machine)."""
+    CPU time of 15, three rounds of five winds: this process's own time, which on the shared
+    2 cores still grows with the load: medians 34 ms at load 5-6, single ones up to 53 ms)."""
     cfg, ident = flexible
     linearize(cfg, 16.0, ident=ident)                  # builds and caches the model
     cpu = []
-    for u in (16.0, 8.0, 12.0, 20.0, 24.0):
+    for u in (16.0, 8.0, 12.0, 20.0, 24.0) * 3:
         c0 = time.process_time()
         linearize(cfg, u, ident=ident)
         cpu.append(time.process_time() - c0)
