@@ -6,7 +6,12 @@ problem).  The platform's mean pose then solves ``G^T F(xi) = 0``: thrust, drive
 mooring (the implicit catenary), gravity and buoyancy in balance, with zero velocities.  It is
 solved by Newton's method on the model's exact Jacobian (CasADi), with the step limited to 20 m and
 0.05 rad so that the soft mooring's large surge offset (tens of metres) is reached from the
-neutral pose without overshooting onto the taut branch.
+neutral pose without overshooting onto the taut branch.  The tower's modal deflections (with
+the flexible tower, :mod:`.tower`) are limited to 1 m a step, the blades' (:mod:`.blades`) to
+20 m, as surge; with flexible modes the Jacobian is the chain rule through the mooring
+(:mod:`.composed`), and with the blades one polishing step follows (:func:`_newton`): on the
+imported IEA 15 MW with both, 4-5 Jacobians a solve instead of 6-16, each 2-3x cheaper (issue
+27's speed target, docs/blades.md).
 """
 
 from __future__ import annotations
@@ -18,12 +23,21 @@ import casadi as ca
 import numpy as np
 
 from ..errors import ConvergenceError
+from .composed import composed_jacobian
 from .fowt import DOFS, POSE, RATES, FowtModel
 from .rotor.controller import controller_steady_state
 from .rotor.operating import operating_point, rotor_model
 from .rotor.yaw import YAW_STATES, nacelle_yaw_rad, yaw_error, yaw_steady_state
 
 __all__ = ["SteadyState", "steady_state"]
+
+#: the largest Newton step of a blade mode's coordinate (its tip deflection) [m]: surge's 20 m
+#: (module docstring).  The blades' statics are nearly linear in their coordinates; the old
+#: 1 m (the tower's) scaled every DOF's step down with it, 237 Newton steps over 4-25 m/s
+#: instead of 112 on the imported IEA 15 MW (benchmarks/bench_linearize_flexible.py)
+BLADE_STEP_M = 20.0
+#: the residual [m/s^2] below which the next Newton iterate is checked on its residual alone
+_NEAR_ROOT = 1e-2
 
 
 @dataclass(frozen=True)
@@ -54,9 +68,12 @@ class SteadyState:
         return out
 
 
-def _residual_function(model: FowtModel) -> ca.Function:
-    """Platform accelerations at rest and their Jacobian w.r.t. the pose (built once per model)."""
-    if "steady_residual" not in model.cache:
+def _residual_function(model: FowtModel, jacobian: bool = True) -> ca.Function:
+    """Platform accelerations at rest and their Jacobian w.r.t. the pose (built once per model);
+    ``jacobian=False``: the accelerations alone (the same graph without its derivative, so the
+    same numbers bit for bit, at a seventh to a tenth of the cost)."""
+    key = "steady_residual" if jacobian else "steady_residual_only"
+    if key not in model.cache:
         nt, ns = model.n_modal, model.n_structural
         xs, fixed = ca.MX.sym("pose", 6 + nt), ca.MX.sym("x", model.nx)
         u = ca.MX.sym("u", len(model.input_names))
@@ -69,9 +86,68 @@ def _residual_function(model: FowtModel) -> ca.Function:
                                fixed[ns:])
             xd = model.f(xfull, u, ca.DM.zeros(12), p)[0]
             r = ca.vertcat(xd[RATES], xd[model.modal_rates])
-        model.cache["steady_residual"] = ca.Function("steady_residual", [xs, fixed, u, p],
-                                                     [r, ca.jacobian(r, xs)])
-    return model.cache["steady_residual"]
+        model.cache[key] = ca.Function(key, [xs, fixed, u, p],
+                                       [r, ca.jacobian(r, xs)] if jacobian else [r])
+    return model.cache[key]
+
+
+def _residual_and_jacobian(model: FowtModel, x: np.ndarray, u: np.ndarray, p: np.ndarray):
+    """``pose -> (residual, its Jacobian)`` (numpy) at the fixed states ``x`` and inputs ``u``.
+
+    With flexible modes by the chain rule through the mooring (:mod:`.composed`: the model's SX
+    part in reverse mode, one sweep per residual row; 2-3x cheaper than the forward mode of
+    :func:`_residual_function`, equal to it to rounding); the rigid model's by
+    :func:`_residual_function` (unchanged, bit for bit)."""
+    if model.n_modal == 0:
+        fun, fixed, uu, pp = _residual_function(model), ca.DM(x), ca.DM(u), ca.DM(p)
+
+        def evaluate(pose):
+            rv, J = fun(pose, fixed, uu, pp)
+            return np.asarray(rv).ravel(), np.asarray(J)
+        return evaluate
+    rates, pos = (np.r_[RATES, model.modal_rates], np.r_[POSE, model.modal_positions])
+    rows, d0 = tuple(int(i) for i in rates), np.zeros(12)
+
+    def evaluate(pose):
+        xx = np.array(x, float)
+        xx[pos] = pose
+        rv, J = composed_jacobian(model, rows, xx, u, d0, p)
+        return rv, J[:, pos]
+    return evaluate
+
+
+def _newton(fun, check, pose, limit, tol, max_iter, polish):
+    """Newton's method on ``fun(pose) -> (residual, Jacobian)`` (``check``: the residual alone)
+    from ``pose``, each step scaled to within ``limit``: ``(pose, residual, max |residual|,
+    iterations)``.  ``polish``: once below ``tol``, one more full step if the residual is above
+    ``tol`` / 1000 (kept if it lowers the residual): the root to rounding whichever path the
+    iterates took (with the blades' modes, whose step limit :data:`BLADE_STEP_M` changed it)."""
+    res, best = np.inf, None
+    for it in range(1, max_iter + 1):
+        # near the root (Newton's quadratic convergence: the next residual likely below the
+        # tolerance) the residual alone first; its Jacobian only if another step is needed
+        J = None
+        if res < _NEAR_ROOT:
+            rv = check(pose)
+        else:
+            rv, J = fun(pose)
+        res = float(np.max(np.abs(rv)))
+        if best is not None:            # the polishing step's result
+            if not res < best[2]:
+                pose, rv, res = best
+            break
+        if not np.isfinite(res):
+            break
+        if res < tol:
+            if not polish or res <= 1e-3 * tol:
+                break
+            best = (pose, rv, res)
+        if J is None:
+            J = fun(pose)[1]
+        step = -np.linalg.solve(J, rv)
+        scale = float(np.max(np.abs(step) / limit))
+        pose = pose + (step / scale if scale > 1 else step)
+    return pose, rv, res, it
 
 
 def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None = None,
@@ -126,22 +202,13 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
         u = np.array([wind])
     else:
         u = np.array([pitch, wind, q_hss])
-    fun = _residual_function(model)
+    fun, check = _residual_and_jacobian(model, x, u, p), _residual_function(model, jacobian=False)
     fixed, uu, pp = ca.DM(x), ca.DM(u), ca.DM(p)
     pose = np.zeros(6 + model.n_modal)          # the pose, then the modal deflections
-    limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05] + [1.0] * model.n_modal)
-    res = np.inf
-    for it in range(1, max_iter + 1):
-        rv, J = (np.asarray(v) for v in fun(pose, fixed, uu, pp))
-        rv = rv.ravel()
-        res = float(np.max(np.abs(rv)))
-        if not np.isfinite(res):
-            break
-        if res < tol:
-            break
-        step = -np.linalg.solve(J, rv)
-        scale = float(np.max(np.abs(step) / limit))
-        pose = pose + (step / scale if scale > 1 else step)
+    limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05] + [1.0] * model.n_tower
+                     + [BLADE_STEP_M] * model.n_blade)
+    pose, rv, res, it = _newton(fun, lambda q: np.asarray(check(q, fixed, uu, pp)).ravel(),
+                                pose, limit, tol, max_iter, polish=model.n_blade > 0)
     if not res < tol:
         names = DOFS + model.state_names[model.modal_positions]
         worst = names[int(np.nanargmax(np.abs(rv)))] if np.isfinite(res) else "(non-finite)"
