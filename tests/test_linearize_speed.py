@@ -8,7 +8,8 @@ the whole model (``steady._residual_function``, ``model._jacobian_function``) an
 loop (a 1 m step limit on every modal coordinate, the Jacobian at every iterate).  The flexible
 operating point and ``A_1, B_1, B_2, B_3, C, D`` (the blocks the identified models are appended
 to) equal the old ones to 1e-9 of each's largest entry; the default (DTU 10 MW, the paper's
-rigid model) is the old path bit for bit.
+rigid model) is the old path bit for bit.  The time itself is the benchmark's
+(benchmarks/bench_linearize_flexible.py, docs/blades.md "Speed"): tests do not time things.
 
 Uses the session's imported IEA 15 MW deck (tests/conftest.py ``iea15_v4_config``).
 """
@@ -16,7 +17,6 @@ Uses the session's imported IEA 15 MW deck (tests/conftest.py ``iea15_v4_config`
 from __future__ import annotations
 
 import dataclasses
-import time
 
 import casadi as ca
 import numpy as np
@@ -129,18 +129,3 @@ def test_default_is_the_old_path_bit_for_bit():
         new = _jacobians(model, PAPER_OUTPUTS, s.x, s.u, s.p)
         old = _jacobian_function(model, PAPER_OUTPUTS)(s.x, s.u, np.zeros(12), s.p)
         assert all(np.array_equal(a, np.asarray(b)) for a, b in zip(new, old))
-
-
-def test_flexible_linearization_time(flexible):
-    """Issue 27: a linearization with the tower's and the blades' modes in <= 50 ms (the best
-    CPU time of 15, three rounds of five winds: this process's own time, which on the shared
-    2 cores still grows with the load: medians 34 ms at load 5-6, single ones up to 53 ms)."""
-    cfg, ident = flexible
-    linearize(cfg, 16.0, ident=ident)                  # builds and caches the model
-    cpu = []
-    for u in (16.0, 8.0, 12.0, 20.0, 24.0) * 3:
-        c0 = time.process_time()
-        linearize(cfg, u, ident=ident)
-        cpu.append(time.process_time() - c0)
-    print(f"linearize, tower and blades: CPU {[round(1e3 * t, 1) for t in cpu]} ms")
-    assert min(cpu) <= 0.05
