@@ -92,7 +92,7 @@ def test_file_matches_manifest(name):
     expected = RR.expected_channels(case)
     assert sorted(ch) == sorted(expected)
     for n in expected:
-        assert units[n] == RR.CHANNELS[n][1], n
+        assert units[n] == RR.ALL_CHANNELS[n][1], n
         assert np.all(np.isfinite(ch[n])), n
     assert attrs["openfast_commit"] == RR.OPENFAST_COMMIT
     assert attrs["openfast_version"] == "OpenFAST v4.1.2"

@@ -61,6 +61,39 @@ CHANNELS = {
     "ANCHTEN2": ("MD", "N", "line 2 anchor (end A) tension"),
     "ANCHTEN3": ("MD", "N", "line 3 anchor (end A) tension"),
 }
+# issue 28: the rotor, tower and platform loads a case with ``loads=True`` writes besides
+# :data:`CHANNELS` (OutListParameters.xlsx of OpenFAST v4.1.2; AeroDyn's "h" system is the hub's,
+# which turns with the rotor, "i" the inertial one; ElastoDyn's "p" the yaw bearing's, "s" the
+# non-rotating shaft's, "t" the tower base's).  The tower's drag per unit length at AeroDyn tower
+# nodes TWR_OUT_NODES (AeroDyn15 NTwOuts / TwOutNd; TwrAero True in the deck; NacelleDrag False).
+TWR_OUT_NODES = (1, 3, 5, 7, 8, 9, 10, 11)  # of the deck's 11 (15 to 144.386 m)
+LOAD_CHANNELS = {
+    **{f"RtFld{c}": ("AD", "N" if c[0] == "F" else "N-m",
+                     (f"rotor aerodynamic {'force' if c[0] == 'F' else 'moment'} {c[1]} "
+                      f"({'hub, rotating' if c[2] == 'h' else 'inertial'} system)"))
+       for c in ("Fxh", "Fyh", "Fzh", "Mxh", "Myh", "Mzh", "Fxi", "Fyi", "Fzi", "Mxi", "Myi", "Mzi")},
+    "RtSkew": ("AD", "deg", "rotor inflow skew angle"),
+    "RtVAvgyh": ("AD", "m/s", "rotor-disk-averaged relative wind velocity, y hub"),
+    "RtVAvgzh": ("AD", "m/s", "rotor-disk-averaged relative wind velocity, z hub"),
+    **{f"TwN{k}Fd{a}": ("AD", "N/m", (f"tower drag per unit length at AeroDyn tower "
+                                       f"node {n}, {a} (tower system)"))
+       for k, n in enumerate(TWR_OUT_NODES, 1) for a in ("x", "y")},
+    **{f"YawBr{c}p": ("ED", "kN" if c[0] == "F" else "kN-m",
+                      f"tower-top / yaw bearing {'force' if c[0] == 'F' else 'moment'} {c[1]} (p)")
+       for c in ("Fx", "Fy", "Fz", "Mx", "My", "Mz")},
+    **{f"TwrBs{c}t": ("ED", "kN" if c[0] == "F" else "kN-m",
+                      f"tower base {'force' if c[0] == 'F' else 'moment'} {c[1]} (t)")
+       for c in ("Fx", "Fy", "Fz", "Mz")},
+    **{f"LSShft{c}s": ("ED", "kN", f"low-speed shaft force {c[1]} (non-rotating s)")
+       for c in ("Fy", "Fz")},
+    **{f"LSSTip{c}s": ("ED", "kN-m", f"low-speed shaft tip moment {c[1]} (non-rotating s)")
+       for c in ("My", "Mz")},
+    **{f"Hydro{c}i": ("HD", "N" if c[0] == "F" else "N-m",
+                      (f"total hydrodynamic {'force' if c[0] == 'F' else 'moment'} {c[1]} "
+                       "(inertial, platform reference point)"))
+       for c in ("Fx", "Fy", "Mz")},
+}
+ALL_CHANNELS = {**CHANNELS, **LOAD_CHANNELS}
 # the reduced set of the raw smoke files (tests/data/openfast/raw/, size limit ~300 kB each)
 SMOKE_CHANNELS = ("Wind1VelX", "BldPitch1", "RotSpeed", "GenSpeed", "GenPwr", "GenTq", "PtfmSurge",
                   "PtfmPitch", "Wave1Elev", "FAIRTEN1", "FAIRTEN2", "FAIRTEN3")
@@ -82,6 +115,7 @@ class Case:
     init: tuple = ()  # decay: ((ElastoDyn key, value), ...)
     edits: tuple = ()  # attribution variant: ((module, key, value), ...), set after all else
     discon_file: str = ""  # a DISCON.IN (repository-relative) replacing the deck's (before edits)
+    loads: bool = False  # also write LOAD_CHANNELS (issue 28)
 
     @property
     def sea_state(self):
@@ -90,11 +124,13 @@ class Case:
 
 def expected_channels(case: Case) -> tuple[str, ...]:
     """The channels ``case``'s output holds: :data:`SMOKE_CHANNELS` for the raw smoke case, else
-    :data:`CHANNELS`, without those of InflowWind, AeroDyn and ServoDyn for a decay case (the
+    :data:`CHANNELS` (and :data:`LOAD_CHANNELS` if ``case.loads``), without those of InflowWind, AeroDyn and ServoDyn for a decay case (the
     three modules are off: CompInflow, CompAero, CompServo 0)."""
     names = SMOKE_CHANNELS if case.raw else tuple(CHANNELS)
+    if case.loads:
+        names += tuple(LOAD_CHANNELS)
     if case.kind == "decay":
-        names = tuple(n for n in names if CHANNELS[n][0] not in ("IfW", "AD", "SrvD"))
+        names = tuple(n for n in names if ALL_CHANNELS[n][0] not in ("IfW", "AD", "SrvD"))
     return names
 
 
@@ -245,6 +281,13 @@ def _cases() -> list[Case]:
                edits=(("IfW", "PropagationDir", -30.0),)),
           Case("st12_wd30_ny30", "steady", 12.0, 0, 0, 600.0, split="site",
                edits=(("IfW", "PropagationDir", -30.0), ("ED", "NacYaw", 30.0)))]
+    # what gives OpenFAST its side force and yaw moment under a yaw error (st12_wd30's sway and
+    # platform yaw): st12_wd30 again with the rotor, tower and platform loads, and a second point,
+    # steady 16 m/s with the wind from 20 deg (PropagationDir -20), the nacelle at 0
+    c += [Case("st12_wd30_loads", "steady", 12.0, 0, 0, 600.0, split="site", loads=True,
+               edits=(("IfW", "PropagationDir", -30.0),)),
+          Case("st16_wd20_loads", "steady", 16.0, 0, 0, 600.0, split="site", loads=True,
+               edits=(("IfW", "PropagationDir", -20.0),))]
     return c
 
 

@@ -75,12 +75,15 @@ FAIL_FLOOR = 0.0  # N: MoorDyn FailTen 0 = time-triggered failure only (MoorDyn.
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the case table beside this script
 from reference_cases import (  # noqa: F401  (re-exported: linearize_runs and the tests use them)
+    ALL_CHANNELS,
     CASES,
     CHANNELS,
+    LOAD_CHANNELS,
     SEA_STATES,
     SMOKE_CHANNELS,
     STEADY_WINDS,
     TUNED_DISCON,
+    TWR_OUT_NODES,
     VARIANTS,
     Case,
     _cases,
@@ -200,10 +203,15 @@ def prepare(case: Case, deck: Path, work: Path, discon: Path, bts: Path | None) 
     f = {m: d / (stem + s) for m, s in MODULE_FILES.items()}
     f["IfW"] = work / "IEA-15-240-RWT" / "IEA-15-240-RWT_InflowFile.dat"
     names = SMOKE_CHANNELS if smoke else tuple(CHANNELS)  # OutLists (decay: 3 modules unused)
+    if case.loads:  # issue 28: the load channels, HydroDyn's among them (its OutList else empty)
+        names += tuple(LOAD_CHANNELS)
+        f["HD"] = d / (stem + "_HydroDyn.dat")
+        set_key(f["AD"], "NTwOuts", len(TWR_OUT_NODES))
+        set_key(f["AD"], "TwOutNd", ",".join(map(str, TWR_OUT_NODES)))
     for m, path in f.items():
-        chans = [n for n in names if CHANNELS[n][0] == m]
+        chans = [n for n in names if ALL_CHANNELS[n][0] == m]
         replace_outlist(path, chans, "OUTPUTS" if m == "MD" else
-                        "OUTPUT CHANNELS" if m == "SeaSt" else "OutList")
+                        "OUTPUT CHANNELS" if m in ("SeaSt", "HD") else "OutList")
     for m in ("ED", "AD"):
         set_key(f[m], "BldNd_BladesOut", 0)
     set_key(f["SrvD"], "DLL_FileName", str(discon))
@@ -439,7 +447,7 @@ def convert(case: Case, outb: Path, dest: Path, attrs: dict) -> dict:
         for k, (n, u) in enumerate(zip(names, units)):
             if k == 0:
                 continue
-            desc = CHANNELS.get(n, CHANNELS.get(n.upper(), ("", "", f"OpenFAST channel {n}")))[2]
+            desc = ALL_CHANNELS.get(n, ALL_CHANNELS.get(n.upper(), ("", "", f"OpenFAST channel {n}")))[2]
             ds = dataset(g, n, df.iloc[:, k].to_numpy(dtype=np.float32), units=u.strip("()") or "-",
                          description=desc, dtype="f4", chunks=True, **gz)
             ds.attrs["openfast_name"] = n
