@@ -207,7 +207,8 @@ def test_cosine_model_against_azimuth_resolved_bem(cfg, wind, gamma, tol_t, tol_
     """The cosine model against fowtfd's BEM resolved in 24 azimuths with the in-plane wind (no
     skewed-wake correction), at the aligned operating point's speed and pitch held: the thrust
     and torque within the stated fractions of the aligned rotor's (measured: 8 m/s 30 deg
-    0.7 % and 2.2 %; 16 m/s 20 deg 2.8 % and 4.6 %)."""
+    0.29 % and 0.18 %; 16 m/s 20 deg 1.5 % and 0.4 %; before the BEM took the root's reversed
+    in-plane flow past phi = pi/2, 0.7 / 2.2 % and 2.8 / 4.6 %)."""
     aligned, resolved, cosine = _bem_pair(cfg, wind, gamma)
     assert abs(cosine.thrust_N - resolved["thrust_N"]) / aligned.thrust_N < tol_t
     assert abs(cosine.torque_Nm - resolved["torque_Nm"]) / aligned.torque_Nm < tol_q
@@ -216,8 +217,8 @@ def test_cosine_model_against_azimuth_resolved_bem(cfg, wind, gamma, tol_t, tol_
 
 
 @pytest.mark.xfail(strict=True, reason="measured: above rated (16 m/s) at 30 deg the cosine "
-                   "model's thrust is 5.7 % of the aligned rotor's above the azimuth-resolved "
-                   "BEM's (0.603 against 0.546), its torque 12 % (0.484 against 0.362)")
+                   "model's thrust is 3.3 % of the aligned rotor's above the azimuth-resolved "
+                   "BEM's (0.603 against 0.570), its torque 1.0 % (0.483 against 0.474)")
 def test_cosine_model_within_3_percent_at_30deg_above_rated(cfg):
     aligned, resolved, cosine = _bem_pair(cfg, 16.0, 30.0)
     assert abs(cosine.thrust_N - resolved["thrust_N"]) / aligned.thrust_N < 0.03

@@ -61,6 +61,10 @@ class RotorLoads:
     #: local cone's cosine) and the station's distance to the shaft [m]
     axial_load_N_m: np.ndarray | None = None
     radius_m: np.ndarray | None = None
+    #: per station: the load per length normal to the coned blade [N/m] (downwind) and along the
+    #: blade's motion [N/m] (the driving force), the two the hub loads of :mod:`.yawload` sum
+    normal_load_N_m: np.ndarray | None = None
+    tangential_load_N_m: np.ndarray | None = None
 
 
 def _inductions(phi, sigma, cn, ct, F, high_induction):
@@ -88,11 +92,18 @@ def _trapezoid(y, ds):
 
 def bem(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: float,
         settings: BEMSettings = BEMSettings(), wind_factor=None,
-        inplane_m_s: float = 0.0) -> RotorLoads:
+        inplane_m_s=0.0, skew=None, induction=None) -> RotorLoads:
     """Thrust, torque and power of ``blade``'s rotor at a steady operating condition (free wind
     ``wind_m_s``, times ``wind_factor[i]`` at station ``i`` if given; ``inplane_m_s`` an in-plane
-    wind along the blades' motion added to ``Omega r``, one azimuth of a yawed rotor,
-    :func:`.yaw.bem_yawed`)."""
+    wind against the blades' motion added to ``Omega r``, one value or one per station: one
+    azimuth of a yawed rotor, :func:`.yaw.bem_yawed`, :mod:`.yawload`).
+
+    ``skew = (chi0, gain)``: the skewed wake's correction of the axial induction after the solve,
+    ``a (1 + gain[i] tan(chi / 2))`` with ``chi = (0.6 a + 1) chi0`` (Pitt and Peters 1981 as
+    AeroDyn applies it, ``SkewRedistr_Mod = 1``; ``gain[i]`` the factor ``15 pi / 32``, ``r / R``
+    and the cosine of the azimuth from the disc's most downwind point, :mod:`.yawload`), the inflow
+    angle and the loads then taken at the corrected induction.  ``induction = (a, a')`` (one per
+    station): no solve, the loads at these inductions (a frozen wake, :mod:`.yawload`)."""
     if not (wind_m_s > 0 and np.isfinite(wind_m_s)):
         raise InputError("wind_m_s", wind_m_s, "> 0 m/s")
     if not (rotor_speed_rad_s > 0 and np.isfinite(rotor_speed_rad_s)):
@@ -113,9 +124,10 @@ def bem(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: floa
     cl_tab, cd_tab = blade.polars.section_tables(blade.t_c)
     alpha_grid = blade.polars.alpha_rad
     n = len(r)
+    inplane = np.broadcast_to(np.asarray(inplane_m_s, float), r.shape)
     Np, Tp, A, AP, AL = (np.zeros(n) for _ in range(5))
     for i in range(n - 1 if settings.tip_loss else n):   # tip loss zeroes the tip station
-        Vy = rotor_speed_rad_s * r[i] + inplane_m_s
+        Vy = rotor_speed_rad_s * r[i] + inplane[i]
         sigma = B * blade.chord_m[i] / (2 * np.pi * r[i])
         theta = blade.twist_rad[i] + pitch_rad
 
@@ -140,16 +152,25 @@ def bem(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: floa
 
         eps = 1e-6
         phi = None
-        for lo, hi in ((eps, np.pi / 2), (-np.pi / 4, -eps), (np.pi / 2, np.pi - eps)):
+        brackets = ((eps, np.pi / 2), (-np.pi / 4, -eps), (np.pi / 2, np.pi - eps))
+        if Vy < 0:  # the in-plane wind reverses the flow (a yawed rotor's root): phi past pi/2
+            brackets = brackets[2:] + brackets[:2]
+        for lo, hi in (brackets if induction is None else ()):
             if residual(lo) * residual(hi) < 0:
                 phi = brentq(residual, lo, hi, xtol=1e-12, rtol=1e-12, maxiter=200)
                 break
-        if phi is None:
-            raise ConvergenceError(f"BEM: no inflow angle bracketed at station {i} "
-                                   f"(r = {r[i]:.2f} m, U = {wind_m_s}, Omega = {rotor_speed_rad_s})")
-        alpha, cn, ct, F = coeffs(phi)
-        a, kp = _inductions(phi, sigma, cn, ct, F, settings.high_induction)
-        ap = kp / (1 - kp)
+        if induction is not None:     # the inductions given (a frozen wake, .yawload)
+            a, ap = float(induction[0][i]), float(induction[1][i])
+            alpha, cn, ct, F = coeffs(np.arctan2(Vx[i] * (1 - a), Vy * (1 + ap)))
+        else:
+            if phi is None:
+                raise ConvergenceError(f"BEM: no inflow angle bracketed at station {i} (r = "
+                                       f"{r[i]:.2f} m, U = {wind_m_s}, Omega = {rotor_speed_rad_s})")
+            alpha, cn, ct, F = coeffs(phi)
+            a, kp = _inductions(phi, sigma, cn, ct, F, settings.high_induction)
+            ap = kp / (1 - kp)
+        if skew is not None:
+            a, (alpha, cn, ct, F) = _skewed(a, ap, skew[0], skew[1][i], Vx[i], Vy, coeffs)
         W2 = (Vx[i] * (1 - a)) ** 2 + (Vy * (1 + ap)) ** 2
         q = 0.5 * settings.air_density_kg_m3 * W2 * blade.chord_m[i]
         Np[i], Tp[i], A[i], AP[i], AL[i] = q * cn, q * ct, a, ap, alpha
@@ -162,4 +183,14 @@ def bem(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: floa
                       cp=float(power / (qdyn * area * wind_m_s)), ct=float(thrust / (qdyn * area)),
                       cq=float(torque / (qdyn * area * R)), axial_induction=A,
                       tangential_induction=AP, alpha_rad=AL, axial_load_N_m=Np * np.cos(cone),
-                      radius_m=r)
+                      radius_m=r, normal_load_N_m=Np, tangential_load_N_m=Tp)
+
+
+def _skewed(a, ap, chi0, gain, vx, vy, coeffs):
+    """The skew-corrected induction and the section's coefficients at the inflow angle it gives
+    (AeroDyn BEMTUncoupled ApplySkewedWakeCorrection, legacy BEM_Mod 1: ``|chi| > pi/2`` held
+    at ``tan(pi/4)``)."""
+    chi = (0.6 * a + 1.0) * chi0
+    t = np.sign(chi) if abs(chi) > np.pi / 2 else np.tan(chi / 2)
+    a = a * (1.0 + gain * t)
+    return a, coeffs(np.arctan2(vx * (1 - a), vy * (1 + ap)))
