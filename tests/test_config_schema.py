@@ -49,7 +49,9 @@ SECTIONS_OFF_SINCE_V0 = {"sea": {"heading_deg": 0.0, "directions": 1, "swell_hs_
                                  "current_speed_m_s": 0.0},   # issue 28: no current
                          # issue 28: the wind's direction and the nacelle's yaw, off
                          "yaw": {"mode": "off", "wind_direction_deg": 0.0,
-                                 "nacelle_yaw_deg": 0.0}}
+                                 "nacelle_yaw_deg": 0.0,
+                                 # the yawed rotor's in-plane loads, off
+                                 "inplane_loads": "off"}}
 #: fields added after the snapshot with a value, unused by the default: the nacelle accelerometer
 #: (read only from a flexible tower's plant, issue 27)
 ADDED_WITH_DEFAULTS = {"sensors": {"accelerometer_std_m_s2": 0.01, "accelerometer_sample_s": 0.1}}

@@ -97,14 +97,65 @@ def test_a_30_deg_yaw_error_surge_and_tensions(deck):
     assert max(abs(e) for e in tension_errors(fw, of)) < 0.04
 
 
+@pytest.fixture(scope="module")
+def deck_yaw(deck, tmp_path_factory):
+    """The deck with the committed in-plane load table of its rotor (blades deflected by their
+    mean loads; tests/data/iea15mw_v4_yaw_loads.h5, benchmarks/yaw_loads_table.py)."""
+    from fowtfd.models.rotor.tables import load_tables, save_tables
+    with h5py.File(DATA.parent / "iea15mw_v4_yaw_loads.h5", "r") as f:
+        d = {k: f[k][()] for k in ("yaw_tsr", "yaw_pitch_rad", "yaw_sin2_skew", "yaw_loads")}
+    t = dataclasses.replace(load_tables(deck.rotor.tables_file), **d)
+    path = save_tables(tmp_path_factory.mktemp("yaw_table") / "rotor_tables.h5", t)
+    return dataclasses.replace(deck, rotor=dataclasses.replace(deck.rotor, tables_file=str(path)))
+
+
+def with_inplane(cfg):
+    return dataclasses.replace(cfg, yaw=dataclasses.replace(cfg.yaw, inplane_loads="bem"))
+
+
 @pytest.mark.xfail(strict=True, reason="measured: with a 30 deg yaw error OpenFAST's platform "
-                   "sways 2.45 m and yaws 1.80 deg, fowtfd's 0.43 m and -0.19 deg: the yawed "
-                   "rotor's in-plane (side) force and yaw moment are not modelled "
-                   "(fowtfd.models.rotor.yaw: thrust along the shaft only)")
-def test_a_30_deg_yaw_error_sway_and_yaw(deck):
+                   "sways 2.45 m and yaws 1.80 deg; fowtfd with the yawed rotor's in-plane "
+                   "loads ([yaw] inplane_loads = 'bem') 1.62 m and 1.33 deg (without: 0.43 m, "
+                   "-0.19 deg): its side force is -7 kN against OpenFAST's +29 kN")
+def test_a_30_deg_yaw_error_sway_and_yaw(deck_yaw):
     of = means("st12_wd30")
-    fw = steady(yawed(deck, -30.0, 0.0))
+    fw = steady(with_inplane(yawed(deck_yaw, -30.0, 0.0)))
     assert abs(fw["PtfmSway"] - of["PtfmSway"]) < 0.1 * abs(of["PtfmSway"])
+    assert abs(fw["PtfmYaw"] - of["PtfmYaw"]) < 0.5
+
+
+def test_a_30_deg_yaw_error_platform_yaw_with_inplane_loads(deck_yaw):
+    """The platform's yaw with the yawed rotor's in-plane loads: 1.33 against OpenFAST's
+    1.80 deg (tolerance 0.5 deg, the xfail's above), the sway 1.62 against 2.45 m, the surge and
+    tensions still within 3 % / 4 %.  Negative control: without them (the cosine model's thrust
+    along the shaft) the yaw misses by 1.99 deg."""
+    of = means("st12_wd30")
+    fw = steady(with_inplane(yawed(deck_yaw, -30.0, 0.0)))
+    assert abs(fw["PtfmYaw"] - of["PtfmYaw"]) < 0.5
+    assert abs(fw["PtfmSurge"] / of["PtfmSurge"] - 1.0) < 0.03
+    assert max(abs(e) for e in tension_errors(fw, of)) < 0.04
+    assert 1.0 < fw["PtfmSway"] < of["PtfmSway"]
+    off = steady(yawed(deck_yaw, -30.0, 0.0))
+    assert abs(off["PtfmYaw"] - of["PtfmYaw"]) > 1.5
+
+
+def test_a_20_deg_yaw_error_at_16_m_s_without_inplane_loads(deck):
+    """st16_wd20_loads (16 m/s, wind from 20 deg, nacelle 0): OpenFAST's rotor carries no yaw
+    moment here (8 kN m), and the cosine model alone puts the platform where OpenFAST has it:
+    sway 0.51 against 0.31 m, yaw -0.27 against -0.19 deg, surge -0.4 %."""
+    of = means("st16_wd20_loads")
+    fw = steady(yawed(deck, -20.0, 0.0), wind=16.0)
+    assert abs(fw["PtfmYaw"] - of["PtfmYaw"]) < 0.5
+    assert abs(fw["PtfmSway"] - of["PtfmSway"]) < 0.5
+    assert abs(fw["PtfmSurge"] / of["PtfmSurge"] - 1.0) < 0.03
+
+
+@pytest.mark.xfail(strict=True, reason="measured: at 16 m/s with a 20 deg yaw error the BEM's "
+                   "yaw moment is -2.8 MN m against OpenFAST's 0.0: the platform yaws -1.41 "
+                   "against OpenFAST's -0.19 deg (without the in-plane loads -0.27)")
+def test_a_20_deg_yaw_error_at_16_m_s_with_inplane_loads(deck_yaw):
+    of = means("st16_wd20_loads")
+    fw = steady(with_inplane(yawed(deck_yaw, -20.0, 0.0)), wind=16.0)
     assert abs(fw["PtfmYaw"] - of["PtfmYaw"]) < 0.5
 
 
@@ -146,3 +197,70 @@ def test_moordyn_lines_carry_the_current_as_openfast(deck, case, heading):
     assert np.linalg.norm(loads[1.0][0]) < 0.05 * restoring, loads
     ten = loads[1.0][1] / np.array([of[f"FAIRTEN{i}"] for i in (1, 2, 3)]) - 1.0
     assert np.max(np.abs(ten)) < 0.005, ten
+
+
+def shaft_loads(case: str) -> tuple[np.ndarray, np.ndarray]:
+    """AeroDyn's rotor force and moment (RtFld*h, about the hub, the rotating hub system) in the
+    non-rotating shaft frame: turned back by ElastoDyn's Azimuth, then averaged (the means of the
+    last 342 s; the same as the inertial RtFld*i turned into the shaft frame to 0.1 %)."""
+    with h5py.File(DATA / f"{case}.h5", "r") as f:
+        t = f["time"][:]
+        keep = t >= t[-1] - AVERAGE_S
+        c = {k: f["channels"][k][:][keep].astype(float) for k in f["channels"]}
+    psi = np.radians(c["Azimuth"])
+    out = []
+    for q in ("F", "M"):
+        y, z = c[f"RtFld{q}yh"], c[f"RtFld{q}zh"]
+        out.append(np.array([c[f"RtFld{q}xh"].mean(), (y * np.cos(psi) - z * np.sin(psi)).mean(),
+                             (y * np.sin(psi) + z * np.cos(psi)).mean()]))
+    return out[0], out[1]
+
+
+@pytest.fixture(scope="module")
+def rotor_bem(deck):
+    """The deck's blade and first flap mode, and the BEM's hub loads at a case's operating point
+    (OpenFAST's rotor speed, pitch, platform pitch and yaw; the power-law shear 0.14 about 150 m;
+    the frozen wake with Pitt and Peters' skew, fowtfd.models.rotor.yawload.hub_loads)."""
+    from fowtfd.importers.openfast import deck_blade
+    from fowtfd.models.blades import blade_modes
+    from fowtfd.models.rotor.yawload import hub_loads
+    blade = deck_blade(DATA.parent / "iea15mw_v4" / "IEA-15-240-RWT-UMaineSemi"
+                       / "IEA-15-240-RWT-UMaineSemi.fst")
+    modes = blade_modes(dataclasses.replace(deck, blades=dataclasses.replace(deck.blades,
+                                                                           flap_modes=1)))
+
+    def at(case, heading_deg, wind, deflected=True):
+        m = means(case)
+        h = hub_loads(blade, wind, m["RotSpeed"] * math.pi / 30, math.radians(m["BldPitch1"]),
+                      math.radians(heading_deg - m["PtfmYaw"]),
+                      tilt_rad=math.radians(deck.rotor.tilt_deg + m["PtfmPitch"]),
+                      shear_exponent=0.14, hub_height_m=150.0, azimuths=8,
+                      modes=modes if deflected else None)
+        return h["force_N"], h["moment_Nm"]
+    return at
+
+
+def test_yawed_rotor_yaw_moment_against_openfast(rotor_bem):
+    """st12_wd30_loads (12 m/s, a 30 deg yaw error): OpenFAST's rotor carries a yaw moment of
+    10.3 MN m about the hub, the BEM with the blades deflected by their mean loads (tip 10.8 m
+    downwind) 9.5 MN m: within 15 % of OpenFAST's in-plane moment (12.1 MN m); thrust and torque
+    within 2 % (measured +0.4 %, -1.1 %).  Negative control: the rigid blades' 4.8 MN m miss it
+    by 5.5 MN m."""
+    F, M = shaft_loads("st12_wd30_loads")
+    f, m = rotor_bem("st12_wd30_loads", 30.0, 12.0)
+    scale = float(np.hypot(M[1], M[2]))
+    assert abs(m[2] - M[2]) < 0.15 * scale, (m, M)
+    assert abs(f[0] / F[0] - 1.0) < 0.02 and abs(m[0] / M[0] - 1.0) < 0.02
+    _, m_rigid = rotor_bem("st12_wd30_loads", 30.0, 12.0, deflected=False)
+    assert abs(m_rigid[2] - M[2]) > 0.4 * scale
+
+
+@pytest.mark.xfail(strict=True, reason="measured: the BEM's in-plane loads off OpenFAST's: at "
+                   "12 m/s 30 deg the tilt moment 10.9 against 6.3 MN m and the side force -7 "
+                   "against +29 kN; at 16 m/s 20 deg the yaw moment -2.8 against 0.0 MN m")
+@pytest.mark.parametrize("case, heading, wind", [("st12_wd30_loads", 30.0, 12.0),
+                                                 ("st16_wd20_loads", 20.0, 16.0)])
+def test_yawed_rotor_inplane_moment_against_openfast(rotor_bem, case, heading, wind):
+    _, M = shaft_loads(case)
+    _, m = rotor_bem(case, heading, wind)
+    assert float(np.hypot(*(m[1:] - M[1:]))) < 0.15 * float(np.hypot(*M[1:]))

@@ -287,7 +287,25 @@ def _cases() -> list[Case]:
     c += [Case("st12_wd30_loads", "steady", 12.0, 0, 0, 600.0, split="site", loads=True,
                edits=(("IfW", "PropagationDir", -30.0),)),
           Case("st16_wd20_loads", "steady", 16.0, 0, 0, 600.0, split="site", loads=True,
-               edits=(("IfW", "PropagationDir", -20.0),))]
+               edits=(("IfW", "PropagationDir", -20.0),)),
+          # the rotor's loads with the wind along its axis (st12 with the load channels): the
+          # platform's yaw at 12 m/s differs from fowtfd's by 1.4 deg with no yaw error at all
+          Case("st12_loads", "steady", 12.0, 0, 0, 600.0, split="site", loads=True),
+          # and st12_wd30_loads with AeroDyn's quasi-steady induction (DBEMT_Mod 0, as fowtfd's
+          # BEM): is the rotor's yaw moment the dynamic wake's lag of the 1P loading?
+          Case("st12_wd30_loads_dbemt0", "steady", 12.0, 0, 0, 600.0, split="attribution",
+               loads=True, edits=(("IfW", "PropagationDir", -30.0), ("AD", "DBEMT_Mod", 0))),
+          # its blades rigid (ElastoDyn FlapDOF1/2, EdgeDOF off: fowtfd's yawed rotor is rigid),
+          # its unsteady airfoil aerodynamics off (UA_Mod 0), and AeroDyn as fowtfd's BEM sees
+          # the rotor: rigid blades, quasi-steady induction and airfoils, no tower influence
+          Case("st12_wd30_loads_noblade", "steady", 12.0, 0, 0, 600.0, split="attribution",
+               loads=True, edits=(("IfW", "PropagationDir", -30.0),) + _BLADE),
+          Case("st12_wd30_loads_ua0", "steady", 12.0, 0, 0, 600.0, split="attribution",
+               loads=True, edits=(("IfW", "PropagationDir", -30.0), ("AD", "UA_Mod", 0))),
+          Case("st12_wd30_loads_qs", "steady", 12.0, 0, 0, 600.0, split="attribution",
+               loads=True, edits=(("IfW", "PropagationDir", -30.0), ("AD", "DBEMT_Mod", 0),
+                                  ("AD", "UA_Mod", 0), ("AD", "TwrPotent", 0),
+                                  ("AD", "TwrShadow", 0)) + _BLADE)]
     return c
 
 

@@ -47,6 +47,15 @@ class YawConfig:
         "follow: its value at the operating point (the linear model's) and the plant's start",
         bound="0 when mode = off",
         source="0: the rotor along the platform's x axis; ElastoDyn NacYaw (its sign)")
+    inplane_loads: str = param(
+        "off", unit="", choices=("off", "bem"),
+        doc="the yawed rotor's in-plane hub loads (side force, tilt and yaw moments of a rotor "
+        "whose wind is skewed from its shaft by the yaw error and the tilt): off, the thrust "
+        "along the shaft only (the cosine model); bem, from the rotor table's yaw_loads "
+        "(azimuth-resolved BEM with Pitt and Peters' skewed wake, fowtfd.models.rotor.yawload)",
+        bound="off when mode = off",
+        source="off: the cosine model of part 1; bem: docs/wind_direction.md, against OpenFAST "
+        "st12_wd30_loads / st16_wd20_loads")
     dead_band_deg: float = param(
         8.0, unit="deg", lo=0.0, hi=45.0,
         doc="follow: the nacelle yaws only while the filtered yaw error exceeds this",
@@ -69,6 +78,10 @@ class YawConfig:
                                      "0 when yaw.mode = 'off'",
                                      "set yaw.mode = 'fixed' or 'follow' to turn the wind "
                                      "or the nacelle")
+            if self.inplane_loads != "off":
+                raise InputError("yaw.inplane_loads", self.inplane_loads,
+                                 "'off' when yaw.mode = 'off'",
+                                 "set yaw.mode = 'fixed' or 'follow' for the yawed rotor's loads")
 
     @property
     def on(self) -> bool:

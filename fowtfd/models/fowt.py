@@ -414,10 +414,14 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
         thrust, q_aero = aero["thrust"], aero["torque"]
     else:
         u_rel, thrust, q_aero = wind, ca.SX(0.0), ca.SX(0.0)
-    f_thrust = thrust * e_shaft
+    # issue 28: with [yaw] inplane_loads, the yawed rotor's side force and in-plane moment
+    f_thrust, m_ip = _yaw.inplane_loads(config, rm.aero, yr if aerodynamics else None, omega,
+                                        pitch, thrust * e_shaft)
     h = (dtr.rotor_inertia_kg_m2 + tau * dtr.generator_inertia_hss_kg_m2) * omega * e_shaft
     m_rotor = (ca.cross(hub, f_thrust) + tau * q_gen * e_shaft
                - ca.cross(angular_velocity(pose, rate) + (yr["omega_yaw"] if yaw_ctrl else 0), h))
+    if m_ip is not None:
+        m_rotor += m_ip
     if aerodynamics and config.rotor.shear_tilt_moment:
         e_tilt = ca.mtimes(R, ca.DM([0.0, 1.0, 0.0])) if yr is None else yr["e_tilt"]
         m_rotor += shear_tilt_moment(rm.aero, u_rel, omega, pitch,

@@ -59,6 +59,11 @@ class RotorTables:
     shear_pitch_rad: np.ndarray | None = None
     cmy_shear: np.ndarray | None = None
     shear_hub_height_m: float | None = None
+    #: the yawed rotor's in-plane hub loads (:mod:`.yawload`), on their own grid; None: none
+    yaw_tsr: np.ndarray | None = None
+    yaw_pitch_rad: np.ndarray | None = None
+    yaw_sin2_skew: np.ndarray | None = None
+    yaw_loads: np.ndarray | None = None
 
     def check_range(self, tsr: float, pitch_rad: float) -> None:
         """Raise :class:`InputError` if (tsr, pitch) lies off the table (no silent extrapolation)."""
@@ -108,6 +113,15 @@ _SHEAR_DATASETS = (
      "exponent (fowtfd.models.rotor.shear)"))
 
 
+_YAW_DATASETS = (
+    ("yaw_tsr", "1", "tip-speed ratios of the yawed rotor's in-plane loads"),
+    ("yaw_pitch_rad", "rad", "blade pitch angles of the yawed rotor's in-plane loads"),
+    ("yaw_sin2_skew", "1", "squared sine of the wind's skew from the shaft, the third axis"),
+    ("yaw_loads", "1", ("in-plane force and moment coefficients cf_par, cf_perp, cm_par, cm_perp "
+                        "over (tsr, pitch, sin2_skew), per sine of the skew "
+                        "(fowtfd.models.rotor.yawload)")))
+
+
 def save_tables(path: str | Path, tables: RotorTables) -> Path:
     """Write ``tables`` to HDF5 (temporary name, then rename)."""
     path = Path(path)
@@ -118,6 +132,9 @@ def save_tables(path: str | Path, tables: RotorTables) -> Path:
             for key, unit, what in _SHEAR_DATASETS:
                 dataset(f, key, getattr(tables, key), units=unit, description=what)
             f.attrs["shear_hub_height_m"] = tables.shear_hub_height_m
+        if tables.yaw_loads is not None:
+            for key, unit, what in _YAW_DATASETS:
+                dataset(f, key, getattr(tables, key), units=unit, description=what)
         f.attrs.update({"rotor_radius_m": tables.rotor_radius_m,
                         "bem_settings": json.dumps(tables.bem_settings), "source": tables.source,
                         **provenance()})
@@ -140,7 +157,9 @@ def load_tables(path: str | Path | None = None) -> RotorTables:
                             source=str(f.attrs.get("source", "")),
                             **({k: f[k][()] for k, _, _ in _SHEAR_DATASETS}
                                | {"shear_hub_height_m": float(f.attrs["shear_hub_height_m"])}
-                               if "cmy_shear" in f else {}))
+                               if "cmy_shear" in f else {})
+                            | ({k: f[k][()] for k, _, _ in _YAW_DATASETS}
+                               if "yaw_loads" in f else {}))
     except FileNotFoundError:
         raise ConfigError(f"rotor table not found: {path} (create it: fowtfd rotor tables)") from None
     except (OSError, KeyError) as exc:

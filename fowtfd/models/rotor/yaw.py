@@ -56,6 +56,7 @@ __all__ = [
     "YAW_STATES",
     "bem_yawed",
     "check_rigid",
+    "inplane_loads",
     "nacelle_yaw_rad",
     "rotor_in_wind",
     "wind_heading_rad",
@@ -119,7 +120,33 @@ def yawed_rotor(config: Config, wind, pose, rate, psi_n) -> dict:
     across = e_h[0] * w[1] - e_h[1] * w[0]
     return {"e_shaft": e_shaft, "hub": ca.mtimes(R, hub_body),
             "e_tilt": ca.mtimes(RN, ca.DM([0.0, 1.0, 0.0])), "wind_normal": along,
-            "gamma": ca.atan2(across, along)}
+            "gamma": ca.atan2(across, along), "wind": w,
+            "e_up": ca.mtimes(RN, ca.DM([math.sin(tilt), 0.0, math.cos(tilt)]))}
+
+
+def inplane_loads(config: Config, aero, yr: dict | None, rotor_speed, pitch, f_thrust):
+    """``(force, moment)`` on the hub: ``f_thrust`` plus, with ``[yaw] inplane_loads = "bem"``,
+    the yawed rotor's in-plane force, and its in-plane moment (inertial axes, about the hub;
+    ``None`` without).  The wind ``w`` relative to the hub in the shaft frame ``(x_s, y_s, z_s)``
+    (``e_shaft``, ``e_tilt``, ``e_up``): ``w_ip`` its in-plane part, ``s2 = |w_ip|^2 / |w|^2``;
+    ``F = rho/2 pi R^2 |w| (C_par w_ip + C_perp x_s x w_ip)``, ``M`` the same times ``R`` with
+    the moment coefficients, ``C`` the table's at ``(Omega R / |w|, pitch, s2)``
+    (:func:`.yawload.yaw_load_table`)."""
+    if yr is None or config.yaw.inplane_loads == "off":
+        return f_thrust, None
+    if aero.yawload is None:
+        raise ConfigError("yaw.inplane_loads = 'bem' needs a rotor table with the yawed rotor's "
+                          f"in-plane loads (yaw_loads): {aero.tables.source or 'the shipped table'}"
+                          " has none (fowtfd.models.rotor.yawload.with_yaw_loads adds them)")
+    w, ys, zs = yr["wind"], yr["e_tilt"], yr["e_up"]
+    wy, wz = ca.dot(w, ys), ca.dot(w, zs)
+    w2 = ca.dot(w, w)
+    W = ca.sqrt(w2)
+    c = aero.yawload(ca.vertcat(rotor_speed * aero.radius_m / W, pitch, (wy**2 + wz**2) / w2))
+    w_ip, perp = wy * ys + wz * zs, wy * zs - wz * ys        # x_s x w_ip
+    k = 0.5 * aero.air_density_kg_m3 * math.pi * aero.radius_m**2 * W
+    return (f_thrust + k * (c[0] * w_ip + c[1] * perp),
+            k * aero.radius_m * (c[2] * w_ip + c[3] * perp))
 
 
 def rotor_in_wind(config: Config, wind, pose, rate, x_yaw=None) -> dict | None:
