@@ -264,3 +264,26 @@ def test_yawed_rotor_inplane_moment_against_openfast(rotor_bem, case, heading, w
     _, M = shaft_loads(case)
     _, m = rotor_bem(case, heading, wind)
     assert float(np.hypot(*(m[1:] - M[1:]))) < 0.15 * float(np.hypot(*M[1:]))
+
+
+def test_openfast_blades_flexibility_makes_the_sway_and_yaw():
+    """The reference itself: st12_wd30_loads with the blades rigid (ElastoDyn FlapDOF1/2,
+    EdgeDOF off; st12_wd30_loads_noblade) sways 0.47 m and yaws 0.65 deg instead of 2.45 m and
+    1.80 deg; its rotor's yaw moment falls from 10.3 to 3.5 MN m, its side force turns from +29
+    to -31 kN.  The yawed rotor's sway and yaw are the flexible blades' (their mean downwind
+    deflection turns the upwind cone's axial share of the in-plane wind round)."""
+    flex, rigid = means("st12_wd30_loads"), means("st12_wd30_loads_noblade")
+    assert flex["PtfmSway"] - rigid["PtfmSway"] > 1.5
+    assert flex["PtfmYaw"] - rigid["PtfmYaw"] > 1.0
+    (Ff, Mf), (Fr, Mr) = shaft_loads("st12_wd30_loads"), shaft_loads("st12_wd30_loads_noblade")
+    assert Mf[2] - Mr[2] > 5.0e6 and Ff[1] > 0 > Fr[1]
+
+
+def test_rigid_yawed_rotor_against_openfast_with_rigid_blades(rotor_bem):
+    """The BEM's rigid rotor against OpenFAST's with rigid blades (st12_wd30_loads_noblade):
+    yaw moment 5.7 against 3.5 MN m, within 15 % of OpenFAST's in-plane moment (16.3 MN m);
+    thrust and torque within 2 %."""
+    F, M = shaft_loads("st12_wd30_loads_noblade")
+    f, m = rotor_bem("st12_wd30_loads_noblade", 30.0, 12.0, deflected=False)
+    assert abs(m[2] - M[2]) < 0.15 * float(np.hypot(M[1], M[2])), (m, M)
+    assert abs(f[0] / F[0] - 1.0) < 0.02 and abs(m[0] / M[0] - 1.0) < 0.02
