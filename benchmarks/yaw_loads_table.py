@@ -4,16 +4,22 @@
 (tests/data/iea15mw_v4, ``fowtfd.importers.openfast.deck_blade``) on the module's default grid,
 with AeroDyn's air density (the deck's ``AirDens``, as ``fowtfd import openfast`` builds the
 rotor table): written to ``tests/data/iea15mw_v4_yaw_loads.h5`` (datasets ``yaw_tsr``,
-``yaw_pitch_rad``, ``yaw_sin2_skew``, ``yaw_loads``, as in a rotor table): the frozen wake with
-Pitt and Peters' skew (the deck's ``DBEMT_Mod = 2``, ``Skew_Mod = 1``), the blades deflected by
-their mean loads (the deck's first flap mode, ElastoDyn ``BldFl1Sh``) and, under ``/rigid/``,
-the rigid blades.
+``yaw_pitch_rad``, ``yaw_sin2_skew``, ``yaw_loads``, as in a rotor table): the quasi-steady
+induction with Pitt and Peters' skew (the deck's ``Skew_Mod = 1``; quasi-steady: the BEM's rigid
+rotor is AeroDyn's with DBEMT_Mod and UA_Mod 0 and no tower influence to 1 %, OpenFAST case
+st12_wd30_loads_qs; the frozen wake put 2.9 MN m more yaw moment on it), the flexible blades
+quasi-static at each azimuth (the deck's first flap mode, ElastoDyn ``BldFl1Sh``: deflection and
+flap velocity, ``hub_loads(modes=...)``; each tip-speed ratio at the rated rotor speed, the
+wind ``Omega R / tsr``: their deflection is dimensional) and, under ``/rigid/``, the rigid
+blades; ``yaw_shear_loads``: the power-law shear's (0.14 about 150 m) in-plane loads on the
+aligned rotor with the flexible blades, per unit exponent.
 
-    PYTHONPATH=$PWD python benchmarks/yaw_loads_table.py      # about 6 min on one core
+    PYTHONPATH=$PWD python benchmarks/yaw_loads_table.py      # about 8 min on one core
 """
 
 from __future__ import annotations
 
+import json
 import sys
 import time
 from pathlib import Path
@@ -30,6 +36,7 @@ from fowtfd.models.rotor.yawload import (
     YAW_PITCH_RAD,
     YAW_SIN2_SKEW,
     YAW_TSR,
+    shear_load_table,
     yaw_load_table,
 )
 
@@ -38,6 +45,8 @@ DECK = REPO / "tests/data/iea15mw_v4/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UM
 OUT = REPO / "tests/data/iea15mw_v4_yaw_loads.h5"
 AIR_DENSITY = 1.225  # IEA-15-240-RWT-UMaineSemi.fst AirDens
 AZIMUTHS = 8
+SHEAR, HUB_HEIGHT = 0.14, 150.0  # the reference runs' PLexp (IEC 61400-3) and hub height
+RATED = 0.79168  # rad/s: the deck's DISCON.IN PC_RefSpd (the flexible blades' table, each tsr at it)
 
 
 def deck_modes(work: Path):
@@ -59,14 +68,26 @@ def main() -> int:
         modes = deck_modes(Path(tmp))
     s = BEMSettings(air_density_kg_m3=AIR_DENSITY)
     tabs = {}
-    variants = {"": {"modes": modes}, "rigid": {}}
+    fallback: list = []
+    variants = {"": {"modes": modes, "rigid_nodes": fallback, "rotor_speed_rad_s": RATED},
+                "rigid": {}}
     for name, kw in variants.items():
         t0 = time.perf_counter()
         tabs[name] = yaw_load_table(blade, YAW_TSR, YAW_PITCH_RAD, YAW_SIN2_SKEW, skew=True,
-                                    frozen=True, azimuths=AZIMUTHS, settings=s,
+                                    frozen=False, azimuths=AZIMUTHS, settings=s,
                                     log=lambda m: print(m, file=sys.stderr, flush=True), **kw)
         print(f"{name or 'deflected'}: {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    t0 = time.perf_counter()
+    shear = shear_load_table(blade, YAW_TSR, YAW_PITCH_RAD, hub_height_m=HUB_HEIGHT,
+                             shear_exponent=SHEAR, modes=modes, rotor_speed_rad_s=RATED,
+                             azimuths=AZIMUTHS, settings=s,
+                             log=lambda m: print(m, file=sys.stderr, flush=True))
+    print(f"shear: {time.perf_counter() - t0:.0f} s", file=sys.stderr)
     with atomic_path(OUT) as tmp, h5py.File(tmp, "w") as f:
+        dataset(f, "yaw_shear_loads", shear, units="1", description="the shear's in-plane loads "
+                "per unit exponent, the flexible blades (fowtfd.models.rotor.yawload."
+                "shear_load_table)")
+        f.attrs.update({"shear_exponent": SHEAR, "hub_height_m": HUB_HEIGHT})
         for g, name in ((f, ""), (f.create_group("rigid"), "rigid")):
             dataset(g, "yaw_tsr", YAW_TSR, units="1", description="tip-speed ratios")
             dataset(g, "yaw_pitch_rad", YAW_PITCH_RAD, units="rad", description="blade pitch")
@@ -75,8 +96,12 @@ def main() -> int:
             dataset(g, "yaw_loads", np.asarray(tabs[name]), units="1",
                     description="cf_par, cf_perp, cm_par, cm_perp per sine of the skew "
                     "(fowtfd.models.rotor.yawload.yaw_load_table)")
-            g.attrs["blades"] = ("rigid" if name else "deflected by their mean loads (first "
-                                 "flap mode, fowtfd.models.rotor.yawload.deflected_blade)")
+            if not name:
+                g.attrs["rigid_nodes"] = json.dumps(fallback)   # (tsr, pitch, skew) indices
+                g.attrs["rotor_speed_rad_s"] = RATED
+            g.attrs["blades"] = ("rigid" if name else "flexible, quasi-static at each azimuth "
+                                 "(first flap mode: deflection and flap velocity, "
+                                 "fowtfd.models.rotor.yawload.hub_loads)")
         f.attrs.update({"deck": str(DECK.relative_to(REPO)), "azimuths": AZIMUTHS,
                         "air_density_kg_m3": AIR_DENSITY, **provenance()})
     print(OUT)

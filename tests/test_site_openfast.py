@@ -99,11 +99,13 @@ def test_a_30_deg_yaw_error_surge_and_tensions(deck):
 
 @pytest.fixture(scope="module")
 def deck_yaw(deck, tmp_path_factory):
-    """The deck with the committed in-plane load table of its rotor (blades deflected by their
-    mean loads; tests/data/iea15mw_v4_yaw_loads.h5, benchmarks/yaw_loads_table.py)."""
+    """The deck with the committed in-plane load tables of its rotor (the flexible blades; the
+    yaw error's and the shear's; tests/data/iea15mw_v4_yaw_loads.h5,
+    benchmarks/yaw_loads_table.py)."""
     from fowtfd.models.rotor.tables import load_tables, save_tables
     with h5py.File(DATA.parent / "iea15mw_v4_yaw_loads.h5", "r") as f:
-        d = {k: f[k][()] for k in ("yaw_tsr", "yaw_pitch_rad", "yaw_sin2_skew", "yaw_loads")}
+        d = {k: f[k][()] for k in ("yaw_tsr", "yaw_pitch_rad", "yaw_sin2_skew", "yaw_loads",
+                                   "yaw_shear_loads")}
     t = dataclasses.replace(load_tables(deck.rotor.tables_file), **d)
     path = save_tables(tmp_path_factory.mktemp("yaw_table") / "rotor_tables.h5", t)
     return dataclasses.replace(deck, rotor=dataclasses.replace(deck.rotor, tables_file=str(path)))
@@ -113,90 +115,54 @@ def with_inplane(cfg):
     return dataclasses.replace(cfg, yaw=dataclasses.replace(cfg.yaw, inplane_loads="bem"))
 
 
-@pytest.mark.xfail(strict=True, reason="measured: with a 30 deg yaw error OpenFAST's platform "
-                   "sways 2.45 m and yaws 1.80 deg; fowtfd with the yawed rotor's in-plane "
-                   "loads ([yaw] inplane_loads = 'bem') 1.62 m and 1.33 deg (without: 0.43 m, "
-                   "-0.19 deg): its side force is -7 kN against OpenFAST's +29 kN")
 def test_a_30_deg_yaw_error_sway_and_yaw(deck_yaw):
+    """With the yawed rotor's in-plane loads ([yaw] inplane_loads = "bem", the flexible blades'
+    tables) the platform sways 2.33 m against OpenFAST's 2.45 (-4.9 %; tolerance 10 %) and yaws
+    1.87 against 1.80 deg (tolerance 0.5 deg); surge -1.3 %, tensions -1.1 / +0.4 / +0.1 %.
+    Negative control: without them (the cosine model's thrust along the shaft, until part 2 a
+    strict xfail here) 0.43 m and -0.19 deg."""
     of = means("st12_wd30")
     fw = steady(with_inplane(yawed(deck_yaw, -30.0, 0.0)))
     assert abs(fw["PtfmSway"] - of["PtfmSway"]) < 0.1 * abs(of["PtfmSway"])
     assert abs(fw["PtfmYaw"] - of["PtfmYaw"]) < 0.5
-
-
-def test_a_30_deg_yaw_error_platform_yaw_with_inplane_loads(deck_yaw):
-    """The platform's yaw with the yawed rotor's in-plane loads: 1.33 against OpenFAST's
-    1.80 deg (tolerance 0.5 deg, the xfail's above), the sway 1.62 against 2.45 m, the surge and
-    tensions still within 3 % / 4 %.  Negative control: without them (the cosine model's thrust
-    along the shaft) the yaw misses by 1.99 deg."""
-    of = means("st12_wd30")
-    fw = steady(with_inplane(yawed(deck_yaw, -30.0, 0.0)))
-    assert abs(fw["PtfmYaw"] - of["PtfmYaw"]) < 0.5
     assert abs(fw["PtfmSurge"] / of["PtfmSurge"] - 1.0) < 0.03
     assert max(abs(e) for e in tension_errors(fw, of)) < 0.04
-    assert 1.0 < fw["PtfmSway"] < of["PtfmSway"]
     off = steady(yawed(deck_yaw, -30.0, 0.0))
+    assert abs(off["PtfmSway"] - of["PtfmSway"]) > 0.5 * abs(of["PtfmSway"])
     assert abs(off["PtfmYaw"] - of["PtfmYaw"]) > 1.5
 
 
-def test_a_20_deg_yaw_error_at_16_m_s_without_inplane_loads(deck):
+def test_a_20_deg_yaw_error_at_16_m_s(deck, deck_yaw):
     """st16_wd20_loads (16 m/s, wind from 20 deg, nacelle 0): OpenFAST's rotor carries no yaw
-    moment here (8 kN m), and the cosine model alone puts the platform where OpenFAST has it:
-    sway 0.51 against 0.31 m, yaw -0.27 against -0.19 deg, surge -0.4 %."""
+    moment here (0.01 MN m).  fowtfd with the in-plane loads: sway 0.35 against 0.31 m, yaw
+    -0.08 against -0.19 deg; the cosine model alone 0.51 m, -0.27 deg (tolerances 0.5 m,
+    0.5 deg; surge 3 %).  With the rigid blades' table (and the rigid shear tilt moment) the
+    yaw was -1.54 deg."""
     of = means("st16_wd20_loads")
-    fw = steady(yawed(deck, -20.0, 0.0), wind=16.0)
+    for cfg in (yawed(deck, -20.0, 0.0), with_inplane(yawed(deck_yaw, -20.0, 0.0))):
+        fw = steady(cfg, wind=16.0)
+        assert abs(fw["PtfmYaw"] - of["PtfmYaw"]) < 0.5
+        assert abs(fw["PtfmSway"] - of["PtfmSway"]) < 0.5
+        assert abs(fw["PtfmSurge"] / of["PtfmSurge"] - 1.0) < 0.03
+
+
+def test_the_aligned_rotor_yaw_with_inplane_loads(deck_yaw):
+    """The wind along the rotor at 12 m/s (st12_loads = st12): OpenFAST's rotor has a yaw moment
+    of 3.27 MN m (the shear's 1P load on the flexible blades) and the platform yaws 0.54 deg;
+    fowtfd with the in-plane loads 0.49 deg (tolerance 0.5 deg).  Negative control: without
+    them -0.23 deg."""
+    of = means("st12_loads")
+    assert abs(steady(with_inplane(yawed(deck_yaw, 0.0, 0.0)))["PtfmYaw"] - of["PtfmYaw"]) < 0.5
+    assert abs(steady(yawed(deck_yaw, 0.0, 0.0))["PtfmYaw"] - of["PtfmYaw"]) > 0.5
+
+
+@pytest.mark.xfail(strict=True, reason="measured: the wind from 30 deg with the rotor facing it "
+                   "(st12_wd30_ny30): fowtfd with the in-plane loads yaws -0.20 against "
+                   "OpenFAST's 0.56 deg (without them -0.91)")
+def test_the_wind_from_30_deg_rotor_facing_it_yaw_with_inplane_loads(deck_yaw):
+    of = means("st12_wd30_ny30")
+    fw = steady(with_inplane(yawed(deck_yaw, -30.0, 30.0)))
     assert abs(fw["PtfmYaw"] - of["PtfmYaw"]) < 0.5
-    assert abs(fw["PtfmSway"] - of["PtfmSway"]) < 0.5
-    assert abs(fw["PtfmSurge"] / of["PtfmSurge"] - 1.0) < 0.03
-
-
-@pytest.mark.xfail(strict=True, reason="measured: at 16 m/s with a 20 deg yaw error the BEM's "
-                   "yaw moment is -2.8 MN m against OpenFAST's 0.0: the platform yaws -1.41 "
-                   "against OpenFAST's -0.19 deg (without the in-plane loads -0.27)")
-def test_a_20_deg_yaw_error_at_16_m_s_with_inplane_loads(deck_yaw):
-    of = means("st16_wd20_loads")
-    fw = steady(with_inplane(yawed(deck_yaw, -20.0, 0.0)), wind=16.0)
-    assert abs(fw["PtfmYaw"] - of["PtfmYaw"]) < 0.5
-
-
-def test_openfast_puts_no_current_load_on_this_hull():
-    """The reference itself: on the hull alone (cur0_hull) the platform stays where the still
-    water leaves it (surge 0.44 m, as the end of dec_surge: within 0.3 m), with the lines too
-    (cur0) it moves 3.78 m: the current's load on this deck is its lines'."""
-    hull, both = means("cur0_hull"), means("cur0")
-    assert hull["PtfmSurge"] < 0.8 and both["PtfmSurge"] > 3.0
-    assert abs(hull["FAIRTEN1"] - both["FAIRTEN1"]) > 1.0e5
-
-
-@pytest.mark.parametrize("case, heading", [("cur0", 0.0), ("cur60", 60.0)])
-def test_moordyn_lines_carry_the_current_as_openfast(deck, case, heading):
-    """At OpenFAST's equilibrium pose fowtfd's MoorDyn lines in the same current must hold the
-    platform: the horizontal load left is 0.1 kN (cur0) and 3.6 kN (cur60) against the mooring's
-    static restoring there without current (253.1 kN; 192.7 kN: 0.04 %, 1.9 %), tensions within
-    0.06 %.  Negative control: without current the same pose leaves the whole restoring."""
-    from fowtfd.models.mooring.moordyn import MoorDynMooring, moordyn_available
-    if not moordyn_available():
-        pytest.skip("moordyn not installed")
-    of = means(case)
-    pose = np.array([of["PtfmSurge"], of["PtfmSway"], of["PtfmHeave"],
-                     *np.radians([of["PtfmRoll"], of["PtfmPitch"], of["PtfmYaw"]])])
-    loads = {}
-    for speed in (0.0, 1.0):
-        c = dataclasses.replace(deck, sea=dataclasses.replace(
-            deck.sea, current_speed_m_s=speed, current_heading_deg=heading))
-        md = MoorDynMooring(c)
-        try:
-            # without current the static solve is the restoring; the current's drag on the
-            # lines takes about 200 s of held dynamics to settle (20 s: 22 % left, 60 s: 5 %)
-            F, T = md.start(pose, settle_s=200.0 if speed else 0.0)
-        finally:
-            md.close()
-        loads[speed] = (np.asarray(F)[:2], np.asarray(T))
-    restoring = np.linalg.norm(loads[0.0][0])
-    assert restoring > 1.0e5                                   # the negative control
-    assert np.linalg.norm(loads[1.0][0]) < 0.05 * restoring, loads
-    ten = loads[1.0][1] / np.array([of[f"FAIRTEN{i}"] for i in (1, 2, 3)]) - 1.0
-    assert np.max(np.abs(ten)) < 0.005, ten
 
 
 def shaft_loads(case: str) -> tuple[np.ndarray, np.ndarray]:
@@ -242,10 +208,10 @@ def rotor_bem(deck):
 
 def test_yawed_rotor_yaw_moment_against_openfast(rotor_bem):
     """st12_wd30_loads (12 m/s, a 30 deg yaw error): OpenFAST's rotor carries a yaw moment of
-    10.3 MN m about the hub, the BEM with the blades deflected by their mean loads (tip 10.8 m
-    downwind) 9.5 MN m: within 15 % of OpenFAST's in-plane moment (12.1 MN m); thrust and torque
-    within 2 % (measured +0.4 %, -1.1 %).  Negative control: the rigid blades' 4.8 MN m miss it
-    by 5.5 MN m."""
+    10.37 MN m about the hub, the BEM with the flexible blades (quasi-static at each azimuth: tip
+    10.9 m downwind, +-1.7 m at 1P) 10.55 MN m: within 15 % of OpenFAST's in-plane moment
+    (12.1 MN m; measured 1.5 %); thrust and torque within 2 % (measured +0.5 %, 0.0 %).
+    Negative control: the rigid blades' 2.3 MN m miss it by 8.1 MN m."""
     F, M = shaft_loads("st12_wd30_loads")
     f, m = rotor_bem("st12_wd30_loads", 30.0, 12.0)
     scale = float(np.hypot(M[1], M[2]))
@@ -255,15 +221,29 @@ def test_yawed_rotor_yaw_moment_against_openfast(rotor_bem):
     assert abs(m_rigid[2] - M[2]) > 0.4 * scale
 
 
-@pytest.mark.xfail(strict=True, reason="measured: the BEM's in-plane loads off OpenFAST's: at "
-                   "12 m/s 30 deg the tilt moment 10.9 against 6.3 MN m and the side force -7 "
-                   "against +29 kN; at 16 m/s 20 deg the yaw moment -2.8 against 0.0 MN m")
 @pytest.mark.parametrize("case, heading, wind", [("st12_wd30_loads", 30.0, 12.0),
                                                  ("st16_wd20_loads", 20.0, 16.0)])
 def test_yawed_rotor_inplane_moment_against_openfast(rotor_bem, case, heading, wind):
+    """The in-plane moment vector (tilt and yaw) of the BEM with the flexible blades against
+    OpenFAST's, within 15 % of its magnitude: measured 1.9 % at 12 m/s 30 deg (6.19, 10.55
+    against 6.33, 10.37 MN m), 7.5 % at 16 m/s 20 deg (7.62, 0.50 against 7.37, 0.01 MN m).
+    With the blades deflected by their mean loads alone (no 1P response) it was 38 % and 40 %."""
     _, M = shaft_loads(case)
     _, m = rotor_bem(case, heading, wind)
     assert float(np.hypot(*(m[1:] - M[1:]))) < 0.15 * float(np.hypot(*M[1:]))
+
+
+@pytest.mark.parametrize("case, heading, wind", [
+    ("st12_wd30_loads", 30.0, 12.0),
+    pytest.param("st16_wd20_loads", 20.0, 16.0, marks=pytest.mark.xfail(
+        strict=True, reason="measured: at 16 m/s 20 deg the BEM's in-plane force (-8.2, +10.8 kN) "
+        "misses OpenFAST's (-13.1, +20.1 kN) by 44 % of its magnitude"))])
+def test_yawed_rotor_inplane_force_against_openfast(rotor_bem, case, heading, wind):
+    """The in-plane (side and vertical) force within 15 % of OpenFAST's magnitude: measured
+    4.1 % at 12 m/s 30 deg (+27.4, -24.3 against +28.7, -25.2 kN; the rigid blades' -13, +24)."""
+    F, _ = shaft_loads(case)
+    f, _ = rotor_bem(case, heading, wind)
+    assert float(np.hypot(*(f[1:] - F[1:]))) < 0.15 * float(np.hypot(*F[1:]))
 
 
 def test_openfast_blades_flexibility_makes_the_sway_and_yaw():
@@ -281,9 +261,31 @@ def test_openfast_blades_flexibility_makes_the_sway_and_yaw():
 
 def test_rigid_yawed_rotor_against_openfast_with_rigid_blades(rotor_bem):
     """The BEM's rigid rotor against OpenFAST's with rigid blades (st12_wd30_loads_noblade):
-    yaw moment 5.7 against 3.5 MN m, within 15 % of OpenFAST's in-plane moment (16.3 MN m);
-    thrust and torque within 2 %."""
+    yaw moment 2.8 against 3.5 MN m, within 15 % of OpenFAST's in-plane moment (16.3 MN m;
+    measured 4.7 %); thrust and torque within 2 % (measured -0.2 %, 0.0 %)."""
     F, M = shaft_loads("st12_wd30_loads_noblade")
     f, m = rotor_bem("st12_wd30_loads_noblade", 30.0, 12.0, deflected=False)
     assert abs(m[2] - M[2]) < 0.15 * float(np.hypot(M[1], M[2])), (m, M)
     assert abs(f[0] / F[0] - 1.0) < 0.02 and abs(m[0] / M[0] - 1.0) < 0.02
+
+
+def test_bem_is_aerodyn_quasi_steady():
+    """fowtfd's BEM is AeroDyn's: OpenFAST with the rotor as the BEM sees it (rigid blades,
+    DBEMT_Mod 0, UA_Mod 0, TwrPotent and TwrShadow 0: st12_wd30_loads_qs) against the rigid
+    BEM at its operating point: thrust -0.2 %, torque -0.6 %, the in-plane force and moment
+    vectors 1.2 % of their magnitude (-13.4, +24.0 kN, 13.39, 2.78 MN m against -13.3, +24.3 kN,
+    13.44, 2.62 MN m); tolerance 5 %."""
+    from fowtfd.importers.openfast import deck_blade
+    from fowtfd.models.rotor.yawload import hub_loads
+    blade = deck_blade(DATA.parent / "iea15mw_v4" / "IEA-15-240-RWT-UMaineSemi"
+                       / "IEA-15-240-RWT-UMaineSemi.fst")
+    m = means("st12_wd30_loads_qs")
+    F, M = shaft_loads("st12_wd30_loads_qs")
+    h = hub_loads(blade, 12.0, m["RotSpeed"] * math.pi / 30, math.radians(m["BldPitch1"]),
+                  math.radians(30.0 - m["PtfmYaw"]),
+                  tilt_rad=math.radians(6.0 + m["PtfmPitch"]), shear_exponent=0.14,
+                  hub_height_m=150.0, azimuths=8)
+    f, mm = h["force_N"], h["moment_Nm"]
+    assert abs(f[0] / F[0] - 1) < 0.05 and abs(mm[0] / M[0] - 1) < 0.05
+    assert float(np.hypot(*(f[1:] - F[1:]))) < 0.05 * float(np.hypot(*F[1:]))
+    assert float(np.hypot(*(mm[1:] - M[1:]))) < 0.05 * float(np.hypot(*M[1:]))

@@ -36,15 +36,17 @@ def blade():
     return deck_blade(DECK)
 
 
-def committed(group: str = "") -> dict:
+def committed(group: str = "", shear: bool = False) -> dict:
     with h5py.File(TABLE, "r") as f:
         g = f[group] if group else f
-        return {k: g[k][()] for k in ("yaw_tsr", "yaw_pitch_rad", "yaw_sin2_skew", "yaw_loads")}
+        keys = ("yaw_tsr", "yaw_pitch_rad", "yaw_sin2_skew", "yaw_loads")
+        return {k: g[k][()] for k in keys + (("yaw_shear_loads",) if shear else ())}
 
 
 def with_table(cfg, tmp_path: Path, group: str = ""):
     """``cfg`` with its rotor table plus the committed in-plane load table."""
-    t = dataclasses.replace(load_tables(cfg.rotor.tables_file), **committed(group))
+    t = dataclasses.replace(load_tables(cfg.rotor.tables_file),
+                            **committed(group, shear=group == ""))
     path = save_tables(tmp_path / f"rotor_tables_yaw{group}.h5", t)
     return dataclasses.replace(cfg, rotor=dataclasses.replace(cfg.rotor, tables_file=str(path)))
 
@@ -96,8 +98,8 @@ def test_reversed_root_flow_is_smooth_in_azimuth(blade):
 
 
 def test_committed_table_is_the_bem(blade, iea15_v4_config):
-    """One node of each committed table recomputed (the rigid blades; the blades deflected by
-    their mean loads, the deck's first flap mode): equal to rounding."""
+    """One node of each committed table recomputed (the rigid blades; the flexible blades, the
+    deck's first flap mode, at the rated rotor speed): equal to rounding."""
     cfg = iea15_v4_config[0]
     modes = blade_modes(dataclasses.replace(cfg, blades=dataclasses.replace(cfg.blades,
                                                                           flap_modes=1)))
@@ -105,13 +107,15 @@ def test_committed_table_is_the_bem(blade, iea15_v4_config):
     with h5py.File(TABLE, "r") as f:
         az = int(f.attrs["azimuths"])
         rho = float(f.attrs["air_density_kg_m3"])
+        omega = float(f.attrs["rotor_speed_rad_s"])   # the flexible blades' nodes
     for group, kw in (("", {"modes": modes}), ("rigid", {})):
         t = committed(group)
         i, j, k = 3, 2, 2
+        wind = omega * R / t["yaw_tsr"][i] if group == "" else 10.0
         chi = math.asin(math.sqrt(t["yaw_sin2_skew"][k]))
-        h = hub_loads(blade, 10.0, t["yaw_tsr"][i] * 10.0 / R, t["yaw_pitch_rad"][j], chi,
+        h = hub_loads(blade, wind, t["yaw_tsr"][i] * wind / R, t["yaw_pitch_rad"][j], chi,
                       tilt_rad=0.0, azimuths=az, settings=BEMSettings(air_density_kg_m3=rho), **kw)
-        q = 0.5 * rho * math.pi * R**2 * 100.0 * math.sin(chi)
+        q = 0.5 * rho * math.pi * R**2 * wind**2 * math.sin(chi)
         ref = np.array([h["force_N"][1], h["force_N"][2], h["moment_Nm"][1] / R,
                         h["moment_Nm"][2] / R]) / q
         np.testing.assert_allclose(t["yaw_loads"][:, i, j, k], ref, rtol=1e-9, atol=1e-12)

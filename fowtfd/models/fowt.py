@@ -422,7 +422,8 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
                - ca.cross(angular_velocity(pose, rate) + (yr["omega_yaw"] if yaw_ctrl else 0), h))
     if m_ip is not None:
         m_rotor += m_ip
-    if aerodynamics and config.rotor.shear_tilt_moment:
+    if (aerodynamics and config.rotor.shear_tilt_moment
+            and (m_ip is None or rm.aero.yawshear is None)):   # else in the in-plane loads
         e_tilt = ca.mtimes(R, ca.DM([0.0, 1.0, 0.0])) if yr is None else yr["e_tilt"]
         m_rotor += shear_tilt_moment(rm.aero, u_rel, omega, pitch,
                                      config.inflow.shear_exponent) * e_tilt

@@ -22,7 +22,7 @@ from ...config import Config
 from ..kinematics import point_velocity
 from ...errors import ConfigError
 from .shear import shear_moment_interpolant
-from .yawload import yaw_load_interpolant
+from .yawload import shear_load_interpolant, yaw_load_interpolant
 from .tables import RotorTables, aero_interpolants, load_tables
 
 __all__ = ["RotorAero", "rotor_aero", "aero_loads", "hub_relative_wind", "shear_tilt_moment"]
@@ -38,6 +38,7 @@ class RotorAero:
     air_density_kg_m3: float
     cmy: ca.Function | None = None    # the tilt moment in shear per unit exponent (.shear)
     yawload: ca.Function | None = None  # the yawed rotor's in-plane loads (.yawload)
+    yawshear: ca.Function | None = None  # the shear's in-plane loads (.yawload)
 
 
 @lru_cache(maxsize=8)
@@ -48,8 +49,11 @@ def _cached(path: str | None, rho: float) -> RotorAero:
         tables.shear_tsr, tables.shear_pitch_rad, tables.cmy_shear)
     yl = None if tables.yaw_loads is None else yaw_load_interpolant(
         tables.yaw_tsr, tables.yaw_pitch_rad, tables.yaw_sin2_skew, tables.yaw_loads)
+    ys = None if tables.yaw_shear_loads is None else shear_load_interpolant(
+        tables.yaw_tsr, tables.yaw_pitch_rad, tables.yaw_shear_loads)
     return RotorAero(tables=tables, cp=fns["cp"], ct=fns["ct"], cq=fns["cq"],
-                     radius_m=tables.rotor_radius_m, air_density_kg_m3=rho, cmy=cmy, yawload=yl)
+                     radius_m=tables.rotor_radius_m, air_density_kg_m3=rho, cmy=cmy, yawload=yl,
+                     yawshear=ys)
 
 
 def rotor_aero(config: Config) -> RotorAero:

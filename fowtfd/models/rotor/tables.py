@@ -64,6 +64,7 @@ class RotorTables:
     yaw_pitch_rad: np.ndarray | None = None
     yaw_sin2_skew: np.ndarray | None = None
     yaw_loads: np.ndarray | None = None
+    yaw_shear_loads: np.ndarray | None = None   # the shear's in-plane loads on the yaw grid
 
     def check_range(self, tsr: float, pitch_rad: float) -> None:
         """Raise :class:`InputError` if (tsr, pitch) lies off the table (no silent extrapolation)."""
@@ -135,6 +136,10 @@ def save_tables(path: str | Path, tables: RotorTables) -> Path:
         if tables.yaw_loads is not None:
             for key, unit, what in _YAW_DATASETS:
                 dataset(f, key, getattr(tables, key), units=unit, description=what)
+        if tables.yaw_shear_loads is not None:
+            dataset(f, "yaw_shear_loads", tables.yaw_shear_loads, units="1",
+                    description="the shear's in-plane loads per unit exponent over (yaw_tsr, "
+                    "yaw_pitch_rad): Fy, Fz, My / R, Mz / R (fowtfd.models.rotor.yawload)")
         f.attrs.update({"rotor_radius_m": tables.rotor_radius_m,
                         "bem_settings": json.dumps(tables.bem_settings), "source": tables.source,
                         **provenance()})
@@ -159,7 +164,9 @@ def load_tables(path: str | Path | None = None) -> RotorTables:
                                | {"shear_hub_height_m": float(f.attrs["shear_hub_height_m"])}
                                if "cmy_shear" in f else {})
                             | ({k: f[k][()] for k, _, _ in _YAW_DATASETS}
-                               if "yaw_loads" in f else {}))
+                               if "yaw_loads" in f else {})
+                            | ({"yaw_shear_loads": f["yaw_shear_loads"][()]}
+                               if "yaw_shear_loads" in f else {}))
     except FileNotFoundError:
         raise ConfigError(f"rotor table not found: {path} (create it: fowtfd rotor tables)") from None
     except (OSError, KeyError) as exc:

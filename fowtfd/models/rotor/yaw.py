@@ -131,7 +131,10 @@ def inplane_loads(config: Config, aero, yr: dict | None, rotor_speed, pitch, f_t
     (``e_shaft``, ``e_tilt``, ``e_up``): ``w_ip`` its in-plane part, ``s2 = |w_ip|^2 / |w|^2``;
     ``F = rho/2 pi R^2 |w| (C_par w_ip + C_perp x_s x w_ip)``, ``M`` the same times ``R`` with
     the moment coefficients, ``C`` the table's at ``(Omega R / |w|, pitch, s2)``
-    (:func:`.yawload.yaw_load_table`)."""
+    (:func:`.yawload.yaw_load_table`); with the table's ``yaw_shear_loads`` plus the shear's
+    in-plane loads ``rho/2 pi R^2 |w|^2 alpha (C_y y_s + C_z z_s)`` (:func:`.yawload.
+    shear_load_table`, ``alpha`` the ``[inflow] shear_exponent``; then in place of the rigid
+    rotor's shear tilt moment)."""
     if yr is None or config.yaw.inplane_loads == "off":
         return f_thrust, None
     if aero.yawload is None:
@@ -145,8 +148,14 @@ def inplane_loads(config: Config, aero, yr: dict | None, rotor_speed, pitch, f_t
     c = aero.yawload(ca.vertcat(rotor_speed * aero.radius_m / W, pitch, (wy**2 + wz**2) / w2))
     w_ip, perp = wy * ys + wz * zs, wy * zs - wz * ys        # x_s x w_ip
     k = 0.5 * aero.air_density_kg_m3 * math.pi * aero.radius_m**2 * W
-    return (f_thrust + k * (c[0] * w_ip + c[1] * perp),
-            k * aero.radius_m * (c[2] * w_ip + c[3] * perp))
+    f = f_thrust + k * (c[0] * w_ip + c[1] * perp)
+    m = k * aero.radius_m * (c[2] * w_ip + c[3] * perp)
+    if aero.yawshear is not None:   # the shear's in-plane loads, superposed (z_s up)
+        cs = aero.yawshear(ca.vertcat(rotor_speed * aero.radius_m / W, pitch))
+        ks = k * W * config.inflow.shear_exponent
+        f += ks * (cs[0] * ys + cs[1] * zs)
+        m += ks * aero.radius_m * (cs[2] * ys + cs[3] * zs)
+    return f, m
 
 
 def rotor_in_wind(config: Config, wind, pose, rate, x_yaw=None) -> dict | None:

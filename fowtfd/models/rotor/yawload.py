@@ -43,11 +43,12 @@ import math
 import casadi as ca
 import numpy as np
 
-from ...errors import InputError
+from ...errors import ConvergenceError, InputError
 from .bem import BEMSettings, bem
 from .blade import Blade
 
-__all__ = ["PITT_PETERS", "TABLE_LOADS", "deflected_blade", "hub_loads", "with_yaw_loads", "yaw_load_interpolant",
+__all__ = ["PITT_PETERS", "TABLE_LOADS", "deflected_blade", "hub_loads", "shear_load_interpolant",
+           "shear_load_table", "with_yaw_loads", "yaw_load_interpolant",
            "yaw_load_table"]
 
 #: Pitt and Peters' skewed-wake factor, AeroDyn's ``SkewRedistrFactor`` default ``15 pi / 32``
@@ -61,46 +62,55 @@ def _trapezoid(y, ds):
 def hub_loads(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad: float,
               gamma_rad: float, *, tilt_rad: float | None = None, shear_exponent: float = 0.0,
               hub_height_m: float | None = None, skew: bool = True, azimuths: int = 12,
-              frozen: bool = True, settings: BEMSettings | None = None,
-              modes=None, iterations: int = 2) -> dict:
+              frozen: bool = False, settings: BEMSettings | None = None,
+              modes=None, iterations: int = 4) -> dict:
     """Azimuth-averaged aerodynamic loads on the hub of ``blade``'s rotor in the non-rotating
     shaft frame (module docstring): ``force_N`` ``[Fx (thrust), Fy, Fz]`` and ``moment_Nm``
     ``[Mx (aerodynamic torque), My (tilt), Mz (yaw)]`` about the rotor apex, numpy arrays.
 
     ``tilt_rad`` defaults to the blade's (the shaft's) tilt; ``shear_exponent`` > 0 needs
     ``hub_height_m``.  ``frozen``: the wake's axial and tangential induction at each station
-    held at their mean over the revolution (the skew's redistribution on top), AeroDyn's
-    dynamic wake (``DBEMT_Mod``; its time constant, 1.1 R / U over the induction's 1 - 1.3 a,
-    about 19 s at 12 m/s on the IEA 15 MW, is well above the 8 s revolution) filtered before the
-    skew correction (BEMT.f90).  ``modes`` (:class:`fowtfd.models.blades.BladeModes`): the blades
-    deflected by their mean loads (:func:`deflected_blade`, ``iterations`` times from the
-    undeflected blade)."""
-    if modes is not None:
-        b = blade
-        for _ in range(int(iterations)):
-            h = hub_loads(b, wind_m_s, rotor_speed_rad_s, pitch_rad, gamma_rad, tilt_rad=tilt_rad,
-                          shear_exponent=shear_exponent, hub_height_m=hub_height_m, skew=skew,
-                          azimuths=azimuths, frozen=frozen, settings=settings)
-            b = deflected_blade(blade, modes, h["normal_N_m"], h["tangential_N_m"],
-                                rotor_speed_rad_s)
-        out = hub_loads(b, wind_m_s, rotor_speed_rad_s, pitch_rad, gamma_rad, tilt_rad=tilt_rad,
-                        shear_exponent=shear_exponent, hub_height_m=hub_height_m, skew=skew,
-                        azimuths=azimuths, frozen=frozen, settings=settings)
-        return {**out, "tip_deflection_m": float(blade.prebend_m[-1] - b.prebend_m[-1])
-                if blade.prebend_m is not None else -float(b.prebend_m[-1])}
-    s = BEMSettings() if settings is None else settings
-    tilt = blade.tilt_rad if tilt_rad is None else float(tilt_rad)
+    held at their mean over the revolution (the skew's redistribution on top), the limit of
+    AeroDyn's dynamic wake (``DBEMT_Mod``; its time constant, 1.1 R / U over the induction's
+    1 - 1.3 a, about 19 s at 12 m/s on the IEA 15 MW, is well above the 8 s revolution), which
+    it filters before the skew correction (BEMT.f90); off by default: the quasi-steady BEM is
+    AeroDyn's to 1 % (docs/wind_direction.md).  ``modes`` (:class:`fowtfd.models.blades.BladeModes`): the
+    flexible blades, quasi-static at each azimuth (their flap frequency, 0.54 Hz on the IEA
+    15 MW, is 4.4 times the revolution's): each azimuth's blade deflected by that azimuth's loads
+    (:func:`deflected_blade`) and moving downwind at ``Omega d(deflection)/d(psi)`` (its flap
+    velocity, by the azimuthal Fourier series), which the axial wind loses; ``iterations``
+    passes from the rigid blade (``tip_deflection_m``: the mean and the 1P amplitude)."""
     if not (np.isfinite(gamma_rad) and abs(gamma_rad) < math.pi / 2):
         raise InputError("gamma_rad", gamma_rad, "a yaw error in (-pi/2, pi/2) rad")
     if shear_exponent and not (hub_height_m and hub_height_m > blade.rotor_radius_m):
         raise InputError("hub_height_m", hub_height_m, "> the rotor radius (a sheared wind)")
-    if int(azimuths) < 3:
+    n = int(azimuths)
+    if n < 3:
         raise InputError("azimuths", azimuths, "an integer >= 3")
-    rho, r, cone, ds = blade.geometry()
-    p = np.zeros(len(rho)) if blade.prebend_m is None else np.asarray(blade.prebend_m, float)
-    off = rho * np.sin(blade.cone_rad) + p * np.cos(blade.cone_rad)   # upwind of the apex
-    R = r[-1]
-    flat = dataclasses.replace(blade, tilt_rad=0.0)  # the axial wind is passed per station
+    tilt = blade.tilt_rad if tilt_rad is None else float(tilt_rad)
+    args = (wind_m_s, rotor_speed_rad_s, pitch_rad, gamma_rad, tilt, shear_exponent,
+            hub_height_m, skew, frozen, BEMSettings() if settings is None else settings)
+    blades, vflap = [blade] * n, [0.0] * n
+    out = _rotor_loads(blades, vflap, *args)
+    if modes is None:
+        return out
+    p0 = np.zeros(len(blade.span_m)) if blade.prebend_m is None else np.asarray(blade.prebend_m)
+    for _ in range(int(iterations)):
+        blades = [deflected_blade(blade, modes, out["normal_N_m"][k], out["tangential_N_m"][k],
+                                  rotor_speed_rad_s) for k in range(n)]
+        d = np.array([p0 - b.prebend_m for b in blades])        # downwind, (azimuth, station)
+        harm = np.arange(n // 2 + 1)[:, None]
+        vflap = list(np.fft.irfft(1j * harm * np.fft.rfft(d, axis=0), n=n, axis=0)
+                     * rotor_speed_rad_s)
+        out = _rotor_loads(blades, vflap, *args)
+    return {**out, "tip_deflection_m": (float(d[:, -1].mean()), float(np.ptp(d[:, -1]) / 2))}
+
+
+def _rotor_loads(blades, vflap, wind_m_s, rotor_speed_rad_s, pitch_rad, gamma_rad, tilt,
+                 shear_exponent, hub_height_m, skew, frozen, s) -> dict:
+    """:func:`hub_loads` with azimuth ``k`` (of ``len(blades)``) seen by ``blades[k]`` moving
+    downwind at ``vflap[k]`` (per station); per azimuth its stations' loads."""
+    n = len(blades)
     cg, sg, ct, st = math.cos(gamma_rad), math.sin(gamma_rad), math.cos(tilt), math.sin(tilt)
     v_hub = wind_m_s * np.array([cg * ct, sg, cg * st])
     v_ip = math.hypot(v_hub[1], v_hub[2])
@@ -109,34 +119,38 @@ def hub_loads(blade: Blade, wind_m_s: float, rotor_speed_rad_s: float, pitch_rad
     up = np.array([-st, 0.0, ct])                        # the vertical in the shaft frame
     x_s = np.array([1.0, 0.0, 0.0])
     stations = []
-    for psi in 2 * np.pi * np.arange(int(azimuths)) / int(azimuths):
+    for k, psi in enumerate(2 * np.pi * np.arange(n) / n):
+        blade = blades[k]
+        rho, r, cone, ds = blade.geometry()
+        p = np.zeros(len(rho)) if blade.prebend_m is None else np.asarray(blade.prebend_m, float)
+        off = rho * np.sin(blade.cone_rad) + p * np.cos(blade.cone_rad)   # upwind of the apex
         e_r = np.array([0.0, -math.sin(psi), math.cos(psi)])
         e_t = np.array([0.0, -math.cos(psi), -math.sin(psi)])
         pos = r[:, None] * e_r - off[:, None] * x_s
-        n = np.cos(cone)[:, None] * x_s + np.sin(cone)[:, None] * e_r
+        nrm = np.cos(cone)[:, None] * x_s + np.sin(cone)[:, None] * e_r
         f = np.ones(len(r)) if not shear_exponent else (
             (hub_height_m + pos @ up) / hub_height_m) ** shear_exponent
         V = f[:, None] * v_hub
-        kw = {"wind_factor": np.einsum("ij,ij->i", V, n) / (wind_m_s * np.cos(cone)),
-              "inplane_m_s": -(V @ e_t),
-              "skew": (chi0, PITT_PETERS * r / R * float(e_r[1:] @ e_dw)) if skew else None}
-        stations.append((e_t, pos, n, kw))
+        kw = {"wind_factor": (np.einsum("ij,ij->i", V, nrm) - vflap[k])
+              / (wind_m_s * np.cos(cone)), "inplane_m_s": -(V @ e_t),
+              "skew": (chi0, PITT_PETERS * r / r[-1] * float(e_r[1:] @ e_dw)) if skew else None}
+        # the axial wind is passed per station
+        stations.append((dataclasses.replace(blade, tilt_rad=0.0), e_t, pos, nrm, ds, kw))
     induction = None
     if frozen:   # the wake's induction at each station its mean over the revolution
-        qs = [bem(flat, wind_m_s, rotor_speed_rad_s, pitch_rad, s,
-                  **{**kw, "skew": None}) for *_, kw in stations]
+        qs = [bem(b, wind_m_s, rotor_speed_rad_s, pitch_rad, s, **{**kw, "skew": None})
+              for b, *_, kw in stations]
         induction = (np.mean([x.axial_induction for x in qs], axis=0),
                      np.mean([x.tangential_induction for x in qs], axis=0))
-    force, moment = np.zeros(3), np.zeros(3)
-    normal, tangential = np.zeros(len(r)), np.zeros(len(r))
-    for e_t, pos, n, kw in stations:
-        loads = bem(flat, wind_m_s, rotor_speed_rad_s, pitch_rad, s, induction=induction, **kw)
-        fl = loads.normal_load_N_m[:, None] * n + loads.tangential_load_N_m[:, None] * e_t
+    force, moment, normal, tangential = np.zeros(3), np.zeros(3), [], []
+    for b, e_t, pos, nrm, ds, kw in stations:
+        loads = bem(b, wind_m_s, rotor_speed_rad_s, pitch_rad, s, induction=induction, **kw)
+        fl = loads.normal_load_N_m[:, None] * nrm + loads.tangential_load_N_m[:, None] * e_t
         force += _trapezoid(fl, ds)
         moment += _trapezoid(np.cross(pos, fl), ds)
-        normal += loads.normal_load_N_m / int(azimuths)
-        tangential += loads.tangential_load_N_m / int(azimuths)
-    k = blade.n_blades / int(azimuths)
+        normal.append(loads.normal_load_N_m)
+        tangential.append(loads.tangential_load_N_m)
+    k = blades[0].n_blades / n
     return {"force_N": k * force, "moment_Nm": k * moment, "normal_N_m": normal,
             "tangential_N_m": tangential}
 
@@ -185,9 +199,11 @@ _SMALL_SKEW = math.radians(2.0)
 
 
 def yaw_load_table(blade: Blade, tsr=YAW_TSR, pitch_rad=YAW_PITCH_RAD,
-                   sin2_skew=YAW_SIN2_SKEW, *, skew: bool = True, frozen: bool = True,
+                   sin2_skew=YAW_SIN2_SKEW, *, skew: bool = True, frozen: bool = False,
                    azimuths: int = 8, settings: BEMSettings | None = None,
-                   wind_m_s: float = 10.0, modes=None, log=None) -> np.ndarray:
+                   wind_m_s: float = 10.0, modes=None, log=None,
+                   rigid_nodes: list | None = None,
+                   rotor_speed_rad_s: float | None = None) -> np.ndarray:
     r"""The in-plane hub loads of a rotor in a skewed wind over ``tsr`` x ``pitch_rad`` x
     ``sin2_skew``, shape ``(4, n_tsr, n_pitch, n_skew)`` in the order :data:`TABLE_LOADS`.
 
@@ -196,6 +212,10 @@ def yaw_load_table(blade: Blade, tsr=YAW_TSR, pitch_rad=YAW_PITCH_RAD,
     ``F_par e_ip + F_perp (x_s x e_ip)``, the moment likewise.  Tabulated, at the in-plane wind
     along ``y_s`` (:func:`hub_loads` at ``gamma = chi``, no tilt, no shear), as
     ``C = load / (rho/2 pi R^2 U^2 [R] sin chi)``, ``U`` the wind's magnitude, ``tsr = Omega R / U``
+    (with ``modes``, the flexible blades, whose deflection is dimensional: each ``tsr`` node at
+    ``rotor_speed_rad_s``, the wind ``Omega R / tsr``, the variable-speed rotor's schedule above
+    rated; at a node where their iteration fails, far off the operating range, the rigid
+    blades' value, its index appended to ``rigid_nodes``)
     (``sin chi = 0``: the limit, taken at 2 deg); the model's load is then
     ``rho/2 pi R^2 [R] |w| (C_par w_ip + C_perp x_s x w_ip)``, smooth in the wind ``w``."""
     s = BEMSettings() if settings is None else settings
@@ -204,16 +224,27 @@ def yaw_load_table(blade: Blade, tsr=YAW_TSR, pitch_rad=YAW_PITCH_RAD,
     if np.any(s2 < 0) or np.any(s2 >= 1) or np.any(np.diff(s2) <= 0):
         raise InputError("sin2_skew", s2.tolist(), "increasing values in [0, 1)")
     out = np.zeros((4, len(tsr), len(pitch_rad), len(s2)))
-    q = 0.5 * s.air_density_kg_m3 * math.pi * R**2 * wind_m_s**2
     for i, lam in enumerate(tsr):
+        if rotor_speed_rad_s is not None:
+            wind_m_s = rotor_speed_rad_s * R / lam
+        q = 0.5 * s.air_density_kg_m3 * math.pi * R**2 * wind_m_s**2
         if log:
             log(f"[rotor tables] yawed rotor's in-plane loads, tsr {lam:.2f} ({i + 1}/{len(tsr)})")
         for j, th in enumerate(pitch_rad):
             for k, x in enumerate(s2):
                 chi = max(math.asin(math.sqrt(x)), _SMALL_SKEW)
-                h = hub_loads(blade, wind_m_s, lam * wind_m_s / R, th, chi, tilt_rad=0.0,
-                              skew=skew, frozen=frozen, azimuths=azimuths, settings=s,
-                              modes=modes)
+                kw = {"tilt_rad": 0.0, "skew": skew, "frozen": frozen, "azimuths": azimuths,
+                      "settings": s}
+                try:
+                    h = hub_loads(blade, wind_m_s, lam * wind_m_s / R, th, chi, modes=modes, **kw)
+                except (InputError, ConvergenceError):
+                    if modes is None:
+                        raise
+                    # off the operating range (high tsr and pitch: the blades pushed upwind,
+                    # the flap velocity reversing the tip's axial wind): the rigid blades there
+                    h = hub_loads(blade, wind_m_s, lam * wind_m_s / R, th, chi, **kw)
+                    if rigid_nodes is not None:
+                        rigid_nodes.append((i, j, k))
                 f, m = h["force_N"], h["moment_Nm"]
                 out[:, i, j, k] = np.array([f[1], f[2], m[1] / R, m[2] / R]) / (q * math.sin(chi))
     return out
@@ -237,3 +268,43 @@ def with_yaw_loads(tables, blade: Blade, tsr=YAW_TSR, pitch_rad=YAW_PITCH_RAD,
     return dataclasses.replace(tables, yaw_tsr=grid[0], yaw_pitch_rad=grid[1],
                                yaw_sin2_skew=grid[2],
                                yaw_loads=yaw_load_table(blade, *grid, settings=s, **kw))
+
+
+def shear_load_table(blade: Blade, tsr=YAW_TSR, pitch_rad=YAW_PITCH_RAD, *, hub_height_m: float,
+                     shear_exponent: float = 0.14, modes=None,
+                     rotor_speed_rad_s: float | None = None, azimuths: int = 8,
+                     settings: BEMSettings | None = None, wind_m_s: float = 10.0,
+                     log=None) -> np.ndarray:
+    """The in-plane hub loads the power-law shear adds to the aligned, untilted rotor, per unit
+    shear exponent, over ``tsr`` x ``pitch_rad``: shape ``(4, n_tsr, n_pitch)``, ``(Fy, Fz) /
+    (rho/2 pi R^2 U^2)`` and ``(My, Mz) / (rho/2 pi R^3 U^2)`` in the shaft frame (``z_s`` up),
+    the loads at ``shear_exponent`` less those without shear, over ``shear_exponent``.  With the
+    flexible blades (``modes``; each ``tsr`` at ``rotor_speed_rad_s``) the shear's 1P load makes
+    a 1P flap response whose velocity turns part of the tilt moment into a yaw moment.  Added to
+    :func:`yaw_load_table`'s in the model: the shear's and the skew's effects superposed (at
+    st12_wd30 the shear's share with a 30 deg yaw error is within 1 MN m of the aligned one)."""
+    s = BEMSettings() if settings is None else settings
+    R = blade.rotor_radius_m
+    out = np.zeros((4, len(tsr), len(pitch_rad)))
+    for i, lam in enumerate(np.asarray(tsr, float)):
+        if rotor_speed_rad_s is not None:
+            wind_m_s = rotor_speed_rad_s * R / lam
+        q = 0.5 * s.air_density_kg_m3 * math.pi * R**2 * wind_m_s**2
+        if log:
+            log(f"[rotor tables] the shear's in-plane loads, tsr {lam:.2f} ({i + 1}/{len(tsr)})")
+        for j, th in enumerate(np.asarray(pitch_rad, float)):
+            kw = {"tilt_rad": 0.0, "azimuths": azimuths, "settings": s, "modes": modes,
+                  "hub_height_m": hub_height_m}
+            om = lam * wind_m_s / R
+            h1 = hub_loads(blade, wind_m_s, om, th, 0.0, shear_exponent=shear_exponent, **kw)
+            h0 = hub_loads(blade, wind_m_s, om, th, 0.0, **kw)
+            df, dm = h1["force_N"] - h0["force_N"], h1["moment_Nm"] - h0["moment_Nm"]
+            out[:, i, j] = np.array([df[1], df[2], dm[1] / R, dm[2] / R]) / (q * shear_exponent)
+    return out
+
+
+def shear_load_interpolant(tsr, pitch_rad, table) -> ca.Function:
+    """Cubic B-spline ``yawshear: [tsr; pitch_rad] -> 4 coefficients`` (:func:`shear_load_table`)."""
+    grid = [np.asarray(g, float).tolist() for g in (tsr, pitch_rad)]
+    return ca.interpolant("yawshear", "bspline", grid,
+                          np.asarray(table, float).ravel(order="F").tolist())
