@@ -31,8 +31,12 @@ per station:
   about the rotor apex ``B <int (r e_r - o x_s) x (N' n + T' e_t)>``, ``<.>`` the mean over the
   azimuths (equally spaced: exact for the harmonics below ``azimuths``).
 
-Quasi-steady: no dynamic inflow, no unsteady aerodynamics, rigid blades; the in-plane wind's
-component along the blade (spanwise flow) is left out as in AeroDyn's BEM.
+Quasi-steady (no dynamic inflow, no unsteady aerodynamics; a frozen wake is an option): the
+rigid rotor's loads are AeroDyn's quasi-steady ones to 1 % (OpenFAST case st12_wd30_loads_qs).
+The flexible blades (``modes``) respond quasi-statically at each azimuth: their 1P deflection's
+velocity turns the in-plane moment and carries OpenFAST's yaw moment under a yaw error and in
+shear (docs/wind_direction.md, part 2).  The in-plane wind's component along the blade (spanwise
+flow) is left out as in AeroDyn's BEM.
 """
 
 from __future__ import annotations
@@ -260,14 +264,24 @@ def yaw_load_interpolant(tsr, pitch_rad, sin2_skew, table) -> ca.Function:
 
 
 def with_yaw_loads(tables, blade: Blade, tsr=YAW_TSR, pitch_rad=YAW_PITCH_RAD,
-                   sin2_skew=YAW_SIN2_SKEW, **kw):
+                   sin2_skew=YAW_SIN2_SKEW, *, shear_hub_height_m: float | None = None,
+                   shear_exponent: float = 0.14, **kw):
     """``tables`` (:class:`.tables.RotorTables`) with the in-plane load table of ``blade``
-    (:func:`yaw_load_table`, ``kw`` passed on; the BEM settings the table's own)."""
+    (:func:`yaw_load_table`, ``kw`` passed on: ``modes``, ``rotor_speed_rad_s``, ``azimuths``;
+    the BEM settings the table's own) and, given ``shear_hub_height_m``, the shear's
+    (:func:`shear_load_table` at ``shear_exponent``)."""
     s = BEMSettings(**tables.bem_settings)
     grid = tuple(np.asarray(g, float) for g in (tsr, pitch_rad, sin2_skew))
+    shear = None
+    if shear_hub_height_m is not None:
+        shear = shear_load_table(blade, grid[0], grid[1], hub_height_m=shear_hub_height_m,
+                                 shear_exponent=shear_exponent, settings=s,
+                                 **{k: v for k, v in kw.items()
+                                    if k in ("modes", "rotor_speed_rad_s", "azimuths", "log")})
     return dataclasses.replace(tables, yaw_tsr=grid[0], yaw_pitch_rad=grid[1],
                                yaw_sin2_skew=grid[2],
-                               yaw_loads=yaw_load_table(blade, *grid, settings=s, **kw))
+                               yaw_loads=yaw_load_table(blade, *grid, settings=s, **kw),
+                               yaw_shear_loads=shear)
 
 
 def shear_load_table(blade: Blade, tsr=YAW_TSR, pitch_rad=YAW_PITCH_RAD, *, hub_height_m: float,
