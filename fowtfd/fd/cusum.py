@@ -46,6 +46,7 @@ from scipy.stats import chi2
 from ..errors import InputError
 
 __all__ = ["CusumParams", "llr_increments", "cusum", "excursion_maxima", "calibrate_cusum",
+           "calibrate_from_strata",
            "calibrate_from_excursions",
            "SECONDS_PER_YEAR", "first_alarm"]
 
@@ -66,9 +67,18 @@ class CusumParams:
     extrapolation_factor: float
     max_healthy: float           # the largest g seen in calibration
     threshold_90: tuple = (math.nan, math.nan)   # h for beta at its 90 % confidence bounds
+    model: str = "exponential"   # "exponential": one tail; "strata": calibrate_from_strata
+    floored: bool = False        # h raised to max_healthy (calibrate_from_strata)
+    strata: tuple = ()           # per stratum: {weight, seconds, u, beta, rate_above_u_per_s}
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        """The fields; those added for :func:`calibrate_from_strata` only when it set them (the
+        dict of every other calibration is as before)."""
+        d = asdict(self)
+        if self.model == "exponential":
+            for key in ("model", "floored", "strata"):
+                d.pop(key)
+        return d
 
 
 def llr_increments(d2: np.ndarray, p: int, variance_ratio: float = 4.0) -> np.ndarray:
@@ -148,6 +158,86 @@ def calibrate_from_excursions(maxima: list, healthy_seconds: float, p: int, *,
                        target_mtbfa_s=float(target_mtbfa_s), beta=beta, u=u,
                        rate_above_u_per_s=rate_u, healthy_seconds=T, excursions=int(len(M)),
                        extrapolation_factor=target_mtbfa_s / T, max_healthy=gmax)
+
+
+def _pot(maxima: list, seconds: float, tail_fraction: float, min_tail: int, where: str):
+    M = np.sort(np.concatenate([np.asarray(m, float) for m in maxima])) if maxima \
+        else np.zeros(0)
+    n_tail = max(min_tail, int(math.ceil(tail_fraction * len(M))))
+    if len(M) <= n_tail or not seconds > 0:
+        raise InputError(where, f"{len(M)} CUSUM excursions",
+                         f"more than {n_tail} excursions (more or longer healthy runs)")
+    u = float(M[-n_tail - 1])
+    tail = M[M > u]
+    return u, float(np.mean(tail - u)), len(tail) / float(seconds), len(tail), M
+
+
+def _mixture_threshold(fits, target_rate: float) -> float:
+    """The ``h`` of ``sum_b w_b rate_b exp(-(h - u_b) / beta_b) = target_rate`` (bisection:
+    the left side decreases in ``h``), ``fits`` of ``(w, u, beta, rate_u)``."""
+    def rate(h):
+        return sum(w * r * math.exp(-max(h - u, 0.0) / b) for w, u, b, r in fits)
+    lo = min(u for _, u, _, _ in fits)
+    hi = max(u + b * math.log(max(r * w / target_rate, 1.0)) for w, u, b, r in fits) + 1.0
+    if rate(lo) <= target_rate:
+        return lo
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if rate(mid) > target_rate else (lo, mid)
+    return hi
+
+
+def calibrate_from_strata(strata: list, p: int, *, variance_ratio: float = 4.0,
+                          target_mtbfa_s: float = SECONDS_PER_YEAR,
+                          tail_fraction: float = 0.1, min_tail: int = 20) -> CusumParams:
+    """ONE threshold for a population of conditions calibrated by strata (issue 28: the site).
+
+    ``strata``: one dict per stratum of conditions (a bin of Hs), ``{"maxima": [arrays of a
+    run's excursion maxima], "seconds": its healthy seconds, "weight": its share of the
+    population's hours}``, the weights summing to 1.  Each stratum's excursions above its own
+    start ``u_b`` (the largest ``tail_fraction``, at least ``min_tail``) are fitted by an
+    exponential tail as :func:`calibrate_from_excursions` fits one (the peaks-over-threshold
+    model of the CUSUM's excursions, whose tail is exponential for a stationary residual); the
+    population's rate of excursions above ``h`` is the weighted sum of the strata's, and ``h``
+    is where it is one per ``target_mtbfa_s``.  One tail for the pooled excursions instead is
+    set by the many calm conditions and falls below the rough ones' (measured at Norway 5:
+    21.5 nats against a calibration maximum of 90).  The threshold is then floored at the
+    largest CUSUM of the calibration sample (``max_healthy``; ``floored`` says so): an
+    excursion above ``h`` in ``T`` calibration seconds means a rate of about ``1 / T`` there,
+    far more than the target, whatever the tail model says.  ``threshold_90``: every
+    stratum's ``beta`` at its 90 % bounds (the chi-square law of
+    :func:`calibrate_from_excursions`), floored alike."""
+    if not (math.isfinite(target_mtbfa_s) and target_mtbfa_s > 0):
+        raise InputError("target mean time between false alarms", target_mtbfa_s, "> 0 s")
+    w_sum = sum(float(s["weight"]) for s in strata)
+    if not strata or not all(float(s["weight"]) >= 0 for s in strata) \
+            or not abs(w_sum - 1.0) < 1e-9:
+        raise InputError("calibration strata weights", [s.get("weight") for s in strata],
+                         "one or more weights >= 0 summing to 1")
+    fits, out, n_exc, gmax, T = [], [], 0, 0.0, 0.0
+    for i, s in enumerate(strata):
+        if float(s["weight"]) == 0.0:
+            continue
+        u, beta, rate_u, nt, M = _pot(s["maxima"], s["seconds"], tail_fraction, min_tail,
+                                      f"healthy calibration stratum {i}")
+        b_lo, b_hi = (2 * nt * beta / chi2.ppf(q, 2 * nt) for q in (0.95, 0.05))
+        fits.append((float(s["weight"]), u, beta, rate_u, b_lo, b_hi))
+        out.append({"weight": float(s["weight"]), "seconds": float(s["seconds"]), "u": u,
+                    "beta": beta, "rate_above_u_per_s": rate_u, "excursions": int(len(M)),
+                    "max_healthy": float(M[-1])})
+        n_exc, gmax, T = n_exc + len(M), max(gmax, float(M[-1])), T + float(s["seconds"])
+    target = 1.0 / target_mtbfa_s
+    h_tail = _mixture_threshold([f[:4] for f in fits], target)
+    h90 = tuple(max(_mixture_threshold([(f[0], f[1], f[4 + k], f[3]) for f in fits], target),
+                    gmax) for k in (0, 1))
+    top = max(range(len(fits)), key=lambda j: fits[j][0] * fits[j][3]
+              * math.exp(-max(h_tail - fits[j][1], 0.0) / fits[j][2]))
+    return CusumParams(p=p, variance_ratio=float(variance_ratio), threshold=max(h_tail, gmax),
+                       target_mtbfa_s=float(target_mtbfa_s), beta=fits[top][2], u=fits[top][1],
+                       rate_above_u_per_s=fits[top][3], healthy_seconds=T, excursions=n_exc,
+                       extrapolation_factor=target_mtbfa_s / T, max_healthy=gmax,
+                       threshold_90=h90, model="strata", floored=bool(gmax > h_tail),
+                       strata=tuple(out))
 
 
 def first_alarm(g: np.ndarray, threshold: float, start_index: int = 0) -> int | None:

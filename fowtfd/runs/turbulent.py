@@ -19,31 +19,36 @@ from .signals import SEA, drift_inputs
 __all__ = ["preview_error_std", "design_new_observer", "turbulent_run"]
 
 
-def preview_error_std(config, horizon_s: float) -> float:
+def preview_error_std(config, horizon_s: float, hs_m: float | None = None) -> float:
     """The std of the configured wave preview's error [m] in the study's sea (what the new
     observer's design models): 0 for a perfect preview, the radar's ``2 (1 - g) m0`` with
     ``g = exp(-horizon / coherence)`` (the horizon the excitation model previews, the
     identification's delay: the one the plant's preview is measured at,
-    :func:`fowtfd.models.sensors.measure`), the whole sea ``m0 = (Hs / 4)^2`` without a preview."""
+    :func:`fowtfd.models.sensors.measure`), the whole sea ``m0 = (Hs / 4)^2`` without a preview.
+    ``hs_m``: the sea's Hs instead of the study's (``SEA["hs"]``, 2.66 m), as a buoy or the
+    radar measures it (issue 28: the site's observer scheduled on Hs)."""
     s = config.sensors
     g = math.exp(-horizon_s / s.wave_preview_coherence_s)
-    m0 = (SEA["hs"] / 4) ** 2
+    m0 = ((SEA["hs"] if hs_m is None else float(hs_m)) / 4) ** 2
     return math.sqrt({"perfect": 0.0, "radar": 2 * (1 - g) * m0, "none": m0}[s.wave_preview])
 
 
 def design_new_observer(config, schedule_winds=range(8, 26), turbulence_class: str = "B", *,
                         linear: bool = False, wind_known: bool = False, ident=None, db=None,
-                        linear_models: dict | None = None, states: int = 0):
+                        linear_models: dict | None = None, states: int = 0,
+                        hs_m: float | None = None):
     """The new detector's scheduled wind-estimating observer as the study designs it (the
     preview's error modelled; the linear prediction with the cautious noise near rated);
-    ``states``: 0 the full model, n its common-basis reduction (:mod:`fowtfd.observer.reduce_scheduled`)."""
+    ``states``: 0 the full model, n its common-basis reduction (:mod:`fowtfd.observer.reduce_scheduled`);
+    ``hs_m``: the preview's error modelled at this Hs (:func:`preview_error_std`; None: the
+    study's sea)."""
     if ident is None:
         db = db if db is not None else database_for(config)
         ident = identification_for(db, config.platform.identification_file)
     horizon = ident.excitation.delay_s
     return design_scheduled_observer(config, winds=schedule_winds,
                                      turbulence_class=turbulence_class, ident=ident, db=db,
-                                     preview_error_std_m=preview_error_std(config, horizon),
+                                     preview_error_std_m=preview_error_std(config, horizon, hs_m),
                                      preview_error_scale=10.0, nonlinear=not linear,
                                      near_rated_scale=10.0 if linear else None,
                                      wind_known=wind_known, linear_models=linear_models,

@@ -397,6 +397,27 @@ class SiteSettings(StudySettings):
                                "identification's own head sea (database) or each run's wave "
                                "heading, binned to 10 deg (sea: one observer design per bin)",
                                flag="--excitation")
+    schedule_min_m_s: float = _setting(
+        8.0, "the scheduled detector's lowest scheduled wind (8: the turbulence study's "
+        "schedule; down to the cut-in, 4, for the site's low winds)", flag="--schedule-min",
+        unit="m/s")
+    hs_bin_m: float = _setting(
+        0.0, "the scheduled detector's design at each run's measured Hs, binned to this width "
+        "(its preview error and so its innovation covariance; 0: off, the turbulence study's "
+        "Hs 2.66 m)", flag="--hs-bin", unit="m")
+    threshold_model: str = _setting(
+        "exponential", "the threshold's model: one exponential tail of the calibration's "
+        "excursions (exponential) or one per Hs stratum (below and above "
+        "--calibration-tail-hs) weighted by the site's hours and floored at the calibration's "
+        "largest CUSUM (strata; fowtfd.fd.cusum.calibrate_from_strata)",
+        flag="--threshold-model")
+    calibration_tail_hs_m: float = _setting(
+        4.0, "the Hs that divides the strata of --threshold-model strata", unit="m",
+        flag="--calibration-tail-hs")
+    calibration_tail_samples: int = _setting(
+        0, "more calibration runs drawn from the site's conditions with Hs >= "
+        "--calibration-tail-hs (only with --threshold-model strata)",
+        flag="--calibration-tail-samples")
     whitening_min_runs: int = _setting(2, "calibration runs a grid wind needs for a whitening "
                                        "of its own (else the pooled one)")
     calibration_runs: int = _setting(1, "healthy constant-wind runs per grid wind (the "
@@ -416,6 +437,22 @@ class SiteSettings(StudySettings):
         self._choice("whitening", ("wind", "site"))
         self._choice("detector", ("sitecusum", "scheduled"))
         self._choice("excitation", ("database", "sea"))
+        if not (isinstance(self.schedule_min_m_s, (int, float)) and 3.0 <= self.schedule_min_m_s
+                <= 24.0):
+            self._fail("schedule_min_m_s", "a wind in [3, 24] m/s")
+        if not (isinstance(self.hs_bin_m, (int, float)) and 0.0 <= self.hs_bin_m <= 20.0):
+            self._fail("hs_bin_m", "a width in [0, 20] m (0: off)")
+        self._int_in("calibration_tail_samples", 0, 999)
+        self._choice("threshold_model", ("exponential", "strata"))
+        if not (isinstance(self.calibration_tail_hs_m, (int, float))
+                and 0.0 < self.calibration_tail_hs_m <= 20.0):
+            self._fail("calibration_tail_hs_m", "an Hs in (0, 20] m")
+        if self.calibration_tail_samples and self.threshold_model != "strata":
+            self._fail("calibration_tail_samples", "0 unless threshold_model = 'strata' (one "
+                       "tail of a sample enriched in rough seas would be biased)")
+        for name, off in (("schedule_min_m_s", 8.0), ("hs_bin_m", 0.0)):
+            if getattr(self, name) != off and self.detector != "scheduled":
+                self._fail(name, f"{off:g} unless detector = 'scheduled' (its observer's)")
         if self.excitation == "sea" and self.detector != "scheduled":
             self._fail("excitation", "'database' unless detector = 'scheduled' (the heading's "
                        "excitation model is the scheduled detector's)")

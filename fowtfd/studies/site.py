@@ -53,7 +53,7 @@ import numpy as np
 
 from ..config import load_config
 from ..errors import InputError
-from ..fd.cusum import SECONDS_PER_YEAR, calibrate_from_excursions
+from ..fd.cusum import SECONDS_PER_YEAR, calibrate_from_excursions, calibrate_from_strata
 from ..io import atomic_path
 from ..runs.progress import step_logger
 from .campaign import load_results, parse_design, run_campaign
@@ -187,10 +187,12 @@ def _misalignment_law(site, st: SiteSettings) -> dict:
                       "misalignment_std_deg): the site gives no misalignment"}
 
 
-def draw_conditions(site, n: int, rng: np.random.Generator, config, st: SiteSettings) -> dict:
+def draw_conditions(site, n: int, rng: np.random.Generator, config, st: SiteSettings,
+                    hs_min_m: float = 0.0) -> dict:
     """``n`` operating conditions of ``site`` (hub wind in [cut-in, cut-out]; draws outside are
     dropped and counted) and the count of draws made: ``{"conditions": [...], "draws": N,
-    "redrawn": M}``."""
+    "redrawn": M}``.  ``hs_min_m``: only conditions with Hs at least this (the site's
+    distribution conditioned on it: the calibration's rough-sea stratum)."""
     cc = config.controller
     law = _misalignment_law(site, st)
     conds, draws, redrawn = [], 0, 0
@@ -203,7 +205,8 @@ def draw_conditions(site, n: int, rng: np.random.Generator, config, st: SiteSett
         redrawn += d["redrawn"]
         hub = hub_wind(d["u_ref"], site.wind_height_m, config)
         for i in range(m):
-            if len(conds) == n or not cc.cut_in_wind_m_s <= hub[i] <= cc.cut_out_wind_m_s:
+            if len(conds) == n or not cc.cut_in_wind_m_s <= hub[i] <= cc.cut_out_wind_m_s \
+                    or d["hs"][i] < hs_min_m:
                 continue
             mis = d["misalignment_deg"][i]
             if not np.isfinite(mis):
@@ -240,12 +243,17 @@ def _direction_draws(site, d: dict, m: int, rng: np.random.Generator) -> dict:
     return out
 
 
-def operating_share(site, config, seed: int, n: int = 100_000) -> float:
-    """The share of the site's hours with the hub wind in [cut-in, cut-out] (``n`` draws)."""
+def operating_share(site, config, seed: int, n: int = 100_000, hs_min_m: float | None = None):
+    """The share of the site's hours with the hub wind in [cut-in, cut-out] (``n`` draws); with
+    ``hs_min_m``, ``(that share, the share of those hours with Hs >= hs_min_m)`` (the same
+    draws)."""
     d = site.sample(n, np.random.default_rng([seed, 99]))
     hub = hub_wind(d["u_ref"], site.wind_height_m, config)
     cc = config.controller
-    return float(np.mean((hub >= cc.cut_in_wind_m_s) & (hub <= cc.cut_out_wind_m_s)))
+    on = (hub >= cc.cut_in_wind_m_s) & (hub <= cc.cut_out_wind_m_s)
+    if hs_min_m is None:
+        return float(np.mean(on))
+    return float(np.mean(on)), float(np.mean(np.asarray(d["hs"])[on] >= hs_min_m))
 
 
 def _toml(value) -> str:
@@ -269,6 +277,10 @@ def _design_text(name: str, st: SiteSettings, rows: list[dict], threshold: float
         lines.append(f"whitening = {_toml(whitening)}")
     if st.detector == "scheduled" and st.excitation != "database":
         lines.append(f"excitation = {_toml(st.excitation)}")
+    if st.detector == "scheduled" and st.schedule_min_m_s != 8.0:
+        lines.append(f"schedule_min_m_s = {_toml(float(st.schedule_min_m_s))}")
+    if st.detector == "scheduled" and st.hs_bin_m > 0.0:
+        lines.append(f"hs_bin_m = {_toml(float(st.hs_bin_m))}")
     for r in rows:
         lines.append("[[rows]]")
         lines += [f"{k} = {_toml(v)}" for k, v in r.items()]
@@ -283,8 +295,9 @@ def site_designs(config, st: SiteSettings) -> dict:
     base = {"duration_s": float(st.duration_s), "detector": st.detector}
     out = {"site": site, "draws": {}, "misalignment": _misalignment_law(site, st)}
 
-    def sample(key, n, stream):
-        d = draw_conditions(site, n, np.random.default_rng([st.seed, *stream]), config, st)
+    def sample(key, n, stream, hs_min_m=0.0):
+        d = draw_conditions(site, n, np.random.default_rng([st.seed, *stream]), config, st,
+                            hs_min_m)
         out["draws"][key] = {"draws": d["draws"], "redrawn": d["redrawn"]}
         return d["conditions"]
 
@@ -294,6 +307,12 @@ def site_designs(config, st: SiteSettings) -> dict:
         out[key] = [{"condition": c, "row": {**condition_factors(c, config, st), **base,
                                              "wave_seed": st.seed * 1_000_000 + seed0 + i}}
                     for i, c in enumerate(conds)]
+    if st.calibration_tail_samples:     # the rough-sea stratum's own draws (own stream, seeds)
+        conds = sample("calibration tail", st.calibration_tail_samples, (5,),
+                       st.calibration_tail_hs_m)
+        out["calibration"] += [{"condition": c, "row": {
+            **condition_factors(c, config, st), **base,
+            "wave_seed": st.seed * 1_000_000 + 500000 + i}} for i, c in enumerate(conds)]
     out["faults"] = []
     for f_i, (label, line, kind, drag) in enumerate(FAULTS):
         conds = sample(label, st.fault_samples, (3, f_i))
@@ -310,6 +329,9 @@ def site_designs(config, st: SiteSettings) -> dict:
                 row["fault_size_m"] = drag
             out["faults"].append({"condition": c, "row": row, "fault": label})
     out["operating_share"] = operating_share(site, config, st.seed)
+    if st.threshold_model == "strata":
+        out["tail_share"] = operating_share(site, config, st.seed,
+                                            hs_min_m=st.calibration_tail_hs_m)[1]
     return out
 
 
@@ -368,16 +390,27 @@ def _whitening_phase(cal_rows, out: Path, config_path, client, st: SiteSettings)
     return w_df, w_sum, {**white, "mode": st.whitening}, whitening
 
 
-def _threshold(df, st: SiteSettings):
+def _threshold(df, st: SiteSettings, tail_share: float | None = None):
+    """ONE threshold from the calibration rows: one exponential tail of all their excursions,
+    or (``threshold_model = "strata"``) one per Hs stratum, below and at or above
+    ``calibration_tail_hs_m``, weighted by the site's share of hours (``1 - tail_share``,
+    ``tail_share``) and floored at the largest CUSUM (:func:`calibrate_from_strata`)."""
     ok = df[df["status"] == "ok"]
     if ok.empty:
         raise InputError("site calibration sample", "no healthy run completed",
                          "at least one completed run", "; ".join(df["error"].head(3)))
     d = st.detector
+    target = st.target_years * SECONDS_PER_YEAR
+    p = int(ok[f"{d}_outputs"].iloc[0])
+    if st.threshold_model == "strata":
+        rough = ok["hs_m"].to_numpy(float) >= st.calibration_tail_hs_m
+        strata = [{"maxima": [np.array(json.loads(s)) for s in g[f"{d}_excursions"]],
+                   "seconds": float(g[f"{d}_healthy_s"].sum()), "weight": w}
+                  for g, w in ((ok[~rough], 1.0 - tail_share), (ok[rough], tail_share))]
+        return calibrate_from_strata(strata, p, target_mtbfa_s=target)
     maxima = [np.array(json.loads(s)) for s in ok[f"{d}_excursions"]]
-    return calibrate_from_excursions(maxima, float(ok[f"{d}_healthy_s"].sum()),
-                                     int(ok[f"{d}_outputs"].iloc[0]),
-                                     target_mtbfa_s=st.target_years * SECONDS_PER_YEAR)
+    return calibrate_from_excursions(maxima, float(ok[f"{d}_healthy_s"].sum()), p,
+                                     target_mtbfa_s=target)
 
 
 def run_site_study(config_path=None, out_dir="results/site", settings: SiteSettings | None = None,
@@ -417,7 +450,7 @@ def run_site_study(config_path=None, out_dir="results/site", settings: SiteSetti
                                                          st)
         _, cal_df, cal_sum = _campaign("calibration", _design_text(
             "site-calibration", st, cal_rows, None, whitening), out, config_path, client, st)
-        cus = _threshold(cal_df, st)
+        cus = _threshold(cal_df, st, plan.get("tail_share"))
         _log(f"ONE CUSUM threshold {cus.threshold:.2f} nats for one false alarm per "
              f"{st.target_years:g} year(s) from {cus.healthy_seconds / 3600:.2f} calibration "
              f"hours (extrapolated x{cus.extrapolation_factor:.0f})", st.progress)

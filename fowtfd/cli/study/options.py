@@ -121,6 +121,13 @@ STUDY_OPTIONS = {
     "whitening": (("--whitening",), dict(choices=["wind", "site"], help=None)),
     "detector": (("--detector",), dict(choices=["sitecusum", "scheduled"], help=None)),
     "excitation": (("--excitation",), dict(choices=["database", "sea"], help=None)),
+    "schedule_min": (("--schedule-min",), dict(type=float, help=None)),
+    "hs_bin": (("--hs-bin",), dict(type=float, help=None)),
+    "threshold_model": (("--threshold-model",), dict(choices=["exponential", "strata"],
+                        help=None)),
+    "calibration_tail_hs": (("--calibration-tail-hs",), dict(type=float, help=None)),
+    "calibration_tail_samples": (("--calibration-tail-samples",), dict(type=int, metavar="N",
+                                 help=None)),
     "quick": (("--quick",), dict(action="store_true", help="test size: 16 m/s, constant wind, "
               "drag 100 m only, 1 seed (6 fault runs, about a minute)")),
 }

@@ -29,6 +29,8 @@ USED = {
     "turbulence_class": dict(choices=["none", "A+", "A", "B", "C"]),
     "wind_bin": {}, "misalignment_mean": {}, "misalignment_std": {}, "target_years": {},
     "whitening": {}, "detector": {}, "excitation": {},
+    "schedule_min": {}, "hs_bin": {}, "threshold_model": {}, "calibration_tail_hs": {},
+    "calibration_tail_samples": {},
     "jobs": dict(help="local dask workers (default: one per CPU); the results do not depend "
                  "on it"),
     "scheduler": {},

@@ -18,6 +18,16 @@ The instruments are read as the turbulence study reads them (:func:`fowtfd.runs.
 noise seeded by the task's ``noise_seed``; the campaign's ``sensor_noise`` does not switch it
 off), the plant's run being the campaign's (the task's wind, turbulence, sea state and heading).
 The campaign's own observer (of the task's grid wind) is not used.
+
+``hs_bin_m`` (0: off, the design of before): the design's preview error at the task's Hs, the
+sea state an operator measures (a buoy, the wave radar), rounded to the centre of its
+``hs_bin_m`` bin (one design per bin; the linear models of a heading shared by its bins: only
+the Kalman gains are designed again), instead of the turbulence study's Hs 2.66 m
+(:func:`fowtfd.runs.turbulent.preview_error_std`): the innovation covariance, and with it the
+CUSUM's normalization, then follows the sea state.  ``scheduled_nis``: the normalised
+innovation squared per output, the mean of ``d2 / p`` over the healthy span (1 for a
+consistent filter).  A new setting at its default is left out of the task's settings, so
+every task id of before is unchanged.
 """
 
 from __future__ import annotations
@@ -39,34 +49,49 @@ from ...runs.turbulent import design_new_observer
 from ...targets.scheduled_c import run_compiled
 from .detectors import Detector, register, standard_columns
 
-__all__ = ["ScheduledDetector", "scheduled_observer", "heading_bin"]
+__all__ = ["ScheduledDetector", "scheduled_observer", "heading_bin", "hs_bin"]
 
-_OBSERVERS: dict = {}          # (config hash, schedule, class, heading) -> the observer
+_OBSERVERS: dict = {}          # (config hash, schedule, class, heading, Hs) -> the observer
 _MAX_OBSERVERS = 12
+_LINEAR: dict = {}             # (config hash, heading) -> {wind: linear model}
+#: the settings added since the detector's first version, with their "off" defaults: left out
+#: of a task's settings at that default (the task ids of before)
+_ADDED = {"hs_bin_m": 0.0}
 
 
 def scheduled_observer(config, config_hash: str, lo: float, hi: float, turbulence_class: str,
-                       heading_deg: float | None = None):
+                       heading_deg: float | None = None, hs_m: float | None = None):
     """The turbulence study's scheduled observer over the integer winds ``lo``-``hi`` m/s for
     ``config`` (its C library built), designed once per process (kept in a module cache).
     ``heading_deg``: its excitation model (and preview horizon) at that wave heading
     (:func:`fowtfd.identify.heading.at_heading`, the heading table of ``config``; in the
-    linearization and the nonlinear prediction alike) instead of the identification's own."""
+    linearization and the nonlinear prediction alike) instead of the identification's own.
+    ``hs_m``: the preview's error modelled at that Hs (None: the turbulence study's sea)."""
 
-    key = (config_hash, lo, hi, turbulence_class, heading_deg)
+    key = (config_hash, lo, hi, turbulence_class, heading_deg, hs_m)
     if key not in _OBSERVERS:
         db = database_for(config)
         ident = identification_for(db, config.platform.identification_file)
         if heading_deg is not None:
             ident = at_heading(ident, db, heading_table_for(config, db), heading_deg)
+        lin_key = (config_hash, heading_deg)
+        while lin_key not in _LINEAR and len(_LINEAR) >= _MAX_OBSERVERS:
+            _LINEAR.pop(next(iter(_LINEAR)))
         sobs = design_new_observer(config, range(int(lo), int(hi) + 1), turbulence_class,
-                                   ident=ident, db=db)
+                                   ident=ident, db=db, hs_m=hs_m,
+                                   linear_models=_LINEAR.setdefault(lin_key, {}))
         run_compiled(sobs, np.zeros((1, len(sobs.input_names))),
                      np.zeros((1, len(sobs.output_names))))          # its library built
         while len(_OBSERVERS) >= _MAX_OBSERVERS:
             _OBSERVERS.pop(next(iter(_OBSERVERS)))
         _OBSERVERS[key] = sobs
     return _OBSERVERS[key]
+
+
+def hs_bin(hs_m: float, bin_m: float) -> float:
+    """The centre of ``hs_m``'s bin ``[k bin_m, (k + 1) bin_m)`` (one design per bin)."""
+    k = math.floor(float(hs_m) / bin_m)
+    return float(f"{(k + 0.5) * bin_m:.9g}")
 
 
 def heading_bin(heading_deg: float, bin_deg: float) -> float:
@@ -91,16 +116,21 @@ class ScheduledDetector(Detector):
                 "schedule_max_m_s": (float, 25.0, 4.0, 30.0),
                 "design_class": (str, "B", ("A+", "A", "B", "C"), None),
                 "excitation": (str, "database", ("database", "sea"), None),
-                "heading_bin_deg": (float, 10.0, 0.1, 180.0)}
+                "heading_bin_deg": (float, 10.0, 0.1, 180.0),
+                "hs_bin_m": (float, 0.0, 0.0, 20.0)}
     columns = {"scheduled_max_nats": "float64", "scheduled_excursions": "string",
                "scheduled_healthy_s": "float64", "scheduled_outputs": "int64",
-               "scheduled_outside_envelope": "int64", "scheduled_wind_error_std": "float64"}
+               "scheduled_outside_envelope": "int64", "scheduled_wind_error_std": "float64",
+               "scheduled_nis": "float64"}
 
     def check_settings(self, raw, where):
         out = super().check_settings(raw, where)
         if not out["schedule_max_m_s"] >= out["schedule_min_m_s"] + 1.0:
             raise InputError(f"{where}.schedule_max_m_s", out["schedule_max_m_s"],
                              f"at least schedule_min_m_s + 1 = {out['schedule_min_m_s'] + 1:g}")
+        for key, off in _ADDED.items():
+            if out[key] == off:
+                del out[key]
         return out
 
     def calibrate(self, settings, data):
@@ -114,9 +144,13 @@ class ScheduledDetector(Detector):
             h = ctx.task.wave_heading_deg
             heading = heading_bin(config.sea.heading_deg if h is None else h,
                                   settings["heading_bin_deg"])
+        hs = None
+        if settings.get("hs_bin_m", 0.0) > 0.0:        # the task's Hs, binned
+            hs = hs_bin(config.sea.hs_m if ctx.task.hs_m is None else ctx.task.hs_m,
+                        settings["hs_bin_m"])
         sobs = scheduled_observer(config, ctx.task.config_hash, settings["schedule_min_m_s"],
                                   settings["schedule_max_m_s"], settings["design_class"],
-                                  heading)
+                                  heading, hs)
         run = ctx.run
         m = measure(run, seed=ctx.task.noise_seed, run_id=0, preview_horizon_s=sobs.delay_s,
                     preview_on_grid=True)
@@ -136,8 +170,16 @@ class ScheduledDetector(Detector):
                                                      excursion_maxima(g[k0:stop])]),
                     scheduled_healthy_s=max(stop - k0, 0) * ctx.dt, scheduled_outputs=p,
                     scheduled_outside_envelope=int(o["outside_envelope"]),
-                    scheduled_wind_error_std=float(np.std(err)) if len(err) else math.nan)
+                    scheduled_wind_error_std=float(np.std(err)) if len(err) else math.nan,
+                    scheduled_nis=_nis(d2[k0:stop], p))
         return cols, {"g": g, "d2": d2, "z": o["z"]}
+
+
+def _nis(d2, p: int) -> float:
+    """The normalised innovation squared per output: the mean of the finite ``d2 / p``."""
+    d = np.asarray(d2, float)
+    d = d[np.isfinite(d)]
+    return float(np.mean(d) / p) if len(d) else math.nan
 
 
 register(ScheduledDetector())
