@@ -5,11 +5,13 @@ read by the instruments into that observer's inputs and measurements.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
 from ..identify import identification_for
+from ..linearize.noise import DEFAULT_TUNING
 from ..models.hydro.database import database_for
 from ..models.inflow.wind import run_wind
 from ..models.sensors import measure
@@ -40,8 +42,19 @@ def design_new_observer(config, schedule_winds=range(8, 26), turbulence_class: s
     """The new detector's scheduled wind-estimating observer as the study designs it (the
     preview's error modelled; the linear prediction with the cautious noise near rated);
     ``states``: 0 the full model, n its common-basis reduction (:mod:`fowtfd.observer.reduce_scheduled`);
-    ``hs_m``: the preview's error modelled at this Hs (:func:`preview_error_std`; None: the
-    study's sea)."""
+    ``hs_m``: the design at this measured Hs (None: the study's sea): the preview's error
+    there (:func:`preview_error_std`), and the platform's process noise (the velocity states'
+    "what the models miss", ``platform_accel_std``) times ``max(1, hs_m / SEA["hs"])``: the
+    noise was chosen by measurement in the study's sea (Hs 2.66 m,
+    :func:`fowtfd.observer.scheduled.design_scheduled_observer`), and the wave loads the linear
+    model misses grow with the wave amplitude (an ASSUMPTION of proportionality, checked by
+    the innovation's consistency per Hs, docs/site.md); never below the study's in calmer seas.
+    The rotor's process noise (the wind estimate's) is left as designed."""
+    kw = {}
+    if hs_m is not None and hs_m > SEA["hs"]:
+        f = float(hs_m) / SEA["hs"]
+        kw["tuning"] = dataclasses.replace(DEFAULT_TUNING, platform_accel_std=tuple(
+            f * float(x) for x in DEFAULT_TUNING.platform_accel_std))
     if ident is None:
         db = db if db is not None else database_for(config)
         ident = identification_for(db, config.platform.identification_file)
@@ -52,7 +65,7 @@ def design_new_observer(config, schedule_winds=range(8, 26), turbulence_class: s
                                      preview_error_scale=10.0, nonlinear=not linear,
                                      near_rated_scale=10.0 if linear else None,
                                      wind_known=wind_known, linear_models=linear_models,
-                                     states=states)
+                                     states=states, **kw)
 
 
 def turbulent_run(config, plant, sobs, wind: float, seed: int, run_id, duration_s: float,

@@ -22,9 +22,10 @@ The campaign's own observer (of the task's grid wind) is not used.
 ``hs_bin_m`` (0: off, the design of before): the design's preview error at the task's Hs, the
 sea state an operator measures (a buoy, the wave radar), rounded to the centre of its
 ``hs_bin_m`` bin (one design per bin; the linear models of a heading shared by its bins: only
-the Kalman gains are designed again), instead of the turbulence study's Hs 2.66 m
-(:func:`fowtfd.runs.turbulent.preview_error_std`): the innovation covariance, and with it the
-CUSUM's normalization, then follows the sea state.  ``scheduled_nis``: the normalised
+the Kalman gains are designed again), instead of the turbulence study's Hs 2.66 m, and its
+platform process noise scaled with that Hs (:func:`fowtfd.runs.turbulent.design_new_observer`);
+a bin centred at or below 2.66 m keeps the design of before (never below the study's sea).
+The innovation covariance, and with it the CUSUM's normalization, then follows the sea state.  ``scheduled_nis``: the normalised
 innovation squared per output, the mean of ``d2 / p`` over the healthy span (1 for a
 consistent filter).  A new setting at its default is left out of the task's settings, so
 every task id of before is unchanged.
@@ -44,7 +45,7 @@ from ...identify.heading import at_heading
 from ...models.hydro.database import database_for
 from ...models.hydro.headings import heading_table_for
 from ...models.sensors import measure
-from ...runs.signals import drift_inputs
+from ...runs.signals import SEA, drift_inputs
 from ...runs.turbulent import design_new_observer
 from ...targets.scheduled_c import run_compiled
 from .detectors import Detector, register, standard_columns
@@ -52,7 +53,7 @@ from .detectors import Detector, register, standard_columns
 __all__ = ["ScheduledDetector", "scheduled_observer", "heading_bin", "hs_bin"]
 
 _OBSERVERS: dict = {}          # (config hash, schedule, class, heading, Hs) -> the observer
-_MAX_OBSERVERS = 12
+_MAX_OBSERVERS = 32           # about 10 MB each (22 grid points of 108 states)
 _LINEAR: dict = {}             # (config hash, heading) -> {wind: linear model}
 #: the settings added since the detector's first version, with their "off" defaults: left out
 #: of a task's settings at that default (the task ids of before)
@@ -148,6 +149,7 @@ class ScheduledDetector(Detector):
         if settings.get("hs_bin_m", 0.0) > 0.0:        # the task's Hs, binned
             hs = hs_bin(config.sea.hs_m if ctx.task.hs_m is None else ctx.task.hs_m,
                         settings["hs_bin_m"])
+            hs = hs if hs > SEA["hs"] else None         # never below the study's sea
         sobs = scheduled_observer(config, ctx.task.config_hash, settings["schedule_min_m_s"],
                                   settings["schedule_max_m_s"], settings["design_class"],
                                   heading, hs)
