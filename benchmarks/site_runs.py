@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
@@ -56,7 +57,7 @@ def main() -> None:
                   f"{r['scheduled_max_nats']:11.4g} {int(r['false_alarms_before_fault']):6d} "
                   f"{r['scheduled_wind_error_std']:6.2f} {r['scheduled_nis']:6.3f}")
         print(" Hs bin     runs alarming  nis_med nis_max  cusum_med cusum_max")
-        for lo, hi in zip(HS_BINS_M[:-1], HS_BINS_M[1:]):
+        for lo, hi in pairwise(HS_BINS_M):
             g = df[(df["hs_m"] >= lo) & (df["hs_m"] < hi)]
             if g.empty:
                 continue

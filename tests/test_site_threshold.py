@@ -108,7 +108,7 @@ def test_strata_threshold_is_floored_at_the_calibration_maximum():
 
 
 def test_rough_sea_calibration_stratum():
-    st, plan = _plan(threshold_model="strata", calibration_tail_samples=4,
+    _, plan = _plan(threshold_model="strata", calibration_tail_samples=4,
                      calibration_tail_hs_m=4.0)
     cal = plan["calibration"]
     assert len(cal) == 3 + 4 and all(c["condition"]["hs_m"] >= 4.0 for c in cal[3:])

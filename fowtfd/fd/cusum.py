@@ -223,7 +223,7 @@ def calibrate_from_strata(strata: list, p: int, *, variance_ratio: float = 4.0,
         b_lo, b_hi = (2 * nt * beta / chi2.ppf(q, 2 * nt) for q in (0.95, 0.05))
         fits.append((float(s["weight"]), u, beta, rate_u, b_lo, b_hi))
         out.append({"weight": float(s["weight"]), "seconds": float(s["seconds"]), "u": u,
-                    "beta": beta, "rate_above_u_per_s": rate_u, "excursions": int(len(M)),
+                    "beta": beta, "rate_above_u_per_s": rate_u, "excursions": len(M),
                     "max_healthy": float(M[-1])})
         n_exc, gmax, T = n_exc + len(M), max(gmax, float(M[-1])), T + float(s["seconds"])
     target = 1.0 / target_mtbfa_s

@@ -25,6 +25,14 @@ from .rotor.yaw import YAW_STATES, nacelle_yaw_rad, yaw_error, yaw_steady_state
 
 __all__ = ["SteadyState", "steady_state"]
 
+#: the largest Newton step of a blade mode's coordinate (its tip deflection) [m]: surge's 20 m
+#: (module docstring).  The blades' statics are nearly linear in their coordinates; the old
+#: 1 m (the tower's) scaled every DOF's step down with it, 237 Newton steps over 4-25 m/s
+#: instead of 112 on the imported IEA 15 MW (benchmarks/bench_linearize_flexible.py)
+BLADE_STEP_M = 20.0
+#: the residual [m/s^2] below which the next Newton iterate is checked on its residual alone
+_NEAR_ROOT = 1e-6
+
 
 @dataclass(frozen=True)
 class SteadyState:
@@ -54,9 +62,12 @@ class SteadyState:
         return out
 
 
-def _residual_function(model: FowtModel) -> ca.Function:
-    """Platform accelerations at rest and their Jacobian w.r.t. the pose (built once per model)."""
-    if "steady_residual" not in model.cache:
+def _residual_function(model: FowtModel, jacobian: bool = True) -> ca.Function:
+    """Platform accelerations at rest and their Jacobian w.r.t. the pose (built once per model);
+    ``jacobian=False``: the accelerations alone (the same graph without its derivative, so the
+    same numbers bit for bit, at a seventh to a tenth of the cost)."""
+    key = "steady_residual" if jacobian else "steady_residual_only"
+    if key not in model.cache:
         nt, ns = model.n_modal, model.n_structural
         xs, fixed = ca.MX.sym("pose", 6 + nt), ca.MX.sym("x", model.nx)
         u = ca.MX.sym("u", len(model.input_names))
@@ -69,9 +80,9 @@ def _residual_function(model: FowtModel) -> ca.Function:
                                fixed[ns:])
             xd = model.f(xfull, u, ca.DM.zeros(12), p)[0]
             r = ca.vertcat(xd[RATES], xd[model.modal_rates])
-        model.cache["steady_residual"] = ca.Function("steady_residual", [xs, fixed, u, p],
-                                                     [r, ca.jacobian(r, xs)])
-    return model.cache["steady_residual"]
+        model.cache[key] = ca.Function(key, [xs, fixed, u, p],
+                                       [r, ca.jacobian(r, xs)] if jacobian else [r])
+    return model.cache[key]
 
 
 def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None = None,
@@ -126,19 +137,28 @@ def steady_state(model: FowtModel, wind_m_s: float | None, p: np.ndarray | None 
         u = np.array([wind])
     else:
         u = np.array([pitch, wind, q_hss])
-    fun = _residual_function(model)
+    fun, check = _residual_function(model), _residual_function(model, jacobian=False)
     fixed, uu, pp = ca.DM(x), ca.DM(u), ca.DM(p)
     pose = np.zeros(6 + model.n_modal)          # the pose, then the modal deflections
-    limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05] + [1.0] * model.n_modal)
+    limit = np.array([20.0, 20.0, 5.0, 0.05, 0.05, 0.05] + [1.0] * model.n_tower
+                     + [BLADE_STEP_M] * model.n_blade)
     res = np.inf
     for it in range(1, max_iter + 1):
-        rv, J = (np.asarray(v) for v in fun(pose, fixed, uu, pp))
-        rv = rv.ravel()
+        # near the root (Newton's quadratic convergence: the next residual likely below the
+        # tolerance) the residual alone first; its Jacobian only if another step is needed
+        J = None
+        if res < _NEAR_ROOT:
+            rv = np.asarray(check(pose, fixed, uu, pp)).ravel()
+        else:
+            rv, J = (np.asarray(v) for v in fun(pose, fixed, uu, pp))
+            rv = rv.ravel()
         res = float(np.max(np.abs(rv)))
         if not np.isfinite(res):
             break
         if res < tol:
             break
+        if J is None:
+            J = np.asarray(fun(pose, fixed, uu, pp)[1])
         step = -np.linalg.solve(J, rv)
         scale = float(np.max(np.abs(step) / limit))
         pose = pose + (step / scale if scale > 1 else step)

@@ -53,7 +53,11 @@ import numpy as np
 
 from ..config import load_config
 from ..errors import InputError
-from ..fd.cusum import SECONDS_PER_YEAR, calibrate_from_excursions, calibrate_from_strata
+from ..fd.cusum import (
+    SECONDS_PER_YEAR,
+    calibrate_from_excursions,
+    calibrate_from_strata,
+)
 from ..io import atomic_path
 from ..runs.progress import step_logger
 from .campaign import load_results, parse_design, run_campaign
