@@ -127,7 +127,8 @@ def test_threshold_of_the_rows_by_strata():
 
     import pandas as pd
     rng = np.random.default_rng(5)
-    rows = [{"status": "ok", "hs_m": hs, "scheduled_outputs": 3, "scheduled_healthy_s": 800.0,
+    rows = [{"status": "ok", "hs_m": hs, "tp_s": 9.0, "scheduled_outputs": 3,
+             "scheduled_healthy_s": 800.0,
              "scheduled_excursions": json.dumps(list(rng.exponential(b, 300)))}
             for hs, b in ((1.0, 1.0), (2.0, 1.0), (5.0, 4.0), (6.0, 4.0))]
     df = pd.DataFrame(rows)
@@ -140,3 +141,29 @@ def test_threshold_of_the_rows_by_strata():
     calm = _threshold(df[df["hs_m"] < 4.0], SiteSettings(detector="scheduled"))
     assert _threshold(df, st, 0.0).threshold == pytest.approx(calm.threshold, rel=1e-9)
     assert got.threshold > 2 * calm.threshold
+
+
+def test_envelope_leaves_long_period_rough_seas_out():
+    """--unmonitored-hs/-tp: the calibration's and the count's runs are those inside the
+    envelope; off (inf, the default) every run is monitored."""
+    import json
+
+    import pandas as pd
+
+    from fowtfd.studies.site_report import monitored
+    st = SiteSettings(detector="scheduled", unmonitored_hs_m=4.0, unmonitored_tp_s=14.5)
+    got = monitored([2.0, 5.0, 5.0, 3.9], [16.0, 14.0, 14.5, 20.0], st)
+    assert list(got) == [True, True, False, True]
+    assert monitored([30.0], [40.0], SiteSettings()).all()                  # off: all
+    rng = np.random.default_rng(6)
+    rows = [{"status": "ok", "hs_m": hs, "tp_s": tp, "scheduled_outputs": 3,
+             "scheduled_healthy_s": 800.0,
+             "scheduled_excursions": json.dumps([*rng.exponential(1.0, 300), big])}
+            for hs, tp, big in ((1.0, 8.0, 0.0), (2.0, 9.0, 0.0), (5.0, 16.0, 1e6))]
+    df = pd.DataFrame(rows)
+    inside = _threshold(df, st)
+    assert inside.max_healthy < 100.0 and inside.threshold < 100.0
+    # control: without the envelope the diverged long-period run is calibrated on
+    assert _threshold(df, SiteSettings(detector="scheduled")).max_healthy == 1e6
+    with pytest.raises(InputError, match="unmonitored_tp_s"):
+        SiteSettings(unmonitored_tp_s=-1.0)

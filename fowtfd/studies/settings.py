@@ -418,6 +418,13 @@ class SiteSettings(StudySettings):
         0, "more calibration runs drawn from the site's conditions with Hs >= "
         "--calibration-tail-hs (only with --threshold-model strata)",
         flag="--calibration-tail-samples")
+    unmonitored_hs_m: float = _setting(
+        math.inf, "the detector's envelope: off in sea states with Hs at least this AND Tp at "
+        "least --unmonitored-tp (their hours reported as not monitored, left out of the "
+        "calibration and the false alarms; inf: off)", flag="--unmonitored-hs", unit="m")
+    unmonitored_tp_s: float = _setting(
+        math.inf, "the envelope's peak period (with --unmonitored-hs)",
+        flag="--unmonitored-tp", unit="s")
     whitening_min_runs: int = _setting(2, "calibration runs a grid wind needs for a whitening "
                                        "of its own (else the pooled one)")
     calibration_runs: int = _setting(1, "healthy constant-wind runs per grid wind (the "
@@ -443,6 +450,10 @@ class SiteSettings(StudySettings):
         if not (isinstance(self.hs_bin_m, (int, float)) and 0.0 <= self.hs_bin_m <= 20.0):
             self._fail("hs_bin_m", "a width in [0, 20] m (0: off)")
         self._int_in("calibration_tail_samples", 0, 999)
+        for name in ("unmonitored_hs_m", "unmonitored_tp_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and v >= 0 and not math.isnan(v)):
+                self._fail(name, "a number >= 0 (inf: off)")
         self._choice("threshold_model", ("exponential", "strata"))
         if not (isinstance(self.calibration_tail_hs_m, (int, float))
                 and 0.0 < self.calibration_tail_hs_m <= 20.0):

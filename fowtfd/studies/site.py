@@ -66,7 +66,7 @@ from .campaign.factors import SEA_FACTORS
 from .settings import SiteSettings
 from .site_metocean import CONDITION_COLUMNS, SITES, load_site, read_samples_csv
 from .site_metocean import wrap_deg as _wrap
-from .site_report import evaluate, write_outputs
+from .site_report import evaluate, monitored, write_outputs
 
 __all__ = ["SiteSettings", "FAULTS", "run_site_study", "condition_factors",
            "current_and_wind_direction_factors", "wind_travel_deg", "draw_conditions",
@@ -336,7 +336,19 @@ def site_designs(config, st: SiteSettings) -> dict:
     if st.threshold_model == "strata":
         out["tail_share"] = operating_share(site, config, st.seed,
                                             hs_min_m=st.calibration_tail_hs_m)[1]
+    if np.isfinite(st.unmonitored_hs_m) or np.isfinite(st.unmonitored_tp_s):
+        out["unmonitored_share"] = _unmonitored_share(site, config, st)
     return out
+
+
+def _unmonitored_share(site, config, st: SiteSettings, n: int = 100_000) -> float:
+    """The share of the operating hours outside the detector's envelope (the draws of
+    :func:`operating_share`; the site's Tp as drawn)."""
+    d = site.sample(n, np.random.default_rng([st.seed, 99]))
+    hub = hub_wind(d["u_ref"], site.wind_height_m, config)
+    cc = config.controller
+    on = (hub >= cc.cut_in_wind_m_s) & (hub <= cc.cut_out_wind_m_s)
+    return float(np.mean(~monitored(np.asarray(d["hs"])[on], np.asarray(d["tp"])[on], st)))
 
 
 def _campaign(name: str, text: str, out: Path, config_path, client, st: SiteSettings):
@@ -400,6 +412,7 @@ def _threshold(df, st: SiteSettings, tail_share: float | None = None):
     ``calibration_tail_hs_m``, weighted by the site's share of hours (``1 - tail_share``,
     ``tail_share``) and floored at the largest CUSUM (:func:`calibrate_from_strata`)."""
     ok = df[df["status"] == "ok"]
+    ok = ok[monitored(ok["hs_m"], ok["tp_s"], st)]      # the envelope's runs only
     if ok.empty:
         raise InputError("site calibration sample", "no healthy run completed",
                          "at least one completed run", "; ".join(df["error"].head(3)))

@@ -12,9 +12,18 @@ import numpy as np
 from ..io import atomic_path, dataset, provenance
 from ..plots.site import site_figure
 
-__all__ = ["evaluate", "write_outputs", "misalignment_map"]
+__all__ = ["evaluate", "write_outputs", "misalignment_map", "monitored"]
 
 _HOURS_PER_YEAR = 365.25 * 24.0
+
+
+def monitored(hs_m, tp_s, st) -> np.ndarray:
+    """Whether the detector monitors the sea states ``(hs_m, tp_s)`` (arrays): all but those
+    with Hs >= ``st.unmonitored_hs_m`` AND Tp >= ``st.unmonitored_tp_s`` (the operating
+    envelope, off by default: both infinite); an operator has Hs and Tp from a buoy or the
+    wave radar."""
+    hs, tp = np.asarray(hs_m, float), np.asarray(tp_s, float)
+    return ~((hs >= st.unmonitored_hs_m) & (tp >= st.unmonitored_tp_s))
 
 
 def _band(mis: float, bands) -> int:
@@ -43,11 +52,21 @@ def misalignment_map(cells: list[dict], faults, bands) -> dict:
     return out
 
 
-def _fault_cells(plan, test_df) -> list[dict]:
+def _fault_cells(plan, test_df, st) -> list[dict]:
     n_h = len(plan["healthy"])
     cells = []
     for j, f in enumerate(plan["faults"]):
         r = test_df.iloc[n_h + j]
+        if not monitored(r["hs_m"], r["tp_s"], st):
+            c = f["condition"]
+            cells.append({"fault": f["fault"], "task_id": r["task_id"], "status": "not monitored",
+                          "wind_m_s": float(r["wind_m_s"]), "hub_wind_m_s": c["hub_wind_m_s"],
+                          "hs_m": c["hs_m"], "tp_s": c["tp_s"],
+                          "misalignment_deg": c["misalignment_deg"],
+                          "fault_time_s": float(r["fault_time_s"]), "alarm_before_fault": False,
+                          "detectable": False, "detection_s": None,
+                          "cusum_max_after_nats": None})
+            continue
         ok = r["status"] == "ok"
         early = ok and int(r["false_alarms_before_fault"]) > 0
         det = ok and bool(r["detected"]) and not early
@@ -71,7 +90,7 @@ def healthy_by_condition(plan, healthy, prefix: str, bands) -> dict:
     """Per bin of Hs (:data:`HS_BINS_M`) and band of |misalignment| (``bands``) of the healthy
     test runs: runs, false alarms, the largest and the median of the runs' largest CUSUM."""
     rows = []
-    for i, (_, r) in enumerate(healthy.iterrows()):
+    for i, r in healthy.iterrows():      # the index: the healthy run's place in the plan
         if r["status"] == "ok":
             c = plan["healthy"][i]["condition"]
             rows.append((c["hs_m"], abs(c["misalignment_deg"]), c["tp_s"],
@@ -101,7 +120,9 @@ def evaluate(plan, st, cus, cal_df, test_df, faults, bands) -> dict:
     :data:`fowtfd.studies.site.FAULTS`, ``bands``: the map's |misalignment| band edges."""
     n_h = len(plan["healthy"])
     det = st.detector
-    healthy = test_df.iloc[:n_h]
+    every = test_df.iloc[:n_h]
+    on = monitored(every["hs_m"], every["tp_s"], st)
+    healthy, off = every[on], every[~on & (every["status"] == "ok")]
     ok = healthy[healthy["status"] == "ok"]
     hours = float(ok[f"{det}_healthy_s"].sum()) / 3600.0
     n_fa = int(ok["false_alarms_before_fault"].sum())
@@ -115,15 +136,19 @@ def evaluate(plan, st, cus, cal_df, test_df, faults, bands) -> dict:
         w["hours"] += float(r[f"{det}_healthy_s"]) / 3600.0
         w["false_alarms"] += int(r["false_alarms_before_fault"])
         w["cusum_max_nats"] = max(w["cusum_max_nats"], float(r[f"{det}_max_nats"]))
-    cells = _fault_cells(plan, test_df)
+    cells = _fault_cells(plan, test_df, st)
     labels = [f[0] for f in faults]
     faults = {}
+    watched = [c for c in cells if c["status"] != "not monitored"]
     for label in labels:
-        cs = [c for c in cells if c["fault"] == label]
+        cs = [c for c in watched if c["fault"] == label]
         d = [c["detection_s"] for c in cs if c["detectable"]]
         faults[label] = {"runs": len(cs), "detected": len(d),
                          "alarm_before_fault": sum(c["alarm_before_fault"] for c in cs),
-                         "failed": sum(c["status"] != "ok" for c in cs),
+                         "failed": sum(c["status"] not in ("ok", "not monitored")
+                                       for c in cs),
+                         "not_monitored": sum(c["fault"] == label for c in cells)
+                         - len(cs),
                          "median_delay_s": float(np.median(d)) if d else None,
                          "max_delay_s": float(np.max(d)) if d else None}
     site = plan["site"]
@@ -142,8 +167,14 @@ def evaluate(plan, st, cus, cal_df, test_df, faults, bands) -> dict:
                     else per_h * _HOURS_PER_YEAR * share,
                     "per_wind": per_wind,
                     "by_condition": healthy_by_condition(plan, healthy, det, bands)},
+        "envelope": {"unmonitored_hs_m": st.unmonitored_hs_m,
+                     "unmonitored_tp_s": st.unmonitored_tp_s,
+                     "healthy_runs_not_monitored": int(len(off)),
+                     "healthy_hours_not_monitored": float(off[f"{det}_healthy_s"].sum()) / 3600,
+                     "false_alarms_not_monitored": int(off["false_alarms_before_fault"].sum()),
+                     "site_share_not_monitored": plan.get("unmonitored_share", 0.0)},
         "faults": faults, "fault_runs": cells,
-        "map": {"bands_deg": list(bands), "faults": misalignment_map(cells, labels, bands)},
+        "map": {"bands_deg": list(bands), "faults": misalignment_map(watched, labels, bands)},
         "isolation": "not computed by this study (see fowtfd.studies.headings)",
     }
 
@@ -162,6 +193,17 @@ def _whitening_text(w: dict) -> str:
                "others pooled)" if w['own_winds_m_s'] else ", pooled") + ".")
 
 
+def _envelope_text(e) -> list:
+    if e is None or not (math.isfinite(e["unmonitored_hs_m"])
+                         or math.isfinite(e["unmonitored_tp_s"])):
+        return []
+    return [f"Not monitored (Hs >= {e['unmonitored_hs_m']:g} m and Tp >= "
+            f"{e['unmonitored_tp_s']:g} s): {e['healthy_runs_not_monitored']} healthy runs, "
+            f"{e['healthy_hours_not_monitored']:.2f} h ({e['false_alarms_not_monitored']} alarms "
+            f"there, not counted); {100 * e['site_share_not_monitored']:.2f} % of the site's "
+            "operating hours.", ""]
+
+
 def _report(s: dict) -> str:
     si, h, cu = s["site"], s["healthy"], s["cusum"]
     mis = si["misalignment"]
@@ -178,7 +220,7 @@ def _report(s: dict) -> str:
              f"x{cu['extrapolation_factor']:.0f}; 90 % interval {cu['threshold_90'][0]:.1f}-"
              f"{cu['threshold_90'][1]:.1f} nats).", "",
              f"## False alarms: {h['false_alarms']} in {h['hours']:.2f} healthy hours of the "
-             f"site ({h['ok']} runs)", "",
+             f"site ({h['ok']} runs)", "", *_envelope_text(s.get("envelope")),
              f"Per operating hour {_num(h['per_operating_hour'])}, per year of operation "
              f"{_num(h['per_year_of_operation'])}, per calendar year of the site "
              f"{_num(h['per_calendar_year'])} (the target: {1 / s['target_years']:g} per year "

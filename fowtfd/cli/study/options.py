@@ -126,6 +126,8 @@ STUDY_OPTIONS = {
     "threshold_model": (("--threshold-model",), dict(choices=["exponential", "strata"],
                         help=None)),
     "calibration_tail_hs": (("--calibration-tail-hs",), dict(type=float, help=None)),
+    "unmonitored_hs": (("--unmonitored-hs",), dict(type=float, help=None)),
+    "unmonitored_tp": (("--unmonitored-tp",), dict(type=float, help=None)),
     "calibration_tail_samples": (("--calibration-tail-samples",), dict(type=int, metavar="N",
                                  help=None)),
     "quick": (("--quick",), dict(action="store_true", help="test size: 16 m/s, constant wind, "

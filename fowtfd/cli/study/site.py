@@ -30,7 +30,7 @@ USED = {
     "wind_bin": {}, "misalignment_mean": {}, "misalignment_std": {}, "target_years": {},
     "whitening": {}, "detector": {}, "excitation": {},
     "schedule_min": {}, "hs_bin": {}, "threshold_model": {}, "calibration_tail_hs": {},
-    "calibration_tail_samples": {},
+    "calibration_tail_samples": {}, "unmonitored_hs": {}, "unmonitored_tp": {},
     "jobs": dict(help="local dask workers (default: one per CPU); the results do not depend "
                  "on it"),
     "scheduler": {},
