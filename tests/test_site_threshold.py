@@ -167,3 +167,21 @@ def test_envelope_leaves_long_period_rough_seas_out():
     assert _threshold(df, SiteSettings(detector="scheduled")).max_healthy == 1e6
     with pytest.raises(InputError, match="unmonitored_tp_s"):
         SiteSettings(unmonitored_tp_s=-1.0)
+
+
+def test_the_flags_reach_the_settings():
+    from fowtfd.cli import build_parser
+    from fowtfd.cli.study.options import settings_from
+    from fowtfd.cli.study.site import SETTINGS, USED
+    args = build_parser().parse_args(
+        ["study", "site", "--detector", "scheduled", "--schedule-min", "4", "--hs-bin", "2",
+         "--threshold-model", "strata", "--calibration-tail-hs", "4.5",
+         "--calibration-tail-samples", "7", "--unmonitored-hs", "4", "--unmonitored-tp", "14.5"])
+    st = settings_from(args, USED, SETTINGS, healthy_samples=1)
+    assert (st.schedule_min_m_s, st.hs_bin_m, st.threshold_model, st.calibration_tail_hs_m,
+            st.calibration_tail_samples, st.unmonitored_hs_m, st.unmonitored_tp_s) == \
+        (4.0, 2.0, "strata", 4.5, 7, 4.0, 14.5)
+    plain = settings_from(build_parser().parse_args(["study", "site"]), USED, SETTINGS,
+                          healthy_samples=1)
+    assert (plain.schedule_min_m_s, plain.hs_bin_m, plain.threshold_model) == \
+        (8.0, 0.0, "exponential") and math.isinf(plain.unmonitored_hs_m)
