@@ -197,11 +197,11 @@ def _envelope_text(e) -> list:
     if e is None or not (math.isfinite(e["unmonitored_hs_m"])
                          or math.isfinite(e["unmonitored_tp_s"])):
         return []
-    return [f"Not monitored (Hs >= {e['unmonitored_hs_m']:g} m and Tp >= "
-            f"{e['unmonitored_tp_s']:g} s): {e['healthy_runs_not_monitored']} healthy runs, "
-            f"{e['healthy_hours_not_monitored']:.2f} h ({e['false_alarms_not_monitored']} alarms "
-            f"there, not counted); {100 * e['site_share_not_monitored']:.2f} % of the site's "
-            "operating hours.", ""]
+    return [(f"Not monitored (Hs >= {e['unmonitored_hs_m']:g} m and Tp >= "
+             f"{e['unmonitored_tp_s']:g} s): {e['healthy_runs_not_monitored']} healthy runs, "
+             f"{e['healthy_hours_not_monitored']:.2f} h ({e['false_alarms_not_monitored']} "
+             f"alarms there, not counted); {100 * e['site_share_not_monitored']:.2f} % of the "
+             "site's operating hours."), ""]
 
 
 def _report(s: dict) -> str:
