@@ -22,7 +22,6 @@ from fowtfd.errors import ConfigError
 from fowtfd.linearize import linearize
 from fowtfd.models.kinematics import rotation_matrix, transform_point
 from fowtfd.models.nacelle import floating_measurement
-from fowtfd.models.rotor.operating import rotor_model
 
 OPENFAST = Path(__file__).parent / "data" / "openfast"
 #: ElastoDyn TowerHt of the VolturnUS-S deck (IEA-15-240-RWT-UMaineSemi_ElastoDyn.dat): the yaw
@@ -38,9 +37,8 @@ def _translational(config, gain=0.05):
 
 def _rigid_measurement(config):
     cfg = _translational(config)
-    design = rotor_model(cfg).design
     pose, rate = ca.SX.sym("pose", 6), ca.SX.sym("rate", 6)
-    v = floating_measurement(cfg, design, None, pose, rate, ca.SX(0, 1), ca.SX(0, 1))
+    v = floating_measurement(cfg, None, pose, rate, ca.SX(0, 1), ca.SX(0, 1))
     return ca.Function("v", [pose, rate], [v])
 
 

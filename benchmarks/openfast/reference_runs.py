@@ -46,6 +46,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fowtfd.control.rosco_table import read_rotor_performance
+
 REPO = Path(__file__).resolve().parents[2]
 OUT_DIR = REPO / "tests" / "data" / "openfast"
 DEFAULT_DECK = Path("/work/of_runs/src/Examples/Test_Cases/IEA-15-240-RWT/IEA-15-240-RWT-UMaineSemi")
@@ -168,11 +170,9 @@ def initial_pitch(deck_root: Path, wind: float) -> float:
     """Blade pitch [deg] at which the rotor at rated speed gives rated mechanical power at ``wind``
     (ROSCO's Cp table of the deck, high-pitch branch): a start close to the operating point, so the
     start-up transient is short.  Returns 0 at or below rated wind (10.74 m/s, the table's header)."""
-    txt = (deck_root / "IEA-15-240-RWT" / "Cp_Ct_Cq.IEA15MW.txt").read_text().splitlines()
-    beta = np.array(txt[4].split(), float)
-    tsr = np.array(txt[6].split(), float)
-    k = next(i for i, ln in enumerate(txt) if ln.startswith("# Power coefficient"))
-    cp = np.array([txt[k + 2 + r].split() for r in range(tsr.size)], float)
+    pitch, tsr, cp, _, _ = read_rotor_performance(deck_root / "IEA-15-240-RWT"
+                                                  / "Cp_Ct_Cq.IEA15MW.txt")
+    beta = np.degrees(pitch)
     radius, eff, prated = 120.97, 0.95756, 15e6  # ElastoDyn TipRad; ServoDyn GenEff; DISCON VS_RtPwr
     lam = RATED_RPM * 2 * math.pi / 60 * radius / max(wind, 0.1)
     need = prated / eff / (0.5 * 1.225 * math.pi * radius ** 2 * wind ** 3)  # AirDens in the .fst

@@ -141,8 +141,7 @@ def _floating_row_function(config: Config, db=None):
     nt, nm = model.n_tower, model.n_modal
     nxs = N_RIGID + 2 * nm
     x = ca.SX.sym("x", nxs)
-    design = rotor_model(config).design
-    v = floating_measurement(config, design, ft, x[POSE], x[RATES],
+    v = floating_measurement(config, ft, x[POSE], x[RATES],
                              x[N_RIGID + nm:N_RIGID + nm + nt], x[N_RIGID:N_RIGID + nt])
     jac = ca.Function("floating_row", [x], [ca.jacobian(v, x)])
 

@@ -331,7 +331,7 @@ def _build(config: Config, closed_loop: bool, db: HydroDatabase, aerodynamics: b
         wind = u[0]
         # measurements: rotor speed, and the floating feedback's (models/nacelle.py)
         nm = nt + (0 if ft is None else ft.nb)
-        nac_rate = floating_measurement(config, design, ft, pose, rate,
+        nac_rate = floating_measurement(config, ft, pose, rate,
                                         x[N_RIGID + nm:N_RIGID + nm + nt], dqt)
         dxc, pitch, q_gen = controller_ode(design, x[nxs:nxs + nc], omega, wind,
                                            platform_pitch_rate=nac_rate)

@@ -26,11 +26,11 @@ from .kinematics import point_velocity, rotation_matrix
 __all__ = ["floating_measurement"]
 
 
-def floating_measurement(config: Config, design, ft, pose, rate, qt, dqt):
-    """The floating feedback's measurement of ``design`` (its ``floating_signal``) for the
+def floating_measurement(config: Config, ft, pose, rate, qt, dqt):
+    """The floating feedback's measurement (``[controller] floating_feedback_signal``) for the
     structural state ``(pose, rate)`` and, with the flexible tower ``ft``, its modal positions
     and rates ``qt``, ``dqt`` (the tower's modes only)."""
-    if design.floating_signal != "translational":
+    if config.controller.floating_feedback_signal != "translational":
         return rate[4] if ft is None else ft.nacelle_pitch_rate(rate, dqt)
     if config.yaw.mode != "off":
         raise ConfigError("controller.floating_feedback_signal = 'translational' is modelled "
